@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.20)
+project(sectornav VERSION 0.1.0 LANGUAGES CXX)
+
+# sectornav: sonar-based indoor navigation with scannable sectors.
+# Module folders and the direction of their dependencies are fixed in
+# docs/design.md: core <- sectors <- tools. CGAL is used only inside sectors/src.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SECTORNAV_WERROR "Treat warnings as errors" OFF)
+option(SECTORNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SECTORNAV_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SECTORNAV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+add_library(sectornav_warnings INTERFACE)
+target_compile_options(sectornav_warnings INTERFACE -Wall -Wextra -Wpedantic
+                                                    $<$<BOOL:${SECTORNAV_WERROR}>:-Werror>)
+if(SECTORNAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(sectors)
+add_subdirectory(tools)
+
+if(SECTORNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SECTORNAV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

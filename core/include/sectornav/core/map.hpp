@@ -1,0 +1,61 @@
+#pragma once
+/// \file
+/// The polygonal map a robot knows: one boundary polygon and obstacle
+/// polygons strictly inside it (DESIGN.md, "Definitions"). Free space is the
+/// inside of the boundary minus the obstacles.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sectornav/core/geometry.hpp"
+
+namespace sectornav {
+
+/// What is wrong with a candidate map, located by polygon and vertex so that a
+/// reader can point at the offending input.
+struct MapProblem {
+  int polygon = -1;  ///< -1: the boundary; k >= 0: obstacle k.
+  int vertex = -1;   ///< Vertex index inside that polygon, -1 for the whole polygon.
+  std::string message;
+};
+
+/// Checks one ring on its own: at least 3 vertices, no repeated vertex, no
+/// three consecutive collinear vertices, non-zero area, no self-intersection.
+/// `tolerance_m` is the distance under which points count as coincident.
+std::optional<MapProblem> check_ring(const Ring& ring, double tolerance_m);
+
+/// Checks a whole map: every ring, obstacles strictly inside the boundary,
+/// touching neither it nor each other.
+std::optional<MapProblem> check_map(const Ring& boundary, const std::vector<Ring>& obstacles);
+
+/// A valid map. Rings are stored with free space on their left: the boundary
+/// counter-clockwise, the obstacles clockwise, whatever the input orientation.
+class Map {
+ public:
+  Map() = default;
+  /// Builds a map; throws std::invalid_argument with check_map()'s message if
+  /// the input is not a valid map.
+  Map(Ring boundary, std::vector<Ring> obstacles);
+
+  const Ring& boundary() const { return rings_.front(); }
+  std::size_t obstacle_count() const { return rings_.size() - 1; }
+  const Ring& obstacle(std::size_t k) const { return rings_[k + 1]; }
+  /// All rings, boundary first, each with free space on the left of every edge.
+  const std::vector<Ring>& rings() const { return rings_; }
+
+  /// True when p lies in the open free space (not on a wall).
+  bool in_free_space(Vec2 p) const;
+  /// True when p lies in free space or on its boundary (within 1e-12 m).
+  bool in_closed_free_space(Vec2 p) const;
+  /// Distance from p to the nearest wall, metres.
+  double clearance(Vec2 p) const;
+  /// Area of free space, square metres.
+  double free_area() const;
+  Box2 bounds() const { return bounding_box(rings_.front()); }
+
+ private:
+  std::vector<Ring> rings_{Ring{}};
+};
+
+}  // namespace sectornav

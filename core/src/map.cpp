@@ -1,0 +1,145 @@
+#include "sectornav/core/map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sectornav {
+
+namespace {
+
+double ring_scale(const Ring& ring) {
+  const Box2 b = bounding_box(ring);
+  return std::max(b.max.x - b.min.x, b.max.y - b.min.y);
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string point_text(Vec2 p) { return "(" + fmt(p.x) + ", " + fmt(p.y) + ")"; }
+
+// Distance between two closed segments (0 when they intersect).
+double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  if (segments_intersect(a, b, c, d)) return 0.0;
+  return std::min({distance_to_segment(a, c, d), distance_to_segment(b, c, d),
+                   distance_to_segment(c, a, b), distance_to_segment(d, a, b)});
+}
+
+double ring_distance(const Ring& r, const Ring& s) {
+  double dist = 1e300;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    for (std::size_t j = 0; j < s.size(); ++j)
+      dist = std::min(dist, segment_distance(r[i], r[(i + 1) % r.size()], s[j],
+                                             s[(j + 1) % s.size()]));
+  return dist;
+}
+
+}  // namespace
+
+std::optional<MapProblem> check_ring(const Ring& ring, double tol) {
+  const int n = static_cast<int>(ring.size());
+  if (n < 3)
+    return MapProblem{-1, -1, "a polygon needs at least 3 vertices, got " + std::to_string(n)};
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (norm(ring[i] - ring[j]) <= tol)
+        return MapProblem{-1, j,
+                          "vertex " + std::to_string(j) + " " + point_text(ring[j]) +
+                              " repeats vertex " + std::to_string(i)};
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = ring[(i + n - 1) % n], v = ring[i], b = ring[(i + 1) % n];
+    const double len = norm(b - a);
+    const double off = len > 0.0 ? std::abs(orient(a, v, b)) / len : norm(v - a);
+    if (off <= tol)
+      return MapProblem{-1, i,
+                        "vertex " + std::to_string(i) + " " + point_text(v) +
+                            " is collinear with its neighbours (degenerate corner); remove it"};
+  }
+  if (std::abs(signed_area(ring)) <= tol * ring_scale(ring))
+    return MapProblem{-1, -1, "the polygon has zero area"};
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+      if (segments_intersect(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n]))
+        return MapProblem{-1, i,
+                          "the polygon intersects itself: edge " + std::to_string(i) + "-" +
+                              std::to_string((i + 1) % n) + " meets edge " + std::to_string(j) +
+                              "-" + std::to_string((j + 1) % n)};
+    }
+  return std::nullopt;
+}
+
+std::optional<MapProblem> check_map(const Ring& boundary, const std::vector<Ring>& obstacles) {
+  const double tol = 1e-9 * std::max(1.0, ring_scale(boundary));
+  if (auto p = check_ring(boundary, tol)) return p;
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    const int kk = static_cast<int>(k);
+    if (auto p = check_ring(obstacles[k], tol)) {
+      p->polygon = kk;
+      return p;
+    }
+    const Ring& ob = obstacles[k];
+    if (ring_distance(ob, boundary) <= tol)
+      return MapProblem{kk, -1,
+                        "obstacle " + std::to_string(k) +
+                            " touches or crosses the boundary; obstacles must lie strictly "
+                            "inside it (a wall joined to the outer wall belongs to the boundary)"};
+    for (std::size_t i = 0; i < ob.size(); ++i)
+      if (!inside_ring(boundary, ob[i]))
+        return MapProblem{kk, static_cast<int>(i),
+                          "obstacle " + std::to_string(k) + " lies outside the boundary (vertex " +
+                              std::to_string(i) + " " + point_text(ob[i]) + ")"};
+    for (std::size_t j = 0; j < k; ++j) {
+      const Ring& other = obstacles[j];
+      if (ring_distance(ob, other) <= tol || inside_ring(other, ob[0]) ||
+          inside_ring(ob, other[0]))
+        return MapProblem{kk, -1,
+                          "obstacle " + std::to_string(k) + " touches or overlaps obstacle " +
+                              std::to_string(j)};
+    }
+  }
+  return std::nullopt;
+}
+
+Map::Map(Ring boundary, std::vector<Ring> obstacles) {
+  if (auto p = check_map(boundary, obstacles))
+    throw std::invalid_argument(
+        (p->polygon < 0 ? std::string("boundary: ") : "obstacle " + std::to_string(p->polygon) + ": ") +
+        p->message);
+  if (signed_area(boundary) < 0.0) std::reverse(boundary.begin(), boundary.end());
+  rings_.clear();
+  rings_.push_back(std::move(boundary));
+  for (Ring& ob : obstacles) {
+    if (signed_area(ob) > 0.0) std::reverse(ob.begin(), ob.end());
+    rings_.push_back(std::move(ob));
+  }
+}
+
+bool Map::in_closed_free_space(Vec2 p) const {
+  if (clearance(p) <= 1e-12) return true;
+  return in_free_space(p);
+}
+
+bool Map::in_free_space(Vec2 p) const {
+  if (!inside_ring(rings_.front(), p)) return false;
+  for (std::size_t k = 1; k < rings_.size(); ++k)
+    if (inside_ring(rings_[k], p)) return false;
+  return clearance(p) > 0.0;
+}
+
+double Map::clearance(Vec2 p) const {
+  double d = 1e300;
+  for (const Ring& r : rings_) d = std::min(d, distance_to_ring(r, p));
+  return d;
+}
+
+double Map::free_area() const {
+  double a = signed_area(rings_.front());
+  for (std::size_t k = 1; k < rings_.size(); ++k) a += signed_area(rings_[k]);  // clockwise: < 0
+  return a;
+}
+
+}  // namespace sectornav

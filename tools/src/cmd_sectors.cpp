@@ -1,0 +1,187 @@
+// `sectornav sectors` and `sectornav sweep`.
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "draw.hpp"
+#include "geojson.hpp"
+#include "opencv_canvas.hpp"
+
+namespace sectornav::tools {
+
+using nlohmann::json;
+
+void write_text(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::cout << text;
+    return;
+  }
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw UsageError(path + ": cannot open for writing");
+  out << text;
+  if (!out) throw UsageError(path + ": write failed");
+}
+
+namespace {
+
+Scenario load_with_range(const std::string& path, std::optional<double> max_range) {
+  Scenario sc = load_scenario(path);
+  if (max_range) {
+    const double r = *max_range * sc.unit_m();
+    if (!(r > sc.sonar.min_range_m))
+      throw UsageError("--max-range " + std::to_string(*max_range) +
+                       " must exceed sonar.min_range of " + sc.source);
+    sc.sonar.max_range_m = r;
+  }
+  return sc;
+}
+
+std::string histogram_text(const std::vector<std::size_t>& h) {
+  std::string s;
+  for (std::size_t k = 0; k < h.size(); ++k)
+    s += (k ? " " : "") + std::to_string(k) + ":" + std::to_string(h[k]);
+  return s;
+}
+
+}  // namespace
+
+int run_sectors(const SectorsOptions& o) {
+  const Scenario sc = load_with_range(o.scenario, o.max_range);
+  sectors::SectorMapDef def;
+  if (o.reference) def.overlay = sectors::SectorMapDef::Overlay::BooleanFig4;
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar, def);
+
+  std::size_t walls = 0, corners = 0;
+  for (const auto& f : sm.features()) (f.kind == sectors::FeatureKind::Wall ? walls : corners)++;
+  const auto hist = sm.visibility_histogram();
+  const auto& t = sm.timings();
+  std::printf("scenario %s: max range %g %s\n", sc.name.c_str(), sc.sonar.max_range_m / sc.unit_m(),
+              unit_name(sc.units));
+  std::printf("walls %zu, corners %zu, sectors %zu, largest visibility number %zu\n", walls,
+              corners, sm.sectors().size(), sm.max_visibility_number());
+  std::printf("visibility histogram (number:sectors) %s\n", histogram_text(hist).c_str());
+  std::printf("build time %.1f ms (visibility %.1f ms, overlay %.1f ms, %s)\n", t.total_s() * 1e3,
+              t.visibility_s * 1e3, t.overlay_s * 1e3, o.reference ? "Fig. 4 reference" : "sweep");
+
+  if (!o.geojson.empty()) write_text(o.geojson, sectors_geojson(sm).dump() + "\n");
+  if (!o.png.empty()) {
+    OpenCvCanvas canvas(1300, 1000, sc.map.bounds(), 250);
+    draw_sector_scene(canvas, sc, sm);
+    canvas.write_png(o.png);
+  }
+  if (!o.json.empty()) {
+    json sectors = json::array();
+    for (const auto& s : sm.sectors())
+      sectors.push_back({{"id", s.id}, {"features", s.features}, {"area_m2", s.area_m2}});
+    const json j = {{"scenario", sc.name},
+                    {"max_range_m", sc.sonar.max_range_m},
+                    {"walls", walls},
+                    {"corners", corners},
+                    {"sectors", sm.sectors().size()},
+                    {"max_visibility_number", sm.max_visibility_number()},
+                    {"histogram", hist},
+                    {"build_time_s", t.total_s()},
+                    {"visibility_time_s", t.visibility_s},
+                    {"overlay_time_s", t.overlay_s},
+                    {"overlay", o.reference ? "fig4" : "sweep"},
+                    {"sector_list", sectors}};
+    write_text(o.json, j.dump(2) + "\n");
+  }
+  return 0;
+}
+
+namespace {
+
+struct SweepRow {
+  double range;
+  std::size_t sectors;
+  std::vector<std::size_t> hist;
+  std::size_t max_vis;
+  std::size_t at_max;
+  double seconds;
+};
+
+void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit, const std::string& path) {
+  std::size_t top = 1, vmax = 1;
+  for (const auto& r : rows) {
+    top = std::max(top, r.sectors);
+    vmax = std::max(vmax, r.max_vis);
+  }
+  const double n = double(rows.size());
+  OpenCvCanvas c(1000, 650, Box2{{-0.6, -0.08 * double(top)}, {n - 0.4, 1.05 * double(top)}}, 170);
+  c.line({{-0.5, 0}, {n - 0.5, 0}}, false, {0, 0, 0}, 1);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    double y = 0;
+    for (std::size_t k = 0; k < rows[i].hist.size(); ++k) {
+      const double h = double(rows[i].hist[k]);
+      if (h == 0) continue;
+      const double x0 = double(i) - 0.35, x1 = double(i) + 0.35;
+      c.fill({{{x0, y}, {x1, y}, {x1, y + h}, {x0, y + h}}}, visibility_color(k, vmax), 1.0);
+      y += h;
+    }
+    char label[64];
+    std::snprintf(label, sizeof label, "%g", rows[i].range);
+    c.text({double(i), -0.04 * double(top)}, label, {0, 0, 0}, 14);
+    c.text({double(i), double(rows[i].sectors) + 0.03 * double(top)},
+           std::to_string(rows[i].sectors), {0, 0, 0}, 14);
+  }
+  c.screen_text(30, 8, "sectors by visibility number against max range (" + unit + ")", {0, 0, 0}, 16);
+  const double x0 = c.width_px() - 150;
+  c.screen_text(x0, 40, "visibility number", {0, 0, 0}, 14);
+  for (std::size_t k = 0; k <= vmax; ++k) {
+    c.screen_rect(x0, 64 + 18.0 * k, 16, 12, visibility_color(k, vmax));
+    c.screen_text(x0 + 24, 62 + 18.0 * k, std::to_string(k), {0, 0, 0}, 12);
+  }
+  c.write_png(path);
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& o) {
+  const Scenario base = load_scenario(o.scenario);
+  std::vector<SweepRow> rows;
+  std::printf("%10s %8s %8s %8s %10s  %s\n", ("range_" + std::string(unit_name(base.units))).c_str(),
+              "sectors", "max_vis", "at_max", "build_ms", "histogram (number:sectors)");
+  for (const double r : o.ranges) {
+    Scenario sc = base;
+    sc.sonar.max_range_m = r * sc.unit_m();
+    if (!(sc.sonar.max_range_m > sc.sonar.min_range_m))
+      throw UsageError("--max-range " + std::to_string(r) + " must exceed sonar.min_range");
+    const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+    SweepRow row{r, sm.sectors().size(), sm.visibility_histogram(), sm.max_visibility_number(), 0,
+                 sm.timings().total_s()};
+    row.at_max = row.hist.back();
+    std::printf("%10g %8zu %8zu %8zu %10.1f  %s\n", r, row.sectors, row.max_vis, row.at_max,
+                row.seconds * 1e3, histogram_text(row.hist).c_str());
+    rows.push_back(std::move(row));
+  }
+  std::size_t width = 0;
+  for (const auto& r : rows) width = std::max(width, r.hist.size());
+  if (!o.csv.empty()) {
+    std::ostringstream csv;
+    csv << "max_range_" << unit_name(base.units) << ",sectors,max_visibility_number,sectors_at_max";
+    for (std::size_t k = 0; k < width; ++k) csv << ",vis_" << k;
+    csv << "\n";
+    for (const auto& r : rows) {
+      csv << r.range << "," << r.sectors << "," << r.max_vis << "," << r.at_max;
+      for (std::size_t k = 0; k < width; ++k) csv << "," << (k < r.hist.size() ? r.hist[k] : 0);
+      csv << "\n";
+    }
+    write_text(o.csv, csv.str());
+  }
+  if (!o.json.empty()) {
+    json j = json::array();
+    for (const auto& r : rows)
+      j.push_back({{"max_range", r.range}, {"sectors", r.sectors}, {"max_visibility_number", r.max_vis},
+                   {"sectors_at_max", r.at_max}, {"histogram", r.hist}, {"build_time_s", r.seconds}});
+    write_text(o.json, json{{"scenario", base.name}, {"unit", unit_name(base.units)}, {"rows", j}}.dump(2) + "\n");
+  }
+  if (!o.png.empty()) draw_sweep(rows, unit_name(base.units), o.png);
+  return 0;
+}
+
+}  // namespace sectornav::tools

@@ -1,0 +1,95 @@
+#include "opencv_canvas.hpp"
+
+#include <algorithm>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace sectornav::tools {
+
+namespace {
+cv::Scalar bgr(Rgb c) { return {double(c.b), double(c.g), double(c.r)}; }
+constexpr int kShift = 4;  // sub-pixel bits for anti-aliased drawing
+cv::Point fixed(cv::Point2d p) {
+  return {int(std::lround(p.x * (1 << kShift))), int(std::lround(p.y * (1 << kShift)))};
+}
+}  // namespace
+
+OpenCvCanvas::OpenCvCanvas(int width, int height, const Box2& world, int legend_px)
+    : image_(height, width, CV_8UC3, cv::Scalar(255, 255, 255)) {
+  const double margin = 24.0;
+  const double w = std::max(world.max.x - world.min.x, 1e-9);
+  const double h = std::max(world.max.y - world.min.y, 1e-9);
+  scale_ = std::min((width - legend_px - 2 * margin) / w, (height - 2 * margin) / h);
+  origin_ = world.min;
+  offset_x_ = margin;
+  offset_y_ = margin + ((height - 2 * margin) - h * scale_) / 2.0;
+}
+
+cv::Point2d OpenCvCanvas::to_px(Vec2 p) const {
+  return {offset_x_ + (p.x - origin_.x) * scale_, image_.rows - offset_y_ - (p.y - origin_.y) * scale_};
+}
+
+void OpenCvCanvas::fill(const std::vector<Ring>& rings, Rgb color, double opacity) {
+  std::vector<std::vector<cv::Point>> contours;
+  for (const Ring& r : rings) {
+    std::vector<cv::Point> c;
+    for (Vec2 p : r) c.push_back(fixed(to_px(p)));
+    contours.push_back(std::move(c));
+  }
+  if (opacity >= 1.0) {
+    cv::fillPoly(image_, contours, bgr(color), cv::LINE_AA, kShift);
+    return;
+  }
+  cv::Mat layer = image_.clone();
+  cv::fillPoly(layer, contours, bgr(color), cv::LINE_AA, kShift);
+  cv::addWeighted(layer, opacity, image_, 1.0 - opacity, 0.0, image_);
+}
+
+void OpenCvCanvas::line(const std::vector<Vec2>& points, bool closed, Rgb color, double width_px) {
+  std::vector<cv::Point> c;
+  for (Vec2 p : points) c.push_back(fixed(to_px(p)));
+  cv::polylines(image_, c, closed, bgr(color), std::max(1, int(std::lround(width_px))),
+                cv::LINE_AA, kShift);
+}
+
+void OpenCvCanvas::circle(Vec2 center, double radius_m, Rgb color, double width_px) {
+  const int r = int(std::lround(radius_m * scale_ * (1 << kShift)));
+  cv::circle(image_, fixed(to_px(center)), std::max(r, 1 << kShift), bgr(color),
+             width_px > 0 ? std::max(1, int(std::lround(width_px))) : cv::FILLED, cv::LINE_AA,
+             kShift);
+}
+
+void OpenCvCanvas::text(Vec2 at, const std::string& s, Rgb color, double height_px) {
+  const double font_scale = height_px / 22.0;
+  int base = 0;
+  const cv::Size size = cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, font_scale, 1, &base);
+  const cv::Point2d p = to_px(at);
+  cv::putText(image_, s, cv::Point(int(p.x - size.width / 2.0), int(p.y + size.height / 2.0)),
+              cv::FONT_HERSHEY_SIMPLEX, font_scale, bgr(color), 1, cv::LINE_AA);
+}
+
+void OpenCvCanvas::screen_rect(double x, double y, double w, double h, Rgb color) {
+  cv::rectangle(image_, cv::Rect(int(x), int(y), int(w), int(h)), bgr(color), cv::FILLED);
+}
+
+void OpenCvCanvas::screen_text(double x, double y, const std::string& s, Rgb color,
+                               double height_px) {
+  const double font_scale = height_px / 22.0;
+  int base = 0;
+  const cv::Size size = cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, font_scale, 1, &base);
+  cv::putText(image_, s, cv::Point(int(x), int(y + size.height)), cv::FONT_HERSHEY_SIMPLEX,
+              font_scale, bgr(color), 1, cv::LINE_AA);
+}
+
+void OpenCvCanvas::write_png(const std::string& path) const {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, image_);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": cannot write the PNG: " + e.what());
+  }
+  if (!ok) throw std::runtime_error(path + ": cannot write the PNG");
+}
+
+}  // namespace sectornav::tools

@@ -1,0 +1,38 @@
+#pragma once
+// The Canvas implemented with OpenCV (the only place OpenCV is used).
+
+#include <opencv2/core.hpp>
+
+#include "sectornav/core/canvas.hpp"
+
+namespace sectornav::tools {
+
+class OpenCvCanvas final : public Canvas {
+ public:
+  /// An image of width x height pixels showing `world` with a margin, leaving
+  /// `legend_px` pixels free on the right for screen-space drawing.
+  OpenCvCanvas(int width, int height, const Box2& world, int legend_px);
+
+  void fill(const std::vector<Ring>& rings, Rgb color, double opacity) override;
+  void line(const std::vector<Vec2>& points, bool closed, Rgb color, double width_px) override;
+  void circle(Vec2 center, double radius_m, Rgb color, double width_px) override;
+  void text(Vec2 at, const std::string& s, Rgb color, double height_px) override;
+  void screen_rect(double x, double y, double w, double h, Rgb color) override;
+  void screen_text(double x, double y, const std::string& s, Rgb color, double height_px) override;
+  double width_px() const override { return image_.cols; }
+  double height_px() const override { return image_.rows; }
+  double scale_px_per_m() const override { return scale_; }
+
+  const cv::Mat& image() const { return image_; }
+  /// Writes the image; throws std::runtime_error naming the file on failure.
+  void write_png(const std::string& path) const;
+
+ private:
+  cv::Point2d to_px(Vec2 p) const;
+  cv::Mat image_;
+  double scale_ = 1.0;
+  Vec2 origin_;  // world point at pixel (offset_x, height - offset_y)
+  double offset_x_ = 0.0, offset_y_ = 0.0;
+};
+
+}  // namespace sectornav::tools
