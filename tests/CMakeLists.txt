@@ -1,1 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+function(sectornav_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main sectornav_warnings ${SECTORNAV_TEST_LIBS})
+  target_compile_definitions(${name} PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+endfunction()
+
+set(SECTORNAV_TEST_LIBS sectornav::core)
+sectornav_test(test_loader test_loader.cpp)
+
+set(SECTORNAV_TEST_LIBS sectornav::sectors)
+sectornav_test(test_features test_features.cpp)
+sectornav_test(test_visibility test_visibility.cpp)
+sectornav_test(test_sectors test_sectors.cpp)
+
+# The command line: exit status and messages.
+function(sectornav_cli_test name expect_code regex)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXPECT=${expect_code} -DREGEX=${regex}
+                   -DCMD=$<TARGET_FILE:sectornav> -DARGS=${ARGN}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+sectornav_cli_test(sectors_lab 0 "walls 30, corners 9"
+  "sectors;scenarios/paper_lab.yaml;--geojson;${CMAKE_CURRENT_BINARY_DIR}/lab.geojson;--png;${CMAKE_CURRENT_BINARY_DIR}/lab.png")
+sectornav_cli_test(bad_scenario 2 "bad_units.yaml:2:8: unknown unit 'furlong'"
+  "sectors;tests/data/bad_units.yaml")
+sectornav_cli_test(missing_file 2 "cannot open"
+  "sectors;tests/data/does_not_exist.yaml")
+sectornav_cli_test(bad_usage 2 "max-range" "sweep;scenarios/paper_lab.yaml")
+sectornav_cli_test(range_below_min 2 "must exceed" "sectors;scenarios/paper_lab.yaml;--max-range;3")
+sectornav_cli_test(sweep 0 "250"
+  "sweep;scenarios/sweep_room.yaml;--max-range;50,100,150,200,250;--csv;${CMAKE_CURRENT_BINARY_DIR}/sweep.csv;--png;${CMAKE_CURRENT_BINARY_DIR}/sweep.png")
+
+# The GeoJSON written above parses and holds the documented feature kinds.
+add_test(NAME cli.geojson_schema
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_geojson.py ${CMAKE_CURRENT_BINARY_DIR}/lab.geojson)
+set_tests_properties(cli.geojson_schema PROPERTIES DEPENDS cli.sectors_lab)
+
+# Formatting: every C++ file of the project is clang-format clean.
+add_test(NAME format.clang_format
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)

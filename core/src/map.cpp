@@ -58,8 +58,6 @@ std::optional<MapProblem> check_ring(const Ring& ring, double tol) {
                         "vertex " + std::to_string(i) + " " + point_text(v) +
                             " is collinear with its neighbours (degenerate corner); remove it"};
   }
-  if (std::abs(signed_area(ring)) <= tol * ring_scale(ring))
-    return MapProblem{-1, -1, "the polygon has zero area"};
   for (int i = 0; i < n; ++i)
     for (int j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
@@ -69,6 +67,8 @@ std::optional<MapProblem> check_ring(const Ring& ring, double tol) {
                               std::to_string((i + 1) % n) + " meets edge " + std::to_string(j) +
                               "-" + std::to_string((j + 1) % n)};
     }
+  if (std::abs(signed_area(ring)) <= tol * ring_scale(ring))
+    return MapProblem{-1, -1, "the polygon has zero area"};
   return std::nullopt;
 }
 

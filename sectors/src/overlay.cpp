@@ -235,6 +235,29 @@ std::vector<Sector> sectors_from_labelled_cycles(
 }
 }  // namespace detail
 
+std::vector<Sector> overlay_regions(const Map& map,
+                                    const std::vector<std::vector<PolygonWithHoles>>& regions,
+                                    SectorMapDef::Overlay method) {
+  std::vector<ExactRegion> exact;
+  for (const auto& region : regions) {
+    ExactRegion e;
+    auto add = [&e](Ring r, bool outer) {
+      if ((signed_area(r) > 0.0) != outer) std::reverse(r.begin(), r.end());
+      Cycle c;
+      for (Vec2 p : r) c.push_back(to_exact(p));
+      e.cycles.push_back(std::move(c));
+    };
+    for (const PolygonWithHoles& p : region) {
+      add(p.outer, true);
+      for (const Ring& h : p.holes) add(h, false);
+    }
+    exact.push_back(std::move(e));
+  }
+  if (method == SectorMapDef::Overlay::BooleanFig4) return overlay_fig4(map, exact);
+  SectorMap::Locator loc;
+  return overlay_sweep(map, exact, loc);
+}
+
 SectorMap::SectorMap(SectorMap&&) noexcept = default;
 SectorMap& SectorMap::operator=(SectorMap&&) noexcept = default;
 SectorMap::~SectorMap() = default;

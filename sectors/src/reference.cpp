@@ -84,14 +84,23 @@ std::vector<Sector> overlay_fig4(const Map& map, const std::vector<ExactRegion>&
   none.difference(covered);
   for (const PolygonWH& c : components(none)) sectors.push_back({{}, c});
 
+  // CGAL reports a component whose boundary pinches at a vertex as one
+  // weakly simple polygon. Sectors are connected through their interior, so
+  // each lobe of a pinched boundary is a sector of its own.
   std::vector<std::pair<std::vector<std::uint32_t>, std::vector<Cycle>>> parts;
   for (Part& s : sectors) {
-    std::vector<Cycle> cycles;
-    cycles.emplace_back(s.shape.outer_boundary().vertices_begin(),
-                        s.shape.outer_boundary().vertices_end());
+    std::vector<Cycle> cycles = split_simple(
+        Cycle(s.shape.outer_boundary().vertices_begin(), s.shape.outer_boundary().vertices_end()));
     for (auto h = s.shape.holes_begin(); h != s.shape.holes_end(); ++h)
-      cycles.emplace_back(h->vertices_begin(), h->vertices_end());
-    parts.emplace_back(std::move(s.label), std::move(cycles));
+      for (Cycle& c : split_simple(Cycle(h->vertices_begin(), h->vertices_end())))
+        cycles.push_back(std::move(c));
+    for (const PolygonWH& lobe : to_polygons_with_holes(cycles)) {
+      std::vector<Cycle> lobe_cycles{
+          Cycle(lobe.outer_boundary().vertices_begin(), lobe.outer_boundary().vertices_end())};
+      for (auto h = lobe.holes_begin(); h != lobe.holes_end(); ++h)
+        lobe_cycles.emplace_back(h->vertices_begin(), h->vertices_end());
+      parts.emplace_back(s.label, std::move(lobe_cycles));
+    }
   }
   return sectors_from_labelled_cycles(std::move(parts));
 }

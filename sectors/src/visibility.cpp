@@ -135,13 +135,20 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
   const double len = f.length_m();
   const Vec2 dir = (f.b - f.a) * (1.0 / len), n = f.normal;
   const double t = std::tan(th), c = std::cos(th), margin = 0.02 * rmax;
+  // Every straight candidate runs until it has crossed the far limit y = rmax
+  // (in the wall's frame), so that the candidates close their faces.
+  const double reach = rmax / c + margin;
   const double na = angle_of(n);
   for (const Vec2 end : {f.a, f.b}) {
-    for (const double sg : {-1.0, 1.0}) cs.add(end, end + rotated(n, sg * th) * (rmax + margin));
+    for (const double sg : {-1.0, 1.0}) cs.add(end, end + rotated(n, sg * th) * reach);
     cs.arc(end, rmax, na - th, na + th);
     cs.arc(end, rmin, na - th, na + th);
   }
-  const double side = rmax * std::sin(th) + margin;
+  // The normals at the ends: where the far limit turns from the line y = rmax
+  // into the arcs. The arcs' polylines run inside the circles, which touch the
+  // line there; without these, the sliver between would be one mixed face.
+  for (const Vec2 end : {f.a, f.b}) cs.add(end, end + n * (rmax + margin));
+  const double side = rmax * t + margin;  // where the cone rays cross y = rmax
   for (const double off : {rmax, rmin * c})
     cs.add(f.a + n * off - dir * side, f.b + n * off + dir * side);
 
@@ -154,11 +161,11 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
     if (wv <= 0.0 || wv >= rmax || distance_to_segment(w, f.a, f.b) >= rmax) continue;
     blockers.push_back(w);
     for (const double sg : {-1.0, 1.0}) cs.add(w, w + rotated(n, sg * th) * ((rmax - wv) / c + margin));
-    for (const Vec2 end : {f.a, f.b}) cs.ray_through(end, w, rmax + margin);
+    for (const Vec2 end : {f.a, f.b}) cs.ray_through(end, w, reach);
     for (const double r : {rmin, rmax}) {
       if (wv >= r) continue;
-      const double reach = std::min(wv * t, std::sqrt(r * r - wv * wv));
-      const double s0 = std::max(0.0, wu - reach), s1 = std::min(len, wu + reach);
+      const double span = std::min(wv * t, std::sqrt(r * r - wv * wv));
+      const double s0 = std::max(0.0, wu - span), s1 = std::min(len, wu + span);
       if (s0 >= s1) continue;
       cs.curve([&](double sp) {
         const Vec2 q = f.a + dir * sp;
@@ -182,7 +189,7 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
       if (sq < 0.0 || sq > len) continue;
       const double dist = norm(w2 - q);
       if (dist >= rmax || dot(normalized(w2 - q), n) < c) continue;
-      const double mu = lambda + (1.0 - lambda) * (rmax + margin) / dist;
+      const double mu = lambda + (1.0 - lambda) * reach / dist;
       const Point W1 = to_exact(w1), W2 = to_exact(w2);
       cs.add(W2, W1 + (W2 - W1) * K::FT(mu));
     }
@@ -217,6 +224,11 @@ ExactRegion exact_visibility(const Map& map, const Feature& f, const SonarDef& s
   box.expand(f.b);
   const Occluders occ(map, box.inflated(1.05 * sonar.max_range_m));
   CurveSet cs(chord_error_m);
+  // A frame around everything the feature can reach: every candidate face is
+  // then bounded and classified, even where the candidates leave a gap.
+  const Box2 frame = box.inflated(1.05 * sonar.max_range_m);
+  const Vec2 corners[4] = {frame.min, {frame.max.x, frame.min.y}, frame.max, {frame.min.x, frame.max.y}};
+  for (int i = 0; i < 4; ++i) cs.add(corners[i], corners[(i + 1) % 4]);
   if (f.kind == FeatureKind::Wall)
     wall_curves(f, sonar, occ, cs);
   else

@@ -134,4 +134,12 @@ class SectorMap {
   std::unique_ptr<Locator> locator_;
 };
 
+/// The overlay alone: scannable sectors of free space from any set of
+/// regions, region i standing for feature i (outer boundaries and holes in
+/// either orientation). SectorMap::build uses the same code on visibility
+/// regions; this entry point serves other sensors' regions and tests.
+std::vector<Sector> overlay_regions(const Map& map,
+                                    const std::vector<std::vector<PolygonWithHoles>>& regions,
+                                    SectorMapDef::Overlay method = SectorMapDef::Overlay::Sweep);
+
 }  // namespace sectornav::sectors

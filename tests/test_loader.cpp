@@ -1,0 +1,180 @@
+// The scenario loader: unit conversion, defaults, and every rejection with
+// its file:line:column.
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <string>
+
+#include "sectornav/core/scenario.hpp"
+
+namespace sectornav {
+namespace {
+
+const char* kValid = R"(name: room
+units: cm
+map:
+  boundary: [[0,0],[400,0],[400,300],[0,300]]
+  obstacles:
+    - [[100,100],[150,100],[150,150],[100,150]]
+world:
+  unknown_obstacles:
+    - circle: {center: [300, 200], radius: 10}
+    - polygon: [[50,200],[70,200],[70,220]]
+robot:
+  start: [20, 20, 90]
+  goal: [350, 250]
+sonar:
+  min_range: 10
+  max_range: 250
+  max_incidence: 15
+)";
+
+// Replaces the first occurrence of `from` in the valid scenario by `to`.
+std::string with(const std::string& from, const std::string& to) {
+  std::string s = kValid;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+void expect_error(const std::string& text, int line, int column, const std::string& words) {
+  try {
+    parse_scenario(text, "t.yaml");
+    FAIL() << "accepted; expected: " << words;
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), "t.yaml");
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.column(), column) << e.what();
+    EXPECT_NE(e.message().find(words), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("t.yaml:" + std::to_string(line) + ":", 0), 0u);
+  }
+}
+
+TEST(Loader, ConvertsUnitsAndAngles) {
+  const Scenario sc = parse_scenario(kValid, "t.yaml");
+  EXPECT_EQ(sc.name, "room");
+  EXPECT_EQ(sc.units, LengthUnit::Centimetre);
+  EXPECT_DOUBLE_EQ(sc.map.boundary()[1].x, 4.0);
+  EXPECT_DOUBLE_EQ(sc.sonar.min_range_m, 0.1);
+  EXPECT_DOUBLE_EQ(sc.sonar.max_range_m, 2.5);
+  EXPECT_DOUBLE_EQ(sc.sonar.max_incidence_rad, 15.0 * std::numbers::pi / 180.0);
+  EXPECT_DOUBLE_EQ(sc.robot.start.heading_rad, std::numbers::pi / 2.0);
+  EXPECT_DOUBLE_EQ(sc.robot.goal.x, 3.5);
+  EXPECT_FALSE(sc.robot.goal_heading_rad.has_value());
+  EXPECT_EQ(sc.robot.model, "amigobot");
+  ASSERT_EQ(sc.world.unknown_obstacles.size(), 2u);
+  EXPECT_DOUBLE_EQ(sc.world.unknown_obstacles[0].radius_m, 0.1);
+  EXPECT_EQ(sc.map.obstacle_count(), 1u);
+  EXPECT_NEAR(sc.map.free_area(), 4.0 * 3.0 - 0.5 * 0.5, 1e-12);
+}
+
+TEST(Loader, EveryUnit) {
+  const std::pair<const char*, double> units[] = {
+      {"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"inch", 0.0254}, {"ft", 0.3048}};
+  for (const auto& [name, scale] : units) {
+    const Scenario sc = parse_scenario(with("units: cm", std::string("units: ") + name), "t.yaml");
+    EXPECT_DOUBLE_EQ(sc.map.boundary()[1].x, 400 * scale) << name;
+  }
+}
+
+TEST(Loader, DefaultsAndOrientation) {
+  const std::string text = R"(units: m
+map:
+  boundary: [[0,0],[0,3],[4,3],[4,0]]
+  obstacles: [[[1,1],[2,1],[2,2],[1,2]]]
+robot: {start: [0.5, 0.5, 0], goal: [3, 2, 45]}
+sonar: {min_range: 0.1, max_range: 2, max_incidence: 20}
+)";
+  const Scenario sc = parse_scenario(text, "dir/lab_one.yaml");
+  EXPECT_EQ(sc.name, "lab_one");  // name defaults to the file stem
+  EXPECT_GT(signed_area(sc.map.boundary()), 0.0);    // stored counter-clockwise
+  EXPECT_LT(signed_area(sc.map.obstacle(0)), 0.0);   // stored clockwise
+  ASSERT_TRUE(sc.robot.goal_heading_rad.has_value());
+  EXPECT_DOUBLE_EQ(*sc.robot.goal_heading_rad, std::numbers::pi / 4.0);
+}
+
+TEST(LoaderErrors, MalformedYaml) {
+  expect_error("units: m\nmap: [1, 2\n", 3, 1, "malformed YAML");
+}
+TEST(LoaderErrors, MissingRequiredKey) {
+  expect_error(with("  max_range: 250\n", ""), 15, 3, "missing required key 'max_range' in sonar");
+  expect_error(with("units: cm\n", ""), 1, 1, "missing required key 'units'");
+}
+TEST(LoaderErrors, UnknownKey) {
+  expect_error(with("  max_incidence: 15", "  max_incidence: 15\n  beam_widht: 3"), 18, 3,
+               "unknown key 'beam_widht' in sonar");
+  expect_error(with("name: room", "name: room\nrobto: {}"), 2, 1, "unknown key 'robto'");
+}
+TEST(LoaderErrors, WrongType) {
+  expect_error(with("max_range: 250", "max_range: far"), 16, 14, "sonar.max_range must be a number");
+  expect_error(with("start: [20, 20, 90]", "start: [20, 20]"), 12, 10, "must have 3 numbers");
+  expect_error(with("boundary: [[0,0],[400,0],[400,300],[0,300]]", "boundary: 7"), 4, 13,
+               "must be a list");
+}
+TEST(LoaderErrors, FewerThanThreeVertices) {
+  expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[400,0]]"), 4, 13,
+               "at least 3 vertices");
+}
+TEST(LoaderErrors, RepeatedVertex) {
+  expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[400,0],[400,300],[400,0],[0,300]]"),
+               4, 38, "repeats vertex 1");
+}
+TEST(LoaderErrors, CollinearVertex) {
+  expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[200,0],[400,0],[400,300],[0,300]]"),
+               4, 20, "collinear");
+}
+TEST(LoaderErrors, SelfIntersecting) {
+  expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[400,300],[400,0],[0,300]]"), 4,
+               14, "intersects itself");
+}
+TEST(LoaderErrors, ObstacleOutsideBoundary) {
+  expect_error(with("[[100,100],[150,100],[150,150],[100,150]]", "[[500,100],[550,100],[550,150],[500,150]]"),
+               6, 8, "outside the boundary");
+}
+TEST(LoaderErrors, ObstacleTouchingBoundary) {
+  expect_error(with("[[100,100],[150,100],[150,150],[100,150]]", "[[0,100],[150,100],[150,150],[0,150]]"),
+               6, 7, "touches or crosses the boundary");
+}
+TEST(LoaderErrors, ObstaclesOverlapping) {
+  expect_error(with("    - [[100,100],[150,100],[150,150],[100,150]]",
+                    "    - [[100,100],[150,100],[150,150],[100,150]]\n"
+                    "    - [[140,140],[200,140],[200,200],[140,200]]"),
+               7, 7, "overlaps obstacle 0");
+  // One obstacle strictly inside another overlaps it too.
+  expect_error(with("    - [[100,100],[150,100],[150,150],[100,150]]",
+                    "    - [[100,100],[150,100],[150,150],[100,150]]\n"
+                    "    - [[110,110],[120,110],[120,120],[110,120]]"),
+               7, 7, "overlaps obstacle 0");
+}
+TEST(LoaderErrors, StartOrGoalOutsideFreeSpace) {
+  expect_error(with("start: [20, 20, 90]", "start: [120, 120, 90]"), 12, 10,
+               "robot.start lies outside free space");
+  expect_error(with("goal: [350, 250]", "goal: [450, 250]"), 13, 9, "robot.goal lies outside");
+}
+TEST(LoaderErrors, MinRangeNotBelowMaxRange) {
+  expect_error(with("min_range: 10", "min_range: 250"), 15, 14, "smaller than sonar.max_range");
+}
+TEST(LoaderErrors, NonPositiveRanges) {
+  expect_error(with("min_range: 10", "min_range: 0"), 15, 14, "min_range must be positive");
+  expect_error(with("min_range: 10", "min_range: -5"), 15, 14, "min_range must be positive");
+  expect_error(with("max_range: 250", "max_range: -1"), 16, 14, "max_range must be positive");
+}
+TEST(LoaderErrors, IncidenceOutsideOpenRange) {
+  for (const char* v : {"0", "90", "-3", "120"})
+    expect_error(with("max_incidence: 15", std::string("max_incidence: ") + v), 17, 18,
+                 "strictly between 0 and 90");
+}
+TEST(LoaderErrors, UnknownUnit) {
+  expect_error(with("units: cm", "units: furlong"), 2, 8, "unknown unit 'furlong'");
+}
+TEST(LoaderErrors, UnknownObstacleShapes) {
+  expect_error(with("radius: 10", "radius: 0"), 9, 44, "radius must be positive");
+  expect_error(with("center: [300, 200]", "center: [900, 200]"), 9, 15, "inside the boundary");
+}
+TEST(LoaderErrors, MissingFile) {
+  EXPECT_THROW(load_scenario("no/such/file.yaml"), ScenarioError);
+}
+
+}  // namespace
+}  // namespace sectornav
