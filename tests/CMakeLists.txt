@@ -18,9 +18,10 @@ sectornav_test(test_sectors test_sectors.cpp)
 
 # The command line: exit status and messages.
 function(sectornav_cli_test name expect_code regex)
+  string(REPLACE ";" "|" args "${ARGN}")  # kept as one argument; split again in the script
   add_test(NAME cli.${name}
            COMMAND ${CMAKE_COMMAND} -DEXPECT=${expect_code} -DREGEX=${regex}
-                   -DCMD=$<TARGET_FILE:sectornav> -DARGS=${ARGN}
+                   -DCMD=$<TARGET_FILE:sectornav> -DARGS=${args}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()

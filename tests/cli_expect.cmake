@@ -1,4 +1,5 @@
-# Runs CMD with ARGS; checks the exit status and that stdout+stderr match REGEX.
+# Runs CMD with ARGS ('|'-separated); checks the exit status and that stdout+stderr match REGEX.
+string(REPLACE "|" ";" ARGS "${ARGS}")
 execute_process(COMMAND ${CMD} ${ARGS} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err
                 TIMEOUT 600)
 if(NOT code EQUAL EXPECT)

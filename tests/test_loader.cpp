@@ -87,9 +87,9 @@ robot: {start: [0.5, 0.5, 0], goal: [3, 2, 45]}
 sonar: {min_range: 0.1, max_range: 2, max_incidence: 20}
 )";
   const Scenario sc = parse_scenario(text, "dir/lab_one.yaml");
-  EXPECT_EQ(sc.name, "lab_one");  // name defaults to the file stem
-  EXPECT_GT(signed_area(sc.map.boundary()), 0.0);    // stored counter-clockwise
-  EXPECT_LT(signed_area(sc.map.obstacle(0)), 0.0);   // stored clockwise
+  EXPECT_EQ(sc.name, "lab_one");                    // name defaults to the file stem
+  EXPECT_GT(signed_area(sc.map.boundary()), 0.0);   // stored counter-clockwise
+  EXPECT_LT(signed_area(sc.map.obstacle(0)), 0.0);  // stored clockwise
   ASSERT_TRUE(sc.robot.goal_heading_rad.has_value());
   EXPECT_DOUBLE_EQ(*sc.robot.goal_heading_rad, std::numbers::pi / 4.0);
 }
@@ -107,7 +107,8 @@ TEST(LoaderErrors, UnknownKey) {
   expect_error(with("name: room", "name: room\nrobto: {}"), 2, 1, "unknown key 'robto'");
 }
 TEST(LoaderErrors, WrongType) {
-  expect_error(with("max_range: 250", "max_range: far"), 16, 14, "sonar.max_range must be a number");
+  expect_error(with("max_range: 250", "max_range: far"), 16, 14,
+               "sonar.max_range must be a number");
   expect_error(with("start: [20, 20, 90]", "start: [20, 20]"), 12, 10, "must have 3 numbers");
   expect_error(with("boundary: [[0,0],[400,0],[400,300],[0,300]]", "boundary: 7"), 4, 13,
                "must be a list");
@@ -117,24 +118,28 @@ TEST(LoaderErrors, FewerThanThreeVertices) {
                "at least 3 vertices");
 }
 TEST(LoaderErrors, RepeatedVertex) {
-  expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[400,0],[400,300],[400,0],[0,300]]"),
-               4, 38, "repeats vertex 1");
+  expect_error(
+      with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[400,0],[400,300],[400,0],[0,300]]"), 4, 38,
+      "repeats vertex 1");
 }
 TEST(LoaderErrors, CollinearVertex) {
-  expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[200,0],[400,0],[400,300],[0,300]]"),
-               4, 20, "collinear");
+  expect_error(
+      with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[200,0],[400,0],[400,300],[0,300]]"), 4, 20,
+      "collinear");
 }
 TEST(LoaderErrors, SelfIntersecting) {
   expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[400,300],[400,0],[0,300]]"), 4,
                14, "intersects itself");
 }
 TEST(LoaderErrors, ObstacleOutsideBoundary) {
-  expect_error(with("[[100,100],[150,100],[150,150],[100,150]]", "[[500,100],[550,100],[550,150],[500,150]]"),
+  expect_error(with("[[100,100],[150,100],[150,150],[100,150]]",
+                    "[[500,100],[550,100],[550,150],[500,150]]"),
                6, 8, "outside the boundary");
 }
 TEST(LoaderErrors, ObstacleTouchingBoundary) {
-  expect_error(with("[[100,100],[150,100],[150,150],[100,150]]", "[[0,100],[150,100],[150,150],[0,150]]"),
-               6, 7, "touches or crosses the boundary");
+  expect_error(
+      with("[[100,100],[150,100],[150,150],[100,150]]", "[[0,100],[150,100],[150,150],[0,150]]"), 6,
+      7, "touches or crosses the boundary");
 }
 TEST(LoaderErrors, ObstaclesOverlapping) {
   expect_error(with("    - [[100,100],[150,100],[150,150],[100,150]]",

@@ -24,7 +24,8 @@ PolygonWithHoles rect(double x0, double y0, double x1, double y1) {
 }
 
 // label -> (count, total area)
-std::map<std::vector<std::uint32_t>, std::pair<int, double>> by_label(const std::vector<Sector>& s) {
+std::map<std::vector<std::uint32_t>, std::pair<int, double>> by_label(
+    const std::vector<Sector>& s) {
   std::map<std::vector<std::uint32_t>, std::pair<int, double>> m;
   for (const Sector& x : s) {
     m[x.features].first++;
@@ -92,9 +93,11 @@ TEST(Overlay, PaperFigure3MultiComponentSectorsAndHoles) {
 }
 
 TEST(Overlay, SweepEqualsTheFigure4ReferenceOnRandomMaps) {
-  for (std::uint64_t seed = 11; seed <= 18; ++seed) {
-    const Map map = testing::random_map(seed, 8, 4, 8.0);
-    const SonarDef sonar{0.2, 2.0 + 0.3 * static_cast<double>(seed % 4), 15 * kDeg};
+  // The reference is quadratic: small maps keep this test to seconds.
+  for (std::uint64_t seed = 11; seed <= 20; ++seed) {
+    const Map map = testing::random_map(seed, 6 + static_cast<int>(seed % 3), 3, 6.0);
+    const SonarDef sonar{0.2, 1.5 + 0.3 * static_cast<double>(seed % 4),
+                         (10.0 + 3.0 * static_cast<double>(seed % 7)) * kDeg};
     const SectorMap sweep = SectorMap::build(map, sonar);
     const SectorMap ref = SectorMap::build(map, sonar, {Overlay::BooleanFig4});
     SCOPED_TRACE(seed);
@@ -175,11 +178,15 @@ TEST_F(LabQueries, SectorsInAnEllipseCoverEverySampledPoint) {
   const Box2 b = scenario_->map.bounds();
   for (int trial = 0; trial < 30; ++trial) {
     Ellipse e{{b.min.x + u(rng) * (b.max.x - b.min.x), b.min.y + u(rng) * (b.max.y - b.min.y)},
-              0.1 + 0.6 * u(rng), 0.05 + 0.1 * u(rng), u(rng) * std::numbers::pi};
+              0.1 + 0.6 * u(rng),
+              0.05 + 0.1 * u(rng),
+              u(rng) * std::numbers::pi};
     const auto got = map_->sectors_in(e);
     for (int i = 0; i < 2000; ++i) {
       const double r = std::sqrt(u(rng)), a = 2 * std::numbers::pi * u(rng);
-      const Vec2 p = e.center + rotated({e.semi_major_m * r * std::cos(a), e.semi_minor_m * r * std::sin(a)}, e.angle_rad);
+      const Vec2 p =
+          e.center + rotated({e.semi_major_m * r * std::cos(a), e.semi_minor_m * r * std::sin(a)},
+                             e.angle_rad);
       const auto s = map_->locate(p);
       if (s) {
         EXPECT_TRUE(std::count(got.begin(), got.end(), *s)) << "sector " << *s << " missed";
@@ -196,18 +203,31 @@ TEST_F(LabQueries, ExpectedFeatureBoundsHoldAtSampledPoints) {
   int checked = 0;
   for (const Sector& s : map_->sectors()) {
     if (s.area_m2 < 1e-3) continue;
-    std::uniform_real_distribution<double> ux(s.bounds.min.x, s.bounds.max.x), uy(s.bounds.min.y, s.bounds.max.y);
+    std::uniform_real_distribution<double> ux(s.bounds.min.x, s.bounds.max.x),
+        uy(s.bounds.min.y, s.bounds.max.y);
     for (const std::uint32_t fid : s.features) {
       const ExpectedFeature ex = map_->expected(s.id, fid);
       const Feature& f = map_->features()[fid];
       for (int i = 0; i < 40; ++i) {
         const Vec2 p{ux(rng), uy(rng)};
         if (!inside(s.polygon, p)) continue;
+        // Arcs are polylines: sector points may lie up to the chord error
+        // (0.1% of max range) beyond the true range limits.
+        const double tol = 1e-3 * scenario_->sonar.max_range_m;
+        const double rmin = scenario_->sonar.min_range_m;
         if (f.kind == FeatureKind::Corner) {
-          EXPECT_TRUE(ex.range_m.contains(norm(f.a - p))) << s.id << "/" << fid;
+          const double d = norm(f.a - p);
+          EXPECT_TRUE(d >= ex.range_m.lo - tol && d <= ex.range_m.hi + tol)
+              << s.id << "/" << fid << " d=" << d << " [" << ex.range_m.lo << ", " << ex.range_m.hi
+              << "]";
           EXPECT_TRUE(ex.bearing_rad.contains(bearing(f.a - p))) << s.id << "/" << fid;
         } else {
-          EXPECT_TRUE(ex.range_m.contains(dot(p - f.a, f.normal))) << s.id << "/" << fid;
+          // The nearest echo a wall can give from p is at its perpendicular
+          // distance, or at min range when that is nearer.
+          const double nearest = std::max(rmin, dot(p - f.a, f.normal));
+          EXPECT_TRUE(ex.range_m.contains(nearest))
+              << s.id << "/" << fid << " d=" << nearest << " [" << ex.range_m.lo << ", "
+              << ex.range_m.hi << "]";
           EXPECT_TRUE(ex.bearing_rad.contains(bearing(-f.normal)));
         }
         ++checked;

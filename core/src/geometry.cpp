@@ -59,7 +59,9 @@ double distance_to_ring(const Ring& ring, Vec2 p) {
 }
 
 namespace {
-int sign(double v) { return (v > 0.0) - (v < 0.0); }
+int sign(double v) {
+  return (v > 0.0) - (v < 0.0);
+}
 bool on_segment(Vec2 a, Vec2 b, Vec2 p) {
   return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
          p.y <= std::max(a.y, b.y);
@@ -105,9 +107,9 @@ Ring Ellipse::outer_polygon(int n) const {
   Ring r;
   for (int i = 0; i < n; ++i) {
     const double t = 2.0 * std::numbers::pi * i / n;
-    r.push_back(center + rotated(Vec2{semi_major_m * grow * std::cos(t),
-                                      semi_minor_m * grow * std::sin(t)},
-                                 angle_rad));
+    r.push_back(center +
+                rotated(Vec2{semi_major_m * grow * std::cos(t), semi_minor_m * grow * std::sin(t)},
+                        angle_rad));
   }
   return r;
 }

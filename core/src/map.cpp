@@ -19,7 +19,9 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::string point_text(Vec2 p) { return "(" + fmt(p.x) + ", " + fmt(p.y) + ")"; }
+std::string point_text(Vec2 p) {
+  return "(" + fmt(p.x) + ", " + fmt(p.y) + ")";
+}
 
 // Distance between two closed segments (0 when they intersect).
 double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
@@ -32,8 +34,8 @@ double ring_distance(const Ring& r, const Ring& s) {
   double dist = 1e300;
   for (std::size_t i = 0; i < r.size(); ++i)
     for (std::size_t j = 0; j < s.size(); ++j)
-      dist = std::min(dist, segment_distance(r[i], r[(i + 1) % r.size()], s[j],
-                                             s[(j + 1) % s.size()]));
+      dist = std::min(dist,
+                      segment_distance(r[i], r[(i + 1) % r.size()], s[j], s[(j + 1) % s.size()]));
   return dist;
 }
 
@@ -94,11 +96,10 @@ std::optional<MapProblem> check_map(const Ring& boundary, const std::vector<Ring
                               std::to_string(i) + " " + point_text(ob[i]) + ")"};
     for (std::size_t j = 0; j < k; ++j) {
       const Ring& other = obstacles[j];
-      if (ring_distance(ob, other) <= tol || inside_ring(other, ob[0]) ||
-          inside_ring(ob, other[0]))
-        return MapProblem{kk, -1,
-                          "obstacle " + std::to_string(k) + " touches or overlaps obstacle " +
-                              std::to_string(j)};
+      if (ring_distance(ob, other) <= tol || inside_ring(other, ob[0]) || inside_ring(ob, other[0]))
+        return MapProblem{
+            kk, -1,
+            "obstacle " + std::to_string(k) + " touches or overlaps obstacle " + std::to_string(j)};
     }
   }
   return std::nullopt;
@@ -106,9 +107,9 @@ std::optional<MapProblem> check_map(const Ring& boundary, const std::vector<Ring
 
 Map::Map(Ring boundary, std::vector<Ring> obstacles) {
   if (auto p = check_map(boundary, obstacles))
-    throw std::invalid_argument(
-        (p->polygon < 0 ? std::string("boundary: ") : "obstacle " + std::to_string(p->polygon) + ": ") +
-        p->message);
+    throw std::invalid_argument((p->polygon < 0 ? std::string("boundary: ")
+                                                : "obstacle " + std::to_string(p->polygon) + ": ") +
+                                p->message);
   if (signed_area(boundary) < 0.0) std::reverse(boundary.begin(), boundary.end());
   rings_.clear();
   rings_.push_back(std::move(boundary));

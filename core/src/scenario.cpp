@@ -21,29 +21,39 @@ std::optional<LengthUnit> parse_length_unit(std::string_view t) {
 
 double metres_per(LengthUnit u) {
   switch (u) {
-    case LengthUnit::Metre: return 1.0;
-    case LengthUnit::Centimetre: return 0.01;
-    case LengthUnit::Millimetre: return 0.001;
-    case LengthUnit::Inch: return 0.0254;
-    case LengthUnit::Foot: return 0.3048;
+    case LengthUnit::Metre:
+      return 1.0;
+    case LengthUnit::Centimetre:
+      return 0.01;
+    case LengthUnit::Millimetre:
+      return 0.001;
+    case LengthUnit::Inch:
+      return 0.0254;
+    case LengthUnit::Foot:
+      return 0.3048;
   }
   return 1.0;
 }
 
 const char* unit_name(LengthUnit u) {
   switch (u) {
-    case LengthUnit::Metre: return "m";
-    case LengthUnit::Centimetre: return "cm";
-    case LengthUnit::Millimetre: return "mm";
-    case LengthUnit::Inch: return "inch";
-    case LengthUnit::Foot: return "ft";
+    case LengthUnit::Metre:
+      return "m";
+    case LengthUnit::Centimetre:
+      return "cm";
+    case LengthUnit::Millimetre:
+      return "mm";
+    case LengthUnit::Inch:
+      return "inch";
+    case LengthUnit::Foot:
+      return "ft";
   }
   return "m";
 }
 
 ScenarioError::ScenarioError(std::string file, int line, int column, std::string message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                         ": " + message),
+    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                         message),
       file_(std::move(file)),
       line_(line),
       column_(column),
@@ -104,9 +114,9 @@ class Reader {
                               std::size_t max_count) const {
     if (!n.IsSequence()) fail(n, what + " must be a list of numbers");
     if (n.size() < min_count || n.size() > max_count) {
-      const std::string count = min_count == max_count
-                                    ? std::to_string(min_count)
-                                    : std::to_string(min_count) + " or " + std::to_string(max_count);
+      const std::string count =
+          min_count == max_count ? std::to_string(min_count)
+                                 : std::to_string(min_count) + " or " + std::to_string(max_count);
       fail(n, what + " must have " + count + " numbers, got " + std::to_string(n.size()));
     }
     std::vector<double> out;
@@ -179,7 +189,8 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
 
   const YAML::Node units = r.require(root, "units", "the scenario");
   const auto unit = parse_length_unit(r.text(units, "units"));
-  if (!unit) r.fail(units, "unknown unit '" + units.Scalar() + "' (expected m, cm, mm, inch or ft)");
+  if (!unit)
+    r.fail(units, "unknown unit '" + units.Scalar() + "' (expected m, cm, mm, inch or ft)");
   sc.units = *unit;
   const double scale = metres_per(*unit);
 
@@ -190,7 +201,8 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   std::vector<Ring> obstacles;
   YAML::Node obstacles_node = map["obstacles"];
   if (obstacles_node && !obstacles_node.IsNull()) {
-    if (!obstacles_node.IsSequence()) r.fail(obstacles_node, "map.obstacles must be a list of polygons");
+    if (!obstacles_node.IsSequence())
+      r.fail(obstacles_node, "map.obstacles must be a list of polygons");
     for (std::size_t k = 0; k < obstacles_node.size(); ++k)
       obstacles.push_back(
           r.ring(obstacles_node[k], "map.obstacles[" + std::to_string(k) + "]", scale));
@@ -210,12 +222,14 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
         const YAML::Node item = list[k];
         const std::string what = "world.unknown_obstacles[" + std::to_string(k) + "]";
         r.expect_map(item, what, {"circle", "polygon"});
-        if (item.size() != 1) r.fail(item, what + " must have exactly one of 'circle' or 'polygon'");
+        if (item.size() != 1)
+          r.fail(item, what + " must have exactly one of 'circle' or 'polygon'");
         UnknownObstacle u;
         if (const YAML::Node c = item["circle"]) {
           r.expect_map(c, what + ".circle", {"center", "radius"});
           u.shape = UnknownObstacle::Shape::Circle;
-          u.center = r.point(r.require(c, "center", what + ".circle"), what + ".circle.center", scale);
+          u.center =
+              r.point(r.require(c, "center", what + ".circle"), what + ".circle.center", scale);
           const YAML::Node rad = r.require(c, "radius", what + ".circle");
           u.radius_m = r.number(rad, what + ".circle.radius") * scale;
           if (!(u.radius_m > 0.0)) r.fail(rad, what + ".circle.radius must be positive");
@@ -226,9 +240,11 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
           const YAML::Node pn = item["polygon"];
           u.shape = UnknownObstacle::Shape::Polygon;
           u.polygon = r.ring(pn, what + ".polygon", scale);
-          if (auto p = check_ring(u.polygon, 1e-9)) r.fail(problem_node(pn, *p), what + ": " + p->message);
+          if (auto p = check_ring(u.polygon, 1e-9))
+            r.fail(problem_node(pn, *p), what + ": " + p->message);
           for (const Vec2 v : u.polygon)
-            if (!inside_ring(sc.map.boundary(), v)) r.fail(pn, what + " must lie inside the boundary");
+            if (!inside_ring(sc.map.boundary(), v))
+              r.fail(pn, what + " must lie inside the boundary");
         }
         sc.world.unknown_obstacles.push_back(std::move(u));
       }

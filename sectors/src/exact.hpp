@@ -32,8 +32,12 @@ struct ExactRegion {
   std::vector<Cycle> cycles;
 };
 
-inline Point to_exact(Vec2 p) { return Point(p.x, p.y); }
-inline Vec2 to_double(const Point& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
+inline Point to_exact(Vec2 p) {
+  return Point(p.x, p.y);
+}
+inline Vec2 to_double(const Point& p) {
+  return {CGAL::to_double(p.x()), CGAL::to_double(p.y())};
+}
 
 /// The visibility region of one feature, exactly up to arcs drawn as polylines
 /// whose chord error is at most `chord_error_m`.

@@ -28,7 +28,9 @@ std::vector<PolygonWH> to_polygons_with_holes(const std::vector<Cycle>& cycles) 
     Polygon p(c.begin(), c.end());
     // By the sign of the area: orientation() requires a strictly simple polygon,
     // and boundaries where a hole touches the outer boundary are only weakly simple.
-    (p.area() > 0 ? outers : holes).push_back(std::move(p));
+    const K::FT a = p.area();
+    if (a == 0) continue;  // a degenerate loop (a spike walked out and back)
+    (a > 0 ? outers : holes).push_back(std::move(p));
   }
   std::vector<PolygonWH> out;
   for (Polygon& o : outers) out.emplace_back(o);
@@ -207,13 +209,15 @@ std::vector<Sector> overlay_sweep(const Map& map, const std::vector<ExactRegion>
   std::vector<int> sector_of_face(count, -1);
   for (int f = 0; f < count; ++f) {
     if (!free[f]) continue;
-    auto [it, fresh] = sector_of_root.emplace(uf.find(f), static_cast<std::uint32_t>(sector_of_root.size()));
+    auto [it, fresh] =
+        sector_of_root.emplace(uf.find(f), static_cast<std::uint32_t>(sector_of_root.size()));
     sector_of_face[f] = static_cast<int>(it->second);
   }
   std::vector<std::vector<std::uint32_t>> sector_label(sector_of_root.size());
   for (int f = 0; f < count; ++f)
     if (sector_of_face[f] >= 0) sector_label[sector_of_face[f]] = label[f];
-  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) f->set_data(sector_of_face[f->data()]);
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+    f->set_data(sector_of_face[f->data()]);
 
   const auto cycles = group_cycles(arr, static_cast<int>(sector_label.size()));
   std::vector<Sector> sectors;

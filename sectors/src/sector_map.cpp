@@ -21,7 +21,8 @@ double ccw_from(double start, double a) {
 bool ring_meets_ellipse_boundary(const Ring& ring, const Ring& ell) {
   for (std::size_t i = 0; i < ring.size(); ++i)
     for (std::size_t j = 0; j < ell.size(); ++j)
-      if (segments_intersect(ring[i], ring[(i + 1) % ring.size()], ell[j], ell[(j + 1) % ell.size()]))
+      if (segments_intersect(ring[i], ring[(i + 1) % ring.size()], ell[j],
+                             ell[(j + 1) % ell.size()]))
         return true;
   return false;
 }
@@ -100,6 +101,7 @@ ExpectedFeature SectorMap::expected(std::uint32_t sector, std::uint32_t feature,
     rings.push_back(within);
   } else {
     rings.push_back(&s.polygon.outer);
+    for (const Ring& h : s.polygon.holes) rings.push_back(&h);
   }
   ExpectedFeature ex;
   ex.feature = feature;

@@ -109,7 +109,8 @@ Vec2 interior_point(Arrangement::Face_const_handle f) {
   std::sort(ys.begin(), ys.end());
   ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
   std::vector<std::pair<double, double>> gaps;  // (gap, y)
-  for (std::size_t i = 1; i < ys.size(); ++i) gaps.emplace_back(ys[i] - ys[i - 1], 0.5 * (ys[i] + ys[i - 1]));
+  for (std::size_t i = 1; i < ys.size(); ++i)
+    gaps.emplace_back(ys[i] - ys[i - 1], 0.5 * (ys[i] + ys[i - 1]));
   std::sort(gaps.rbegin(), gaps.rend());
   Vec2 best{};
   double best_width = -1.0;
@@ -128,7 +129,9 @@ Vec2 interior_point(Arrangement::Face_const_handle f) {
   return best;
 }
 
-double angle_of(Vec2 v) { return std::atan2(v.y, v.x); }
+double angle_of(Vec2 v) {
+  return std::atan2(v.y, v.x);
+}
 
 void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, CurveSet& cs) {
   const double rmax = s.max_range_m, rmin = s.min_range_m, th = s.max_incidence_rad;
@@ -160,17 +163,20 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
     const double wv = dot(w - f.a, n), wu = dot(w - f.a, dir);
     if (wv <= 0.0 || wv >= rmax || distance_to_segment(w, f.a, f.b) >= rmax) continue;
     blockers.push_back(w);
-    for (const double sg : {-1.0, 1.0}) cs.add(w, w + rotated(n, sg * th) * ((rmax - wv) / c + margin));
+    for (const double sg : {-1.0, 1.0})
+      cs.add(w, w + rotated(n, sg * th) * ((rmax - wv) / c + margin));
     for (const Vec2 end : {f.a, f.b}) cs.ray_through(end, w, reach);
     for (const double r : {rmin, rmax}) {
       if (wv >= r) continue;
       const double span = std::min(wv * t, std::sqrt(r * r - wv * wv));
       const double s0 = std::max(0.0, wu - span), s1 = std::min(len, wu + span);
       if (s0 >= s1) continue;
-      cs.curve([&](double sp) {
-        const Vec2 q = f.a + dir * sp;
-        return q + normalized(w - q) * r;
-      }, s0, s1);
+      cs.curve(
+          [&](double sp) {
+            const Vec2 q = f.a + dir * sp;
+            return q + normalized(w - q) * r;
+          },
+          s0, s1);
     }
   }
   // Lines through two blockers that meet the wall within the incidence cone.
@@ -227,7 +233,8 @@ ExactRegion exact_visibility(const Map& map, const Feature& f, const SonarDef& s
   // A frame around everything the feature can reach: every candidate face is
   // then bounded and classified, even where the candidates leave a gap.
   const Box2 frame = box.inflated(1.05 * sonar.max_range_m);
-  const Vec2 corners[4] = {frame.min, {frame.max.x, frame.min.y}, frame.max, {frame.min.x, frame.max.y}};
+  const Vec2 corners[4] = {
+      frame.min, {frame.max.x, frame.min.y}, frame.max, {frame.min.x, frame.max.y}};
   for (int i = 0; i < 4; ++i) cs.add(corners[i], corners[(i + 1) % 4]);
   if (f.kind == FeatureKind::Wall)
     wall_curves(f, sonar, occ, cs);

@@ -105,7 +105,8 @@ struct SweepRow {
   double seconds;
 };
 
-void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit, const std::string& path) {
+void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit,
+                const std::string& path) {
   std::size_t top = 1, vmax = 1;
   for (const auto& r : rows) {
     top = std::max(top, r.sectors);
@@ -129,7 +130,8 @@ void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit, cons
     c.text({double(i), double(rows[i].sectors) + 0.03 * double(top)},
            std::to_string(rows[i].sectors), {0, 0, 0}, 14);
   }
-  c.screen_text(30, 8, "sectors by visibility number against max range (" + unit + ")", {0, 0, 0}, 16);
+  c.screen_text(30, 8, "sectors by visibility number against max range (" + unit + ")", {0, 0, 0},
+                16);
   const double x0 = c.width_px() - 150;
   c.screen_text(x0, 40, "visibility number", {0, 0, 0}, 14);
   for (std::size_t k = 0; k <= vmax; ++k) {
@@ -144,16 +146,17 @@ void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit, cons
 int run_sweep(const SweepOptions& o) {
   const Scenario base = load_scenario(o.scenario);
   std::vector<SweepRow> rows;
-  std::printf("%10s %8s %8s %8s %10s  %s\n", ("range_" + std::string(unit_name(base.units))).c_str(),
-              "sectors", "max_vis", "at_max", "build_ms", "histogram (number:sectors)");
+  std::printf("%10s %8s %8s %8s %10s  %s\n",
+              ("range_" + std::string(unit_name(base.units))).c_str(), "sectors", "max_vis",
+              "at_max", "build_ms", "histogram (number:sectors)");
   for (const double r : o.ranges) {
     Scenario sc = base;
     sc.sonar.max_range_m = r * sc.unit_m();
     if (!(sc.sonar.max_range_m > sc.sonar.min_range_m))
       throw UsageError("--max-range " + std::to_string(r) + " must exceed sonar.min_range");
     const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
-    SweepRow row{r, sm.sectors().size(), sm.visibility_histogram(), sm.max_visibility_number(), 0,
-                 sm.timings().total_s()};
+    SweepRow row{r, sm.sectors().size(),   sm.visibility_histogram(), sm.max_visibility_number(),
+                 0, sm.timings().total_s()};
     row.at_max = row.hist.back();
     std::printf("%10g %8zu %8zu %8zu %10.1f  %s\n", r, row.sectors, row.max_vis, row.at_max,
                 row.seconds * 1e3, histogram_text(row.hist).c_str());
@@ -176,9 +179,15 @@ int run_sweep(const SweepOptions& o) {
   if (!o.json.empty()) {
     json j = json::array();
     for (const auto& r : rows)
-      j.push_back({{"max_range", r.range}, {"sectors", r.sectors}, {"max_visibility_number", r.max_vis},
-                   {"sectors_at_max", r.at_max}, {"histogram", r.hist}, {"build_time_s", r.seconds}});
-    write_text(o.json, json{{"scenario", base.name}, {"unit", unit_name(base.units)}, {"rows", j}}.dump(2) + "\n");
+      j.push_back({{"max_range", r.range},
+                   {"sectors", r.sectors},
+                   {"max_visibility_number", r.max_vis},
+                   {"sectors_at_max", r.at_max},
+                   {"histogram", r.hist},
+                   {"build_time_s", r.seconds}});
+    write_text(
+        o.json,
+        json{{"scenario", base.name}, {"unit", unit_name(base.units)}, {"rows", j}}.dump(2) + "\n");
   }
   if (!o.png.empty()) draw_sweep(rows, unit_name(base.units), o.png);
   return 0;

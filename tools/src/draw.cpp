@@ -9,7 +9,7 @@ namespace sectornav::tools {
 Rgb visibility_color(std::size_t k, std::size_t max) {
   if (k == 0) return {225, 225, 225};
   // A perceptually ordered ramp (viridis-like) sampled at k / max.
-  static const Rgb ramp[] = {{68, 1, 84},    {72, 40, 120},  {62, 74, 137}, {49, 104, 142},
+  static const Rgb ramp[] = {{68, 1, 84},    {72, 40, 120},  {62, 74, 137},  {49, 104, 142},
                              {38, 130, 142}, {31, 158, 137}, {53, 183, 121}, {109, 205, 89},
                              {180, 222, 44}, {253, 231, 37}};
   const double t = max <= 1 ? 1.0 : double(k - 1) / double(max - 1);
@@ -17,7 +17,9 @@ Rgb visibility_color(std::size_t k, std::size_t max) {
   const int i = std::min(8, int(x));
   const double f = x - i;
   const Rgb a = ramp[i], b = ramp[i + 1];
-  auto mix = [f](std::uint8_t u, std::uint8_t v) { return std::uint8_t(std::lround(u + (v - u) * f)); };
+  auto mix = [f](std::uint8_t u, std::uint8_t v) {
+    return std::uint8_t(std::lround(u + (v - u) * f));
+  };
   return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
 }
 
@@ -47,7 +49,8 @@ void draw_sector_scene(Canvas& c, const Scenario& sc, const sectors::SectorMap& 
       const Vec2 at = f.kind == sectors::FeatureKind::Wall
                           ? (f.a + f.b) * 0.5 + f.normal * (9.0 / c.scale_px_per_m())
                           : f.a + f.normal * (9.0 / c.scale_px_per_m());
-      c.text(at, std::to_string(f.id), f.kind == sectors::FeatureKind::Wall ? Rgb{0, 0, 160} : Rgb{160, 0, 0}, 12);
+      c.text(at, std::to_string(f.id),
+             f.kind == sectors::FeatureKind::Wall ? Rgb{0, 0, 160} : Rgb{160, 0, 0}, 12);
     }
   }
   const double mark = 6.0 / c.scale_px_per_m();
@@ -62,7 +65,8 @@ void draw_sector_scene(Canvas& c, const Scenario& sc, const sectors::SectorMap& 
   for (std::size_t k = 0; k < hist.size(); ++k) {
     if (hist[k] == 0) continue;
     c.screen_rect(x0, y, 18, 14, visibility_color(k, vmax));
-    c.screen_text(x0 + 26, y, std::to_string(k) + "  (" + std::to_string(hist[k]) + ")", {0, 0, 0}, 12);
+    c.screen_text(x0 + 26, y, std::to_string(k) + "  (" + std::to_string(hist[k]) + ")", {0, 0, 0},
+                  12);
     y += 20;
   }
   y += 10;

@@ -24,7 +24,9 @@ json polygon_coords(const PolygonWithHoles& p) {
 }
 
 json feature(json geometry, json properties) {
-  return {{"type", "Feature"}, {"geometry", std::move(geometry)}, {"properties", std::move(properties)}};
+  return {{"type", "Feature"},
+          {"geometry", std::move(geometry)},
+          {"properties", std::move(properties)}};
 }
 
 }  // namespace
@@ -33,8 +35,9 @@ json sectors_geojson(const sectors::SectorMap& sm) {
   json features = json::array();
   for (const sectors::Feature& f : sm.features()) {
     if (f.kind == sectors::FeatureKind::Wall)
-      features.push_back(feature({{"type", "LineString"}, {"coordinates", {{f.a.x, f.a.y}, {f.b.x, f.b.y}}}},
-                                 {{"kind", "wall"}, {"id", f.id}, {"normal", {f.normal.x, f.normal.y}}}));
+      features.push_back(
+          feature({{"type", "LineString"}, {"coordinates", {{f.a.x, f.a.y}, {f.b.x, f.b.y}}}},
+                  {{"kind", "wall"}, {"id", f.id}, {"normal", {f.normal.x, f.normal.y}}}));
     else
       features.push_back(feature({{"type", "Point"}, {"coordinates", {f.a.x, f.a.y}}},
                                  {{"kind", "corner"}, {"id", f.id}}));
@@ -48,7 +51,8 @@ json sectors_geojson(const sectors::SectorMap& sm) {
       for (const PolygonWithHoles& p : v.components) polys.push_back(polygon_coords(p));
       geometry = {{"type", "MultiPolygon"}, {"coordinates", polys}};
     }
-    features.push_back(feature(geometry, {{"kind", "visibility"}, {"feature", v.feature}, {"area_m2", v.area_m2}}));
+    features.push_back(feature(
+        geometry, {{"kind", "visibility"}, {"feature", v.feature}, {"area_m2", v.area_m2}}));
   }
   for (const sectors::Sector& s : sm.sectors())
     features.push_back(feature({{"type", "Polygon"}, {"coordinates", polygon_coords(s.polygon)}},

@@ -24,14 +24,16 @@ int main(int argc, char** argv) {
   sectors->add_option("--max-range", sectors_opt.max_range,
                       "Override sonar.max_range (in the scenario's unit)");
   sectors->add_option("--png", sectors_opt.png, "Write a picture of the sectors");
-  sectors->add_option("--geojson", sectors_opt.geojson, "Write features, visibility regions and sectors (metres)");
-  sectors->add_option("--json", sectors_opt.json, "Write the summary as JSON ('-': standard output)");
+  sectors->add_option("--geojson", sectors_opt.geojson,
+                      "Write features, visibility regions and sectors (metres)");
+  sectors->add_option("--json", sectors_opt.json,
+                      "Write the summary as JSON ('-': standard output)");
   sectors->add_flag("--reference", sectors_opt.reference,
                     "Use the paper's Fig. 4 Boolean-operation overlay instead of the sweep");
 
   SweepOptions sweep_opt;
-  CLI::App* sweep = app.add_subcommand(
-      "sweep", "Sectors against sonar max range, as in the paper's Fig. 11");
+  CLI::App* sweep =
+      app.add_subcommand("sweep", "Sectors against sonar max range, as in the paper's Fig. 11");
   sweep->add_option("scenario", sweep_opt.scenario, "Scenario file (YAML)")->required();
   sweep->add_option("--max-range", sweep_opt.ranges, "Comma-separated max ranges (scenario unit)")
       ->delimiter(',')

@@ -8,7 +8,9 @@
 namespace sectornav::tools {
 
 namespace {
-cv::Scalar bgr(Rgb c) { return {double(c.b), double(c.g), double(c.r)}; }
+cv::Scalar bgr(Rgb c) {
+  return {double(c.b), double(c.g), double(c.r)};
+}
 constexpr int kShift = 4;  // sub-pixel bits for anti-aliased drawing
 cv::Point fixed(cv::Point2d p) {
   return {int(std::lround(p.x * (1 << kShift))), int(std::lround(p.y * (1 << kShift)))};
@@ -27,7 +29,8 @@ OpenCvCanvas::OpenCvCanvas(int width, int height, const Box2& world, int legend_
 }
 
 cv::Point2d OpenCvCanvas::to_px(Vec2 p) const {
-  return {offset_x_ + (p.x - origin_.x) * scale_, image_.rows - offset_y_ - (p.y - origin_.y) * scale_};
+  return {offset_x_ + (p.x - origin_.x) * scale_,
+          image_.rows - offset_y_ - (p.y - origin_.y) * scale_};
 }
 
 void OpenCvCanvas::fill(const std::vector<Ring>& rings, Rgb color, double opacity) {
@@ -49,8 +52,8 @@ void OpenCvCanvas::fill(const std::vector<Ring>& rings, Rgb color, double opacit
 void OpenCvCanvas::line(const std::vector<Vec2>& points, bool closed, Rgb color, double width_px) {
   std::vector<cv::Point> c;
   for (Vec2 p : points) c.push_back(fixed(to_px(p)));
-  cv::polylines(image_, c, closed, bgr(color), std::max(1, int(std::lround(width_px))),
-                cv::LINE_AA, kShift);
+  cv::polylines(image_, c, closed, bgr(color), std::max(1, int(std::lround(width_px))), cv::LINE_AA,
+                kShift);
 }
 
 void OpenCvCanvas::circle(Vec2 center, double radius_m, Rgb color, double width_px) {

@@ -21,10 +21,16 @@ struct Vec2 {
   constexpr bool operator==(const Vec2& o) const = default;
 };
 
-constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+constexpr double dot(Vec2 a, Vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
 /// z-component of the 3-D cross product: > 0 when b is counter-clockwise of a.
-constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+constexpr double cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+inline double norm(Vec2 a) {
+  return std::hypot(a.x, a.y);
+}
 inline Vec2 normalized(Vec2 a) {
   const double n = norm(a);
   return {a.x / n, a.y / n};
@@ -35,11 +41,17 @@ inline Vec2 rotated(Vec2 a, double angle_rad) {
   return {c * a.x - s * a.y, s * a.x + c * a.y};
 }
 /// Left-hand perpendicular (rotation by +90 degrees).
-constexpr Vec2 perp_left(Vec2 a) { return {-a.y, a.x}; }
+constexpr Vec2 perp_left(Vec2 a) {
+  return {-a.y, a.x};
+}
 /// Orientation of the triangle (a, b, c): > 0 counter-clockwise.
-constexpr double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+constexpr double orient(Vec2 a, Vec2 b, Vec2 c) {
+  return cross(b - a, c - a);
+}
 /// Bearing of a vector, radians in (-pi, pi].
-inline double bearing(Vec2 a) { return std::atan2(a.y, a.x); }
+inline double bearing(Vec2 a) {
+  return std::atan2(a.y, a.x);
+}
 /// Wrap an angle to (-pi, pi].
 double wrap_angle(double a_rad);
 

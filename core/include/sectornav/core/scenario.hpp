@@ -12,13 +12,13 @@
 /// | `units`                  | yes      |                  | m, cm, mm, inch or ft |
 /// | `map.boundary`           | yes      |                  | outer polygon, >= 3 vertices |
 /// | `map.obstacles`          | no       | none             | known obstacle polygons |
-/// | `world.unknown_obstacles`| no       | none             | `circle: {center, radius}` or `polygon: [...]`, simulator only |
-/// | `robot.model`            | no       | amigobot         | built-in robot description |
-/// | `robot.start`            | yes      |                  | [x, y, heading_deg] |
-/// | `robot.goal`             | yes      |                  | [x, y] or [x, y, heading_deg] |
-/// | `sonar.min_range`        | yes      |                  | > 0, < max_range |
-/// | `sonar.max_range`        | yes      |                  | > min_range |
-/// | `sonar.max_incidence`    | yes      |                  | degrees, in (0, 90) |
+/// | `world.unknown_obstacles`| no       | none             | `circle: {center, radius}` or
+/// `polygon: [...]`, simulator only | | `robot.model`            | no       | amigobot         |
+/// built-in robot description | | `robot.start`            | yes      |                  | [x, y,
+/// heading_deg] | | `robot.goal`             | yes      |                  | [x, y] or [x, y,
+/// heading_deg] | | `sonar.min_range`        | yes      |                  | > 0, < max_range | |
+/// `sonar.max_range`        | yes      |                  | > min_range | | `sonar.max_incidence`
+/// | yes      |                  | degrees, in (0, 90) |
 
 #include <optional>
 #include <stdexcept>

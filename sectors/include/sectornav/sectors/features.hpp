@@ -35,8 +35,8 @@ std::vector<Feature> extract_features(const Map& map);
 
 /// One map edge as seen by line-of-sight tests, with free space on its left.
 struct OccluderEdge {
-  Vec2 a, b;   ///< The edge a->b.
-  Vec2 prev;   ///< The vertex before a on its ring, to tell how a line may graze a.
+  Vec2 a, b;  ///< The edge a->b.
+  Vec2 prev;  ///< The vertex before a on its ring, to tell how a line may graze a.
   int ring = 0;
   int index = 0;
   bool reflex_a = false;  ///< Free space turns more than 180 degrees at a.
