@@ -1,1 +1,4 @@
-
+find_package(benchmark REQUIRED)
+add_executable(bench_sectors bench_sectors.cpp)
+target_link_libraries(bench_sectors PRIVATE sectornav::sectors benchmark::benchmark sectornav_warnings)
+target_compile_definitions(bench_sectors PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

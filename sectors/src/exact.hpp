@@ -35,8 +35,14 @@ struct ExactRegion {
 inline Point to_exact(Vec2 p) {
   return Point(p.x, p.y);
 }
+/// The middle of the interval approximation of a lazy exact number: unlike
+/// CGAL::to_double, never forces the exact value to be computed.
+inline double approx_double(const K::FT& v) {
+  const auto i = CGAL::to_interval(v);
+  return 0.5 * (i.first + i.second);
+}
 inline Vec2 to_double(const Point& p) {
-  return {CGAL::to_double(p.x()), CGAL::to_double(p.y())};
+  return {approx_double(p.x()), approx_double(p.y())};
 }
 
 /// The visibility region of one feature, exactly up to arcs drawn as polylines
@@ -70,21 +76,18 @@ std::vector<std::vector<Cycle>> group_cycles(const Arr& arr, int group_count) {
   for (auto h = arr.halfedges_begin(); h != arr.halfedges_end(); ++h) {
     const int g = h->face()->data();
     if (g < 0 || h->twin()->face()->data() == g || done.count(&*h)) continue;
+    // Walk the cycle; a vertex where the chain goes straight on is dropped.
     Cycle c;
     auto cur = h;
     do {
       done.insert(&*cur);
-      c.push_back(cur->source()->point());
       auto next = cur->next();
       while (next->twin()->face()->data() == g) next = next->twin()->next();
+      if (!CGAL::collinear(cur->source()->point(), cur->target()->point(), next->target()->point()))
+        c.push_back(cur->target()->point());
       cur = next;
     } while (cur != h);
-    // Drop vertices where the chain goes straight on.
-    Cycle simple;
-    const std::size_t n = c.size();
-    for (std::size_t i = 0; i < n; ++i)
-      if (!CGAL::collinear(c[(i + n - 1) % n], c[i], c[(i + 1) % n])) simple.push_back(c[i]);
-    if (simple.size() >= 3) out[static_cast<std::size_t>(g)].push_back(std::move(simple));
+    if (c.size() >= 3) out[static_cast<std::size_t>(g)].push_back(std::move(c));
   }
   return out;
 }

@@ -81,6 +81,24 @@ Occluders::Occluders(const Map& map, const Box2& box) {
   }
 }
 
+Occluders::Occluders(const Map& map, const Feature& f, double reach) {
+  Box2 box;
+  box.expand(f.a);
+  box.expand(f.b);
+  const Occluders near(map, box.inflated(reach));
+  for (const OccluderEdge& e : near.edges()) {
+    const double d =
+        std::min({distance_to_segment(e.a, f.a, f.b), distance_to_segment(e.b, f.a, f.b),
+                  distance_to_segment(f.a, e.a, e.b), distance_to_segment(f.b, e.a, e.b)});
+    const bool crosses = segments_intersect(e.a, e.b, f.a, f.b);
+    if (!crosses && d > reach) continue;
+    if (f.kind == FeatureKind::Wall && dot(e.a - f.a, f.normal) <= 0.0 &&
+        dot(e.b - f.a, f.normal) <= 0.0 && !(e.ring == f.ring && (e.b == f.a || e.a == f.b)))
+      continue;
+    edges_.push_back(e);
+  }
+}
+
 bool Occluders::sees(Vec2 p, Vec2 q, const Feature* skip) const {
   const Vec2 d = q - p;
   for (const OccluderEdge& e : edges_) {

@@ -119,25 +119,24 @@ Sector make_sector(std::uint32_t id, std::vector<std::uint32_t> features,
   Sector s;
   s.id = id;
   s.features = std::move(features);
-  auto polys = to_polygons_with_holes(cycles);
-  // A sector is connected: one outer boundary. Keep the largest if a pinch
-  // point split the boundary walk into several outer cycles.
-  K::FT area = 0;
-  for (const PolygonWH& p : polys) {
-    K::FT a = p.outer_boundary().area();
-    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) a += h->area();
-    area += a;
-  }
-  s.area_m2 = CGAL::to_double(area);
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < polys.size(); ++i)
-    if (polys[i].outer_boundary().area() > polys[best].outer_boundary().area()) best = i;
-  if (!polys.empty()) s.polygon = to_double(polys[best]);
-  for (std::size_t i = 0; i < polys.size(); ++i)
-    if (i != best) {
-      const PolygonWithHoles extra = to_double(polys[i]);
-      s.polygon.holes.insert(s.polygon.holes.end(), extra.holes.begin(), extra.holes.end());
+  // Boundary cycles run with the sector on their left: the outer boundary
+  // counter-clockwise, holes clockwise. Doubles suffice from here on.
+  double best_area = 0.0;
+  for (const Cycle& c : cycles) {
+    Ring r;
+    r.reserve(c.size());
+    for (const Point& p : c) r.push_back(to_double(p));
+    const double a = signed_area(r);
+    s.area_m2 += a;
+    if (a < 0.0) {
+      s.polygon.holes.push_back(std::move(r));
+    } else if (a > best_area) {
+      // A boundary that pinches at a vertex can walk out as two
+      // counter-clockwise cycles; the larger is the outer boundary.
+      best_area = a;
+      s.polygon.outer = std::move(r);
     }
+  }
   s.bounds = bounding_box(s.polygon.outer);
   return s;
 }

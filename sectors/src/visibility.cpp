@@ -59,7 +59,7 @@ class CurveSet {
   // A parametric curve drawn as a polyline within the chord error.
   template <class F>
   void curve(F f, double s0, double s1) {
-    const int pieces = 8;
+    const int pieces = 2;
     for (int i = 0; i < pieces; ++i)
       refine(f, s0 + (s1 - s0) * i / pieces, s0 + (s1 - s0) * (i + 1) / pieces, 0);
   }
@@ -155,6 +155,10 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
   for (const double off : {rmax, rmin * c})
     cs.add(f.a + n * off - dir * side, f.b + n * off + dir * side);
 
+  // A vertex can bound the region only if some point of the wall sees it
+  // within the incidence cone (range aside).
+  const SonarDef unlimited{1e-12, 1e300, th};
+  const ScannabilityOracle cone_sight(occ, unlimited);
   std::vector<Vec2> blockers;
   for (const OccluderEdge& e : occ.edges()) {
     cs.add(e.a, e.b);
@@ -162,6 +166,7 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
     const Vec2 w = e.a;
     const double wv = dot(w - f.a, n), wu = dot(w - f.a, dir);
     if (wv <= 0.0 || wv >= rmax || distance_to_segment(w, f.a, f.b) >= rmax) continue;
+    if (!cone_sight.scannable(f, w)) continue;
     blockers.push_back(w);
     for (const double sg : {-1.0, 1.0})
       cs.add(w, w + rotated(n, sg * th) * ((rmax - wv) / c + margin));
@@ -217,6 +222,7 @@ void corner_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Cu
     if (!e.reflex_a || e.a == f.a) continue;
     const Vec2 d = e.a - f.a;
     if (norm(d) >= rmax || cross(f.wedge_from, d) < 0.0 || cross(d, f.wedge_to) < 0.0) continue;
+    if (!occ.sees(e.a, f.a, &f)) continue;  // a hidden vertex casts no shadow edge
     cs.ray_through(f.a, e.a, rmax + margin);
   }
 }
@@ -228,7 +234,7 @@ ExactRegion exact_visibility(const Map& map, const Feature& f, const SonarDef& s
   Box2 box;
   box.expand(f.a);
   box.expand(f.b);
-  const Occluders occ(map, box.inflated(1.05 * sonar.max_range_m));
+  const Occluders occ(map, f, 1.05 * sonar.max_range_m);
   CurveSet cs(chord_error_m);
   // A frame around everything the feature can reach: every candidate face is
   // then bounded and classified, even where the candidates leave a gap.

@@ -47,6 +47,9 @@ class Occluders {
  public:
   explicit Occluders(const Map& map);
   Occluders(const Map& map, const Box2& box);
+  /// The edges that can matter to a feature: those within `reach_m` of it
+  /// and, for a wall, not wholly behind its line.
+  Occluders(const Map& map, const Feature& feature, double reach_m);
   const std::vector<OccluderEdge>& edges() const { return edges_; }
 
   /// DESIGN.md's line of sight: the open segment (p, q) neither enters an
