@@ -9,6 +9,7 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
+#include <cmath>
 #include <map>
 #include <unordered_set>
 #include <vector>

@@ -9,6 +9,7 @@
 
 #include <CGAL/Arr_consolidated_curve_data_traits_2.h>
 #include <CGAL/Arr_landmarks_point_location.h>
+#include <CGAL/Polygon_2_algorithms.h>
 
 #include <algorithm>
 #include <chrono>
@@ -120,23 +121,45 @@ Sector make_sector(std::uint32_t id, std::vector<std::uint32_t> features,
   s.id = id;
   s.features = std::move(features);
   // Boundary cycles run with the sector on their left: the outer boundary
-  // counter-clockwise, holes clockwise. Doubles suffice from here on.
+  // counter-clockwise, holes clockwise. Doubles suffice, except for the sign
+  // of a sliver's area, which is taken exactly.
+  int outer = -1;
   double best_area = 0.0;
+  std::vector<Ring> rings;
   for (const Cycle& c : cycles) {
     Ring r;
     r.reserve(c.size());
     for (const Point& p : c) r.push_back(to_double(p));
-    const double a = signed_area(r);
-    s.area_m2 += a;
-    if (a < 0.0) {
-      s.polygon.holes.push_back(std::move(r));
-    } else if (a > best_area) {
-      // A boundary that pinches at a vertex can walk out as two
-      // counter-clockwise cycles; the larger is the outer boundary.
-      best_area = a;
-      s.polygon.outer = std::move(r);
+    double a = signed_area(r);
+    const Box2 b = bounding_box(r);
+    const double scale = std::max(b.max.x - b.min.x, b.max.y - b.min.y);
+    if (std::abs(a) <= 1e-9 * scale * scale) {
+      const K::FT exact = CGAL::polygon_area_2(c.begin(), c.end(), K());
+      a = exact > 0 ? std::max(a, 1e-300) : std::min(a, -1e-300);
     }
+    // A boundary that pinches at a vertex can walk out as two
+    // counter-clockwise cycles; the larger is the outer boundary.
+    if (a > 0.0 && (outer < 0 || a > best_area)) {
+      outer = static_cast<int>(rings.size());
+      best_area = a;
+    }
+    s.area_m2 += a;
+    rings.push_back(std::move(r));
   }
+  if (outer < 0 && !rings.empty()) {
+    // A sliver whose area rounds to nothing: its largest ring stands for it.
+    outer = 0;
+    for (int i = 1; i < static_cast<int>(rings.size()); ++i)
+      if (std::abs(signed_area(rings[i])) > std::abs(signed_area(rings[outer]))) outer = i;
+    if (signed_area(rings[outer]) < 0.0) std::reverse(rings[outer].begin(), rings[outer].end());
+  }
+  for (int i = 0; i < static_cast<int>(rings.size()); ++i) {
+    if (i == outer)
+      s.polygon.outer = std::move(rings[i]);
+    else if (signed_area(rings[i]) <= 0.0)
+      s.polygon.holes.push_back(std::move(rings[i]));
+  }
+  s.area_m2 = std::max(s.area_m2, 0.0);
   s.bounds = bounding_box(s.polygon.outer);
   return s;
 }

@@ -155,10 +155,6 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
   for (const double off : {rmax, rmin * c})
     cs.add(f.a + n * off - dir * side, f.b + n * off + dir * side);
 
-  // A vertex can bound the region only if some point of the wall sees it
-  // within the incidence cone (range aside).
-  const SonarDef unlimited{1e-12, 1e300, th};
-  const ScannabilityOracle cone_sight(occ, unlimited);
   std::vector<Vec2> blockers;
   for (const OccluderEdge& e : occ.edges()) {
     cs.add(e.a, e.b);
@@ -166,7 +162,6 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
     const Vec2 w = e.a;
     const double wv = dot(w - f.a, n), wu = dot(w - f.a, dir);
     if (wv <= 0.0 || wv >= rmax || distance_to_segment(w, f.a, f.b) >= rmax) continue;
-    if (!cone_sight.scannable(f, w)) continue;
     blockers.push_back(w);
     for (const double sg : {-1.0, 1.0})
       cs.add(w, w + rotated(n, sg * th) * ((rmax - wv) / c + margin));

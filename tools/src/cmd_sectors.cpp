@@ -64,6 +64,13 @@ int run_sectors(const SectorsOptions& o) {
   std::printf("walls %zu, corners %zu, sectors %zu, largest visibility number %zu\n", walls,
               corners, sm.sectors().size(), sm.max_visibility_number());
   std::printf("visibility histogram (number:sectors) %s\n", histogram_text(hist).c_str());
+  std::size_t slivers = 0;
+  for (const auto& s : sm.sectors()) slivers += s.area_m2 < 1e-9;
+  if (slivers)
+    std::printf(
+        "of which %zu slivers below 1e-9 m2 (rounding artefacts between nearly coincident "
+        "limits)\n",
+        slivers);
   std::printf("build time %.1f ms (visibility %.1f ms, overlay %.1f ms, %s)\n", t.total_s() * 1e3,
               t.visibility_s * 1e3, t.overlay_s * 1e3, o.reference ? "Fig. 4 reference" : "sweep");
 
@@ -84,6 +91,7 @@ int run_sectors(const SectorsOptions& o) {
                     {"sectors", sm.sectors().size()},
                     {"max_visibility_number", sm.max_visibility_number()},
                     {"histogram", hist},
+                    {"slivers", slivers},
                     {"build_time_s", t.total_s()},
                     {"visibility_time_s", t.visibility_s},
                     {"overlay_time_s", t.overlay_s},

@@ -18,6 +18,7 @@ json ring_json(Ring r, bool outer) {
 }
 
 json polygon_coords(const PolygonWithHoles& p) {
+  if (p.outer.size() < 3) return json::array();  // a degenerate sliver: empty geometry
   json rings = json::array({ring_json(p.outer, true)});
   for (const Ring& h : p.holes) rings.push_back(ring_json(h, false));
   return rings;

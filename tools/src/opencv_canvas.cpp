@@ -36,10 +36,12 @@ cv::Point2d OpenCvCanvas::to_px(Vec2 p) const {
 void OpenCvCanvas::fill(const std::vector<Ring>& rings, Rgb color, double opacity) {
   std::vector<std::vector<cv::Point>> contours;
   for (const Ring& r : rings) {
+    if (r.size() < 3) continue;
     std::vector<cv::Point> c;
     for (Vec2 p : r) c.push_back(fixed(to_px(p)));
     contours.push_back(std::move(c));
   }
+  if (contours.empty()) return;
   if (opacity >= 1.0) {
     cv::fillPoly(image_, contours, bgr(color), cv::LINE_AA, kShift);
     return;
@@ -50,6 +52,7 @@ void OpenCvCanvas::fill(const std::vector<Ring>& rings, Rgb color, double opacit
 }
 
 void OpenCvCanvas::line(const std::vector<Vec2>& points, bool closed, Rgb color, double width_px) {
+  if (points.size() < 2) return;
   std::vector<cv::Point> c;
   for (Vec2 p : points) c.push_back(fixed(to_px(p)));
   cv::polylines(image_, c, closed, bgr(color), std::max(1, int(std::lround(width_px))), cv::LINE_AA,
