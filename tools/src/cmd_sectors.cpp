@@ -121,7 +121,8 @@ void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit,
     vmax = std::max(vmax, r.max_vis);
   }
   const double n = double(rows.size());
-  OpenCvCanvas c(1000, 650, Box2{{-0.6, -0.08 * double(top)}, {n - 0.4, 1.05 * double(top)}}, 170);
+  OpenCvCanvas c(1000, 650, Box2{{-0.6, -0.08 * double(top)}, {n - 0.4, 1.05 * double(top)}}, 190,
+                 false);
   c.line({{-0.5, 0}, {n - 0.5, 0}}, false, {0, 0, 0}, 1);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     double y = 0;
@@ -140,7 +141,7 @@ void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit,
   }
   c.screen_text(30, 8, "sectors by visibility number against max range (" + unit + ")", {0, 0, 0},
                 16);
-  const double x0 = c.width_px() - 150;
+  const double x0 = c.width_px() - 175;
   c.screen_text(x0, 40, "visibility number", {0, 0, 0}, 14);
   for (std::size_t k = 0; k <= vmax; ++k) {
     c.screen_rect(x0, 64 + 18.0 * k, 16, 12, visibility_color(k, vmax));

@@ -17,20 +17,23 @@ cv::Point fixed(cv::Point2d p) {
 }
 }  // namespace
 
-OpenCvCanvas::OpenCvCanvas(int width, int height, const Box2& world, int legend_px)
+OpenCvCanvas::OpenCvCanvas(int width, int height, const Box2& world, int legend_px,
+                           bool keep_aspect)
     : image_(height, width, CV_8UC3, cv::Scalar(255, 255, 255)) {
   const double margin = 24.0;
   const double w = std::max(world.max.x - world.min.x, 1e-9);
   const double h = std::max(world.max.y - world.min.y, 1e-9);
-  scale_ = std::min((width - legend_px - 2 * margin) / w, (height - 2 * margin) / h);
+  const double sx = (width - legend_px - 2 * margin) / w, sy = (height - 2 * margin) / h;
+  scale_ = keep_aspect ? std::min(sx, sy) : sx;
+  scale_y_ = keep_aspect ? scale_ : sy;
   origin_ = world.min;
   offset_x_ = margin;
-  offset_y_ = margin + ((height - 2 * margin) - h * scale_) / 2.0;
+  offset_y_ = margin + ((height - 2 * margin) - h * scale_y_) / 2.0;
 }
 
 cv::Point2d OpenCvCanvas::to_px(Vec2 p) const {
   return {offset_x_ + (p.x - origin_.x) * scale_,
-          image_.rows - offset_y_ - (p.y - origin_.y) * scale_};
+          image_.rows - offset_y_ - (p.y - origin_.y) * scale_y_};
 }
 
 void OpenCvCanvas::fill(const std::vector<Ring>& rings, Rgb color, double opacity) {

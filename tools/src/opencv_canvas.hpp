@@ -10,8 +10,9 @@ namespace sectornav::tools {
 class OpenCvCanvas final : public Canvas {
  public:
   /// An image of width x height pixels showing `world` with a margin, leaving
-  /// `legend_px` pixels free on the right for screen-space drawing.
-  OpenCvCanvas(int width, int height, const Box2& world, int legend_px);
+  /// `legend_px` pixels free on the right for screen-space drawing. With
+  /// `keep_aspect` false, x and y scale independently (charts).
+  OpenCvCanvas(int width, int height, const Box2& world, int legend_px, bool keep_aspect = true);
 
   void fill(const std::vector<Ring>& rings, Rgb color, double opacity) override;
   void line(const std::vector<Vec2>& points, bool closed, Rgb color, double width_px) override;
@@ -30,8 +31,9 @@ class OpenCvCanvas final : public Canvas {
  private:
   cv::Point2d to_px(Vec2 p) const;
   cv::Mat image_;
-  double scale_ = 1.0;
-  Vec2 origin_;  // world point at pixel (offset_x, height - offset_y)
+  double scale_ = 1.0;    // pixels per metre along x
+  double scale_y_ = 1.0;  // pixels per metre along y
+  Vec2 origin_;           // world point at pixel (offset_x, height - offset_y)
   double offset_x_ = 0.0, offset_y_ = 0.0;
 };
 
