@@ -24,9 +24,11 @@ add_library(sectornav_warnings INTERFACE)
 target_compile_options(sectornav_warnings INTERFACE -Wall -Wextra -Wpedantic
                                                     $<$<BOOL:${SECTORNAV_WERROR}>:-Werror>)
 if(SECTORNAV_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+  # -fno-sanitize=vptr: CGAL's arrangement DCEL downcasts its base records to
+  # the extended types by design, which the vptr check reports inside CGAL.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

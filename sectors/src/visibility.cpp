@@ -162,6 +162,9 @@ void wall_curves(const Feature& f, const SonarDef& s, const Occluders& occ, Curv
     const Vec2 w = e.a;
     const double wv = dot(w - f.a, n), wu = dot(w - f.a, dir);
     if (wv <= 0.0 || wv >= rmax || distance_to_segment(w, f.a, f.b) >= rmax) continue;
+    // No sight line from the wall inside the incidence cone passes w unless w
+    // lies in the cone swept along the wall.
+    if (wu < -wv * t || wu > len + wv * t) continue;
     blockers.push_back(w);
     for (const double sg : {-1.0, 1.0})
       cs.add(w, w + rotated(n, sg * th) * ((rmax - wv) / c + margin));

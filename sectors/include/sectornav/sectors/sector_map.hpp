@@ -87,6 +87,10 @@ struct SectorMapTimings {
 
 /// The features, visibility regions and sectors of a map, with queries.
 /// Move-only; it owns an exact point-location structure.
+///
+/// Threads: the exact kernel inside is built without CGAL's thread-safe lazy
+/// evaluation (it cost a sixth of the run time). Build and query SectorMaps
+/// from one thread at a time; separate processes are fine.
 class SectorMap {
  public:
   static SectorMap build(const Map& map, const SonarDef& sonar, const SectorMapDef& def = {});
