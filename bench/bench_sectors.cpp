@@ -23,12 +23,13 @@ const SonarDef kSonar{5 * 0.0254, 100 * 0.0254, 15 * std::numbers::pi / 180};
 
 void build(benchmark::State& state, const Map& map, const SonarDef& sonar,
            SectorMapDef::Overlay o) {
-  double vis = 0, ov = 0;
+  double vis = 0, ov = 0, loc = 0;
   std::size_t features = 0, sectors = 0;
   for (auto _ : state) {
     SectorMap sm = SectorMap::build(map, sonar, {o});
     vis += sm.timings().visibility_s;
     ov += sm.timings().overlay_s;
+    loc += sm.timings().locator_s;
     features = sm.features().size();
     sectors = sm.sectors().size();
     benchmark::DoNotOptimize(sm.sectors().data());
@@ -38,6 +39,7 @@ void build(benchmark::State& state, const Map& map, const SonarDef& sonar,
   state.counters["sectors"] = static_cast<double>(sectors);
   state.counters["visibility_ms"] = vis / n * 1e3;
   state.counters["overlay_ms"] = ov / n * 1e3;
+  state.counters["locator_ms"] = loc / n * 1e3;
 }
 
 void BM_Scenario(benchmark::State& state, const char* file, SectorMapDef::Overlay o) {

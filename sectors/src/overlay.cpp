@@ -245,7 +245,6 @@ std::vector<Sector> overlay_sweep(const Map& map, const std::vector<ExactRegion>
   std::vector<Sector> sectors;
   for (std::uint32_t s = 0; s < sector_label.size(); ++s)
     sectors.push_back(make_sector(s, std::move(sector_label[s]), cycles[s]));
-  loc.landmarks.attach(arr);
   return sectors;
 }
 
@@ -313,10 +312,14 @@ SectorMap SectorMap::build(const Map& map, const SonarDef& sonar, const SectorMa
   if (def.overlay == SectorMapDef::Overlay::Sweep) {
     sm.locator_ = std::make_unique<Locator>();
     sm.sectors_ = overlay_sweep(map, regions, *sm.locator_);
+    sm.timings_.overlay_s = seconds_since(t0);
+    t0 = Clock::now();
+    sm.locator_->landmarks.attach(sm.locator_->arr);
+    sm.timings_.locator_s = seconds_since(t0);
   } else {
     sm.sectors_ = overlay_fig4(map, regions);
+    sm.timings_.overlay_s = seconds_since(t0);
   }
-  sm.timings_.overlay_s = seconds_since(t0);
   return sm;
 }
 

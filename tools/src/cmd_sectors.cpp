@@ -71,8 +71,10 @@ int run_sectors(const SectorsOptions& o) {
         "of which %zu slivers below 1e-9 m2 (rounding artefacts between nearly coincident "
         "limits)\n",
         slivers);
-  std::printf("build time %.1f ms (visibility %.1f ms, overlay %.1f ms, %s)\n", t.total_s() * 1e3,
-              t.visibility_s * 1e3, t.overlay_s * 1e3, o.reference ? "Fig. 4 reference" : "sweep");
+  std::printf(
+      "build time %.1f ms (visibility %.1f ms, overlay %.1f ms, point location %.1f ms, %s)\n",
+      t.total_s() * 1e3, t.visibility_s * 1e3, t.overlay_s * 1e3, t.locator_s * 1e3,
+      o.reference ? "Fig. 4 reference" : "sweep");
 
   if (!o.geojson.empty()) write_text(o.geojson, sectors_geojson(sm).dump() + "\n");
   if (!o.png.empty()) {
@@ -95,6 +97,7 @@ int run_sectors(const SectorsOptions& o) {
                     {"build_time_s", t.total_s()},
                     {"visibility_time_s", t.visibility_s},
                     {"overlay_time_s", t.overlay_s},
+                    {"locator_time_s", t.locator_s},
                     {"overlay", o.reference ? "fig4" : "sweep"},
                     {"sector_list", sectors}};
     write_text(o.json, j.dump(2) + "\n");
