@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <numbers>
 #include <random>
@@ -243,6 +244,51 @@ TEST(AngleIntervals, WrapAround) {
   EXPECT_TRUE(i.contains(175 * kDeg));
   EXPECT_FALSE(i.contains(0));
   EXPECT_TRUE((AngleInterval{0, 2 * std::numbers::pi}).contains(1.0));
+}
+
+}  // namespace
+}  // namespace sectornav::sectors
+
+namespace sectornav::sectors {
+namespace {
+
+// Bit-level fingerprint of a sector list: feature sets, areas and every vertex.
+std::uint64_t fingerprint(const std::vector<Sector>& sectors) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  auto mix = [&h](std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= (v >> (8 * i)) & 0xff;
+      h *= 1099511628211ull;
+    }
+  };
+  auto bits = [](double d) {
+    std::uint64_t u;
+    std::memcpy(&u, &d, sizeof u);
+    return u;
+  };
+  for (const Sector& s : sectors) {
+    for (std::uint32_t f : s.features) mix(f);
+    mix(bits(s.area_m2));
+    for (Vec2 p : s.polygon.outer) {
+      mix(bits(p.x));
+      mix(bits(p.y));
+    }
+  }
+  return h;
+}
+
+TEST(Determinism, TheSameMapGivesTheSameSectorsBitForBit) {
+  const Scenario sc = load_scenario(SECTORNAV_SOURCE_DIR "/scenarios/paper_lab.yaml");
+  const SectorMap first = SectorMap::build(sc.map, sc.sonar);
+  const SectorMap other = SectorMap::build(testing::random_map(3, 7, 3, 6.0), sc.sonar);
+  const SectorMap again = SectorMap::build(sc.map, sc.sonar);
+  EXPECT_NE(fingerprint(first.sectors()), fingerprint(other.sectors()));
+  EXPECT_EQ(fingerprint(first.sectors()), fingerprint(again.sectors()));
+  // The lab's recorded shape: 403 sectors with this histogram. A change here
+  // is a change of results and must be explained where it is made.
+  EXPECT_EQ(first.sectors().size(), 403u);
+  EXPECT_EQ(first.visibility_histogram(),
+            (std::vector<std::size_t>{11, 37, 54, 79, 83, 75, 43, 19, 2}));
 }
 
 }  // namespace
