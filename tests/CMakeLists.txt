@@ -44,3 +44,8 @@ set_tests_properties(cli.geojson_schema PROPERTIES DEPENDS cli.sectors_lab)
 # Formatting: every C++ file of the project is clang-format clean.
 add_test(NAME format.clang_format
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
+
+# `--json -` writes nothing but the JSON to standard output.
+add_test(NAME cli.json_stdout
+         COMMAND sh -c "$<TARGET_FILE:sectornav> sectors scenarios/paper_lab.yaml --json - 2>/dev/null | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"sectors\"] == len(d[\"sector_list\"]) > 0'"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

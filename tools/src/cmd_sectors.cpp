@@ -59,19 +59,22 @@ int run_sectors(const SectorsOptions& o) {
   for (const auto& f : sm.features()) (f.kind == sectors::FeatureKind::Wall ? walls : corners)++;
   const auto hist = sm.visibility_histogram();
   const auto& t = sm.timings();
-  std::printf("scenario %s: max range %g %s\n", sc.name.c_str(), sc.sonar.max_range_m / sc.unit_m(),
-              unit_name(sc.units));
-  std::printf("walls %zu, corners %zu, sectors %zu, largest visibility number %zu\n", walls,
-              corners, sm.sectors().size(), sm.max_visibility_number());
-  std::printf("visibility histogram (number:sectors) %s\n", histogram_text(hist).c_str());
+  // With --json -, standard output carries the JSON alone; the summary goes to stderr.
+  FILE* text = o.json == "-" ? stderr : stdout;
+  std::fprintf(text, "scenario %s: max range %g %s\n", sc.name.c_str(),
+               sc.sonar.max_range_m / sc.unit_m(), unit_name(sc.units));
+  std::fprintf(text, "walls %zu, corners %zu, sectors %zu, largest visibility number %zu\n", walls,
+               corners, sm.sectors().size(), sm.max_visibility_number());
+  std::fprintf(text, "visibility histogram (number:sectors) %s\n", histogram_text(hist).c_str());
   std::size_t slivers = 0;
   for (const auto& s : sm.sectors()) slivers += s.area_m2 < 1e-9;
   if (slivers)
-    std::printf(
-        "of which %zu slivers below 1e-9 m2 (rounding artefacts between nearly coincident "
-        "limits)\n",
-        slivers);
-  std::printf(
+    std::fprintf(text,
+                 "of which %zu slivers below 1e-9 m2 (rounding artefacts between nearly coincident "
+                 "limits)\n",
+                 slivers);
+  std::fprintf(
+      text,
       "build time %.1f ms (visibility %.1f ms, overlay %.1f ms, point location %.1f ms, %s)\n",
       t.total_s() * 1e3, t.visibility_s * 1e3, t.overlay_s * 1e3, t.locator_s * 1e3,
       o.reference ? "Fig. 4 reference" : "sweep");
@@ -158,9 +161,10 @@ void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit,
 int run_sweep(const SweepOptions& o) {
   const Scenario base = load_scenario(o.scenario);
   std::vector<SweepRow> rows;
-  std::printf("%10s %8s %8s %8s %10s  %s\n",
-              ("range_" + std::string(unit_name(base.units))).c_str(), "sectors", "max_vis",
-              "at_max", "build_ms", "histogram (number:sectors)");
+  FILE* text = o.json == "-" ? stderr : stdout;  // keep standard output for the JSON
+  std::fprintf(text, "%10s %8s %8s %8s %10s  %s\n",
+               ("range_" + std::string(unit_name(base.units))).c_str(), "sectors", "max_vis",
+               "at_max", "build_ms", "histogram (number:sectors)");
   for (const double r : o.ranges) {
     Scenario sc = base;
     sc.sonar.max_range_m = r * sc.unit_m();
@@ -170,8 +174,8 @@ int run_sweep(const SweepOptions& o) {
     SweepRow row{r, sm.sectors().size(),   sm.visibility_histogram(), sm.max_visibility_number(),
                  0, sm.timings().total_s()};
     row.at_max = row.hist.back();
-    std::printf("%10g %8zu %8zu %8zu %10.1f  %s\n", r, row.sectors, row.max_vis, row.at_max,
-                row.seconds * 1e3, histogram_text(row.hist).c_str());
+    std::fprintf(text, "%10g %8zu %8zu %8zu %10.1f  %s\n", r, row.sectors, row.max_vis, row.at_max,
+                 row.seconds * 1e3, histogram_text(row.hist).c_str());
     rows.push_back(std::move(row));
   }
   std::size_t width = 0;
