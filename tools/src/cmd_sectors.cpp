@@ -28,12 +28,18 @@ void write_text(const std::string& path, const std::string& text) {
 
 namespace {
 
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 Scenario load_with_range(const std::string& path, std::optional<double> max_range) {
   Scenario sc = load_scenario(path);
   if (max_range) {
     const double r = *max_range * sc.unit_m();
     if (!(r > sc.sonar.min_range_m))
-      throw UsageError("--max-range " + std::to_string(*max_range) +
+      throw UsageError("--max-range " + number_text(*max_range) +
                        " must exceed sonar.min_range of " + sc.source);
     sc.sonar.max_range_m = r;
   }
@@ -160,6 +166,10 @@ void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit,
 
 int run_sweep(const SweepOptions& o) {
   const Scenario base = load_scenario(o.scenario);
+  for (const double r : o.ranges)
+    if (!(r * base.unit_m() > base.sonar.min_range_m))
+      throw UsageError("--max-range " + number_text(r) + " must exceed sonar.min_range of " +
+                       base.source);
   std::vector<SweepRow> rows;
   FILE* text = o.json == "-" ? stderr : stdout;  // keep standard output for the JSON
   std::fprintf(text, "%10s %8s %8s %8s %10s  %s\n",
@@ -169,7 +179,8 @@ int run_sweep(const SweepOptions& o) {
     Scenario sc = base;
     sc.sonar.max_range_m = r * sc.unit_m();
     if (!(sc.sonar.max_range_m > sc.sonar.min_range_m))
-      throw UsageError("--max-range " + std::to_string(r) + " must exceed sonar.min_range");
+      throw UsageError("--max-range " + number_text(r) + " must exceed sonar.min_range of " +
+                       base.source);
     const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
     SweepRow row{r, sm.sectors().size(),   sm.visibility_histogram(), sm.max_visibility_number(),
                  0, sm.timings().total_s()};
