@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(
-  cmake ninja-build g++ ccache clang-format
+  cmake ninja-build g++ ccache clang-format python3
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libopencv-dev
