@@ -126,6 +126,7 @@ Sector make_sector(std::uint32_t id, std::vector<std::uint32_t> features,
   int outer = -1;
   double best_area = 0.0;
   std::vector<Ring> rings;
+  std::vector<double> areas;  // signed, sign exact
   for (const Cycle& c : cycles) {
     Ring r;
     r.reserve(c.size());
@@ -145,18 +146,19 @@ Sector make_sector(std::uint32_t id, std::vector<std::uint32_t> features,
     }
     s.area_m2 += a;
     rings.push_back(std::move(r));
+    areas.push_back(a);
   }
   if (outer < 0 && !rings.empty()) {
     // A sliver whose area rounds to nothing: its largest ring stands for it.
     outer = 0;
     for (int i = 1; i < static_cast<int>(rings.size()); ++i)
-      if (std::abs(signed_area(rings[i])) > std::abs(signed_area(rings[outer]))) outer = i;
-    if (signed_area(rings[outer]) < 0.0) std::reverse(rings[outer].begin(), rings[outer].end());
+      if (std::abs(areas[i]) > std::abs(areas[outer])) outer = i;
+    if (areas[outer] < 0.0) std::reverse(rings[outer].begin(), rings[outer].end());
   }
   for (int i = 0; i < static_cast<int>(rings.size()); ++i) {
     if (i == outer)
       s.polygon.outer = std::move(rings[i]);
-    else if (signed_area(rings[i]) <= 0.0)
+    else if (areas[i] < 0.0)
       s.polygon.holes.push_back(std::move(rings[i]));
   }
   s.area_m2 = std::max(s.area_m2, 0.0);
