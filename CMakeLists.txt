@@ -3,7 +3,7 @@ project(sectornav VERSION 0.1.0 LANGUAGES CXX)
 
 # sectornav: sonar-based indoor navigation with scannable sectors.
 # Module folders and the direction of their dependencies are fixed in
-# docs/design.md: core <- sectors <- tools. CGAL is used only inside sectors/src.
+# docs/design.md: core <- sectors, robot <- sim; everything <- tools. CGAL is used only inside sectors/src.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,6 +36,8 @@ find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(sectors)
+add_subdirectory(robot)
+add_subdirectory(sim)
 add_subdirectory(tools)
 
 if(SECTORNAV_BUILD_TESTS)

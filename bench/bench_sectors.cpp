@@ -19,7 +19,7 @@ using sectors::SectorMap;
 using sectors::SectorMapDef;
 
 // The lab's sonar: 5 / 100 in, 15 degrees.
-const SonarDef kSonar{5 * 0.0254, 100 * 0.0254, 15 * std::numbers::pi / 180};
+const SonarDef kSonar = SonarDef::limits(5 * 0.0254, 100 * 0.0254, 15 * std::numbers::pi / 180);
 
 void build(benchmark::State& state, const Map& map, const SonarDef& sonar,
            SectorMapDef::Overlay o) {

@@ -47,7 +47,7 @@ TEST(Features, WallsAndConcaveCorners) {
 class Oracle : public ::testing::Test {
  protected:
   Map map{{{0, 0}, {20, 0}, {20, 20}, {0, 20}}, {{{9, 9}, {11, 9}, {11, 11}, {9, 11}}}};
-  SonarDef sonar{0.2, 6.0, 15 * kDeg};
+  SonarDef sonar = SonarDef::limits(0.2, 6.0, 15 * kDeg);
   std::vector<Feature> features = extract_features(map);
   Occluders occ{map};
   ScannabilityOracle oracle{occ, sonar};

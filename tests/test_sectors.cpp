@@ -97,8 +97,8 @@ TEST(Overlay, SweepEqualsTheFigure4ReferenceOnRandomMaps) {
   // The reference is quadratic: small maps keep this test to seconds.
   for (std::uint64_t seed = 11; seed <= 20; ++seed) {
     const Map map = testing::random_map(seed, 6 + static_cast<int>(seed % 3), 3, 6.0);
-    const SonarDef sonar{0.2, 1.5 + 0.3 * static_cast<double>(seed % 4),
-                         (10.0 + 3.0 * static_cast<double>(seed % 7)) * kDeg};
+    const SonarDef sonar = SonarDef::limits(0.2, 1.5 + 0.3 * static_cast<double>(seed % 4),
+                                            (10.0 + 3.0 * static_cast<double>(seed % 7)) * kDeg);
     const SectorMap sweep = SectorMap::build(map, sonar);
     const SectorMap ref = SectorMap::build(map, sonar, {Overlay::BooleanFig4});
     SCOPED_TRACE(seed);

@@ -42,7 +42,7 @@ TEST(Visibility, FreeStandingWallMatchesTheSweptArea) {
   const Map map({{0, 0}, {30, 0}, {30, 30}, {0, 30}},
                 {{{14, 15}, {14 + L, 15}, {14 + L, 15.02}, {14, 15.02}}});
   for (const double theta : {10.0, 15.0, 30.0}) {
-    const SonarDef sonar{0.3, 3.0, theta * kDeg};
+    const SonarDef sonar = SonarDef::limits(0.3, 3.0, theta * kDeg);
     const SectorMap sm = SectorMap::build(map, sonar);
     const VisibilityRegion& top = region_of(sm, {14, 15.02}, {14 + L, 15.02});
     const double exact = analytic_wall_area(L, 0.3, 3.0, theta * kDeg);
@@ -53,7 +53,7 @@ TEST(Visibility, FreeStandingWallMatchesTheSweptArea) {
 
 TEST(Visibility, CornerIsAQuarterAnnulus) {
   const Map map({{0, 0}, {30, 0}, {30, 30}, {0, 30}}, {});
-  const SonarDef sonar{0.3, 3.0, 15 * kDeg};
+  const SonarDef sonar = SonarDef::limits(0.3, 3.0, 15 * kDeg);
   const SectorMap sm = SectorMap::build(map, sonar);
   const Feature* corner = nullptr;
   for (const Feature& f : sm.features())
@@ -67,14 +67,14 @@ TEST(Visibility, TallBlockerSplitsAWallRegionInTwo) {
   // A pillar in front of the bottom wall, taller than max range.
   const Map map({{0, 0}, {12, 0}, {12, 12}, {0, 12}},
                 {{{5.5, 0.1}, {6.5, 0.1}, {6.5, 4}, {5.5, 4}}});
-  const SectorMap sm = SectorMap::build(map, {0.2, 3.0, 15 * kDeg});
+  const SectorMap sm = SectorMap::build(map, SonarDef::limits(0.2, 3.0, 15 * kDeg));
   EXPECT_EQ(region_of(sm, {0, 0}, {12, 0}).components.size(), 2u);
 }
 
 TEST(Visibility, SmallBlockerLeavesAHole) {
   const Map map({{0, 0}, {12, 0}, {12, 12}, {0, 12}},
                 {{{5.9, 1.0}, {6.1, 1.0}, {6.1, 1.2}, {5.9, 1.2}}});
-  const SectorMap sm = SectorMap::build(map, {0.2, 3.0, 15 * kDeg});
+  const SectorMap sm = SectorMap::build(map, SonarDef::limits(0.2, 3.0, 15 * kDeg));
   const VisibilityRegion& bottom = region_of(sm, {0, 0}, {12, 0});
   ASSERT_EQ(bottom.components.size(), 1u);
   ASSERT_EQ(bottom.components[0].holes.size(), 1u);
@@ -129,9 +129,10 @@ TEST(Visibility, AgreesWithTheDefinitionOnRandomMaps) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     SCOPED_TRACE(seed);
     const Map map = testing::random_map(seed, 9, 5, 10.0);
-    check_against_oracle(
-        map, {0.2, 2.5 + 0.5 * static_cast<double>(seed % 3), (10.0 + 4.0 * seed) * kDeg}, seed,
-        300);
+    check_against_oracle(map,
+                         SonarDef::limits(0.2, 2.5 + 0.5 * static_cast<double>(seed % 3),
+                                          (10.0 + 4.0 * seed) * kDeg),
+                         seed, 300);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -150,8 +151,39 @@ YAML::Node problem_node(const YAML::Node& polygon, const MapProblem& p) {
   return polygon;
 }
 
+// An optional number with a range check; `lo_open`/`hi_open` exclude the ends.
+struct Bounds {
+  double lo = -1e300, hi = 1e300;
+  bool lo_open = false, hi_open = false;
+  std::string expected;  // e.g. "a probability in [0, 1]"
+};
+
+double optional_number(const Reader& r, const YAML::Node& map, const char* key,
+                       const std::string& what, double fallback, const Bounds& b) {
+  const YAML::Node n = map[key];
+  if (!n) return fallback;
+  const double v = r.number(n, what);
+  const bool ok = (b.lo_open ? v > b.lo : v >= b.lo) && (b.hi_open ? v < b.hi : v <= b.hi);
+  if (!ok) r.fail(n, what + " must be " + b.expected);
+  return v;
+}
+
+int optional_int(const Reader& r, const YAML::Node& map, const char* key, const std::string& what,
+                 int fallback, int lo, int hi) {
+  const YAML::Node n = map[key];
+  if (!n) return fallback;
+  const double v = r.number(n, what);
+  if (v != std::floor(v) || v < lo || v > hi)
+    r.fail(n, what + " must be a whole number from " + std::to_string(lo) + " to " +
+                  std::to_string(hi));
+  return static_cast<int>(v);
+}
+
 SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
-  r.expect_map(n, "sonar", {"min_range", "max_range", "max_incidence"});
+  r.expect_map(
+      n, "sonar",
+      {"min_range", "max_range", "max_incidence", "beam_half_angle", "fan_rays", "firing_rate",
+       "firing_order", "range_noise", "range_noise_fraction", "dropout", "max_bounces"});
   SonarDef s;
   const YAML::Node lo = r.require(n, "min_range", "sonar");
   const YAML::Node hi = r.require(n, "max_range", "sonar");
@@ -166,6 +198,94 @@ SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
   if (!(inc_deg > 0.0 && inc_deg < 90.0))
     r.fail(inc, "sonar.max_incidence must lie strictly between 0 and 90 degrees");
   s.max_incidence_rad = inc_deg * kDeg;
+
+  const Bounds angle{0, 90, true, true, "an angle strictly between 0 and 90 degrees"};
+  const Bounds positive{0, 1e300, true, false, "positive"};
+  const Bounds non_negative{0, 1e300, false, false, "zero or positive"};
+  const Bounds probability{0, 1, false, false, "a probability in [0, 1]"};
+  s.beam_half_angle_rad = optional_number(r, n, "beam_half_angle", "sonar.beam_half_angle",
+                                          s.beam_half_angle_rad / kDeg, angle) *
+                          kDeg;
+  s.fan_rays = optional_int(r, n, "fan_rays", "sonar.fan_rays", s.fan_rays, 1, 1000);
+  s.firing_rate_hz =
+      optional_number(r, n, "firing_rate", "sonar.firing_rate", s.firing_rate_hz, positive);
+  s.range_noise_m = optional_number(r, n, "range_noise", "sonar.range_noise",
+                                    s.range_noise_m / scale, non_negative) *
+                    scale;
+  s.range_noise_fraction =
+      optional_number(r, n, "range_noise_fraction", "sonar.range_noise_fraction",
+                      s.range_noise_fraction, non_negative);
+  s.dropout_probability =
+      optional_number(r, n, "dropout", "sonar.dropout", s.dropout_probability, probability);
+  s.max_bounces = optional_int(r, n, "max_bounces", "sonar.max_bounces", s.max_bounces, 0, 16);
+  if (const YAML::Node order = n["firing_order"]) {
+    if (!order.IsSequence() || order.size() == 0)
+      r.fail(order, "sonar.firing_order must be a non-empty list of transducer indices");
+    std::set<int> seen;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const double v = r.number(order[k], "sonar.firing_order");
+      if (v != std::floor(v) || v < 0 || v > 7)
+        r.fail(order[k], "sonar.firing_order entries must be transducer indices 0 to 7");
+      if (!seen.insert(static_cast<int>(v)).second)
+        r.fail(order[k], "sonar.firing_order names transducer " +
+                             std::to_string(static_cast<int>(v)) + " twice");
+      s.firing_order.push_back(static_cast<int>(v));
+    }
+  }
+  return s;
+}
+
+SlipDef read_slip(const Reader& r, const YAML::Node& n, double scale) {
+  r.expect_map(n, "slip",
+               {"friction", "floor_patches", "wheel_diameter_ratio", "wheelbase_ratio",
+                "slip_noise", "payload_offset"});
+  SlipDef s;
+  const Bounds mu{0, 10, true, false, "a friction coefficient in (0, 10]"};
+  const Bounds ratio{0.5, 2, false, false, "a ratio between 0.5 and 2"};
+  s.friction = optional_number(r, n, "friction", "slip.friction", s.friction, mu);
+  s.wheel_diameter_ratio = optional_number(
+      r, n, "wheel_diameter_ratio", "slip.wheel_diameter_ratio", s.wheel_diameter_ratio, ratio);
+  s.wheelbase_ratio =
+      optional_number(r, n, "wheelbase_ratio", "slip.wheelbase_ratio", s.wheelbase_ratio, ratio);
+  s.slip_noise = optional_number(r, n, "slip_noise", "slip.slip_noise", s.slip_noise,
+                                 Bounds{0, 1, false, true, "a fraction in [0, 1)"});
+  if (const YAML::Node off = n["payload_offset"]) {
+    s.payload_offset = r.point(off, "slip.payload_offset [x, y]", scale);
+    if (norm(s.payload_offset) > 0.1)
+      r.fail(off, "slip.payload_offset must stay within 0.1 m of the robot's centre of mass");
+  }
+  if (const YAML::Node list = n["floor_patches"]; list && !list.IsNull()) {
+    if (!list.IsSequence()) r.fail(list, "slip.floor_patches must be a list");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const YAML::Node item = list[k];
+      const std::string what = "slip.floor_patches[" + std::to_string(k) + "]";
+      r.expect_map(item, what, {"polygon", "friction"});
+      FloorPatch patch;
+      const YAML::Node pn = r.require(item, "polygon", what);
+      patch.polygon = r.ring(pn, what + ".polygon", scale);
+      if (auto p = check_ring(patch.polygon, 1e-9))
+        r.fail(problem_node(pn, *p), what + ": " + p->message);
+      const YAML::Node f = r.require(item, "friction", what);
+      patch.friction = r.number(f, what + ".friction");
+      if (!(patch.friction > 0.0 && patch.friction <= 10.0))
+        r.fail(f, what + ".friction must be a friction coefficient in (0, 10]");
+      s.floor_patches.push_back(std::move(patch));
+    }
+  }
+  return s;
+}
+
+SimDef read_sim(const Reader& r, const YAML::Node& n) {
+  r.expect_map(n, "sim", {"seed", "time_step"});
+  SimDef s;
+  if (const YAML::Node seed = n["seed"]) {
+    const double v = r.number(seed, "sim.seed");
+    if (v != std::floor(v) || v < 0 || v > 9007199254740992.0)
+      r.fail(seed, "sim.seed must be a whole number from 0 to 2^53");
+    s.seed = static_cast<std::uint64_t>(v);
+  }
+  s.time_step_s = optional_number(r, n, "time_step", "sim.time_step", s.time_step_s,
+                                  Bounds{0, 0.1, true, false, "a time in (0, 0.1] seconds"});
   return s;
 }
 
@@ -180,7 +300,8 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
     throw ScenarioError(source, e.mark.line + 1, e.mark.column + 1, "malformed YAML: " + e.msg);
   }
   if (!root || root.IsNull()) throw ScenarioError(source, 1, 1, "the scenario file is empty");
-  r.expect_map(root, "the scenario", {"name", "units", "map", "world", "robot", "sonar"});
+  r.expect_map(root, "the scenario",
+               {"name", "units", "map", "world", "robot", "sonar", "slip", "sim"});
 
   Scenario sc;
   sc.source = source;
@@ -270,6 +391,9 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   if (!sc.map.in_free_space(sc.robot.goal)) r.fail(goal, "robot.goal lies outside free space");
 
   sc.sonar = read_sonar(r, r.require(root, "sonar", "the scenario"), scale);
+  if (const YAML::Node slip = root["slip"]; slip && !slip.IsNull())
+    sc.slip = read_slip(r, slip, scale);
+  if (const YAML::Node sim = root["sim"]; sim && !sim.IsNull()) sc.sim = read_sim(r, sim);
   return sc;
 }
 

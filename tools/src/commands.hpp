@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of the sectornav program.
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,27 @@ struct SweepOptions {
   std::string csv, png, json;
 };
 int run_sweep(const SweepOptions& o);
+
+struct ScanOptions {
+  std::string scenario;
+  std::vector<double> pose;  // x, y (scenario unit), heading (deg)
+  int steps = 60;            // 0: continuous
+  bool no_noise = false;
+  std::optional<std::uint64_t> seed;
+  std::string json;
+};
+int run_scan(const ScanOptions& o);
+
+struct DriveOptions {
+  std::string scenario;
+  double square = 0.0;  // side, scenario unit
+  int laps = 1;
+  std::string direction = "both";  // cw, ccw or both
+  bool no_noise = false;
+  std::optional<std::uint64_t> seed;
+  std::string json;
+};
+int run_drive(const DriveOptions& o);
 
 /// Writes text to a file, or to standard output for "-". Throws UsageError.
 void write_text(const std::string& path, const std::string& text);

@@ -42,6 +42,32 @@ int main(int argc, char** argv) {
   sweep->add_option("--png", sweep_opt.png, "Write the figure");
   sweep->add_option("--json", sweep_opt.json, "Write the table as JSON ('-': standard output)");
 
+  ScanOptions scan_opt;
+  CLI::App* scan = app.add_subcommand(
+      "scan", "Place the simulated robot at a true pose and do one 360-degree sonar scan");
+  scan->add_option("scenario", scan_opt.scenario, "Scenario file (YAML)")->required();
+  scan->add_option("--pose", scan_opt.pose, "X,Y,HEADING (scenario unit, degrees)")
+      ->delimiter(',')
+      ->expected(3)
+      ->required();
+  scan->add_option("--steps", scan_opt.steps, "Stops per turn (0: continuous rotation)")
+      ->capture_default_str();
+  scan->add_flag("--no-noise", scan_opt.no_noise,
+                 "No sonar noise or dropouts, no random wheel slip");
+  scan->add_option("--seed", scan_opt.seed, "Override sim.seed");
+  scan->add_option("--json", scan_opt.json, "Write the readings as JSON ('-': standard output)");
+
+  DriveOptions drive_opt;
+  CLI::App* drive = app.add_subcommand(
+      "drive", "UMBmark-style square drive by odometry; reports the true end-position error");
+  drive->add_option("scenario", drive_opt.scenario, "Scenario file (YAML)")->required();
+  drive->add_option("--square", drive_opt.square, "Side of the square (scenario unit)")->required();
+  drive->add_option("--laps", drive_opt.laps, "Laps per direction")->capture_default_str();
+  drive->add_option("--direction", drive_opt.direction, "cw, ccw or both")->capture_default_str();
+  drive->add_flag("--no-noise", drive_opt.no_noise, "No random wheel slip or sonar noise");
+  drive->add_option("--seed", drive_opt.seed, "Override sim.seed");
+  drive->add_option("--json", drive_opt.json, "Write the result as JSON ('-': standard output)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -55,6 +81,8 @@ int main(int argc, char** argv) {
   try {
     if (*sectors) return run_sectors(sectors_opt);
     if (*sweep) return run_sweep(sweep_opt);
+    if (*scan) return run_scan(scan_opt);
+    if (*drive) return run_drive(drive_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;

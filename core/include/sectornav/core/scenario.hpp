@@ -3,23 +3,43 @@
 /// Scenario files (DESIGN.md, "Scenario files") and the definition structs the
 /// loader produces. Domain code receives these structs and never sees YAML.
 ///
+// clang-format off
 /// Keys read here, their units and defaults (lengths in the file's `units`,
 /// angles in degrees; everything is converted to metres and radians):
 ///
-/// | key                      | required | default          | meaning |
-/// |--------------------------|----------|------------------|---------|
-/// | `name`                   | no       | file stem        | scenario name |
-/// | `units`                  | yes      |                  | m, cm, mm, inch or ft |
-/// | `map.boundary`           | yes      |                  | outer polygon, >= 3 vertices |
-/// | `map.obstacles`          | no       | none             | known obstacle polygons |
-/// | `world.unknown_obstacles`| no       | none             | `circle: {center, radius}` or
-/// `polygon: [...]`, simulator only | | `robot.model`            | no       | amigobot         |
-/// built-in robot description | | `robot.start`            | yes      |                  | [x, y,
-/// heading_deg] | | `robot.goal`             | yes      |                  | [x, y] or [x, y,
-/// heading_deg] | | `sonar.min_range`        | yes      |                  | > 0, < max_range | |
-/// `sonar.max_range`        | yes      |                  | > min_range | | `sonar.max_incidence`
-/// | yes      |                  | degrees, in (0, 90) |
+/// | key                          | default        | meaning |
+/// |------------------------------|----------------|---------|
+/// | `name`                       | file stem      | scenario name |
+/// | `units`                      | required       | m, cm, mm, inch or ft |
+/// | `map.boundary`               | required       | outer polygon, >= 3 vertices |
+/// | `map.obstacles`              | none           | known obstacle polygons |
+/// | `world.unknown_obstacles`    | none           | `circle: {center, radius}` or `polygon: [...]`; simulator only |
+/// | `robot.model`                | amigobot       | built-in robot description |
+/// | `robot.start`                | required       | [x, y, heading_deg] |
+/// | `robot.goal`                 | required       | [x, y] or [x, y, heading_deg] |
+/// | `sonar.min_range`            | required       | > 0, < max_range; blanking distance |
+/// | `sonar.max_range`            | required       | > min_range |
+/// | `sonar.max_incidence`        | required       | degrees, in (0, 90) |
+/// | `sonar.beam_half_angle`      | 15             | degrees, in (0, 90): half-width of the beam |
+/// | `sonar.fan_rays`             | 9              | rays cast across the beam per firing, >= 1 |
+/// | `sonar.firing_rate`          | 10             | Hz, firings per second of each transducer |
+/// | `sonar.firing_order`         | [0, 1, ..., 7] | transducer indices in firing order, each once |
+/// | `sonar.range_noise`          | 0.005 m        | standard deviation of the range noise, constant part |
+/// | `sonar.range_noise_fraction` | 0.01           | standard deviation of the range noise, fraction of range |
+/// | `sonar.dropout`              | 0.01           | probability that a firing hears nothing |
+/// | `sonar.max_bounces`          | 2              | specular reflections a ray may take before it is lost |
+/// | `slip.friction`              | 0.7            | floor friction coefficient mu of the wheels |
+/// | `slip.floor_patches`         | none           | list of `{polygon: [...], friction: mu}`; first match wins |
+/// | `slip.wheel_diameter_ratio`  | 1              | UMBmark Ed = right / left wheel diameter |
+/// | `slip.wheelbase_ratio`       | 1              | UMBmark Eb = true / nominal wheelbase |
+/// | `slip.slip_noise`            | 0.01           | standard deviation of each wheel's random longitudinal slip |
+/// | `slip.payload_offset`        | [0, 0]         | shift of the centre of mass in the robot frame (x forward) |
+/// | `sim.seed`                   | 1              | seed of the run's random number generator |
+/// | `sim.time_step`              | 0.01           | seconds per physics step, in (0, 0.1] |
+// clang-format on
 
+#include <cstdint>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -41,11 +61,51 @@ double metres_per(LengthUnit unit);
 /// The spelling used in scenario files ("inch", ...).
 const char* unit_name(LengthUnit unit);
 
-/// The sonar's physical limits (DESIGN.md, "Sonar limits").
+/// The sonar: its physical limits (DESIGN.md, "Sonar limits") and the
+/// acoustic model of the simulator.
 struct SonarDef {
   double min_range_m = 0.0;        ///< Echoes nearer than this are lost (blanking).
   double max_range_m = 0.0;        ///< No echo from farther than this.
   double max_incidence_rad = 0.0;  ///< Largest angle between beam and wall normal that echoes.
+  double beam_half_angle_rad = 15.0 * std::numbers::pi / 180.0;  ///< Half-width of a beam.
+  int fan_rays = 9;                    ///< Rays cast across the beam per firing.
+  double firing_rate_hz = 10.0;        ///< Firings per second of each transducer.
+  std::vector<int> firing_order;       ///< Transducers in firing order; empty: 0, 1, ..., n-1.
+  double range_noise_m = 0.005;        ///< Range noise standard deviation, constant part.
+  double range_noise_fraction = 0.01;  ///< Range noise standard deviation per metre of range.
+  double dropout_probability = 0.01;   ///< Chance that a firing hears nothing.
+  int max_bounces = 2;                 ///< Specular reflections before a ray is lost.
+
+  /// The three limits of DESIGN.md with every other field at its default.
+  static SonarDef limits(double min_range_m, double max_range_m, double max_incidence_rad) {
+    SonarDef s;
+    s.min_range_m = min_range_m;
+    s.max_range_m = max_range_m;
+    s.max_incidence_rad = max_incidence_rad;
+    return s;
+  }
+};
+
+/// A floor region with its own friction (a polished or wet area).
+struct FloorPatch {
+  Ring polygon;           ///< Metres.
+  double friction = 0.0;  ///< Coefficient mu.
+};
+
+/// Wheel-ground contact and the systematic odometry errors of the simulator.
+struct SlipDef {
+  double friction = 0.7;                  ///< Floor friction coefficient mu.
+  std::vector<FloorPatch> floor_patches;  ///< Regions with their own mu; the first match wins.
+  double wheel_diameter_ratio = 1.0;      ///< UMBmark Ed: right over left wheel diameter.
+  double wheelbase_ratio = 1.0;           ///< UMBmark Eb: true over nominal wheelbase.
+  double slip_noise = 0.01;               ///< Std. dev. of each wheel's random relative slip.
+  Vec2 payload_offset;                    ///< Centre-of-mass shift in the robot frame, metres.
+};
+
+/// Simulation settings.
+struct SimDef {
+  std::uint64_t seed = 1;     ///< Seed of the run's random number generator.
+  double time_step_s = 0.01;  ///< Physics step.
 };
 
 /// An obstacle that the simulated world has and the robot's map does not.
@@ -79,6 +139,8 @@ struct Scenario {
   WorldDef world;
   RobotDef robot;
   SonarDef sonar;
+  SlipDef slip;
+  SimDef sim;
 
   /// Metres per unit of the scenario file.
   double unit_m() const { return metres_per(units); }

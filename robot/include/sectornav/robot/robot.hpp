@@ -1,0 +1,93 @@
+#pragma once
+/// \file
+/// The Robot backend interface: everything a navigator may do with a robot.
+/// The simulator (sim/) and the ARCOS client implement it; the navigator sees
+/// nothing else, so it runs unchanged on both. All values SI, world frame of
+/// the odometry (x right, y up, heading counter-clockwise).
+
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "sectornav/core/geometry.hpp"
+#include "sectornav/robot/description.hpp"
+
+namespace sectornav::robot {
+
+/// What produced an echo. Only a simulator knows; hardware readings have none.
+enum class EchoSource { Wall, Corner, UnknownObstacle, Ghost, None };
+
+/// The ground truth of a reading (simulator only).
+struct EchoTruth {
+  EchoSource source = EchoSource::None;
+  int feature_id = -1;  ///< Wall or corner id (as in the sector map), else -1.
+};
+
+/// One sonar firing.
+struct SonarReading {
+  int sonar = 0;                   ///< Transducer index into RobotDescription::sonars.
+  std::optional<double> range_m;   ///< Distance from the transducer; empty: no echo.
+  double t_s = 0.0;                ///< Time of firing on the backend's clock.
+  Pose2 odometry;                  ///< Odometry pose of the robot at firing.
+  std::optional<EchoTruth> truth;  ///< What produced it, when the backend knows.
+};
+
+/// The odometry estimate and the robot's status at one instant.
+struct Odometry {
+  double t_s = 0.0;       ///< Backend clock.
+  Pose2 pose;             ///< Integrated from the wheel encoders.
+  double left_mps = 0.0;  ///< Measured wheel speeds.
+  double right_mps = 0.0;
+  bool left_stall = false;  ///< Motor stalled (the robot pushes against something).
+  bool right_stall = false;
+  bool stalled() const { return left_stall || right_stall; }
+};
+
+/// The robot cannot be used any more (lost link, closed connection). The
+/// backend has tried to stop the robot before throwing.
+class RobotError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A robot backend. Not copyable; owned by one caller. Any call may throw
+/// RobotError.
+class Robot {
+ public:
+  Robot() = default;
+  Robot(const Robot&) = delete;
+  Robot& operator=(const Robot&) = delete;
+  virtual ~Robot() = default;
+
+  /// The body, drive and sonar geometry. Valid for the robot's lifetime.
+  virtual const RobotDescription& description() const = 0;
+
+  /// Commands body velocities (m/s forward, rad/s counter-clockwise), clipped
+  /// to the description's limits. The backend ramps to them within its
+  /// acceleration limits and holds them until the next command.
+  virtual void command_velocity(double v_mps, double w_radps) = 0;
+  /// Commands wheel speeds (m/s at the wheel rim), clipped like above.
+  virtual void command_wheels(double left_mps, double right_mps) = 0;
+  /// Ramps to a standstill.
+  virtual void stop() = 0;
+
+  /// The latest odometry.
+  virtual Odometry odometry() = 0;
+  /// The sonar readings that arrived since the previous call, oldest first.
+  virtual std::vector<SonarReading> take_sonar() = 0;
+
+  /// The backend's clock, seconds: simulated time or wall time.
+  virtual double now() = 0;
+  /// Returns once now() >= t_s (the simulator steps; hardware sleeps while it
+  /// keeps the link alive).
+  virtual void wait_until(double t_s) = 0;
+};
+
+/// Left and right wheel rim speeds of body velocities for a wheel base.
+inline void body_to_wheels(double v_mps, double w_radps, double wheel_base_m, double& left_mps,
+                           double& right_mps) {
+  left_mps = v_mps - 0.5 * wheel_base_m * w_radps;
+  right_mps = v_mps + 0.5 * wheel_base_m * w_radps;
+}
+
+}  // namespace sectornav::robot

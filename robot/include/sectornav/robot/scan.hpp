@@ -1,0 +1,48 @@
+#pragma once
+/// \file
+/// The robot-level 360-degree sonar scan of the paper: rotate in place one
+/// full turn, stopping `steps` times (60 in the paper) or turning
+/// continuously, and collect every reading with the odometry bearing of its
+/// beam. Written against the Robot interface, so it runs on hardware too.
+
+#include <vector>
+
+#include "sectornav/robot/motion.hpp"
+#include "sectornav/robot/robot.hpp"
+
+namespace sectornav::robot {
+
+/// Scan settings.
+struct ScanDef {
+  int steps = 60;                       ///< Stops per turn; 0 turns continuously.
+  double continuous_speed_radps = 0.5;  ///< Rotation speed of a continuous scan.
+  double settle_s = 0.05;               ///< Wait after each stop before readings count.
+  /// Listening time at each stop; 0 means one full sonar cycle of the robot
+  /// (RobotDescription::sonar_cycle_s), or 0.35 s if the backend gives none.
+  double dwell_s = 0.0;
+  MotionDef motion;  ///< Controller of the turns between stops.
+};
+
+/// One reading of a scan.
+struct ScanReading {
+  SonarReading reading;
+  double bearing_rad = 0.0;  ///< Odometry bearing of the beam axis (world frame of odometry).
+  Vec2 origin;               ///< Odometry position of the transducer at firing.
+};
+
+/// The result of one scan.
+struct Scan {
+  Pose2 start;                        ///< Odometry pose before the scan.
+  Pose2 end;                          ///< Odometry pose after it.
+  std::vector<ScanReading> readings;  ///< In firing order.
+  bool complete = true;               ///< False when a turn stalled or timed out.
+  std::string problem;                ///< Why it is incomplete.
+};
+
+/// Performs one scan. Readings that were waiting before it began are dropped.
+Scan scan(Robot& robot, const ScanDef& def = {});
+
+/// Bearing and origin of a reading from its odometry pose and the transducer's mount.
+ScanReading locate_reading(const RobotDescription& d, const SonarReading& r);
+
+}  // namespace sectornav::robot

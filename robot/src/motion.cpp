@@ -1,0 +1,121 @@
+#include "sectornav/robot/motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sectornav::robot {
+
+namespace {
+
+double sign(double x) {
+  return x < 0.0 ? -1.0 : 1.0;
+}
+
+// Speed towards a target `remaining` away that can still stop in time with
+// half the robot's deceleration, and not so slow near the end that it stalls.
+double approach_speed(double remaining, double cruise, double accel, double creep) {
+  const double s = std::min(cruise, std::sqrt(2.0 * 0.5 * accel * std::abs(remaining)));
+  return sign(remaining) * std::max(s, creep);
+}
+
+bool at_rest(const Odometry& o) {
+  return std::abs(o.left_mps) < 0.004 && std::abs(o.right_mps) < 0.004;
+}
+
+MotionResult finish(Robot& robot, MotionResult::Status status, double period_s) {
+  MotionResult r;
+  r.status = status;
+  r.end = stop_and_settle(robot, 2.0, period_s);
+  return r;
+}
+
+}  // namespace
+
+std::string MotionResult::describe() const {
+  switch (status) {
+    case Status::Done:
+      return "done";
+    case Status::Stalled:
+      return "stalled";
+    case Status::TimedOut:
+      return "timed out";
+  }
+  return "?";
+}
+
+Odometry stop_and_settle(Robot& robot, double timeout_s, double period_s) {
+  robot.stop();
+  const double deadline = robot.now() + timeout_s;
+  Odometry o = robot.odometry();
+  while (!at_rest(o) && robot.now() < deadline) {
+    robot.wait_until(robot.now() + period_s);
+    o = robot.odometry();
+  }
+  return o;
+}
+
+MotionResult turn_by(Robot& robot, double angle_rad, const MotionDef& def) {
+  const RobotDescription& d = robot.description();
+  const double w_max = std::min(def.max_rot_speed_radps, d.max_rot_speed_radps);
+  const double alpha = d.max_rot_accel_radps2;
+  const double nominal = std::abs(angle_rad) / w_max + 2.0 * w_max / alpha;
+  const double deadline = robot.now() + def.timeout_factor * nominal + 2.0;
+  Odometry o = robot.odometry();
+  double previous = o.pose.heading_rad;
+  double turned = 0.0;
+  while (true) {
+    o = robot.odometry();
+    turned += wrap_angle(o.pose.heading_rad - previous);
+    previous = o.pose.heading_rad;
+    if (o.stalled()) return finish(robot, MotionResult::Status::Stalled, def.control_period_s);
+    if (robot.now() > deadline)
+      return finish(robot, MotionResult::Status::TimedOut, def.control_period_s);
+    const double e = angle_rad - turned;
+    if (std::abs(e) < def.angle_tolerance_rad) {
+      robot.command_velocity(0.0, 0.0);
+      if (at_rest(o)) break;
+    } else {
+      robot.command_velocity(0.0, approach_speed(e, w_max, alpha, 0.03));
+    }
+    robot.wait_until(robot.now() + def.control_period_s);
+  }
+  MotionResult r;
+  r.end = o;
+  return r;
+}
+
+MotionResult drive_straight(Robot& robot, double distance_m, const MotionDef& def) {
+  const RobotDescription& d = robot.description();
+  const double v_max = std::min(def.max_speed_mps, d.max_speed_mps);
+  const double a = d.max_accel_mps2;
+  const double nominal = std::abs(distance_m) / v_max + 2.0 * v_max / a;
+  const double deadline = robot.now() + def.timeout_factor * nominal + 2.0;
+  const Pose2 start = robot.odometry().pose;
+  const Vec2 dir{std::cos(start.heading_rad), std::sin(start.heading_rad)};
+  Odometry o;
+  while (true) {
+    o = robot.odometry();
+    if (o.stalled()) return finish(robot, MotionResult::Status::Stalled, def.control_period_s);
+    if (robot.now() > deadline)
+      return finish(robot, MotionResult::Status::TimedOut, def.control_period_s);
+    const Vec2 rel = o.pose.position() - start.position();
+    const double e = distance_m - dot(rel, dir);
+    if (std::abs(e) < def.distance_tolerance_m) {
+      robot.command_velocity(0.0, 0.0);
+      if (at_rest(o)) break;
+    } else {
+      const double v = approach_speed(e, v_max, a, 0.01);
+      const double lateral = cross(dir, rel);  // > 0: left of the line
+      const double heading_error = wrap_angle(start.heading_rad - o.pose.heading_rad);
+      const double w = std::clamp(
+          def.heading_gain * heading_error - def.lateral_gain * lateral * sign(v), -1.0, 1.0);
+      robot.command_velocity(v, w);
+    }
+    robot.wait_until(robot.now() + def.control_period_s);
+  }
+  MotionResult r;
+  r.end = o;
+  return r;
+}
+
+}  // namespace sectornav::robot

@@ -1,0 +1,75 @@
+#pragma once
+/// \file
+/// The simulated AmigoBot as a Robot backend: the World plus what the robot's
+/// firmware does — velocity ramps within the acceleration limits, odometry
+/// from the wheel encoders (nominal radius and wheelbase), the sonar firing
+/// schedule — and a simulated clock that advances only when the caller waits.
+/// Deterministic: the same scenario and seed give the same run bit for bit.
+
+#include <array>
+#include <deque>
+#include <memory>
+
+#include "sectornav/core/rng.hpp"
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/robot/robot.hpp"
+#include "sectornav/sim/world.hpp"
+
+namespace sectornav::sim {
+
+class SimRobot final : public robot::Robot {
+ public:
+  /// The robot of `scenario` at its start pose, odometry equal to the truth,
+  /// seeded from `scenario.sim.seed`.
+  explicit SimRobot(const Scenario& scenario);
+  /// The same with an explicit description (e.g. a test robot).
+  SimRobot(const Scenario& scenario, robot::RobotDescription description);
+
+  // robot::Robot
+  const robot::RobotDescription& description() const override { return desc_; }
+  void command_velocity(double v_mps, double w_radps) override;
+  void command_wheels(double left_mps, double right_mps) override;
+  void stop() override { command_velocity(0.0, 0.0); }
+  robot::Odometry odometry() override;
+  std::vector<robot::SonarReading> take_sonar() override;
+  double now() override { return time_s(); }
+  void wait_until(double t_s) override;
+
+  // Simulator only.
+  /// Advances one physics step (firmware ramp, physics, odometry, sonar).
+  void step();
+  double time_s() const { return static_cast<double>(steps_) * world_.time_step_s(); }
+  /// The true pose.
+  Pose2 true_pose() const { return world_.pose(); }
+  /// Moves the robot to `pose` at rest and sets odometry to it.
+  void place(const Pose2& pose);
+  /// Switches the sonar on or off (ARCOS SONAR); on at start.
+  void set_sonar_enabled(bool on) { sonar_on_ = on; }
+  World& world() { return world_; }
+  const World& world() const { return world_; }
+
+ private:
+  void fire_due_sonars();
+
+  robot::RobotDescription desc_;
+  World world_;
+  long steps_ = 0;
+  // Firmware state.
+  bool wheel_mode_ = false;
+  std::array<double, 2> goal_{};  // (v, w) or (left, right)
+  std::array<double, 2> ramped_{};
+  // Odometry.
+  Pose2 odom_;
+  std::array<double, 2> last_encoder_{};
+  std::array<double, 2> wheel_speed_{};
+  double stall_until_s_[2] = {-1.0, -1.0};
+  // Sonar schedule.
+  bool sonar_on_ = true;
+  std::vector<int> order_;
+  std::size_t next_in_order_ = 0;
+  double fire_interval_s_ = 0.0;
+  long fired_ = 0;
+  std::vector<robot::SonarReading> pending_;
+};
+
+}  // namespace sectornav::sim

@@ -1,0 +1,85 @@
+#pragma once
+/// \file
+/// The simulated world: a Box2D world seen from above (no gravity, metres,
+/// fixed time step) with the map's walls and the unknown obstacles as static
+/// bodies, one AmigoBot as a dynamic body driven by the DriveModel, and the
+/// acoustic sonar over the same geometry. Knows the truth; a navigator only
+/// ever sees it through SimRobot's Robot interface.
+///
+/// Box2D is an implementation detail: no Box2D type appears in this header.
+
+#include <array>
+#include <memory>
+
+#include "sectornav/core/rng.hpp"
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/robot/description.hpp"
+#include "sectornav/sim/acoustic_sonar.hpp"
+#include "sectornav/sim/drive.hpp"
+
+namespace sectornav::sim {
+
+/// Work split of the simulation, for benchmarks (seconds of wall time).
+struct WorldTimings {
+  double physics_s = 0.0;  ///< Drive model and Box2D step.
+  double sonar_s = 0.0;    ///< Acoustic ray casts.
+};
+
+class World {
+ public:
+  /// Builds the world of a scenario with the robot at `scenario.robot.start`.
+  /// `rng` seeds the slip and sonar noise streams.
+  World(const Scenario& scenario, const robot::RobotDescription& robot, const Rng& rng,
+        const MotorDef& motor = {});
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Moves the robot to `pose` at rest (wheel speeds zeroed, encoders kept).
+  void place(const Pose2& pose);
+  /// Advances one time step with the motors tracking rim speeds
+  /// `target_mps` (left, right; nominal radius).
+  void step(const std::array<double, 2>& target_mps);
+
+  /// The robot's true pose (midpoint of the drive wheels).
+  Pose2 pose() const;
+  /// The robot's true body velocity: forward m/s and rad/s.
+  std::array<double, 2> body_velocity() const;
+  double time_step_s() const { return dt_; }
+  /// True when the body touches a wall or an obstacle.
+  bool touching() const { return touching_; }
+  /// Per wheel: pushing against something with the motor at its torque limit.
+  const std::array<bool, 2>& stalled() const { return stalled_; }
+  const DriveModel& drive() const { return drive_; }
+
+  /// One firing of transducer `sonar` from the current true pose.
+  Echo fire(int sonar, bool noiseless = false);
+  const SonarScene& scene() const { return scene_; }
+  const AcousticSonar& sonar() const { return sonar_; }
+  /// True when the robot's footprint at `pose` overlaps a wall or an obstacle
+  /// (known or unknown).
+  bool collides(const Pose2& pose) const;
+  /// Floor friction at a point: the first patch that contains it, else the floor's.
+  double friction_at(Vec2 p) const;
+
+  /// Accumulated cost split; measured only when enabled (it reads the clock).
+  void enable_timings(bool on) { timing_ = on; }
+  const WorldTimings& timings() const { return timings_; }
+
+ private:
+  struct Physics;  // the Box2D world and bodies
+  std::unique_ptr<Physics> physics_;
+  robot::RobotDescription robot_;
+  SlipDef slip_;
+  double dt_;
+  DriveModel drive_;
+  SonarScene scene_;
+  AcousticSonar sonar_;
+  Rng slip_rng_, sonar_rng_;
+  bool touching_ = false;
+  std::array<bool, 2> stalled_{};
+  bool timing_ = false;
+  WorldTimings timings_;
+};
+
+}  // namespace sectornav::sim

@@ -1,0 +1,191 @@
+#include "sectornav/sim/world.hpp"
+
+#include <box2d/box2d.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace sectornav::sim {
+
+namespace {
+
+b2Vec2 to_b2(Vec2 p) {
+  return {static_cast<float>(p.x), static_cast<float>(p.y)};
+}
+
+Vec2 from_b2(b2Vec2 p) {
+  return {p.x, p.y};
+}
+
+void add_edges(b2Body* body, const Ring& ring, float friction) {
+  const std::size_t n = ring.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    b2EdgeShape edge;
+    edge.SetTwoSided(to_b2(ring[i]), to_b2(ring[(i + 1) % n]));
+    b2FixtureDef fd;
+    fd.shape = &edge;
+    fd.friction = friction;
+    body->CreateFixture(&fd);
+  }
+}
+
+// Friction between the robot's shell and walls (plastic on painted walls).
+constexpr float kWallFriction = 0.3f;
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(bool on) : on_(on) {
+    if (on_) t0_ = std::chrono::steady_clock::now();
+  }
+  double seconds() const {
+    if (!on_) return 0.0;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace
+
+struct World::Physics {
+  b2World world{b2Vec2(0.0f, 0.0f)};
+  b2Body* robot = nullptr;
+};
+
+World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng& rng,
+             const MotorDef& motor)
+    : physics_(std::make_unique<Physics>()),
+      robot_(robot),
+      slip_(sc.slip),
+      dt_(sc.sim.time_step_s),
+      drive_(robot, sc.slip, motor),
+      scene_(sc.map, sc.world),
+      sonar_(sc.sonar),
+      slip_rng_(rng.stream(1)),
+      sonar_rng_(rng.stream(2)) {
+  b2World& w = physics_->world;
+  b2BodyDef ground_def;
+  b2Body* ground = w.CreateBody(&ground_def);
+  for (const Ring& ring : sc.map.rings()) add_edges(ground, ring, kWallFriction);
+  for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
+    if (u.shape == UnknownObstacle::Shape::Circle) {
+      b2CircleShape circle;
+      circle.m_p = to_b2(u.center);
+      circle.m_radius = static_cast<float>(u.radius_m);
+      b2FixtureDef fd;
+      fd.shape = &circle;
+      fd.friction = kWallFriction;
+      ground->CreateFixture(&fd);
+    } else {
+      add_edges(ground, u.polygon, kWallFriction);
+    }
+  }
+
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.allowSleep = false;
+  def.bullet = true;  // continuous collision against the thin static edges
+  physics_->robot = w.CreateBody(&def);
+  b2PolygonShape shell;
+  std::vector<b2Vec2> pts;
+  for (const Vec2 p : robot.footprint) pts.push_back(to_b2(p));
+  shell.Set(pts.data(), static_cast<int>(pts.size()));
+  b2FixtureDef fd;
+  fd.shape = &shell;
+  fd.density = 1.0f;
+  fd.friction = kWallFriction;
+  fd.restitution = 0.0f;
+  physics_->robot->CreateFixture(&fd);
+  // Mass and inertia from the drive model (Box2D wants inertia about the body origin).
+  b2MassData mass;
+  mass.mass = static_cast<float>(drive_.mass_kg());
+  mass.center = to_b2(drive_.center_of_mass());
+  const Vec2 c = drive_.center_of_mass();
+  mass.I = static_cast<float>(drive_.inertia_kgm2() + drive_.mass_kg() * dot(c, c));
+  physics_->robot->SetMassData(&mass);
+  place(sc.robot.start);
+}
+
+World::~World() = default;
+
+void World::place(const Pose2& pose) {
+  b2Body* body = physics_->robot;
+  body->SetTransform(to_b2(pose.position()), static_cast<float>(pose.heading_rad));
+  body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  body->SetAngularVelocity(0.0f);
+  drive_.reset_speeds();
+}
+
+Pose2 World::pose() const {
+  const b2Body* body = physics_->robot;
+  const b2Vec2 p = body->GetPosition();
+  return {p.x, p.y, wrap_angle(body->GetAngle())};
+}
+
+std::array<double, 2> World::body_velocity() const {
+  const b2Body* body = physics_->robot;
+  const double a = body->GetAngle();
+  // Velocity of the body origin (the wheel midpoint), along the heading.
+  const b2Vec2 v = body->GetLinearVelocityFromLocalPoint(b2Vec2(0.0f, 0.0f));
+  return {std::cos(a) * v.x + std::sin(a) * v.y, body->GetAngularVelocity()};
+}
+
+bool World::collides(const Pose2& pose) const {
+  const b2Body* body = physics_->robot;
+  b2Transform at;
+  at.Set(to_b2(pose.position()), static_cast<float>(pose.heading_rad));
+  const b2Shape* shell = body->GetFixtureList()->GetShape();
+  for (const b2Body* b = physics_->world.GetBodyList(); b; b = b->GetNext()) {
+    if (b == body) continue;
+    for (const b2Fixture* f = b->GetFixtureList(); f; f = f->GetNext())
+      for (int c = 0; c < f->GetShape()->GetChildCount(); ++c)
+        if (b2TestOverlap(shell, 0, f->GetShape(), c, at, b->GetTransform())) return true;
+  }
+  return false;
+}
+
+double World::friction_at(Vec2 p) const {
+  for (const FloorPatch& patch : slip_.floor_patches)
+    if (inside_ring(patch.polygon, p)) return patch.friction;
+  return slip_.friction;
+}
+
+void World::step(const std::array<double, 2>& target_mps) {
+  const Stopwatch watch(timing_);
+  b2Body* body = physics_->robot;
+  BodyState s;
+  s.com = from_b2(body->GetWorldCenter());
+  s.angle_rad = body->GetAngle();
+  s.velocity = from_b2(body->GetLinearVelocity());
+  s.angular_velocity = body->GetAngularVelocity();
+  const Pose2 p = pose();
+  std::array<double, 2> mu;
+  for (int i = 0; i < 2; ++i)
+    mu[i] = friction_at(p.position() + rotated(drive_.wheel_points()[i], p.heading_rad));
+  drive_.step(s, target_mps, mu, dt_, slip_rng_);
+  body->SetLinearVelocity(to_b2(s.velocity));
+  body->SetAngularVelocity(static_cast<float>(s.angular_velocity));
+  physics_->world.Step(static_cast<float>(dt_), 8, 3);
+
+  touching_ = false;
+  for (b2ContactEdge* e = body->GetContactList(); e; e = e->next)
+    if (e->contact->IsTouching()) touching_ = true;
+  for (int i = 0; i < 2; ++i) {
+    const WheelState& w = drive_.wheels()[i];
+    const double rim = w.omega_radps * robot_.wheel_radius_m;
+    stalled_[i] = touching_ && w.saturated && std::abs(target_mps[i] - rim) > 0.05;
+  }
+  timings_.physics_s += watch.seconds();
+}
+
+Echo World::fire(int sonar, bool noiseless) {
+  const Stopwatch watch(timing_);
+  const Pose2 mount = robot::compose(pose(), robot_.sonars.at(static_cast<std::size_t>(sonar)));
+  Echo e = sonar_.fire(scene_, mount.position(), mount.heading_rad, sonar_rng_, noiseless);
+  timings_.sonar_s += watch.seconds();
+  return e;
+}
+
+}  // namespace sectornav::sim
