@@ -2,3 +2,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_sectors bench_sectors.cpp)
 target_link_libraries(bench_sectors PRIVATE sectornav::sectors benchmark::benchmark sectornav_warnings)
 target_compile_definitions(bench_sectors PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE sectornav::sim benchmark::benchmark sectornav_warnings)
+target_compile_definitions(bench_sim PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -49,3 +49,7 @@ add_test(NAME format.clang_format
 add_test(NAME cli.json_stdout
          COMMAND sh -c "$<TARGET_FILE:sectornav> sectors scenarios/paper_lab.yaml --json - 2>/dev/null | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"sectors\"] == len(d[\"sector_list\"]) > 0'"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+set(SECTORNAV_TEST_LIBS sectornav::sim)
+sectornav_test(test_sonar test_sonar.cpp)
+sectornav_test(test_drive test_drive.cpp)

@@ -65,36 +65,59 @@ void DriveModel::step(BodyState& body, const std::array<double, 2>& target_mps,
   for (int it = 0; it < motor_.iterations; ++it) {
     for (int i = 0; i < 2; ++i) {
       WheelState& w = wheels_[i];
-      // Motor: towards the commanded rim speed at the nominal radius.
-      const double target = target_mps[i] / nominal_radius_;
-      double m = jw * (target - w.omega_radps);
-      const double old_m = motor_acc[i];
-      motor_acc[i] = std::clamp(old_m + m, -max_motor, max_motor);
-      m = motor_acc[i] - old_m;
-      w.omega_radps += m / jw;
-
-      // Ground contact: remove the slip, within the friction circle.
+      const double r = r_eff[i];
+      const double target = target_mps[i] / nominal_radius_;  // the firmware's nominal radius
       const Vec2 v = point_velocity(i);
+      const double u = dot(v, fwd), l = dot(v, lat);
       const double cf = cross(arm[i], fwd), cl = cross(arm[i], lat);
-      const double k_f = inv_m + cf * cf * inv_i + r_eff[i] * r_eff[i] / jw;
+      const double k_b = inv_m + cf * cf * inv_i;  // body's inverse mass along fwd at the wheel
       const double k_l = inv_m + cl * cl * inv_i;
-      const double slip_f = dot(v, fwd) - r_eff[i] * w.omega_radps;
-      const double slip_l = dot(v, lat);
+      // Wheel and contact together: the motor brings the wheel to its target
+      // and the contact makes the body point roll with it.
+      double dp = (r * target - u) / k_b;
+      double dm = jw * (target - w.omega_radps) + dp * r;
+      auto clamp_motor = [&](double want) {
+        const double total = std::clamp(motor_acc[i] + want, -max_motor, max_motor);
+        return total - motor_acc[i];
+      };
+      if (const double allowed = clamp_motor(dm); allowed != dm) {
+        dm = allowed;  // torque-limited: the contact shares what the motor gives
+        dp = (r * w.omega_radps + r * dm / jw - u) / (k_b + r * r / jw);
+      }
+      // The ground force, longitudinal and lateral, within the friction circle.
       const Vec2 old_p = contact_acc[i];
-      Vec2 p = old_p + fwd * (-slip_f / k_f) + lat * (-slip_l / k_l);
+      Vec2 p = old_p + fwd * dp + lat * (-l / k_l);
       const double mag = norm(p);
-      if (mag > limit[i]) p = p * (limit[i] / mag);
+      if (mag > limit[i]) {
+        p = p * (limit[i] / mag);
+        dp = dot(p - old_p, fwd);  // skidding: the motor drives the wheel alone
+        dm = clamp_motor(jw * (target - w.omega_radps) + dp * r);
+      }
       contact_acc[i] = p;
-      const Vec2 dp = p - old_p;
-      apply(i, dp);
-      w.omega_radps -= dot(dp, fwd) * r_eff[i] / jw;
+      motor_acc[i] += dm;
+      apply(i, p - old_p);
+      w.omega_radps += (dm - dp * r) / jw;
     }
   }
   for (int i = 0; i < 2; ++i) {
     WheelState& w = wheels_[i];
-    w.encoder_rad += w.omega_radps * dt;
     w.saturated = std::abs(motor_acc[i]) >= max_motor * (1.0 - 1e-9);
     w.friction_used = limit[i] > 0.0 ? norm(contact_acc[i]) / limit[i] : 1.0;
+  }
+}
+
+void DriveModel::settle(const BodyState& body, double dt) {
+  // Box2D's contacts may have changed the body's velocity after step(); a
+  // wheel that grips rolls with the body, a skidding one keeps its own speed.
+  const Vec2 fwd{std::cos(body.angle_rad), std::sin(body.angle_rad)};
+  for (int i = 0; i < 2; ++i) {
+    WheelState& w = wheels_[i];
+    if (w.friction_used < 1.0 - 1e-6) {
+      const Vec2 arm = rotated(wheel_points_[i] - com_, body.angle_rad);
+      const Vec2 v = body.velocity + perp_left(arm) * body.angular_velocity;
+      w.omega_radps = dot(v, fwd) / (radius_[i] * (1.0 + w.slip_eps));
+    }
+    w.encoder_rad += w.omega_radps * dt;
   }
 }
 

@@ -38,6 +38,9 @@ SimRobot::SimRobot(const Scenario& sc, robot::RobotDescription description)
 }
 
 void SimRobot::command_velocity(double v, double w) {
+  if (wheel_mode_) {  // continue from the current wheel targets
+    ramped_ = {0.5 * (ramped_[0] + ramped_[1]), (ramped_[1] - ramped_[0]) / desc_.wheel_base_m};
+  }
   wheel_mode_ = false;
   goal_ = {std::clamp(v, -desc_.max_speed_mps, desc_.max_speed_mps),
            std::clamp(w, -desc_.max_rot_speed_radps, desc_.max_rot_speed_radps)};

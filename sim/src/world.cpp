@@ -168,6 +168,11 @@ void World::step(const std::array<double, 2>& target_mps) {
   body->SetLinearVelocity(to_b2(s.velocity));
   body->SetAngularVelocity(static_cast<float>(s.angular_velocity));
   physics_->world.Step(static_cast<float>(dt_), 8, 3);
+  s.com = from_b2(body->GetWorldCenter());
+  s.angle_rad = body->GetAngle();
+  s.velocity = from_b2(body->GetLinearVelocity());
+  s.angular_velocity = body->GetAngularVelocity();
+  drive_.settle(s, dt_);
 
   touching_ = false;
   for (b2ContactEdge* e = body->GetContactList(); e; e = e->next)

@@ -32,7 +32,7 @@
 /// | `slip.floor_patches`         | none           | list of `{polygon: [...], friction: mu}`; first match wins |
 /// | `slip.wheel_diameter_ratio`  | 1              | UMBmark Ed = right / left wheel diameter |
 /// | `slip.wheelbase_ratio`       | 1              | UMBmark Eb = true / nominal wheelbase |
-/// | `slip.slip_noise`            | 0.01           | standard deviation of each wheel's random longitudinal slip |
+/// | `slip.slip_noise`            | 0.005          | standard deviation of each wheel's random longitudinal slip |
 /// | `slip.payload_offset`        | [0, 0]         | shift of the centre of mass in the robot frame (x forward) |
 /// | `sim.seed`                   | 1              | seed of the run's random number generator |
 /// | `sim.time_step`              | 0.01           | seconds per physics step, in (0, 0.1] |
@@ -98,7 +98,7 @@ struct SlipDef {
   std::vector<FloorPatch> floor_patches;  ///< Regions with their own mu; the first match wins.
   double wheel_diameter_ratio = 1.0;      ///< UMBmark Ed: right over left wheel diameter.
   double wheelbase_ratio = 1.0;           ///< UMBmark Eb: true over nominal wheelbase.
-  double slip_noise = 0.01;               ///< Std. dev. of each wheel's random relative slip.
+  double slip_noise = 0.005;               ///< Std. dev. of each wheel's random relative slip.
   Vec2 payload_offset;                    ///< Centre-of-mass shift in the robot frame, metres.
 };
 

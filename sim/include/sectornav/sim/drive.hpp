@@ -7,7 +7,8 @@
 /// fast turns and slippery floors skid. Encoders count the wheel's own
 /// rotation: odometry integrates what the wheels did, not what the body did.
 ///
-/// Model, per time step dt (sequential impulses, as Box2D solves its joints):
+/// Model, per time step dt (sequential impulses, as Box2D solves its joints;
+/// each wheel's motor and contact are solved together, the wheels in turn):
 /// - motor i: angular impulse M_i on the wheel towards omega_i = target_i / r,
 ///   |M_i| <= tau_max dt;
 /// - contact i: impulse (P_x, P_y) at the wheel's contact point that removes
@@ -32,8 +33,9 @@ namespace sectornav::sim {
 /// of the robot's hardware).
 struct MotorDef {
   double wheel_inertia_kgm2 = 2.0e-3;  ///< Wheel plus reflected gear and rotor inertia.
-  double max_torque_nm = 0.6;          ///< Largest motor torque at the wheel.
-  int iterations = 12;                 ///< Solver passes per step.
+  double max_torque_nm = 0.4;  ///< Largest motor torque: 8 N at the rim, below mu N on a
+                                ///< normal floor, so that a blocked robot stalls.
+  int iterations = 6;  ///< Solver passes per step.
 };
 
 /// Planar rigid-body velocity state that the drive acts on (world frame).
@@ -63,6 +65,11 @@ class DriveModel {
   /// floor friction under each wheel; `rng` drives the random slip.
   void step(BodyState& body, const std::array<double, 2>& target_mps,
             const std::array<double, 2>& mu, double dt_s, Rng& rng);
+
+  /// Completes the step once the physics engine has moved `body` (and
+  /// resolved its collisions): gripping wheels roll with the body, and the
+  /// encoders count the step's rotation.
+  void settle(const BodyState& body, double dt_s);
 
   /// Contact points of the wheels in the robot frame (true wheelbase).
   const std::array<Vec2, 2>& wheel_points() const { return wheel_points_; }
