@@ -53,3 +53,5 @@ add_test(NAME cli.json_stdout
 set(SECTORNAV_TEST_LIBS sectornav::sim)
 sectornav_test(test_sonar test_sonar.cpp)
 sectornav_test(test_drive test_drive.cpp)
+set(SECTORNAV_TEST_LIBS sectornav::sim sectornav::sectors)
+sectornav_test(test_sim_sectors test_sim_sectors.cpp)

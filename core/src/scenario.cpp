@@ -183,7 +183,7 @@ SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
   r.expect_map(
       n, "sonar",
       {"min_range", "max_range", "max_incidence", "beam_half_angle", "fan_rays", "firing_rate",
-       "firing_order", "range_noise", "range_noise_fraction", "dropout", "max_bounces"});
+       "firing_order", "range_noise", "range_noise_fraction", "dropout", "max_bounces", "echo_resolution"});
   SonarDef s;
   const YAML::Node lo = r.require(n, "min_range", "sonar");
   const YAML::Node hi = r.require(n, "max_range", "sonar");
@@ -217,6 +217,9 @@ SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
                       s.range_noise_fraction, non_negative);
   s.dropout_probability =
       optional_number(r, n, "dropout", "sonar.dropout", s.dropout_probability, probability);
+  s.echo_resolution_m = optional_number(r, n, "echo_resolution", "sonar.echo_resolution",
+                                        s.echo_resolution_m / scale, non_negative) *
+                        scale;
   s.max_bounces = optional_int(r, n, "max_bounces", "sonar.max_bounces", s.max_bounces, 0, 16);
   if (const YAML::Node order = n["firing_order"]) {
     if (!order.IsSequence() || order.size() == 0)

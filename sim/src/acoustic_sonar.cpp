@@ -253,18 +253,23 @@ Echo AcousticSonar::ideal(const SonarScene& scene, Vec2 origin, double axis_rad)
       skip = hit->reflector;
     }
   }
+  // Corners: a retroreflector returns the strongest echo, so one that arrives
+  // within the range resolution of the first echo names the reading.
   const Vec2 axis{std::cos(axis_rad), std::sin(axis_rad)};
   const double cos_half = std::cos(def_.beam_half_angle_rad);
+  const double first = best_range;
+  double best_corner = 1e300;
   for (const CornerReflector& c : scene.corners()) {
     const Vec2 to = c.vertex - origin;
     const double r = norm(to);
-    if (r < def_.min_range_m || r > def_.max_range_m || r >= best_range) continue;
+    if (r < def_.min_range_m || r > def_.max_range_m || r >= best_corner) continue;
+    if (r > first + def_.echo_resolution_m) continue;
     if (dot(to, axis) < cos_half * r) continue;  // outside the beam
     if (!in_wedge(c, -to)) continue;
     ++counters_.casts;
     if (!scene.clear(origin, c.vertex, c.edge_a, c.edge_b)) continue;
-    best_range = r;
-    best.range_m = r;
+    best_corner = r;
+    best.range_m = std::min(r, first);
     best.truth = {c.source, c.feature_id};
   }
   if (!best.range_m) best.truth = {EchoSource::None, -1};

@@ -28,6 +28,7 @@
 /// | `sonar.range_noise_fraction` | 0.01           | standard deviation of the range noise, fraction of range |
 /// | `sonar.dropout`              | 0.01           | probability that a firing hears nothing |
 /// | `sonar.max_bounces`          | 2              | specular reflections a ray may take before it is lost |
+/// | `sonar.echo_resolution`      | 0.05 m         | echoes this close to the first merge with it; a corner among them names the reading |
 /// | `slip.friction`              | 0.7            | floor friction coefficient mu of the wheels |
 /// | `slip.floor_patches`         | none           | list of `{polygon: [...], friction: mu}`; first match wins |
 /// | `slip.wheel_diameter_ratio`  | 1              | UMBmark Ed = right / left wheel diameter |
@@ -75,6 +76,9 @@ struct SonarDef {
   double range_noise_fraction = 0.01;  ///< Range noise standard deviation per metre of range.
   double dropout_probability = 0.01;   ///< Chance that a firing hears nothing.
   int max_bounces = 2;                 ///< Specular reflections before a ray is lost.
+  /// Echoes that arrive within this distance of the first merge into one
+  /// reading; a concave corner among them names it (the strongest return).
+  double echo_resolution_m = 0.05;
 
   /// The three limits of DESIGN.md with every other field at its default.
   static SonarDef limits(double min_range_m, double max_range_m, double max_incidence_rad) {
