@@ -49,9 +49,8 @@ void BM_LabRealTimeFactor(benchmark::State& state) {
     robot.wait_until(robot.now() + kChunk_s);
     benchmark::DoNotOptimize(robot.take_sonar());
   }
-  state.counters["realtime_factor"] =
-      benchmark::Counter(kChunk_s * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] = benchmark::Counter(
+      kChunk_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   const auto& t = robot.world().timings();
   if (state.range(1) != 0) {
     const double n = static_cast<double>(state.iterations()) * kChunk_s;

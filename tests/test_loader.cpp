@@ -181,5 +181,71 @@ TEST(LoaderErrors, MissingFile) {
   EXPECT_THROW(load_scenario("no/such/file.yaml"), ScenarioError);
 }
 
+// The simulator's sections: units, degrees and defaults.
+TEST(Loader, SimulatorSections) {
+  const Scenario d = parse_scenario(kValid, "room.yaml");
+  EXPECT_DOUBLE_EQ(d.slip.friction, SlipDef{}.friction);
+  EXPECT_EQ(d.sim.seed, 1u);
+  EXPECT_DOUBLE_EQ(d.sim.time_step_s, 0.01);
+  EXPECT_EQ(d.sonar.fan_rays, 9);
+  EXPECT_NEAR(d.sonar.beam_half_angle_rad, 15 * std::numbers::pi / 180, 1e-12);
+  const Scenario sc = parse_scenario(std::string(kValid) + R"(  beam_half_angle: 10
+  fan_rays: 5
+  firing_rate: 20
+  firing_order: [7, 0, 1]
+  range_noise: 2
+  range_noise_fraction: 0.02
+  dropout: 0.1
+  max_bounces: 3
+  echo_resolution: 4
+slip:
+  friction: 0.5
+  floor_patches:
+    - {polygon: [[200,0],[300,0],[300,100],[200,100]], friction: 0.1}
+  wheel_diameter_ratio: 1.01
+  wheelbase_ratio: 0.98
+  slip_noise: 0.002
+  payload_offset: [2, -1]
+sim: {seed: 42, time_step: 0.005}
+)",
+                                     "room.yaml");
+  EXPECT_NEAR(sc.sonar.beam_half_angle_rad, 10 * std::numbers::pi / 180, 1e-12);
+  EXPECT_EQ(sc.sonar.fan_rays, 5);
+  EXPECT_DOUBLE_EQ(sc.sonar.firing_rate_hz, 20);
+  EXPECT_EQ(sc.sonar.firing_order, (std::vector<int>{7, 0, 1}));
+  EXPECT_DOUBLE_EQ(sc.sonar.range_noise_m, 0.02);  // centimetres
+  EXPECT_DOUBLE_EQ(sc.sonar.echo_resolution_m, 0.04);
+  EXPECT_EQ(sc.sonar.max_bounces, 3);
+  EXPECT_DOUBLE_EQ(sc.slip.friction, 0.5);
+  ASSERT_EQ(sc.slip.floor_patches.size(), 1u);
+  EXPECT_DOUBLE_EQ(sc.slip.floor_patches[0].polygon[2].x, 3.0);
+  EXPECT_DOUBLE_EQ(sc.slip.floor_patches[0].friction, 0.1);
+  EXPECT_DOUBLE_EQ(sc.slip.wheel_diameter_ratio, 1.01);
+  EXPECT_DOUBLE_EQ(sc.slip.wheelbase_ratio, 0.98);
+  EXPECT_DOUBLE_EQ(sc.slip.payload_offset.x, 0.02);
+  EXPECT_DOUBLE_EQ(sc.slip.payload_offset.y, -0.01);
+  EXPECT_EQ(sc.sim.seed, 42u);
+  EXPECT_DOUBLE_EQ(sc.sim.time_step_s, 0.005);
+}
+
+TEST(LoaderErrors, SimulatorSections) {
+  const std::string v = kValid;
+  expect_error(v + "  fan_rays: 0\n", 18, 13, "sonar.fan_rays must be a whole number from 1");
+  expect_error(v + "  beam_half_angle: 90\n", 18, 20, "strictly between 0 and 90");
+  expect_error(v + "  dropout: 1.5\n", 18, 12, "a probability in [0, 1]");
+  expect_error(v + "  firing_order: [0, 3, 0]\n", 18, 24, "names transducer 0 twice");
+  expect_error(v + "  firing_order: [9]\n", 18, 18, "transducer indices 0 to 7");
+  expect_error(v + "slip: {friction: 0}\n", 18, 18, "friction coefficient");
+  expect_error(v + "slip: {frction: 0.3}\n", 18, 8, "unknown key 'frction' in slip");
+  expect_error(v + "slip:\n  floor_patches:\n    - {polygon: [[0,0],[1,0],[1,1]]}\n", 20, 7,
+               "missing required key 'friction'");
+  expect_error(v + "slip:\n  floor_patches:\n    - {polygon: [[0,0],[1,0]], friction: 1}\n", 20, 17,
+               "at least 3");
+  expect_error(v + "slip: {wheel_diameter_ratio: 3}\n", 18, 30, "between 0.5 and 2");
+  expect_error(v + "slip: {payload_offset: [50, 0]}\n", 18, 24, "within 0.1 m");
+  expect_error(v + "sim: {time_step: 0.5}\n", 18, 18, "(0, 0.1] seconds");
+  expect_error(v + "sim: {seed: -1}\n", 18, 13, "sim.seed must be a whole number");
+}
+
 }  // namespace
 }  // namespace sectornav

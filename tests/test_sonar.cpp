@@ -195,7 +195,8 @@ TEST(Sonar, NoiseAndDropoutStatistics) {
 
 // The grid-accelerated cast agrees with a brute-force scan of every reflector.
 TEST(Sonar, GridCastMatchesBruteForce) {
-  const Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
   const SonarScene scene(sc.map, sc.world);
   Rng rng(3);
   const Box2 b = sc.map.bounds();

@@ -180,10 +180,10 @@ int optional_int(const Reader& r, const YAML::Node& map, const char* key, const 
 }
 
 SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
-  r.expect_map(
-      n, "sonar",
-      {"min_range", "max_range", "max_incidence", "beam_half_angle", "fan_rays", "firing_rate",
-       "firing_order", "range_noise", "range_noise_fraction", "dropout", "max_bounces", "echo_resolution"});
+  r.expect_map(n, "sonar",
+               {"min_range", "max_range", "max_incidence", "beam_half_angle", "fan_rays",
+                "firing_rate", "firing_order", "range_noise", "range_noise_fraction", "dropout",
+                "max_bounces", "echo_resolution"});
   SonarDef s;
   const YAML::Node lo = r.require(n, "min_range", "sonar");
   const YAML::Node hi = r.require(n, "max_range", "sonar");

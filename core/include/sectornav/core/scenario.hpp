@@ -102,7 +102,7 @@ struct SlipDef {
   std::vector<FloorPatch> floor_patches;  ///< Regions with their own mu; the first match wins.
   double wheel_diameter_ratio = 1.0;      ///< UMBmark Ed: right over left wheel diameter.
   double wheelbase_ratio = 1.0;           ///< UMBmark Eb: true over nominal wheelbase.
-  double slip_noise = 0.005;               ///< Std. dev. of each wheel's random relative slip.
+  double slip_noise = 0.005;              ///< Std. dev. of each wheel's random relative slip.
   Vec2 payload_offset;                    ///< Centre-of-mass shift in the robot frame, metres.
 };
 

@@ -33,9 +33,9 @@ namespace sectornav::sim {
 /// of the robot's hardware).
 struct MotorDef {
   double wheel_inertia_kgm2 = 2.0e-3;  ///< Wheel plus reflected gear and rotor inertia.
-  double max_torque_nm = 0.4;  ///< Largest motor torque: 8 N at the rim, below mu N on a
-                                ///< normal floor, so that a blocked robot stalls.
-  int iterations = 6;  ///< Solver passes per step.
+  double max_torque_nm = 0.4;          ///< Largest motor torque: 8 N at the rim, below mu N on a
+                                       ///< normal floor, so that a blocked robot stalls.
+  int iterations = 6;                  ///< Solver passes per step.
 };
 
 /// Planar rigid-body velocity state that the drive acts on (world frame).
