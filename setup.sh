@@ -13,7 +13,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(
   cmake ninja-build g++ ccache clang-format python3
-  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libcgal-dev libbox2d-dev libgmp-dev libmpfr-dev libboost-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev

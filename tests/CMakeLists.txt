@@ -41,6 +41,24 @@ add_test(NAME cli.geojson_schema
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_geojson.py ${CMAKE_CURRENT_BINARY_DIR}/lab.geojson)
 set_tests_properties(cli.geojson_schema PROPERTIES DEPENDS cli.sectors_lab)
 
+# The simulated robot from the command line.
+sectornav_cli_test(scan_lab 0 "480 readings"
+  "scan;scenarios/paper_lab.yaml;--pose;225,25,30;--no-noise;--json;${CMAKE_CURRENT_BINARY_DIR}/scan.json")
+add_test(NAME cli.scan_json_schema
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_scan_json.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/scan.json ${CMAKE_CURRENT_BINARY_DIR}/lab.geojson)
+set_tests_properties(cli.scan_json_schema PROPERTIES DEPENDS "cli.scan_lab;cli.sectors_lab")
+sectornav_cli_test(scan_pose_in_obstacle 2 "outside the free space"
+  "scan;scenarios/paper_lab.yaml;--pose;60,70,0")
+sectornav_cli_test(scan_pose_against_wall 2 "overlaps a wall"
+  "scan;scenarios/paper_lab.yaml;--pose;3,100,0")
+sectornav_cli_test(scan_bad_pose 2 "pose"
+  "scan;scenarios/paper_lab.yaml;--pose;1,2")
+sectornav_cli_test(drive_square 0 "ccw: odometry ends at .*cw: odometry ends at"
+  "drive;scenarios/umbmark_hall.yaml;--square;3")
+sectornav_cli_test(drive_square_too_big 2 "leaves free space"
+  "drive;scenarios/paper_lab.yaml;--square;300")
+
 # Formatting: every C++ file of the project is clang-format clean.
 add_test(NAME format.clang_format
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)

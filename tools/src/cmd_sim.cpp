@@ -1,6 +1,7 @@
 // `sectornav scan` and `sectornav drive`: the simulated AmigoBot from the
 // command line.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -58,6 +59,16 @@ std::string fmt(double v, int precision = 3) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*f", precision, v);
   return buf;
+}
+
+// Distance from p to the nearest unknown obstacle.
+double unknown_clearance(const WorldDef& world, Vec2 p) {
+  double d = 1e300;
+  for (const UnknownObstacle& u : world.unknown_obstacles)
+    d = std::min(d, u.shape == UnknownObstacle::Shape::Circle
+                        ? norm(p - u.center) - u.radius_m
+                        : (inside_ring(u.polygon, p) ? 0.0 : distance_to_ring(u.polygon, p)));
+  return d;
 }
 
 }  // namespace
@@ -142,11 +153,12 @@ int run_drive(const DriveOptions& o) {
       const Vec2 q = p + Vec2{std::cos(h), std::sin(h)} * side;
       for (int s = 0; s <= 100; ++s) {
         const Vec2 x = p + (q - p) * (s / 100.0);
-        if (!sc.map.in_free_space(x) || sc.map.clearance(x) < clearance)
+        if (!sc.map.in_free_space(x) || sc.map.clearance(x) < clearance ||
+            unknown_clearance(sc.world, x) < clearance)
           throw UsageError("--square " + fmt(o.square, 2) + ": the " +
                            (turn > 0 ? "counter-clockwise" : "clockwise") +
                            " square from robot.start leaves free space or comes within the "
-                           "robot's radius of a wall");
+                           "robot's radius of a wall or an obstacle");
       }
       p = q;
       h += turn * std::numbers::pi / 2;
