@@ -8,11 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <thread>
 
 #include "commands.hpp"
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/robot/motion.hpp"
 #include "sectornav/robot/scan.hpp"
+#include "sectornav/robot/arcos_robot.hpp"
+#include "sectornav/sim/arcos_server.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
 namespace sectornav::tools {
@@ -71,37 +74,80 @@ double unknown_clearance(const WorldDef& world, Vec2 p) {
   return d;
 }
 
+// The robot a command drives: the in-process simulator placed at `start`, or
+// an ARCOS robot whose odometry starts at `start`.
+std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOptions& b,
+                                         const Pose2& start) {
+  if (b.backend == "sim") {
+    if (!b.connect.empty()) throw UsageError("--connect needs --backend arcos");
+    auto r = std::make_unique<sim::SimRobot>(sc);
+    if (r->world().collides(start))
+      throw UsageError("the robot's footprint at the start pose overlaps a wall or an obstacle of " +
+                       sc.source);
+    r->place(start);
+    return r;
+  }
+  if (b.backend != "arcos") throw UsageError("--backend must be sim or arcos");
+  if (b.connect.empty())
+    throw UsageError("--backend arcos needs --connect tcp:HOST:PORT or serial:DEVICE[:BAUD]");
+  robot::Endpoint e;
+  try {
+    e = robot::parse_endpoint(b.connect);
+  } catch (const std::invalid_argument& err) {
+    throw UsageError(std::string("--connect ") + err.what());
+  }
+  robot::ArcosDef def;
+  def.initial_pose = start;
+  def.interrupt = &interrupted();
+  def.baud = e.baud;
+  if (!b.subtype.empty()) {
+    def.subtype = robot::arcos::parse_subtype(b.subtype);
+    if (!def.subtype) throw UsageError("--subtype must be amigo or amigo-sh");
+  }
+  return std::make_unique<robot::ArcosRobot>(e, def);
+}
+
 }  // namespace
+
+std::atomic<bool>& interrupted() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
 
 int run_scan(const ScanOptions& o) {
   const Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
-  if (o.pose.size() != 3) throw UsageError("--pose needs X,Y,HEADING");
+  const bool hardware = o.backend.backend == "arcos";
+  if (o.pose.empty() && !hardware) throw UsageError("--pose X,Y,HEADING is required");
+  if (!o.pose.empty() && o.pose.size() != 3) throw UsageError("--pose needs X,Y,HEADING");
   if (o.steps < 0) throw UsageError("--steps must be 0 (continuous) or positive");
   const double u = sc.unit_m();
-  const Pose2 pose{o.pose[0] * u, o.pose[1] * u, wrap_angle(o.pose[2] * kDeg)};
+  const std::vector<double> pv =
+      o.pose.empty() ? std::vector<double>{sc.robot.start.x_m / u, sc.robot.start.y_m / u,
+                                           sc.robot.start.heading_rad / kDeg}
+                     : o.pose;
+  const Pose2 pose{pv[0] * u, pv[1] * u, wrap_angle(pv[2] * kDeg)};
   if (!sc.map.in_free_space(pose.position()))
-    throw UsageError("--pose " + fmt(o.pose[0], 2) + "," + fmt(o.pose[1], 2) +
+    throw UsageError("--pose " + fmt(pv[0], 2) + "," + fmt(pv[1], 2) +
                      " lies outside the free space of " + sc.source);
-  sim::SimRobot robot(sc);
-  if (robot.world().collides(pose))
-    throw UsageError("--pose: the robot's footprint there overlaps a wall or an obstacle of " +
-                     sc.source);
-  robot.place(pose);
+  const auto robot = make_robot(sc, o.backend, pose);
   robot::ScanDef def;
   def.steps = o.steps;
-  const robot::Scan scan = robot::scan(robot, def);
+  if (hardware) def.settle_s = 0.15;  // a SIP period: readings fired while turning arrive late
+  const robot::Scan scan = robot::scan(*robot, def);
 
   json readings = json::array();
   std::ostringstream text;
-  text << "scan of " << sc.name << " from " << fmt(o.pose[0], 2) << ", " << fmt(o.pose[1], 2)
-       << " (" << unit_name(sc.units) << "), heading " << fmt(o.pose[2], 1) << " deg, seed "
-       << sc.sim.seed << ": " << scan.readings.size() << " readings\n";
+  text << "scan of " << sc.name << " from " << fmt(pv[0], 2) << ", " << fmt(pv[1], 2) << " ("
+       << unit_name(sc.units) << "), heading " << fmt(pv[2], 1) << " deg, "
+       << (hardware ? "ARCOS robot " + o.backend.connect : "seed " + std::to_string(sc.sim.seed))
+       << ": " << scan.readings.size() << " readings\n";
   text << "sonar  bearing_deg  range_" << unit_name(sc.units) << "  source\n";
   int echoes = 0;
   for (const robot::ScanReading& r : scan.readings) {
     const robot::EchoTruth truth = r.reading.truth.value_or(robot::EchoTruth{});
     json source = {{"kind", source_name(truth.source)}, {"id", nullptr}};
     if (truth.feature_id >= 0) source["id"] = truth.feature_id;
+    if (!r.reading.truth) source = nullptr;  // hardware: nobody knows
     json item = {{"sonar", r.reading.sonar},
                  {"bearing", r.bearing_rad},
                  {"range", nullptr},
@@ -114,11 +160,12 @@ int run_scan(const ScanOptions& o) {
     }
     readings.push_back(item);
     text << "  " << r.reading.sonar << "    " << fmt(r.bearing_rad / kDeg, 1) << "    "
-         << range_text << "    " << source_name(truth.source);
+         << range_text << "    " << (r.reading.truth ? source_name(truth.source) : "?");
     if (truth.feature_id >= 0) text << " " << truth.feature_id;
     text << "\n";
   }
-  text << echoes << " echoes; simulated time " << fmt(robot.time_s(), 2) << " s\n";
+  text << echoes << " echoes; " << (hardware ? "time " : "simulated time ")
+       << fmt(robot->now(), 2) << " s\n";
   if (!scan.complete) text << "scan incomplete: " << scan.problem << "\n";
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.json.empty()) {
@@ -143,7 +190,10 @@ int run_drive(const DriveOptions& o) {
   if (turns.empty()) throw UsageError("--direction must be cw, ccw or both");
 
   const Pose2 start = sc.robot.start;
-  sim::SimRobot robot(sc);
+  const bool hardware = o.backend.backend == "arcos";
+  const auto robot_ptr = make_robot(sc, o.backend, start);
+  robot::Robot& robot = *robot_ptr;
+  auto* sim_robot = dynamic_cast<sim::SimRobot*>(robot_ptr.get());
   const double clearance = robot.description().radius_m + 0.02;
   for (const int turn : turns) {
     // The square must fit in free space with the robot's radius to spare.
@@ -168,11 +218,14 @@ int run_drive(const DriveOptions& o) {
   json runs = json::array();
   std::ostringstream text;
   text << "square drive in " << sc.name << ": side " << fmt(o.square, 2) << " "
-       << unit_name(sc.units) << ", " << o.laps << " lap(s), seed " << sc.sim.seed << "\n";
+       << unit_name(sc.units) << ", " << o.laps << " lap(s), "
+       << (hardware ? "ARCOS robot " + o.backend.connect : "seed " + std::to_string(sc.sim.seed))
+       << "\n";
   bool ok = true;
   for (const int turn : turns) {
-    robot.place(start);
-    const double t0 = robot.time_s();
+    if (sim_robot) sim_robot->place(start);
+    const Pose2 odom0 = robot.odometry().pose;
+    const double t0 = robot.now();
     std::string problem;
     for (int lap = 0; lap < o.laps && problem.empty(); ++lap) {
       for (int k = 0; k < 4 && problem.empty(); ++k) {
@@ -184,26 +237,38 @@ int run_drive(const DriveOptions& o) {
       }
     }
     const Pose2 odom = robot.odometry().pose;
-    const Pose2 truth = robot.true_pose();
-    const Vec2 err = truth.position() - odom.position();
-    const double herr = wrap_angle(truth.heading_rad - odom.heading_rad);
     const char* name = turn > 0 ? "ccw" : "cw";
     text << "  " << name << ": odometry ends at " << fmt(odom.x_m / u, 2) << ", "
-         << fmt(odom.y_m / u, 2) << "; true end " << fmt(truth.x_m / u, 2) << ", "
-         << fmt(truth.y_m / u, 2) << "; error " << fmt(norm(err) / u, 2) << " "
-         << unit_name(sc.units) << ", heading " << fmt(herr / kDeg, 2) << " deg";
+         << fmt(odom.y_m / u, 2);
+    json run = {{"direction", name},
+                {"odometry_start", {odom0.x_m, odom0.y_m, odom0.heading_rad}},
+                {"odometry_end", {odom.x_m, odom.y_m, odom.heading_rad}},
+                {"completed", problem.empty()},
+                {"problem", problem},
+                {"sim_time_s", robot.now() - t0}};
+    if (sim_robot) {
+      const Pose2 truth = sim_robot->true_pose();
+      const Vec2 err = truth.position() - odom.position();
+      const double herr = wrap_angle(truth.heading_rad - odom.heading_rad);
+      text << "; true end " << fmt(truth.x_m / u, 2) << ", " << fmt(truth.y_m / u, 2)
+           << "; error " << fmt(norm(err) / u, 2) << " " << unit_name(sc.units) << ", heading "
+           << fmt(herr / kDeg, 2) << " deg";
+      run["true_end"] = {truth.x_m, truth.y_m, truth.heading_rad};
+      run["error"] = {err.x, err.y};
+      run["error_m"] = norm(err);
+      run["heading_error_rad"] = herr;
+    } else {
+      text << " (no ground truth on hardware: measure the robot's end position)";
+      run["true_end"] = nullptr;
+    }
     if (!problem.empty()) text << " (" << problem << ")";
     text << "\n";
     ok = ok && problem.empty();
-    runs.push_back({{"direction", name},
-                    {"odometry_end", {odom.x_m, odom.y_m, odom.heading_rad}},
-                    {"true_end", {truth.x_m, truth.y_m, truth.heading_rad}},
-                    {"error", {err.x, err.y}},
-                    {"error_m", norm(err)},
-                    {"heading_error_rad", herr},
-                    {"completed", problem.empty()},
-                    {"problem", problem},
-                    {"sim_time_s", robot.time_s() - t0}});
+    if (hardware) {
+      run.erase("sim_time_s");
+      run["time_s"] = robot.now() - t0;
+    }
+    runs.push_back(run);
   }
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.json.empty()) {
@@ -215,6 +280,58 @@ int run_drive(const DriveOptions& o) {
     write_text(o.json, out.dump(1) + "\n");
   }
   return ok ? 0 : 1;
+}
+
+int run_serve_arcos(const ServeArcosOptions& o) {
+  Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
+  const auto subtype = robot::arcos::parse_subtype(o.subtype);
+  if (!subtype) throw UsageError("--subtype must be amigo or amigo-sh");
+  if (o.pty && !o.tcp.empty()) throw UsageError("--tcp and --pty exclude each other");
+  if (!(o.watchdog_s > 0)) throw UsageError("--watchdog must be positive");
+  sim::SimRobot robot(sc, robot::amigobot(*subtype));
+  sim::ArcosServerDef def;
+  def.subtype = *subtype;
+  def.watchdog_s = o.watchdog_s;
+  sim::ArcosServer server(robot, def);
+  auto log = [](const std::string& line) { std::cerr << "serve-arcos: " << line << std::endl; };
+  std::atomic<bool>& stop = interrupted();
+  if (o.pty) {
+    robot::PseudoTerminal pt = robot::open_pseudo_terminal();
+    std::cout << pt.slave_path << std::endl;
+    log("simulating " + sc.name + " as an " + o.subtype + " on " + pt.slave_path);
+    while (!stop.load()) {
+      const std::string why = server.serve(*pt.master, &stop, log);
+      // With no client on the other end the pseudo-terminal reports errors:
+      // wait for the next one.
+      if (!stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    return 0;
+  }
+  std::string host = "127.0.0.1";
+  int port = 8101;
+  if (!o.tcp.empty()) {
+    const auto colon = o.tcp.rfind(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("no colon");
+      host = o.tcp.substr(0, colon);
+      std::size_t used = 0;
+      port = std::stoi(o.tcp.substr(colon + 1), &used);
+      if (used != o.tcp.size() - colon - 1 || port < 0 || port > 65535 || host.empty())
+        throw std::invalid_argument("bad port");
+    } catch (const std::exception&) {
+      throw UsageError("--tcp '" + o.tcp + "': expected HOST:PORT");
+    }
+  }
+  robot::TcpListener listener(host, port);
+  std::cout << "listening on " << listener.host() << ":" << listener.port() << std::endl;
+  log("simulating " + sc.name + " as an " + o.subtype);
+  while (!stop.load()) {
+    auto link = listener.accept(0.2);
+    if (!link) continue;
+    log("connection from " + link->describe());
+    server.serve(*link, &stop, log);
+  }
+  return 0;
 }
 
 }  // namespace sectornav::tools

@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of the sectornav program.
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -29,7 +30,15 @@ struct SweepOptions {
 };
 int run_sweep(const SweepOptions& o);
 
+/// Which robot a command drives (`--backend`, `--connect`, `--subtype`).
+struct BackendOptions {
+  std::string backend = "sim";  // sim or arcos
+  std::string connect;          // tcp:HOST:PORT or serial:DEVICE[:BAUD]
+  std::string subtype;          // amigo or amigo-sh; empty: what the robot reports
+};
+
 struct ScanOptions {
+  BackendOptions backend;
   std::string scenario;
   std::vector<double> pose;  // x, y (scenario unit), heading (deg)
   int steps = 60;            // 0: continuous
@@ -40,6 +49,7 @@ struct ScanOptions {
 int run_scan(const ScanOptions& o);
 
 struct DriveOptions {
+  BackendOptions backend;
   std::string scenario;
   double square = 0.0;  // side, scenario unit
   int laps = 1;
@@ -49,6 +59,20 @@ struct DriveOptions {
   std::string json;
 };
 int run_drive(const DriveOptions& o);
+
+struct ServeArcosOptions {
+  std::string scenario;
+  std::string tcp;  // HOST:PORT; default 127.0.0.1:8101
+  bool pty = false;
+  double watchdog_s = 2.0;
+  std::string subtype = "amigo";
+  bool no_noise = false;
+  std::optional<std::uint64_t> seed;
+};
+int run_serve_arcos(const ServeArcosOptions& o);
+
+/// Set by SIGINT and SIGTERM; long-running commands stop cleanly when it is.
+std::atomic<bool>& interrupted();
 
 /// Writes text to a file, or to standard output for "-". Throws UsageError.
 void write_text(const std::string& path, const std::string& text);

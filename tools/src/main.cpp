@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -10,9 +11,18 @@
 
 #include "commands.hpp"
 #include "sectornav/core/scenario.hpp"
+#include "sectornav/robot/robot.hpp"
+#include "sectornav/robot/transport.hpp"
+
+extern "C" void on_signal(int) {
+  sectornav::tools::interrupted().store(true);
+}
 
 int main(int argc, char** argv) {
   using namespace sectornav::tools;
+  // SIGINT and SIGTERM stop commands cleanly (a robot is stopped and closed).
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   CLI::App app{"sectornav: a testbed for sonar-based indoor navigation with scannable sectors"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every subcommand");
@@ -46,10 +56,11 @@ int main(int argc, char** argv) {
   CLI::App* scan = app.add_subcommand(
       "scan", "Place the simulated robot at a true pose and do one 360-degree sonar scan");
   scan->add_option("scenario", scan_opt.scenario, "Scenario file (YAML)")->required();
-  scan->add_option("--pose", scan_opt.pose, "X,Y,HEADING (scenario unit, degrees)")
+  scan->add_option("--pose", scan_opt.pose,
+                   "X,Y,HEADING (scenario unit, degrees): the true pose (sim, required) or the "
+                   "initial odometry pose (arcos; default robot.start)")
       ->delimiter(',')
-      ->expected(3)
-      ->required();
+      ->expected(3);
   scan->add_option("--steps", scan_opt.steps, "Stops per turn (0: continuous rotation)")
       ->capture_default_str();
   scan->add_flag("--no-noise", scan_opt.no_noise,
@@ -68,6 +79,28 @@ int main(int argc, char** argv) {
   drive->add_option("--seed", drive_opt.seed, "Override sim.seed");
   drive->add_option("--json", drive_opt.json, "Write the result as JSON ('-': standard output)");
 
+  ServeArcosOptions serve_opt;
+  CLI::App* serve = app.add_subcommand(
+      "serve-arcos", "Run the simulation in real time as an ARCOS robot (TCP or pseudo-terminal)");
+  serve->add_option("scenario", serve_opt.scenario, "Scenario file (YAML)")->required();
+  serve->add_option("--tcp", serve_opt.tcp, "Listen on HOST:PORT (default 127.0.0.1:8101)");
+  serve->add_flag("--pty", serve_opt.pty, "Serve on a new pseudo-terminal and print its path");
+  serve->add_option("--watchdog", serve_opt.watchdog_s,
+                    "Stop the robot after this many seconds without a command")
+      ->capture_default_str();
+  serve->add_option("--subtype", serve_opt.subtype, "amigo or amigo-sh")->capture_default_str();
+  serve->add_flag("--no-noise", serve_opt.no_noise, "No sonar noise or dropouts, no random slip");
+  serve->add_option("--seed", serve_opt.seed, "Override sim.seed");
+
+  for (auto [sub, b] : {std::pair{scan, &scan_opt.backend}, std::pair{drive, &drive_opt.backend}}) {
+    sub->add_option("--backend", b->backend, "sim (in-process simulator) or arcos")
+        ->capture_default_str();
+    sub->add_option("--connect", b->connect,
+                    "ARCOS robot: tcp:HOST:PORT or serial:DEVICE[:BAUD]");
+    sub->add_option("--subtype", b->subtype,
+                    "ARCOS robot subtype, amigo or amigo-sh (default: as the robot reports)");
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -83,12 +116,19 @@ int main(int argc, char** argv) {
     if (*sweep) return run_sweep(sweep_opt);
     if (*scan) return run_scan(scan_opt);
     if (*drive) return run_drive(drive_opt);
+    if (*serve) return run_serve_arcos(serve_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;
   } catch (const UsageError& e) {
     std::cerr << "sectornav: " << e.what() << "\n";
     return 2;
+  } catch (const sectornav::robot::RobotError& e) {
+    std::cerr << "sectornav: robot: " << e.what() << "\n";
+    return 1;
+  } catch (const sectornav::robot::TransportError& e) {
+    std::cerr << "sectornav: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "sectornav: " << e.what() << "\n";
     return 1;

@@ -43,6 +43,16 @@ class SimRobot final : public robot::Robot {
   Pose2 true_pose() const { return world_.pose(); }
   /// Moves the robot to `pose` at rest and sets odometry to it.
   void place(const Pose2& pose);
+  /// Changes the firmware's acceleration limits (ARCOS SETA, SETRA).
+  void set_accelerations(double accel_mps2, double rot_accel_radps2) {
+    desc_.max_accel_mps2 = accel_mps2;
+    desc_.max_rot_accel_radps2 = rot_accel_radps2;
+  }
+  /// Stops at once, without the deceleration ramp (ARCOS ESTOP).
+  void emergency_stop() {
+    goal_ = {0.0, 0.0};
+    ramped_ = {0.0, 0.0};
+  }
   /// Switches the sonar on or off (ARCOS SONAR); on at start.
   void set_sonar_enabled(bool on) { sonar_on_ = on; }
   World& world() { return world_; }

@@ -1,0 +1,210 @@
+#pragma once
+/// \file
+/// The ARCOS protocol of the AmigoBot (and the Pioneer family): framing,
+/// checksums, commands, and the server information packets (SIP), both
+/// directions, as plain byte manipulation with no I/O. The facts come from
+/// the project's ARCOS fact sheet (docs/arcos.md).
+///
+/// A packet is `FA FB N body... cksum_hi cksum_lo`: N counts the body (the
+/// packet id and its arguments) plus the 2 checksum bytes. Integers inside are
+/// little-endian; the checksum alone is sent high byte first.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "sectornav/robot/description.hpp"
+
+namespace sectornav::robot::arcos {
+
+using Bytes = std::vector<std::uint8_t>;
+
+/// Command numbers (the fact sheet's table).
+enum class Command : std::uint8_t {
+  Pulse = 0,
+  Open = 1,
+  Close = 2,
+  Enable = 4,
+  SetA = 5,
+  SetV = 6,
+  SetO = 7,
+  Move = 8,
+  Rotate = 9,
+  SetRV = 10,
+  Vel = 11,
+  Head = 12,
+  DHead = 13,
+  Config = 18,
+  RVel = 21,
+  SetRA = 23,
+  Sonar = 28,
+  Stop = 29,
+  Vel2 = 32,
+  BumpStall = 44,
+  HostBaud = 50,
+  EStop = 55,
+  SimSetPose = 224,
+  SimReset = 225,
+};
+/// The name of a command ("VEL"), or "#n" for a number not in the table.
+std::string command_name(std::uint8_t id);
+
+constexpr std::uint8_t kHeader0 = 0xFA, kHeader1 = 0xFB;
+constexpr std::uint8_t kArgPositive = 0x3B, kArgNegative = 0x1B, kArgString = 0x2B;
+constexpr std::uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPacket = 0x20;
+constexpr std::size_t kMaxPacket = 200;  ///< Whole packets stay below this many bytes.
+/// A range this large (mm) means that the transducer heard nothing.
+constexpr std::uint16_t kNoEchoMm = 5000;
+
+/// The checksum of a packet body (id through last argument byte).
+std::uint16_t checksum(std::span<const std::uint8_t> body);
+/// The whole packet for a body: header, length, body, checksum.
+Bytes frame(std::span<const std::uint8_t> body);
+
+/// SYNC0, SYNC1 or SYNC2 (k = 0, 1, 2), which carry no argument.
+Bytes sync(int k);
+/// A command without argument.
+Bytes command(Command c);
+/// A command with an integer argument, |value| <= 65535.
+Bytes command(Command c, int value);
+/// A command with a string argument (at most 199 characters).
+Bytes command(Command c, std::string_view text);
+/// VEL2 from wheel speeds in mm/s with the subtype's divisor (each side a
+/// signed byte, clipped).
+Bytes vel2(double left_mms, double right_mms, double divisor);
+
+/// One packet as read from the wire: its body without header, length or
+/// checksum. body[0] is the packet id.
+struct Packet {
+  Bytes body;
+  std::uint8_t id() const { return body.empty() ? 0 : body[0]; }
+};
+
+/// Counters of a PacketReader.
+struct ReaderStats {
+  long packets = 0;         ///< Good packets returned.
+  long bad_checksum = 0;    ///< Complete packets whose checksum did not match.
+  long bad_length = 0;      ///< Headers followed by an impossible length byte.
+  long skipped_bytes = 0;   ///< Bytes dropped while looking for a header.
+};
+
+/// Reassembles packets from an arbitrary byte stream. A bad checksum or
+/// length drops only the header byte and resynchronises on the next `FA FB`,
+/// so one corrupted byte costs at most the packets it touches. Never blocks;
+/// memory is bounded.
+class PacketReader {
+ public:
+  void feed(std::span<const std::uint8_t> bytes);
+  /// The next complete, valid packet, if any.
+  std::optional<Packet> next();
+  const ReaderStats& stats() const { return stats_; }
+  std::size_t buffered() const { return buffer_.size() - start_; }
+
+ private:
+  Bytes buffer_;
+  std::size_t start_ = 0;
+  ReaderStats stats_;
+};
+
+/// A command's argument.
+struct Argument {
+  enum class Kind { None, Int, String };
+  Kind kind = Kind::None;
+  int value = 0;
+  std::string text;
+};
+
+/// A command as the robot side decodes it.
+struct DecodedCommand {
+  std::uint8_t id = 0;
+  Argument arg;
+};
+/// Decodes a command packet; an error names the byte at fault.
+std::optional<DecodedCommand> decode_command(const Packet& p, std::string* error = nullptr);
+
+/// Conversion factors of a robot subtype (fact sheet, "The AmigoBot").
+struct SubtypeParams {
+  const char* name;
+  double dist_conv;   ///< mm per position count.
+  double vel_conv;    ///< mm/s per velocity count.
+  double angle_conv;  ///< rad per heading count (4096 counts = 2 pi).
+  double range_conv;  ///< mm per sonar count.
+  double vel2_div;    ///< mm/s per VEL2 unit.
+};
+const SubtypeParams& params(AmigoSubtype subtype);
+/// "amigo" or "amigo-sh" (case-insensitive); std::nullopt otherwise.
+std::optional<AmigoSubtype> parse_subtype(std::string_view text);
+
+/// A standard SIP's fields, in raw counts.
+struct Sip {
+  bool moving = false;
+  std::uint16_t x = 0, y = 0;  ///< Low 15 bits count; they wrap.
+  std::int16_t heading = 0;    ///< Counts of angle_conv.
+  std::int16_t left_vel = 0, right_vel = 0;
+  std::uint8_t battery = 0;       ///< 0.1 V.
+  std::uint16_t stall_bumpers = 0;  ///< Bit 0 left stall, bit 8 right stall.
+  std::int16_t control = 0;
+  std::uint16_t flags = 0;  ///< Bit 0 motors on, bits 1-4 sonar arrays on, bit 5 e-stop.
+  std::uint8_t compass = 0;
+  std::vector<std::pair<std::uint8_t, std::uint16_t>> sonars;  ///< (index, range counts).
+  bool left_stall() const { return stall_bumpers & 0x0001; }
+  bool right_stall() const { return stall_bumpers & 0x0100; }
+};
+/// Decodes a standard SIP (id 0x32 or 0x33). Fields after the sonar readings
+/// are optional. An error names the byte at fault.
+std::optional<Sip> decode_sip(const Packet& p, std::string* error = nullptr);
+/// Encodes a standard SIP with the five trailing I/O bytes.
+Bytes encode_sip(const Sip& sip);
+
+/// The configuration packet (id 0x20) as far as the watchdog field, in the
+/// ARCOS field order; clients ignore what follows.
+struct ConfigPacket {
+  std::string robot_type = "Pioneer", subtype = "amigo", serial = "SN0";
+  std::uint8_t four_mot = 0;
+  std::uint16_t rot_vel_top = 300;       ///< deg/s.
+  std::uint16_t trans_vel_top = 1000;    ///< mm/s.
+  std::uint16_t rot_acc_top = 300;       ///< deg/s^2.
+  std::uint16_t trans_acc_top = 1000;    ///< mm/s^2.
+  std::uint16_t pwm_max = 1000;
+  std::string name = "sectornav";
+  std::uint8_t sip_cycle = 100;  ///< ms.
+  std::uint8_t host_baud = 0;    ///< HOSTBAUD code currently in use.
+  std::uint8_t aux_baud = 0;
+  std::uint16_t gripper = 0;
+  std::uint16_t front_sonar = 1;
+  std::uint8_t rear_sonar = 1;
+  std::uint16_t low_battery = 110;  ///< 0.1 V.
+  std::uint16_t rev_count = 0;
+  std::uint16_t watchdog_ms = 2000;
+};
+Bytes encode_config(const ConfigPacket& c);
+std::optional<ConfigPacket> decode_config(const Packet& p, std::string* error = nullptr);
+
+/// The three NUL-terminated strings of the SYNC2 reply.
+struct Identity {
+  std::string name, robot_class, subclass;
+};
+Bytes encode_sync2_reply(const Identity& id);
+std::optional<Identity> decode_sync2_reply(const Packet& p);
+
+/// HOSTBAUD's code for a baud rate (9600 -> 0, ... 115200 -> 4), or -1.
+int host_baud_code(int baud);
+
+/// Turns the wrapping 15-bit position counts of successive SIPs into an
+/// unwrapped count (a jump over 0x1000 counts is a wrap).
+class Unwrapper {
+ public:
+  long update(std::uint16_t raw);
+  void reset() { started_ = false; }
+
+ private:
+  bool started_ = false;
+  int last_ = 0;
+  long total_ = 0;
+};
+
+}  // namespace sectornav::robot::arcos
