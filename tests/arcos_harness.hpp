@@ -22,7 +22,7 @@ namespace sectornav::testing {
 inline Scenario open_room(const std::string& extra = "") {
   return parse_scenario(R"(units: m
 map: {boundary: [[0,0],[8,0],[8,8],[0,8]]}
-robot: {start: [4, 4, 0], goal: [6, 6]}
+robot: {start: [2.5, 2, 0], goal: [6, 6]}
 sonar: {min_range: 0.1, max_range: 3, max_incidence: 15, dropout: 0,
         range_noise: 0, range_noise_fraction: 0}
 slip: {slip_noise: 0}
@@ -126,15 +126,13 @@ class ServedArcosRobot final : public robot::Robot {
 class FaultyProxy {
  public:
   struct Faults {
-    double corrupt = 0.0;  // probability that a byte is flipped
-    double drop = 0.0;     // probability that a byte is dropped
-    double delay_s = 0.0;  // latency added to every chunk
+    double corrupt = 0.0;        // probability that a byte is flipped
+    double drop = 0.0;           // probability that a byte is dropped
+    double delay_s = 0.0;        // latency added to every chunk
     double cut_after_s = 1e300;  // close both ends after this long
   };
   FaultyProxy(const std::string& upstream_endpoint, Faults f)
-      : upstream_(robot::parse_endpoint(upstream_endpoint)),
-        listener_("127.0.0.1", 0),
-        faults_(f) {
+      : upstream_(robot::parse_endpoint(upstream_endpoint)), listener_("127.0.0.1", 0), faults_(f) {
     thread_ = std::thread([this] {
       while (!stop_) {
         auto client = listener_.accept(0.05);
@@ -172,18 +170,19 @@ class FaultyProxy {
         const double age =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (age > f.cut_after_s) return;  // both ends close here
-        for (auto [from, to] : {std::pair<robot::Transport*, robot::Transport*>{&client, server.get()},
-                                {server.get(), &client}}) {
+        for (auto [from, to] :
+             {std::pair<robot::Transport*, robot::Transport*>{&client, server.get()},
+              {server.get(), &client}}) {
           const std::size_t n = from->read(buf, 0.005);
           if (n == 0) continue;
           std::vector<std::uint8_t> out;
           for (std::size_t i = 0; i < n; ++i) {
             if (u_(rng_) < f.drop) continue;
-            out.push_back(u_(rng_) < f.corrupt ? static_cast<std::uint8_t>(buf[i] ^ (1u << (rng_() % 8)))
-                                               : buf[i]);
+            out.push_back(u_(rng_) < f.corrupt
+                              ? static_cast<std::uint8_t>(buf[i] ^ (1u << (rng_() % 8)))
+                              : buf[i]);
           }
-          if (f.delay_s > 0)
-            std::this_thread::sleep_for(std::chrono::duration<double>(f.delay_s));
+          if (f.delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(f.delay_s));
           to->write(out, 1.0);
         }
       }

@@ -20,7 +20,8 @@ Bytes hex(std::initializer_list<int> b) {
 TEST(ArcosCodec, FactSheetExamples) {
   EXPECT_EQ(sync(0), hex({0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00}));
   EXPECT_EQ(sync(1), hex({0xFA, 0xFB, 0x03, 0x01, 0x00, 0x01}));
-  EXPECT_EQ(command(Command::Vel, 250), hex({0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0xFA, 0x00, 0x05, 0x3B}));
+  EXPECT_EQ(command(Command::Vel, 250),
+            hex({0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0xFA, 0x00, 0x05, 0x3B}));
   EXPECT_EQ(command(Command::Vel, -250),
             hex({0xFA, 0xFB, 0x06, 0x0B, 0x1B, 0xFA, 0x00, 0x05, 0x1B}));
   EXPECT_EQ(command(Command::Enable, 1),
@@ -79,9 +80,9 @@ TEST(ArcosCodec, DecodesAHandBuiltSip) {
   // id 0x33, x = 0x7FFF, y = 1, heading = -5, left -100, right 200, battery
   // 121, right stall, control -2, flags 3, compass 45, two sonars, five I/O
   // bytes and two optional trailing bytes.
-  const Bytes body = hex({0x33, 0xFF, 0x7F, 0x01, 0x00, 0xFB, 0xFF, 0x9C, 0xFF, 0xC8, 0x00, 121,
-                          0x00, 0x01, 0xFE, 0xFF, 0x03, 0x00, 45, 2, 3, 0xE8, 0x03, 7, 0x88,
-                          0x13, 0, 0, 0, 0, 0, 0xAA, 0xBB});
+  const Bytes body = hex({0x33, 0xFF, 0x7F, 0x01, 0x00, 0xFB, 0xFF, 0x9C, 0xFF, 0xC8, 0x00,
+                          121,  0x00, 0x01, 0xFE, 0xFF, 0x03, 0x00, 45,   2,    3,    0xE8,
+                          0x03, 7,    0x88, 0x13, 0,    0,    0,    0,    0,    0xAA, 0xBB});
   PacketReader r;
   r.feed(frame(body));
   const auto p = r.next();
@@ -124,8 +125,8 @@ TEST(ArcosCodec, DecodesAHandBuiltSip) {
 TEST(ArcosCodec, PositionUnwrapsAcross15Bits) {
   Unwrapper u;
   EXPECT_EQ(u.update(0x7FF0), 0x7FF0);
-  EXPECT_EQ(u.update(0x0010), 0x7FF0 + 0x20);  // forward over the wrap
-  EXPECT_EQ(u.update(0x7FF8), 0x7FF0 + 0x08);  // and back
+  EXPECT_EQ(u.update(0x0010), 0x7FF0 + 0x20);             // forward over the wrap
+  EXPECT_EQ(u.update(0x7FF8), 0x7FF0 + 0x08);             // and back
   EXPECT_EQ(u.update(0x7FF8 + 0x0800), 0x7FF0 + 0x0808);  // a big but real step
 }
 
@@ -155,7 +156,7 @@ TEST(PacketReader, ResynchronisesAfterGarbageAndCorruption) {
   Bytes stream = hex({0x00, 0xFA, 0x12, 0xFB, 0xFA});  // noise, including a lone FA
   const Bytes good = command(Command::Vel, 250);
   Bytes bad = good;
-  bad[5] ^= 0x40;  // payload byte: the checksum no longer matches
+  bad[5] ^= 0x40;                           // payload byte: the checksum no longer matches
   Bytes bad_len = hex({0xFA, 0xFB, 0x01});  // impossible length
   for (Bytes* b : {&bad, &bad_len, const_cast<Bytes*>(&good)})
     stream.insert(stream.end(), b->begin(), b->end());

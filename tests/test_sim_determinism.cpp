@@ -75,7 +75,7 @@ TEST(SimDeterminism, SameSeedSameRunBitForBit) {
 }
 
 TEST(SimDeterminism, GoldenHash) {
-  EXPECT_EQ(run(1), 0x5bbf3f21a0581d89ULL) << std::hex << "hash 0x" << run(1);
+  EXPECT_EQ(run(1), 0x3d3fd006b1206024ULL) << std::hex << "hash 0x" << run(1);
 }
 
 }  // namespace

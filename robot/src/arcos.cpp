@@ -218,7 +218,8 @@ std::optional<DecodedCommand> decode_command(const Packet& p, std::string* error
   const std::uint8_t type = p.body[1];
   if (type == kArgPositive || type == kArgNegative) {
     if (p.body.size() != 4) {
-      fail(error, "command " + command_name(c.id) + ": integer argument needs 2 bytes at byte 2, got " +
+      fail(error, "command " + command_name(c.id) +
+                      ": integer argument needs 2 bytes at byte 2, got " +
                       std::to_string(p.body.size() - 2));
       return std::nullopt;
     }
@@ -236,13 +237,12 @@ std::optional<DecodedCommand> decode_command(const Packet& p, std::string* error
     c.arg.text.assign(p.body.begin() + 3, p.body.end());
     return c;
   }
-  fail(error, "command " + command_name(c.id) + ": unknown argument type 0x" +
-                  [&] {
-                    char buf[8];
-                    std::snprintf(buf, sizeof buf, "%02X", type);
-                    return std::string(buf);
-                  }() +
-                  " at byte 1");
+  fail(
+      error, "command " + command_name(c.id) + ": unknown argument type 0x" + [&] {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "%02X", type);
+        return std::string(buf);
+      }() + " at byte 1");
   return std::nullopt;
 }
 
@@ -354,8 +354,9 @@ std::optional<ConfigPacket> decode_config(const Packet& p, std::string* error) {
   ConfigPacket k;
   auto str = [&](std::string& out, const char* what) {
     auto s = c.cstring();
-    if (!s) return fail(error, std::string("config packet: ") + what + " at byte " +
-                                   std::to_string(c.at()) + " has no terminating NUL");
+    if (!s)
+      return fail(error, std::string("config packet: ") + what + " at byte " +
+                             std::to_string(c.at()) + " has no terminating NUL");
     out = *s;
     return true;
   };

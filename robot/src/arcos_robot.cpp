@@ -13,8 +13,7 @@ using namespace arcos;
 namespace {
 
 double steady_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void sleep_s(double s) {
@@ -145,8 +144,9 @@ void ArcosRobot::connect() {
     // The first SIP sets the odometry base.
     const double deadline = now() + def_.link_timeout_s;
     while (!have_base_ && now() < deadline) service(std::min(deadline, now() + 0.1));
-    if (!have_base_) throw RobotError(where + ": no SIP within " +
-                                      std::to_string(def_.link_timeout_s) + " s after OPEN");
+    if (!have_base_)
+      throw RobotError(where + ": no SIP within " + std::to_string(def_.link_timeout_s) +
+                       " s after OPEN");
   } catch (const TransportError& e) {
     throw RobotError(e.what());
   }

@@ -70,12 +70,20 @@ MotionResult turn_by(Robot& robot, double angle_rad, const MotionDef& def) {
     if (o.stalled()) return finish(robot, MotionResult::Status::Stalled, def.control_period_s);
     if (robot.now() > deadline)
       return finish(robot, MotionResult::Status::TimedOut, def.control_period_s);
+    // Odometry may be old by up to a SIP period on hardware: judge where the
+    // robot will be when the next command takes effect, at its measured
+    // speed. The prediction only ever brakes early; it never reverses.
+    const double w_meas = (o.right_mps - o.left_mps) / d.wheel_base_m;
+    const double lag = std::max(0.0, robot.now() - o.t_s) + def.control_period_s;
     const double e = angle_rad - turned;
+    const double e_pred = e - w_meas * lag;
     if (std::abs(e) < def.angle_tolerance_rad) {
       robot.command_velocity(0.0, 0.0);
       if (at_rest(o)) break;
+    } else if (e_pred * e <= 0.0 || std::abs(e_pred) < def.angle_tolerance_rad) {
+      robot.command_velocity(0.0, 0.0);  // momentum carries it there
     } else {
-      robot.command_velocity(0.0, approach_speed(e, w_max, alpha, 0.03));
+      robot.command_velocity(0.0, approach_speed(e_pred, w_max, alpha, 0.03));
     }
     robot.wait_until(robot.now() + def.control_period_s);
   }
@@ -99,12 +107,18 @@ MotionResult drive_straight(Robot& robot, double distance_m, const MotionDef& de
     if (robot.now() > deadline)
       return finish(robot, MotionResult::Status::TimedOut, def.control_period_s);
     const Vec2 rel = o.pose.position() - start.position();
+    // As in turn_by: brake early for the age of the odometry, never reverse for it.
+    const double v_meas = 0.5 * (o.left_mps + o.right_mps);
+    const double lag = std::max(0.0, robot.now() - o.t_s) + def.control_period_s;
     const double e = distance_m - dot(rel, dir);
+    const double e_pred = e - v_meas * lag;
     if (std::abs(e) < def.distance_tolerance_m) {
       robot.command_velocity(0.0, 0.0);
       if (at_rest(o)) break;
+    } else if (e_pred * e <= 0.0 || std::abs(e_pred) < def.distance_tolerance_m) {
+      robot.command_velocity(0.0, 0.0);
     } else {
-      const double v = approach_speed(e, v_max, a, 0.01);
+      const double v = approach_speed(e_pred, v_max, a, 0.01);
       const double lateral = cross(dir, rel);  // > 0: left of the line
       const double heading_error = wrap_angle(start.heading_rad - o.pose.heading_rad);
       const double w = std::clamp(

@@ -69,6 +69,9 @@ void set_nonblocking(int fd) {
 FdTransport::FdTransport(int fd, std::string description, bool serial)
     : fd_(fd), description_(std::move(description)), serial_(serial) {
   set_nonblocking(fd_);
+  int type = 0;
+  socklen_t len = sizeof type;
+  socket_ = getsockopt(fd_, SOL_SOCKET, SO_TYPE, &type, &len) == 0;
 }
 
 FdTransport::~FdTransport() {
@@ -92,11 +95,12 @@ std::size_t FdTransport::read(std::span<std::uint8_t> into, double timeout_s) {
 }
 
 void FdTransport::write(std::span<const std::uint8_t> bytes, double timeout_s) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+    // MSG_NOSIGNAL: a peer that has gone is an error to report, not a SIGPIPE.
+    const ssize_t n = socket_ ? ::send(fd_, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL)
+                              : ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n > 0) {
       done += static_cast<std::size_t>(n);
       continue;
@@ -269,8 +273,8 @@ std::unique_ptr<FdTransport> TcpListener::accept(double timeout_s) {
     inet_ntop(AF_INET, &a->sin_addr, name, sizeof name);
     peer_port = ntohs(a->sin_port);
   }
-  return std::make_unique<FdTransport>(fd, "tcp client " + std::string(name) + ":" +
-                                               std::to_string(peer_port));
+  return std::make_unique<FdTransport>(
+      fd, "tcp client " + std::string(name) + ":" + std::to_string(peer_port));
 }
 
 PseudoTerminal open_pseudo_terminal() {

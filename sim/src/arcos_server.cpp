@@ -15,8 +15,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 double steady_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::uint16_t wrap15(double counts) {
@@ -74,9 +73,10 @@ void ArcosServer::control() {
 void ArcosServer::handle(robot::Transport& link, const Packet& p, double wall_s,
                          const std::function<void(const std::string&)>& log) {
   const std::uint8_t id = p.id();
-  // The handshake, from any state: SYNC0 starts it over.
-  if (id == 0 && state_ != State::Sync1 && p.body.size() == 1) {
-    if (state_ == State::Open) robot_.stop();
+  // The handshake. SYNC0 and PULSE are both command 0: while the robot is
+  // open it is a PULSE, and a client that finds the robot left open must
+  // CLOSE it first, as with a real ARCOS robot.
+  if (id == 0 && state_ != State::Sync1 && state_ != State::Open && p.body.size() == 1) {
     state_ = State::Sync1;
     link.write(sync(0), 1.0);
     return;
@@ -123,10 +123,12 @@ void ArcosServer::handle(robot::Transport& link, const Packet& p, double wall_s,
     case Command::Open:
       break;
     case Command::Close:
+      // Back to waiting for a handshake on the same link.
       robot_.stop();
       motors_ = false;
       state_ = State::Sync0;
       closed_ = true;
+      if (log) log("client closed the robot");
       return;
     case Command::Enable:
       motors_ = v != 0;
@@ -235,8 +237,8 @@ void ArcosServer::send_sip(robot::Transport& link) {
   s.right_vel = clamp16(o.right_mps * 1000.0 / k.vel_conv);
   s.moving = std::abs(o.left_mps) + std::abs(o.right_mps) > 0.001;
   s.battery = 130;
-  s.stall_bumpers = static_cast<std::uint16_t>((o.left_stall ? 0x0001 : 0) |
-                                               (o.right_stall ? 0x0100 : 0));
+  s.stall_bumpers =
+      static_cast<std::uint16_t>((o.left_stall ? 0x0001 : 0) | (o.right_stall ? 0x0100 : 0));
   s.flags = static_cast<std::uint16_t>((motors_ ? 0x1 : 0) | 0x2);
   for (const robot::SonarReading& r : robot_.take_sonar()) {
     const double mm = r.range_m ? std::min(*r.range_m * 1000.0, kNoEchoMm - 1.0) : kNoEchoMm;
@@ -301,19 +303,18 @@ std::string ArcosServer::serve(robot::Transport& link, const std::atomic<bool>* 
       const double dt = robot_.world().time_step_s();
       const std::size_t n = link.read(buf, std::max(0.0, dt - (steady_s() - wall)));
       reader.feed(std::span<const std::uint8_t>(buf, n));
-      while (auto p = reader.next()) {
-        handle(link, *p, steady_s(), log);
-        if (closed_) break;
-      }
-      if (closed_) {
-        reason = "client closed the robot";
-        break;
-      }
+      while (auto p = reader.next()) handle(link, *p, steady_s(), log);
     }
   } catch (const TransportError& e) {
-    reason = e.what();
+    reason = closed_ ? "client closed the robot" : e.what();
   }
+  // Whatever ended the session, the robot comes to rest (in simulated time).
   robot_.stop();
+  for (int k = 0; k < 500; ++k) {
+    const robot::Odometry o = robot_.odometry();
+    if (std::abs(o.left_mps) + std::abs(o.right_mps) < 1e-4) break;
+    robot_.step();
+  }
   motors_ = false;
   state_ = State::Sync0;
   stats_.reader = reader.stats();

@@ -12,9 +12,9 @@
 
 #include "commands.hpp"
 #include "sectornav/core/scenario.hpp"
+#include "sectornav/robot/arcos_robot.hpp"
 #include "sectornav/robot/motion.hpp"
 #include "sectornav/robot/scan.hpp"
-#include "sectornav/robot/arcos_robot.hpp"
 #include "sectornav/sim/arcos_server.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
@@ -82,8 +82,8 @@ std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOption
     if (!b.connect.empty()) throw UsageError("--connect needs --backend arcos");
     auto r = std::make_unique<sim::SimRobot>(sc);
     if (r->world().collides(start))
-      throw UsageError("the robot's footprint at the start pose overlaps a wall or an obstacle of " +
-                       sc.source);
+      throw UsageError(
+          "the robot's footprint at the start pose overlaps a wall or an obstacle of " + sc.source);
     r->place(start);
     return r;
   }
@@ -164,8 +164,8 @@ int run_scan(const ScanOptions& o) {
     if (truth.feature_id >= 0) text << " " << truth.feature_id;
     text << "\n";
   }
-  text << echoes << " echoes; " << (hardware ? "time " : "simulated time ")
-       << fmt(robot->now(), 2) << " s\n";
+  text << echoes << " echoes; " << (hardware ? "time " : "simulated time ") << fmt(robot->now(), 2)
+       << " s\n";
   if (!scan.complete) text << "scan incomplete: " << scan.problem << "\n";
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.json.empty()) {
@@ -250,8 +250,8 @@ int run_drive(const DriveOptions& o) {
       const Pose2 truth = sim_robot->true_pose();
       const Vec2 err = truth.position() - odom.position();
       const double herr = wrap_angle(truth.heading_rad - odom.heading_rad);
-      text << "; true end " << fmt(truth.x_m / u, 2) << ", " << fmt(truth.y_m / u, 2)
-           << "; error " << fmt(norm(err) / u, 2) << " " << unit_name(sc.units) << ", heading "
+      text << "; true end " << fmt(truth.x_m / u, 2) << ", " << fmt(truth.y_m / u, 2) << "; error "
+           << fmt(norm(err) / u, 2) << " " << unit_name(sc.units) << ", heading "
            << fmt(herr / kDeg, 2) << " deg";
       run["true_end"] = {truth.x_m, truth.y_m, truth.heading_rad};
       run["error"] = {err.x, err.y};

@@ -85,8 +85,9 @@ int main(int argc, char** argv) {
   serve->add_option("scenario", serve_opt.scenario, "Scenario file (YAML)")->required();
   serve->add_option("--tcp", serve_opt.tcp, "Listen on HOST:PORT (default 127.0.0.1:8101)");
   serve->add_flag("--pty", serve_opt.pty, "Serve on a new pseudo-terminal and print its path");
-  serve->add_option("--watchdog", serve_opt.watchdog_s,
-                    "Stop the robot after this many seconds without a command")
+  serve
+      ->add_option("--watchdog", serve_opt.watchdog_s,
+                   "Stop the robot after this many seconds without a command")
       ->capture_default_str();
   serve->add_option("--subtype", serve_opt.subtype, "amigo or amigo-sh")->capture_default_str();
   serve->add_flag("--no-noise", serve_opt.no_noise, "No sonar noise or dropouts, no random slip");
@@ -95,8 +96,7 @@ int main(int argc, char** argv) {
   for (auto [sub, b] : {std::pair{scan, &scan_opt.backend}, std::pair{drive, &drive_opt.backend}}) {
     sub->add_option("--backend", b->backend, "sim (in-process simulator) or arcos")
         ->capture_default_str();
-    sub->add_option("--connect", b->connect,
-                    "ARCOS robot: tcp:HOST:PORT or serial:DEVICE[:BAUD]");
+    sub->add_option("--connect", b->connect, "ARCOS robot: tcp:HOST:PORT or serial:DEVICE[:BAUD]");
     sub->add_option("--subtype", b->subtype,
                     "ARCOS robot subtype, amigo or amigo-sh (default: as the robot reports)");
   }

@@ -86,10 +86,10 @@ struct Packet {
 
 /// Counters of a PacketReader.
 struct ReaderStats {
-  long packets = 0;         ///< Good packets returned.
-  long bad_checksum = 0;    ///< Complete packets whose checksum did not match.
-  long bad_length = 0;      ///< Headers followed by an impossible length byte.
-  long skipped_bytes = 0;   ///< Bytes dropped while looking for a header.
+  long packets = 0;        ///< Good packets returned.
+  long bad_checksum = 0;   ///< Complete packets whose checksum did not match.
+  long bad_length = 0;     ///< Headers followed by an impossible length byte.
+  long skipped_bytes = 0;  ///< Bytes dropped while looking for a header.
 };
 
 /// Reassembles packets from an arbitrary byte stream. A bad checksum or
@@ -145,7 +145,7 @@ struct Sip {
   std::uint16_t x = 0, y = 0;  ///< Low 15 bits count; they wrap.
   std::int16_t heading = 0;    ///< Counts of angle_conv.
   std::int16_t left_vel = 0, right_vel = 0;
-  std::uint8_t battery = 0;       ///< 0.1 V.
+  std::uint8_t battery = 0;         ///< 0.1 V.
   std::uint16_t stall_bumpers = 0;  ///< Bit 0 left stall, bit 8 right stall.
   std::int16_t control = 0;
   std::uint16_t flags = 0;  ///< Bit 0 motors on, bits 1-4 sonar arrays on, bit 5 e-stop.
@@ -165,10 +165,10 @@ Bytes encode_sip(const Sip& sip);
 struct ConfigPacket {
   std::string robot_type = "Pioneer", subtype = "amigo", serial = "SN0";
   std::uint8_t four_mot = 0;
-  std::uint16_t rot_vel_top = 300;       ///< deg/s.
-  std::uint16_t trans_vel_top = 1000;    ///< mm/s.
-  std::uint16_t rot_acc_top = 300;       ///< deg/s^2.
-  std::uint16_t trans_acc_top = 1000;    ///< mm/s^2.
+  std::uint16_t rot_vel_top = 300;     ///< deg/s.
+  std::uint16_t trans_vel_top = 1000;  ///< mm/s.
+  std::uint16_t rot_acc_top = 300;     ///< deg/s^2.
+  std::uint16_t trans_acc_top = 1000;  ///< mm/s^2.
   std::uint16_t pwm_max = 1000;
   std::string name = "sectornav";
   std::uint8_t sip_cycle = 100;  ///< ms.

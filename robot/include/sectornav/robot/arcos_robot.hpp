@@ -23,16 +23,16 @@ namespace sectornav::robot {
 /// Settings of the ARCOS backend.
 struct ArcosDef {
   std::optional<AmigoSubtype> subtype;  ///< Default: the subclass the robot reports in SYNC2.
-  double link_timeout_s = 2.0;   ///< No SIP for this long means a lost link.
-  double keepalive_s = 0.5;      ///< Resend the motion command (or PULSE) after this much silence.
-  double io_timeout_s = 1.0;     ///< Every write gives up after this.
-  double sync_timeout_s = 1.0;   ///< Wait for each handshake reply.
-  int sync_tries = 10;           ///< Handshake attempts before giving up.
-  int reconnect_attempts = 0;    ///< After a lost link; 0 fails at once.
+  double link_timeout_s = 2.0;          ///< No SIP for this long means a lost link.
+  double keepalive_s = 0.5;     ///< Resend the motion command (or PULSE) after this much silence.
+  double io_timeout_s = 1.0;    ///< Every write gives up after this.
+  double sync_timeout_s = 1.0;  ///< Wait for each handshake reply.
+  int sync_tries = 10;          ///< Handshake attempts before giving up.
+  int reconnect_attempts = 0;   ///< After a lost link; 0 fails at once.
   double reconnect_backoff_s = 0.5;  ///< First back-off; doubles with each attempt.
-  int baud = 9600;               ///< Serial: switch to this rate with HOSTBAUD after CONFIG.
-  double sonar_cycle_s = 0.35;   ///< Time for every transducer to fire once (scan dwell).
-  Pose2 initial_pose;            ///< Odometry pose reported for the first SIP.
+  int baud = 9600;                   ///< Serial: switch to this rate with HOSTBAUD after CONFIG.
+  double sonar_cycle_s = 0.35;       ///< Time for every transducer to fire once (scan dwell).
+  Pose2 initial_pose;                ///< Odometry pose reported for the first SIP.
   /// Checked in every call; when set (from a SIGINT/SIGTERM handler), the
   /// backend stops and closes the robot and throws RobotError.
   const std::atomic<bool>* interrupt = nullptr;

@@ -56,6 +56,7 @@ class FdTransport : public Transport {
   int fd_;
   std::string description_;
   bool serial_;
+  bool socket_ = false;
 };
 
 /// Where to connect: "tcp:HOST:PORT" or "serial:DEVICE[:BAUD]".

@@ -22,18 +22,18 @@ namespace sectornav::sim {
 /// Settings of the ARCOS server.
 struct ArcosServerDef {
   robot::AmigoSubtype subtype = robot::AmigoSubtype::Amigo;
-  double sip_period_s = 0.1;   ///< Time between SIPs.
-  double watchdog_s = 2.0;     ///< Stop the robot after this long without a command.
+  double sip_period_s = 0.1;       ///< Time between SIPs.
+  double watchdog_s = 2.0;         ///< Stop the robot after this long without a command.
   std::string name = "sectornav";  ///< Robot name in the SYNC2 reply and the config packet.
 };
 
 /// What a session did.
 struct ArcosSessionStats {
-  long commands = 0;         ///< Commands obeyed.
-  long unsupported = 0;      ///< Commands acknowledged but not simulated (SIM_SET_POSE, ...).
-  long bad_commands = 0;     ///< Command packets whose arguments did not decode.
-  long sips = 0;             ///< SIPs sent.
-  long watchdog_stops = 0;   ///< Times the watchdog stopped the robot.
+  long commands = 0;        ///< Commands obeyed.
+  long unsupported = 0;     ///< Commands acknowledged but not simulated (SIM_SET_POSE, ...).
+  long bad_commands = 0;    ///< Command packets whose arguments did not decode.
+  long sips = 0;            ///< SIPs sent.
+  long watchdog_stops = 0;  ///< Times the watchdog stopped the robot.
   robot::arcos::ReaderStats reader;
 };
 
@@ -41,9 +41,10 @@ class ArcosServer {
  public:
   ArcosServer(SimRobot& robot, ArcosServerDef def = {});
 
-  /// Serves one client in real time until it sends CLOSE, the link breaks,
-  /// or `*stop` becomes true; the robot is stopped in every case. Returns why
-  /// the session ended. `log` (optional) receives one line per event.
+  /// Serves one client in real time until the link breaks or `*stop`
+  /// becomes true; after a CLOSE it waits for a new handshake on the same
+  /// link. The robot is brought to rest in every case. Returns why the
+  /// session ended. `log` (optional) receives one line per event.
   std::string serve(robot::Transport& link, const std::atomic<bool>* stop = nullptr,
                     const std::function<void(const std::string&)>& log = {});
 

@@ -1,0 +1,298 @@
+// The ARCOS client against the simulator's ARCOS server over loopback TCP and
+// a pseudo-terminal: the Robot conformance suite, the same motion as the
+// in-process simulator, and fault injection (corruption, a cut link, a
+// silent or babbling peer, a watchdog, an interrupt). These run in real time.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "arcos_harness.hpp"
+#include "robot_conformance.hpp"
+
+namespace sectornav {
+namespace {
+
+using robot::ArcosDef;
+using robot::ArcosRobot;
+using robot::RobotError;
+using testing::FaultyProxy;
+using testing::ServedSim;
+
+double wall_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+ArcosDef quick_def() {
+  ArcosDef d;
+  d.initial_pose = testing::open_room().robot.start;
+  d.sonar_cycle_s = 0.15;
+  return d;
+}
+
+using robot::testing::RobotConformance;
+INSTANTIATE_TEST_SUITE_P(
+    Arcos, RobotConformance,
+    ::testing::Values(
+        robot::testing::BackendFactory{"tcp",
+                                       [] {
+                                         return std::unique_ptr<robot::Robot>(
+                                             new testing::ServedArcosRobot(ServedSim::Link::Tcp));
+                                       }},
+        robot::testing::BackendFactory{"pty",
+                                       [] {
+                                         return std::unique_ptr<robot::Robot>(
+                                             new testing::ServedArcosRobot(ServedSim::Link::Pty));
+                                       }}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+
+namespace {
+
+TEST(ArcosLink, HandshakeReportsAnAmigoBotAndItsConfig) {
+  ServedSim sim;
+  ArcosRobot r(robot::parse_endpoint(sim.endpoint()), quick_def());
+  EXPECT_EQ(r.identity().name, "sectornav");
+  EXPECT_EQ(r.identity().robot_class, "Pioneer");
+  EXPECT_EQ(r.identity().subclass, "amigo");
+  EXPECT_EQ(r.subtype(), robot::AmigoSubtype::Amigo);
+  EXPECT_EQ(r.config().watchdog_ms, 2000);
+  EXPECT_EQ(r.description().sonars.size(), 8u);
+  // Sonar readings arrive with valid indices and ranges in metres.
+  r.wait_until(r.now() + 1.0);
+  const auto readings = r.take_sonar();
+  EXPECT_GE(readings.size(), 5u);
+  int echoes = 0;
+  for (const auto& s : readings) {
+    EXPECT_FALSE(s.truth);  // the link carries no ground truth
+    if (s.range_m) {
+      ++echoes;
+      EXPECT_GT(*s.range_m, 0.1);
+      EXPECT_LT(*s.range_m, 3.0);
+    }
+  }
+  EXPECT_GT(echoes, 0);
+  r.close();
+}
+
+TEST(ArcosLink, SubtypeFromTheRobotOrForced) {
+  sim::ArcosServerDef def;
+  def.subtype = robot::AmigoSubtype::AmigoSh;
+  ServedSim sim(ServedSim::Link::Tcp, def);
+  {
+    ArcosRobot r(robot::parse_endpoint(sim.endpoint()), quick_def());
+    EXPECT_EQ(r.subtype(), robot::AmigoSubtype::AmigoSh);
+    EXPECT_EQ(r.description().name, "amigo-sh");
+    // amigo-sh counts 1 mm per unit: a drive of 0.4 m reads as 0.4 m.
+    const auto m = robot::drive_straight(r, 0.4);
+    ASSERT_TRUE(m.ok());
+    EXPECT_NEAR(m.end.pose.x_m - 2.5, 0.4, 0.01);
+  }
+  ArcosDef forced = quick_def();
+  forced.subtype = robot::AmigoSubtype::Amigo;  // wrong on purpose: distances scale by 0.5083
+  ArcosRobot r(robot::parse_endpoint(sim.endpoint()), forced);
+  EXPECT_EQ(r.subtype(), robot::AmigoSubtype::Amigo);
+  const auto m = robot::drive_straight(r, 0.4);
+  ASSERT_TRUE(m.ok());
+  const double true_m = sim.robot().odometry().pose.x_m;  // server-side odometry, metres
+  EXPECT_GT(true_m, 2.9 + 0.3);  // it drove 0.4 / 0.5083 m by its own odometry
+}
+
+// The same motion through ARCOS and in process gives the same odometry,
+// within what real-time control allows.
+TEST(ArcosLink, SameMotionSameOdometryAsInProcess) {
+  ServedSim served;
+  ArcosRobot remote(robot::parse_endpoint(served.endpoint()), quick_def());
+  sim::SimRobot local(testing::open_room());
+  for (robot::Robot* r :
+       {static_cast<robot::Robot*>(&remote), static_cast<robot::Robot*>(&local)}) {
+    ASSERT_TRUE(robot::drive_straight(*r, 0.6).ok());
+    ASSERT_TRUE(robot::turn_by(*r, std::numbers::pi / 2).ok());
+    ASSERT_TRUE(robot::drive_straight(*r, 0.3).ok());
+  }
+  const Pose2 a = remote.odometry().pose, b = local.odometry().pose;
+  EXPECT_NEAR(a.x_m, b.x_m, 0.02);
+  EXPECT_NEAR(a.y_m, b.y_m, 0.02);
+  EXPECT_NEAR(wrap_angle(a.heading_rad - b.heading_rad), 0.0, 0.02);
+}
+
+TEST(ArcosFaults, CorruptedAndDroppedBytesAreCountedAndSurvived) {
+  ServedSim sim;
+  FaultyProxy proxy(sim.endpoint(), {});
+  ArcosRobot r(robot::parse_endpoint(proxy.endpoint()), quick_def());
+  proxy.set_faults({0.002, 0.002, 0.0, 1e300});
+  const auto m = robot::drive_straight(r, 0.5);
+  EXPECT_TRUE(m.ok()) << m.describe();
+  const auto s = r.stats();
+  EXPECT_GT(s.reader.bad_checksum + s.reader.bad_length + s.bad_sips, 0);
+  EXPECT_GT(s.sips, 15);
+}
+
+TEST(ArcosFaults, CutLinkStopsTheRobotAndReportsWithinTheTimeout) {
+  ServedSim sim;
+  FaultyProxy proxy(sim.endpoint(), {});
+  ArcosDef def = quick_def();
+  def.link_timeout_s = 1.0;
+  ArcosRobot r(robot::parse_endpoint(proxy.endpoint()), def);
+  r.command_velocity(0.2, 0.0);
+  r.wait_until(r.now() + 0.5);
+  proxy.set_faults({0, 0, 0, 0.0});  // cut now
+  const double t0 = wall_s();
+  EXPECT_THROW(
+      {
+        while (wall_s() - t0 < 10.0) r.wait_until(r.now() + 0.1);
+      },
+      RobotError);
+  EXPECT_LT(wall_s() - t0, def.link_timeout_s + 1.5);
+  // The server saw the link go and stopped its robot.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto o = sim.robot().odometry();
+  EXPECT_LT(std::abs(o.left_mps) + std::abs(o.right_mps), 0.01);
+}
+
+TEST(ArcosFaults, ReconnectsWithBackOffAfterACut) {
+  ServedSim sim;
+  FaultyProxy proxy(sim.endpoint(), {});
+  ArcosDef def = quick_def();
+  def.link_timeout_s = 1.0;
+  def.reconnect_attempts = 3;
+  def.reconnect_backoff_s = 0.2;
+  ArcosRobot r(robot::parse_endpoint(proxy.endpoint()), def);
+  const double x0 = r.odometry().pose.x_m;
+  proxy.set_faults({0, 0, 0, 0.0});  // cut the current connection...
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  proxy.set_faults({});  // ...and let the next one through
+  r.wait_until(r.now() + 2.0);
+  EXPECT_EQ(r.stats().reconnects, 1);
+  const auto m = robot::drive_straight(r, 0.3);
+  ASSERT_TRUE(m.ok()) << m.describe();
+  EXPECT_NEAR(m.end.pose.x_m - x0, 0.3, 0.01);  // odometry continued across the reconnection
+}
+
+TEST(ArcosFaults, SilentPeerFailsTheHandshakeInBoundedTime) {
+  robot::TcpListener quiet("127.0.0.1", 0);
+  std::atomic<bool> stop{false};
+  std::thread t([&] {
+    auto c = quiet.accept(5.0);
+    std::uint8_t buf[64];
+    while (c && !stop) {
+      try {
+        c->read(buf, 0.05);  // read and say nothing
+      } catch (const std::exception&) {
+        break;
+      }
+    }
+  });
+  ArcosDef def = quick_def();
+  def.sync_tries = 3;
+  def.sync_timeout_s = 0.3;
+  const double t0 = wall_s();
+  try {
+    ArcosRobot r(robot::parse_endpoint("tcp:127.0.0.1:" + std::to_string(quiet.port())), def);
+    ADD_FAILURE() << "connected to a silent peer";
+  } catch (const RobotError& e) {
+    EXPECT_NE(std::string(e.what()).find("no ARCOS handshake after 3 tries"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_LT(wall_s() - t0, 3 * 0.3 + 2.0);
+  stop = true;
+  t.join();
+}
+
+TEST(ArcosFaults, BabblingPeerNeitherCrashesNorHangs) {
+  robot::TcpListener noisy("127.0.0.1", 0);
+  std::atomic<bool> stop{false};
+  std::thread t([&] {
+    auto c = noisy.accept(5.0);
+    std::mt19937 rng(9);
+    std::vector<std::uint8_t> junk(97);
+    while (c && !stop) {
+      for (auto& b : junk) b = static_cast<std::uint8_t>(rng() % 3 == 0 ? 0xFA : rng());
+      try {
+        c->write(junk, 0.5);
+      } catch (const std::exception&) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  ArcosDef def = quick_def();
+  def.sync_tries = 3;
+  def.sync_timeout_s = 0.3;
+  const double t0 = wall_s();
+  EXPECT_THROW(
+      ArcosRobot(robot::parse_endpoint("tcp:127.0.0.1:" + std::to_string(noisy.port())), def),
+      RobotError);
+  EXPECT_LT(wall_s() - t0, 3 * 0.3 + 2.0);
+  stop = true;
+  t.join();
+}
+
+TEST(ArcosFaults, ServerWatchdogStopsASilentClientsRobot) {
+  sim::ArcosServerDef def;
+  def.watchdog_s = 0.5;
+  ServedSim sim(ServedSim::Link::Tcp, def);
+  // A raw client: handshake, OPEN, ENABLE, VEL, then silence.
+  auto link = robot::connect_tcp("127.0.0.1", std::stoi(sim.endpoint().substr(14)), 1.0);
+  using namespace robot::arcos;
+  PacketReader reader;
+  std::uint8_t buf[512];
+  auto expect_reply = [&](std::uint8_t id) {
+    const double t0 = wall_s();
+    while (wall_s() - t0 < 2.0) {
+      reader.feed(std::span<const std::uint8_t>(buf, link->read(buf, 0.05)));
+      while (auto p = reader.next())
+        if (p->id() == id) return true;
+    }
+    return false;
+  };
+  for (int k = 0; k < 3; ++k) {
+    link->write(sync(k), 1.0);
+    ASSERT_TRUE(expect_reply(static_cast<std::uint8_t>(k)));
+  }
+  link->write(command(Command::Open), 1.0);
+  link->write(command(Command::Enable, 1), 1.0);
+  link->write(command(Command::Vel, 300), 1.0);
+  // Moving first, then stopped by the watchdog about 0.5 s after the last command.
+  bool moved = false, stopped = false;
+  const double t0 = wall_s();
+  while (wall_s() - t0 < 3.0 && !stopped) {
+    reader.feed(std::span<const std::uint8_t>(buf, link->read(buf, 0.05)));
+    while (auto p = reader.next()) {
+      if (auto s = decode_sip(*p)) {
+        if (s->left_vel > 100) moved = true;
+        if (moved && s->left_vel == 0 && wall_s() - t0 > 0.5) stopped = true;
+      }
+    }
+  }
+  EXPECT_TRUE(moved);
+  EXPECT_TRUE(stopped);
+  EXPECT_GT(wall_s() - t0, 0.5);
+}
+
+TEST(ArcosFaults, InterruptStopsAndClosesTheRobot) {
+  ServedSim sim;
+  std::atomic<bool> interrupt{false};
+  ArcosDef def = quick_def();
+  def.interrupt = &interrupt;
+  {
+    ArcosRobot r(robot::parse_endpoint(sim.endpoint()), def);
+    r.command_velocity(0.3, 0.0);
+    r.wait_until(r.now() + 0.5);
+    interrupt = true;
+    EXPECT_THROW(r.wait_until(r.now() + 1.0), RobotError);
+    EXPECT_THROW(r.odometry(), RobotError);  // closed for good
+  }
+  const double t0 = wall_s();
+  while (wall_s() - t0 < 2.0 && sim.last_reason().empty())
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(sim.last_reason(), "client closed the robot");
+  const auto o = sim.robot().odometry();
+  EXPECT_LT(std::abs(o.left_mps) + std::abs(o.right_mps), 1e-3);
+}
+
+}  // namespace
+}  // namespace sectornav
