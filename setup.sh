@@ -13,6 +13,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(
   cmake ninja-build g++ ccache clang-format python3
+  clang libclang-rt-14-dev
   libcgal-dev libbox2d-dev libgmp-dev libmpfr-dev libboost-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libopencv-dev

@@ -59,6 +59,21 @@ sectornav_cli_test(drive_square 0 "ccw: odometry ends at .*cw: odometry ends at"
 sectornav_cli_test(drive_square_too_big 2 "leaves free space"
   "drive;scenarios/paper_lab.yaml;--square;300")
 
+# The simulator as an ARCOS robot, driven from the command line.
+add_test(NAME cli.serve_arcos
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_serve_arcos.py $<TARGET_FILE:sectornav>
+                 scenarios/paper_lab.yaml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.serve_arcos PROPERTIES TIMEOUT 300)
+sectornav_cli_test(arcos_bad_endpoint 2 "expected tcp:HOST:PORT or serial"
+  "scan;scenarios/paper_lab.yaml;--backend;arcos;--connect;udp:somewhere")
+sectornav_cli_test(arcos_needs_connect 2 "needs --connect"
+  "scan;scenarios/paper_lab.yaml;--backend;arcos")
+sectornav_cli_test(arcos_nobody_there 1 "cannot connect"
+  "scan;scenarios/paper_lab.yaml;--backend;arcos;--connect;tcp:127.0.0.1:1")
+sectornav_cli_test(serve_bad_tcp 2 "expected HOST:PORT"
+  "serve-arcos;scenarios/paper_lab.yaml;--tcp;nowhere")
+
 # Formatting: every C++ file of the project is clang-format clean.
 add_test(NAME format.clang_format
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
@@ -80,3 +95,8 @@ set(SECTORNAV_TEST_LIBS sectornav::robot)
 sectornav_test(test_arcos_codec test_arcos_codec.cpp)
 set(SECTORNAV_TEST_LIBS sectornav::sim)
 sectornav_test(test_arcos_link test_arcos_link.cpp)
+
+# libFuzzer on the ARCOS packet reader: a short, fixed number of iterations.
+add_test(NAME fuzz.arcos_reader
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBINARY=${CMAKE_CURRENT_BINARY_DIR}
+                 -DRUNS=200000 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)
