@@ -273,6 +273,53 @@ TEST(ArcosFaults, ServerWatchdogStopsASilentClientsRobot) {
   EXPECT_GT(wall_s() - t0, 0.5);
 }
 
+// A client that stopped without CLOSE (the line still attached) leaves the
+// robot open: it streams SIPs and takes SYNC0 for a PULSE. The next client's
+// handshake fails until it sends CLOSE (from its fourth attempt), then
+// succeeds.
+TEST(ArcosFaults, RecoversARobotLeftOpen) {
+  ServedSim sim(ServedSim::Link::Pty);
+  auto stale = robot::open_serial(sim.endpoint().substr(7), 9600);
+  using namespace robot::arcos;
+  for (int k = 0; k < 3; ++k) {
+    stale->write(sync(k), 1.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  stale->write(command(Command::Open), 1.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::uint8_t drain[4096];
+  while (stale->read(drain, 0.05) > 0) {
+  }
+  ArcosDef def = quick_def();
+  def.sync_timeout_s = 0.3;
+  ArcosRobot r(robot::parse_endpoint(sim.endpoint()), def);
+  EXPECT_EQ(r.identity().subclass, "amigo");
+  EXPECT_GE(r.stats().sync_attempts, 4);  // it took the CLOSE to get through
+  EXPECT_TRUE(robot::drive_straight(r, 0.2).ok());
+}
+
+// Idle but connected: the backend's keep-alive holds off the server's
+// watchdog, so a commanded motion goes on.
+TEST(ArcosFaults, KeepAliveHoldsOffTheWatchdog) {
+  sim::ArcosServerDef sd;
+  sd.watchdog_s = 0.8;
+  ServedSim sim(ServedSim::Link::Tcp, sd);
+  ArcosRobot r(robot::parse_endpoint(sim.endpoint()), quick_def());
+  r.command_velocity(0.0, 0.3);
+  r.wait_until(r.now() + 3.0);  // no new command from the caller for 3 s
+  const auto o = r.odometry();
+  EXPECT_NEAR((o.right_mps - o.left_mps) / r.description().wheel_base_m, 0.3, 0.03);
+}
+
+// Over a serial line (here a pseudo-terminal) the backend switches to a
+// faster rate with HOSTBAUD after CONFIG and keeps talking.
+TEST(ArcosLink, SwitchesTheSerialRateWithHostBaud) {
+  ServedSim sim(ServedSim::Link::Pty);
+  ArcosRobot r(robot::parse_endpoint(sim.endpoint() + ":38400"), quick_def());
+  EXPECT_TRUE(robot::drive_straight(r, 0.2).ok());
+  EXPECT_GT(r.stats().sips, 5);
+}
+
 TEST(ArcosFaults, InterruptStopsAndClosesTheRobot) {
   ServedSim sim;
   std::atomic<bool> interrupt{false};

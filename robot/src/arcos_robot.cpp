@@ -83,6 +83,7 @@ std::optional<Packet> ArcosRobot::await(double timeout_s, std::uint8_t id) {
 void ArcosRobot::handshake() {
   const std::string where = link_->describe();
   for (int attempt = 1; attempt <= def_.sync_tries; ++attempt) {
+    stats_.sync_attempts = attempt;
     if (def_.interrupt && def_.interrupt->load()) throw RobotError(where + ": interrupted");
     if (attempt > 3) {
       // A robot left open keeps streaming and ignores SYNC: dislodge it.

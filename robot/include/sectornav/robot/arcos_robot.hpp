@@ -45,6 +45,7 @@ struct ArcosStats {
   long bad_sips = 0;          ///< SIP-id packets whose fields did not decode.
   long sent = 0;              ///< Packets sent.
   int reconnects = 0;
+  int sync_attempts = 0;  ///< Handshake attempts of the last connection.
 };
 
 class ArcosRobot final : public Robot {
