@@ -228,6 +228,15 @@ sim: {seed: 42, time_step: 0.005}
   EXPECT_DOUBLE_EQ(sc.sim.time_step_s, 0.005);
 }
 
+TEST(Loader, RobotSubtype) {
+  EXPECT_EQ(parse_scenario(kValid, "room.yaml").robot.subtype, "");
+  EXPECT_EQ(
+      parse_scenario(with("  start:", "  subtype: amigo-sh\n  start:"), "room.yaml").robot.subtype,
+      "amigo-sh");
+  expect_error(with("  start:", "  subtype: p3dx\n  start:"), 12, 12,
+               "unknown robot subtype 'p3dx'");
+}
+
 TEST(LoaderErrors, SimulatorSections) {
   const std::string v = kValid;
   expect_error(v + "  fan_rays: 0\n", 18, 13, "sonar.fan_rays must be a whole number from 1");

@@ -376,7 +376,13 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   }
 
   const YAML::Node robot = r.require(root, "robot", "the scenario");
-  r.expect_map(robot, "robot", {"model", "start", "goal"});
+  r.expect_map(robot, "robot", {"model", "subtype", "start", "goal"});
+  if (robot["subtype"]) {
+    sc.robot.subtype = r.text(robot["subtype"], "robot.subtype");
+    if (sc.robot.subtype != "amigo" && sc.robot.subtype != "amigo-sh")
+      r.fail(robot["subtype"],
+             "unknown robot subtype '" + sc.robot.subtype + "' (expected amigo or amigo-sh)");
+  }
   if (robot["model"]) {
     sc.robot.model = r.text(robot["model"], "robot.model");
     if (sc.robot.model != "amigobot")

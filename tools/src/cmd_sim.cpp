@@ -80,7 +80,9 @@ std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOption
                                          const Pose2& start) {
   if (b.backend == "sim") {
     if (!b.connect.empty()) throw UsageError("--connect needs --backend arcos");
-    auto r = std::make_unique<sim::SimRobot>(sc);
+    auto r = std::make_unique<sim::SimRobot>(
+        sc, robot::amigobot(sc.robot.subtype == "amigo-sh" ? robot::AmigoSubtype::AmigoSh
+                                                           : robot::AmigoSubtype::Amigo));
     if (r->world().collides(start))
       throw UsageError(
           "the robot's footprint at the start pose overlaps a wall or an obstacle of " + sc.source);
@@ -100,8 +102,10 @@ std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOption
   def.initial_pose = start;
   def.interrupt = &interrupted();
   def.baud = e.baud;
-  if (!b.subtype.empty()) {
-    def.subtype = robot::arcos::parse_subtype(b.subtype);
+  // --subtype, else the scenario's robot.subtype, else what the robot reports.
+  const std::string subtype = !b.subtype.empty() ? b.subtype : sc.robot.subtype;
+  if (!subtype.empty()) {
+    def.subtype = robot::arcos::parse_subtype(subtype);
     if (!def.subtype) throw UsageError("--subtype must be amigo or amigo-sh");
   }
   return std::make_unique<robot::ArcosRobot>(e, def);
@@ -284,11 +288,13 @@ int run_drive(const DriveOptions& o) {
 
 int run_serve_arcos(const ServeArcosOptions& o) {
   Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
-  const auto subtype = robot::arcos::parse_subtype(o.subtype);
+  const auto subtype = robot::arcos::parse_subtype(
+      o.subtype.empty() ? (sc.robot.subtype.empty() ? "amigo" : sc.robot.subtype) : o.subtype);
   if (!subtype) throw UsageError("--subtype must be amigo or amigo-sh");
   if (o.pty && !o.tcp.empty()) throw UsageError("--tcp and --pty exclude each other");
   if (!(o.watchdog_s > 0)) throw UsageError("--watchdog must be positive");
   sim::SimRobot robot(sc, robot::amigobot(*subtype));
+  const std::string subtype_name = robot::arcos::params(*subtype).name;
   sim::ArcosServerDef def;
   def.subtype = *subtype;
   def.watchdog_s = o.watchdog_s;
@@ -298,7 +304,7 @@ int run_serve_arcos(const ServeArcosOptions& o) {
   if (o.pty) {
     robot::PseudoTerminal pt = robot::open_pseudo_terminal();
     std::cout << pt.slave_path << std::endl;
-    log("simulating " + sc.name + " as an " + o.subtype + " on " + pt.slave_path);
+    log("simulating " + sc.name + " as an " + subtype_name + " on " + pt.slave_path);
     while (!stop.load()) {
       const std::string why = server.serve(*pt.master, &stop, log);
       // With no client on the other end the pseudo-terminal reports errors:
@@ -324,7 +330,7 @@ int run_serve_arcos(const ServeArcosOptions& o) {
   }
   robot::TcpListener listener(host, port);
   std::cout << "listening on " << listener.host() << ":" << listener.port() << std::endl;
-  log("simulating " + sc.name + " as an " + o.subtype);
+  log("simulating " + sc.name + " as an " + subtype_name);
   while (!stop.load()) {
     auto link = listener.accept(0.2);
     if (!link) continue;

@@ -65,7 +65,7 @@ struct ServeArcosOptions {
   std::string tcp;  // HOST:PORT; default 127.0.0.1:8101
   bool pty = false;
   double watchdog_s = 2.0;
-  std::string subtype = "amigo";
+  std::string subtype;  // empty: the scenario's robot.subtype, else amigo
   bool no_noise = false;
   std::optional<std::uint64_t> seed;
 };

@@ -89,7 +89,8 @@ int main(int argc, char** argv) {
       ->add_option("--watchdog", serve_opt.watchdog_s,
                    "Stop the robot after this many seconds without a command")
       ->capture_default_str();
-  serve->add_option("--subtype", serve_opt.subtype, "amigo or amigo-sh")->capture_default_str();
+  serve->add_option("--subtype", serve_opt.subtype,
+                    "amigo or amigo-sh (default: robot.subtype of the scenario, else amigo)");
   serve->add_flag("--no-noise", serve_opt.no_noise, "No sonar noise or dropouts, no random slip");
   serve->add_option("--seed", serve_opt.seed, "Override sim.seed");
 

@@ -15,6 +15,7 @@
 /// | `map.obstacles`              | none           | known obstacle polygons |
 /// | `world.unknown_obstacles`    | none           | `circle: {center, radius}` or `polygon: [...]`; simulator only |
 /// | `robot.model`                | amigobot       | built-in robot description |
+/// | `robot.subtype`              | as reported    | amigo or amigo-sh: ARCOS subtype (else the robot's SYNC2 subclass; the simulator: amigo) |
 /// | `robot.start`                | required       | [x, y, heading_deg] |
 /// | `robot.goal`                 | required       | [x, y] or [x, y, heading_deg] |
 /// | `sonar.min_range`            | required       | > 0, < max_range; blanking distance |
@@ -129,6 +130,7 @@ struct WorldDef {
 /// The robot and its task.
 struct RobotDef {
   std::string model = "amigobot";
+  std::string subtype;  ///< "amigo", "amigo-sh", or empty: what the robot reports.
   Pose2 start;
   Vec2 goal;
   std::optional<double> goal_heading_rad;
