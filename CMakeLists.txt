@@ -38,6 +38,7 @@ add_subdirectory(core)
 add_subdirectory(sectors)
 add_subdirectory(robot)
 add_subdirectory(sim)
+add_subdirectory(nav)
 add_subdirectory(tools)
 
 if(SECTORNAV_BUILD_TESTS)

@@ -100,3 +100,6 @@ sectornav_test(test_arcos_link test_arcos_link.cpp)
 add_test(NAME fuzz.arcos_reader
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBINARY=${CMAKE_CURRENT_BINARY_DIR}
                  -DRUNS=200000 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)
+set(SECTORNAV_TEST_LIBS sectornav::nav sectornav::sim)
+sectornav_test(test_belief test_belief.cpp)
+sectornav_test(test_scan_features test_scan_features.cpp)

@@ -278,6 +278,22 @@ SlipDef read_slip(const Reader& r, const YAML::Node& n, double scale) {
   return s;
 }
 
+LocalizerDef read_localizer(const Reader& r, const YAML::Node& n, double scale) {
+  r.expect_map(n, "localizer", {"alpha1", "alpha2", "alpha3", "alpha4", "sigma_k"});
+  LocalizerDef d;
+  const Bounds nn{0, 1e300, false, false, "zero or positive"};
+  d.alpha1 = optional_number(r, n, "alpha1", "localizer.alpha1", d.alpha1, nn);
+  // alpha2 is per squared length, alpha4 a squared length: convert from the file's unit.
+  d.alpha2 = optional_number(r, n, "alpha2", "localizer.alpha2", d.alpha2 * scale * scale, nn) /
+             (scale * scale);
+  d.alpha3 = optional_number(r, n, "alpha3", "localizer.alpha3", d.alpha3, nn);
+  d.alpha4 = optional_number(r, n, "alpha4", "localizer.alpha4", d.alpha4 / (scale * scale), nn) *
+             scale * scale;
+  d.sigma_k = optional_number(r, n, "sigma_k", "localizer.sigma_k", d.sigma_k,
+                              Bounds{0, 100, true, false, "a positive number of sigmas"});
+  return d;
+}
+
 SimDef read_sim(const Reader& r, const YAML::Node& n) {
   r.expect_map(n, "sim", {"seed", "time_step"});
   SimDef s;
@@ -304,7 +320,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   }
   if (!root || root.IsNull()) throw ScenarioError(source, 1, 1, "the scenario file is empty");
   r.expect_map(root, "the scenario",
-               {"name", "units", "map", "world", "robot", "sonar", "slip", "sim"});
+               {"name", "units", "map", "world", "robot", "sonar", "slip", "sim", "localizer"});
 
   Scenario sc;
   sc.source = source;
@@ -403,6 +419,8 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   if (const YAML::Node slip = root["slip"]; slip && !slip.IsNull())
     sc.slip = read_slip(r, slip, scale);
   if (const YAML::Node sim = root["sim"]; sim && !sim.IsNull()) sc.sim = read_sim(r, sim);
+  if (const YAML::Node loc = root["localizer"]; loc && !loc.IsNull())
+    sc.localizer = read_localizer(r, loc, scale);
   return sc;
 }
 

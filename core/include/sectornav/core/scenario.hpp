@@ -36,6 +36,11 @@
 /// | `slip.wheelbase_ratio`       | 1              | UMBmark Eb = true / nominal wheelbase |
 /// | `slip.slip_noise`            | 0.005          | standard deviation of each wheel's random longitudinal slip |
 /// | `slip.payload_offset`        | [0, 0]         | shift of the centre of mass in the robot frame (x forward) |
+/// | `localizer.alpha1`           | 0.002          | rotation variance per squared rotation (rad^2/rad^2) |
+/// | `localizer.alpha2`           | 0.0002 rad^2/m^2 | rotation variance per squared translation (file: rad^2 per unit^2) |
+/// | `localizer.alpha3`           | 0.0008         | translation variance per squared translation (m^2/m^2) |
+/// | `localizer.alpha4`           | 0.0001 m^2/rad^2 | translation variance per squared rotation (file: unit^2 per rad^2) |
+/// | `localizer.sigma_k`          | 3              | the uncertainty region is the k-sigma ellipse, k > 0 |
 /// | `sim.seed`                   | 1              | seed of the run's random number generator |
 /// | `sim.time_step`              | 0.01           | seconds per physics step, in (0, 0.1] |
 // clang-format on
@@ -107,6 +112,17 @@ struct SlipDef {
   Vec2 payload_offset;                    ///< Centre-of-mass shift in the robot frame, metres.
 };
 
+/// The localizer: the odometry motion model (rotation-translation-rotation,
+/// Thrun, Burgard and Fox, "Probabilistic Robotics", table 5.6) and the size
+/// of the uncertainty region. SI units.
+struct LocalizerDef {
+  double alpha1 = 0.002;   ///< Rotation variance per squared rotation.
+  double alpha2 = 0.0002;  ///< Rotation variance (rad^2) per squared translation (m^2).
+  double alpha3 = 0.0008;  ///< Translation variance per squared translation.
+  double alpha4 = 0.0001;  ///< Translation variance (m^2) per squared rotation (rad^2).
+  double sigma_k = 3.0;    ///< The uncertainty region is the k-sigma ellipse.
+};
+
 /// Simulation settings.
 struct SimDef {
   std::uint64_t seed = 1;     ///< Seed of the run's random number generator.
@@ -147,6 +163,7 @@ struct Scenario {
   SonarDef sonar;
   SlipDef slip;
   SimDef sim;
+  LocalizerDef localizer;
 
   /// Metres per unit of the scenario file.
   double unit_m() const { return metres_per(units); }

@@ -1,0 +1,65 @@
+#pragma once
+/// \file
+/// The pose belief: a mean pose and its 3x3 covariance (x, y, heading; m and
+/// rad), with the conservative k-sigma ellipse of its position — the paper's
+/// uncertainty region, assumed to contain the true position — and the
+/// standard odometry motion model that propagates it (rotation, translation,
+/// rotation with noise parameters alpha1...alpha4; Thrun, Burgard and Fox,
+/// "Probabilistic Robotics", table 5.6, linearised as in their EKF).
+
+#include <Eigen/Dense>
+
+#include "sectornav/core/geometry.hpp"
+#include "sectornav/core/scenario.hpp"
+
+namespace sectornav::nav {
+
+struct Belief {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();  ///< x, y (m), heading (rad).
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();   ///< Covariance of the mean.
+
+  static Belief at(const Pose2& p, double sigma_xy_m, double sigma_heading_rad);
+  Pose2 pose() const { return {mean.x(), mean.y(), mean.z()}; }
+  /// The k-sigma ellipse of the position (semi-axes k times the standard
+  /// deviations along the covariance's principal axes).
+  Ellipse ellipse(double k) const;
+  double heading_sigma_rad() const { return std::sqrt(std::max(0.0, cov(2, 2))); }
+};
+
+/// The k-sigma ellipse of a 2x2 position covariance about `center`.
+Ellipse sigma_ellipse(const Eigen::Matrix2d& cov, Vec2 center, double k);
+
+/// An odometry increment as rotation, translation, rotation. A backward
+/// motion has a negative translation.
+struct OdometryStep {
+  double rot1_rad = 0.0, trans_m = 0.0, rot2_rad = 0.0;
+};
+OdometryStep odometry_step(const Pose2& from, const Pose2& to);
+
+/// Applies one odometry increment to the belief: mean by composition,
+/// covariance G S G^T + V M V^T with M = diag(a1 r1^2 + a2 t^2,
+/// a3 t^2 + a4 (r1^2 + r2^2), a1 r2^2 + a2 t^2).
+void propagate(Belief& b, const OdometryStep& step, const LocalizerDef& model);
+
+/// Feeds odometry poses as they come and propagates the belief in segments
+/// of at least `segment_m` of travel or `segment_rad` of turn, so that the
+/// model's noise does not depend on how often odometry is read (its
+/// variances grow with the square of each increment).
+class MotionTracker {
+ public:
+  MotionTracker(const LocalizerDef& model, const Pose2& odometry, double segment_m = 0.1,
+                double segment_rad = 0.25);
+  /// A new odometry pose; propagates `b` if a segment is complete.
+  void update(Belief& b, const Pose2& odometry);
+  /// Propagates what remains of the current segment, up to `odometry`.
+  void flush(Belief& b, const Pose2& odometry);
+  /// Restarts from an odometry pose without propagating (after a relocalisation).
+  void reset(const Pose2& odometry) { last_ = odometry; }
+
+ private:
+  LocalizerDef model_;
+  Pose2 last_;
+  double segment_m_, segment_rad_;
+};
+
+}  // namespace sectornav::nav

@@ -1,0 +1,40 @@
+#pragma once
+/// \file
+/// Features from a real scan: regions of constant depth (Leonard and
+/// Durrant-Whyte). A sonar hears a wall or a corner over a spread of bearings
+/// at nearly the same range, so consecutive readings (in bearing order) of
+/// nearly constant range form one region, which is one measured feature:
+/// its range, its bearing interval and the bearing of its centre. Groups too
+/// short to be a feature, and isolated readings, are rejected.
+
+#include <vector>
+
+#include "sectornav/robot/scan.hpp"
+
+namespace sectornav::nav {
+
+/// Grouping settings.
+struct RcdDef {
+  double range_tolerance_m = 0.03;         ///< Neighbours closer than this in range group...
+  double range_tolerance_fraction = 0.02;  ///< ...or than this fraction of the range.
+  double max_gap_rad = 0.15;               ///< A bearing gap wider than this splits a region.
+  int min_readings = 3;                    ///< Fewer readings are no feature.
+  double min_width_rad = 0.08;             ///< A narrower region is no feature.
+};
+
+/// One region of constant depth.
+struct MeasuredFeature {
+  double range_m = 0.0;           ///< Median range, from the scan centre.
+  double bearing_from_rad = 0.0;  ///< Bearing interval, counter-clockwise from...
+  double bearing_to_rad = 0.0;    ///< ...to (odometry frame of the scan).
+  double bearing_rad = 0.0;       ///< Bearing of the centre of the interval.
+  int readings = 0;
+  double width_rad() const;
+};
+
+/// Regions of constant depth of a scan. Ranges are taken from the scan's
+/// centre (its start position) by adding, for each reading, the offset of its
+/// transducer along the beam; readings without echo separate regions.
+std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const RcdDef& def = {});
+
+}  // namespace sectornav::nav

@@ -1,0 +1,112 @@
+// Regions of constant depth from scans: hand-built scans with known groups,
+// and a noise-free simulated scan in a rectangular room against the walls'
+// perpendicular distances and normal bearings.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "sectornav/nav/scan_features.hpp"
+#include "sectornav/robot/scan.hpp"
+#include "sectornav/sim/sim_robot.hpp"
+
+namespace sectornav::nav {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+robot::Scan hand_scan(const std::vector<std::pair<double, double>>& bearing_deg_range) {
+  robot::Scan s;
+  for (const auto& [b, r] : bearing_deg_range) {
+    robot::ScanReading x;
+    x.bearing_rad = wrap_angle(b * kDeg);
+    if (r > 0) x.reading.range_m = r;
+    s.readings.push_back(x);
+  }
+  return s;
+}
+
+TEST(ScanFeatures, GroupsConstantDepthAndRejectsShortGroups) {
+  // A region of 5 readings at 2 m (bearings 10..30), an isolated reading, a
+  // region of 2 readings (too short), and a region across the +-180 seam.
+  const auto f = extract_features(hand_scan({{10, 2.00},
+                                             {15, 2.01},
+                                             {20, 1.99},
+                                             {25, 2.00},
+                                             {30, 2.02},
+                                             {60, 1.2},
+                                             {90, 3.0},
+                                             {95, 3.01},
+                                             {170, 1.5},
+                                             {175, 1.5},
+                                             {180, 1.51},
+                                             {-175, 1.5},
+                                             {-170, 1.49},
+                                             {-100, -1}}));
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_NEAR(f[0].range_m, 2.00, 1e-9);
+  EXPECT_NEAR(f[0].bearing_rad, 20 * kDeg, 1e-9);
+  EXPECT_NEAR(f[0].width_rad(), 20 * kDeg, 1e-9);
+  EXPECT_EQ(f[0].readings, 5);
+  EXPECT_NEAR(f[1].range_m, 1.5, 1e-9);
+  EXPECT_NEAR(std::abs(wrap_angle(f[1].bearing_rad - std::numbers::pi)), 0.0, 1e-9);
+  EXPECT_NEAR(f[1].width_rad(), 20 * kDeg, 1e-9);
+}
+
+TEST(ScanFeatures, NoEchoAndRangeJumpsSplitRegions) {
+  const auto f = extract_features(hand_scan({{0, 1.0},
+                                             {5, 1.0},
+                                             {10, 1.0},
+                                             {15, -1},
+                                             {20, 1.0},
+                                             {25, 1.0},
+                                             {30, 1.0},
+                                             {35, 1.5},
+                                             {40, 1.5},
+                                             {45, 1.5}}));
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_NEAR(f[0].bearing_rad, 5 * kDeg, 1e-9);
+  EXPECT_NEAR(f[1].bearing_rad, 25 * kDeg, 1e-9);
+  EXPECT_NEAR(f[2].range_m, 1.5, 1e-9);
+}
+
+// A noise-free scan of the AmigoBot's eight sonars in a 4 x 3 m room: every
+// wall within range shows as a region at its perpendicular distance from the
+// robot, centred on the wall's normal.
+TEST(ScanFeatures, SimulatedScanFindsTheWallsOfARoom) {
+  const Scenario sc = parse_scenario(R"(units: m
+map: {boundary: [[0,0],[4,0],[4,3],[0,3]]}
+robot: {start: [1.5, 1.2, 0.3], goal: [2, 2]}
+sonar: {min_range: 0.1, max_range: 3, max_incidence: 15, dropout: 0, range_noise: 0,
+        range_noise_fraction: 0}
+slip: {slip_noise: 0}
+)",
+                                     "room.yaml");
+  sim::SimRobot robot(sc);
+  const robot::Scan scan = robot::scan(robot);
+  ASSERT_TRUE(scan.complete);
+  const auto f = extract_features(scan);
+  struct Wall {
+    double distance, bearing_deg;
+  };
+  for (const Wall w : {Wall{1.2, -90}, Wall{1.5, 180}, Wall{1.8, 90}, Wall{2.5, 0}}) {
+    bool found = false;
+    for (const MeasuredFeature& m : f)
+      if (std::abs(m.range_m - w.distance) < 0.03 &&
+          std::abs(wrap_angle(m.bearing_rad - w.bearing_deg * kDeg)) < 8 * kDeg)
+        found = true;
+    EXPECT_TRUE(found) << "wall at " << w.distance << " m, bearing " << w.bearing_deg;
+  }
+  // Besides the four walls: the three corners within range and ghosts (a
+  // ghost from a two-wall bounce is a region of constant depth too), no more
+  // than a few.
+  EXPECT_LE(f.size(), 10u);
+  for (const MeasuredFeature& m : f)
+    std::printf("region: %.3f m at %.1f deg, %.1f deg wide, %d readings\n", m.range_m,
+                m.bearing_rad / kDeg, m.width_rad() / kDeg, m.readings);
+}
+
+}  // namespace
+}  // namespace sectornav::nav
