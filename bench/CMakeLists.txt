@@ -6,3 +6,7 @@ target_compile_definitions(bench_sectors PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE sectornav::sim benchmark::benchmark sectornav_warnings)
 target_compile_definitions(bench_sim PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_nav bench_nav.cpp)
+target_link_libraries(bench_nav PRIVATE sectornav::nav sectornav::sim benchmark::benchmark sectornav_warnings)
+target_compile_definitions(bench_nav PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

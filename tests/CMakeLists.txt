@@ -103,3 +103,4 @@ add_test(NAME fuzz.arcos_reader
 set(SECTORNAV_TEST_LIBS sectornav::nav sectornav::sim)
 sectornav_test(test_belief test_belief.cpp)
 sectornav_test(test_scan_features test_scan_features.cpp)
+sectornav_test(test_sector_localizer test_sector_localizer.cpp)

@@ -39,19 +39,38 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
     items.push_back({b, *r.reading.range_m + dot(r.origin - centre, dir)});
   }
   std::vector<MeasuredFeature> out;
-  const std::size_t n = items.size();
+  std::size_t n = items.size();
   if (n < 2) return out;
   std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
     return a.bearing < b.bearing || (a.bearing == b.bearing && a.range < b.range);
   });
+  auto tolerance = [&](double r) {
+    return std::max(def.range_tolerance_m, def.range_tolerance_fraction * r);
+  };
+  // Neighbours link when both echo, are close in bearing and in range. A
+  // lone dropout between two linking echoes does not split a region.
   auto linked = [&](std::size_t i, std::size_t j) {
     const Item &a = items[i], &b = items[j];
     if (a.range < 0 || b.range < 0) return false;
     if (ccw(a.bearing, b.bearing) > def.max_gap_rad) return false;
-    const double tol =
-        std::max(def.range_tolerance_m, def.range_tolerance_fraction * std::min(a.range, b.range));
-    return std::abs(a.range - b.range) <= tol;
+    return std::abs(a.range - b.range) <= tolerance(std::min(a.range, b.range));
   };
+  // Drop lone dropouts that sit inside a region.
+  {
+    std::vector<Item> kept;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Item& prev = items[(i + n - 1) % n];
+      const Item& next = items[(i + 1) % n];
+      const bool lone_dropout =
+          items[i].range < 0 && prev.range >= 0 && next.range >= 0 &&
+          std::abs(prev.range - next.range) <= tolerance(std::min(prev.range, next.range)) &&
+          ccw(prev.bearing, next.bearing) <= def.max_gap_rad;
+      if (!lone_dropout) kept.push_back(items[i]);
+    }
+    items.swap(kept);
+  }
+  n = items.size();
+  if (n < 2) return out;
   // Start the circular walk after a break (there is one unless one region
   // surrounds the robot, which then is split at its widest gap).
   std::size_t start = n;

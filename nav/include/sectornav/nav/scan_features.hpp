@@ -16,7 +16,7 @@ namespace sectornav::nav {
 /// Grouping settings.
 struct RcdDef {
   double range_tolerance_m = 0.03;         ///< Neighbours closer than this in range group...
-  double range_tolerance_fraction = 0.02;  ///< ...or than this fraction of the range.
+  double range_tolerance_fraction = 0.07;  ///< ...or than this fraction of the range.
   double max_gap_rad = 0.15;               ///< A bearing gap wider than this splits a region.
   int min_readings = 3;                    ///< Fewer readings are no feature.
   double min_width_rad = 0.08;             ///< A narrower region is no feature.

@@ -1,0 +1,111 @@
+#pragma once
+/// \file
+/// The paper's localizer (section III-B, Fig. 7 to 9). From the prior belief
+/// and one scan:
+///
+/// 1. S = the sectors that meet the prior's k-sigma ellipse.
+/// 2. For each sector, the expected feature boundary (FB) of each of its
+///    features: the range interval over the part of the sector inside the
+///    ellipse, and the bearing interval widened by the heading uncertainty.
+/// 3. Each measured feature (region of constant depth) that falls in an FB is
+///    matched to that feature (the FB whose prediction from the prior is
+///    nearest, if several).
+/// 4. Matches that constrain position in two independent directions (two
+///    non-parallel walls, a wall and a corner, two corners): precise
+///    localization by Gauss-Newton least squares on x, y and heading (walls
+///    as line distances, corners as point distances, bearings for the
+///    heading), covariance from the Jacobian, and a chi-square residual test
+///    that drops the worst match until the rest agree.
+/// 5. One match: relaxed localization — the ellipse is cut by the feature's
+///    strip (wall) or annulus (corner) and replaced by an ellipse enclosing
+///    the intersection (Fig. 8 and 9); the heading is updated from the
+///    bearing.
+/// 6. Every sector gives a hypothesis; they are ranked precise before relaxed,
+///    then by residual and agreement with the prior. Measured features that
+///    match nothing (an unknown obstacle, a ghost) are left out.
+
+#include <string>
+#include <vector>
+
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/belief.hpp"
+#include "sectornav/nav/scan_features.hpp"
+#include "sectornav/sectors/sector_map.hpp"
+
+namespace sectornav::nav {
+
+/// Settings of the sector localizer.
+struct SectorLocalizerDef {
+  double k = 3.0;                      ///< Size of the uncertainty region, sigmas.
+  double range_sigma_m = 0.02;         ///< Range noise of a measured feature, constant part...
+  double range_sigma_fraction = 0.01;  ///< ...and per metre of range.
+  /// Centre-bearing noise of a wall's region of constant depth: symmetric
+  /// about the normal, it gives the heading to about a degree.
+  double bearing_sigma_rad = 0.03;
+  /// The same for a corner: its region is often cut on one side by the
+  /// nearer echo of an adjoining wall, so its centre is a poor bearing.
+  double corner_bearing_sigma_rad = 0.15;
+  double chi2_quantile = 0.999;    ///< Residual test: reject above this chi-square quantile.
+  double min_independence = 0.35;  ///< |sin| of the angle between two constraint directions.
+  RcdDef rcd;                      ///< How regions of constant depth are grouped.
+};
+
+enum class LocalizationKind { Precise, Relaxed, Failed };
+const char* kind_name(LocalizationKind k);
+
+/// One measured feature and the map feature it was given.
+struct Match {
+  MeasuredFeature measured;
+  std::uint32_t feature = 0;
+};
+
+/// One hypothesis: what one sector (or several with the same matches) says.
+struct Hypothesis {
+  LocalizationKind kind = LocalizationKind::Failed;
+  Belief belief;                       ///< The estimate and its covariance.
+  std::vector<Match> matches;          ///< The matches it rests on.
+  std::vector<std::uint32_t> sectors;  ///< The sectors that proposed it.
+  double chi2 = 0.0;                   ///< Sum of squared normalised residuals (precise).
+  double prior_distance2 = 0.0;  ///< Squared Mahalanobis distance of the estimate to the prior.
+  double score() const { return chi2 + prior_distance2; }
+};
+
+/// The result of one localization.
+struct Localization {
+  LocalizationKind kind = LocalizationKind::Failed;
+  Belief belief;                       ///< The new belief (the prior, unchanged, when it failed).
+  std::vector<Match> matches;          ///< Of the best hypothesis.
+  std::vector<Hypothesis> hypotheses;  ///< All, best first (the paper's region L).
+  std::vector<MeasuredFeature> measured;         ///< Every region of constant depth of the scan.
+  std::vector<std::uint32_t> candidate_sectors;  ///< S.
+};
+
+class SectorLocalizer {
+ public:
+  /// `map` must outlive the localizer.
+  SectorLocalizer(const sectors::SectorMap& map, SectorLocalizerDef def = {});
+
+  /// Localizes from a scan taken where `prior` was the belief about the
+  /// robot at the scan's start. Bearings of the scan are in its odometry
+  /// frame; `prior` is in the world frame.
+  Localization localize(const Belief& prior, const robot::Scan& scan) const;
+  /// The same from already extracted features; `odometry_heading_rad` is the
+  /// odometry heading at the scan's start (bearings are relative to it).
+  Localization localize(const Belief& prior, const std::vector<MeasuredFeature>& measured,
+                        double odometry_heading_rad) const;
+
+  const SectorLocalizerDef& def() const { return def_; }
+
+ private:
+  const sectors::SectorMap& map_;
+  SectorLocalizerDef def_;
+};
+
+/// The smallest member of the family E(l) = {x : (x-c)^T A (x-c) +
+/// l (n.x - d)^2 / w^2 <= 1 + l}, l >= 0, that encloses the intersection of
+/// the ellipse (x-c)^T A (x-c) <= 1 and the slab |n.x - d| <= w. Returns the
+/// enclosing ellipse as centre and shape matrix (x-c')^T A' (x-c') <= 1.
+void enclose_slab_cut(const Eigen::Vector2d& c, const Eigen::Matrix2d& a, const Eigen::Vector2d& n,
+                      double d, double w, Eigen::Vector2d& c_out, Eigen::Matrix2d& a_out);
+
+}  // namespace sectornav::nav

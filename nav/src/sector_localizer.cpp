@@ -1,0 +1,389 @@
+#include "sectornav/nav/sector_localizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+namespace sectornav::nav {
+
+using sectors::FeatureKind;
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Chi-square quantile by the Wilson-Hilferty approximation.
+double chi2_quantile(int dof, double p) {
+  if (dof <= 0) return 0.0;
+  // Normal quantile (Acklam's rational approximation is overkill here: the
+  // quantiles used are 0.99 .. 0.9999).
+  const double z = p >= 0.9999 ? 3.719 : p >= 0.999 ? 3.090 : p >= 0.995 ? 2.576 : 2.326;
+  const double k = dof;
+  const double t = 1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k));
+  return k * t * t * t;
+}
+
+double angle_gap(const sectors::AngleInterval& iv, double a) {
+  // 0 inside the interval, else the angular distance to its nearer end.
+  if (iv.contains(a)) return 0.0;
+  const double to_start = std::abs(wrap_angle(a - iv.start_rad));
+  const double to_end = std::abs(wrap_angle(a - (iv.start_rad + iv.width_rad)));
+  return std::min(to_start, to_end);
+}
+
+// Sutherland-Hodgman: the part of `subject` inside the convex counter-
+// clockwise polygon `clip`.
+Ring clip_convex(const Ring& subject, const Ring& clip) {
+  Ring out = subject;
+  for (std::size_t i = 0; i < clip.size() && !out.empty(); ++i) {
+    const Vec2 a = clip[i], b = clip[(i + 1) % clip.size()];
+    const Ring in = std::move(out);
+    out.clear();
+    for (std::size_t j = 0; j < in.size(); ++j) {
+      const Vec2 p = in[j], q = in[(j + 1) % in.size()];
+      const double sp = orient(a, b, p), sq = orient(a, b, q);
+      if (sp >= 0) out.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
+    }
+  }
+  return out;
+}
+
+// The point of feature f that a sonar at p would range: the wall point
+// nearest to p (its perpendicular foot when that lies on the wall), or the
+// corner's vertex.
+Vec2 echo_point(const sectors::Feature& f, Vec2 p, bool* on_line = nullptr) {
+  if (f.kind == FeatureKind::Corner) {
+    if (on_line) *on_line = false;
+    return f.a;
+  }
+  const Vec2 e = f.b - f.a;
+  const double t = dot(p - f.a, e) / dot(e, e);
+  if (on_line) *on_line = t > 0.0 && t < 1.0;
+  return f.a + e * std::clamp(t, 0.0, 1.0);
+}
+
+struct Residuals {
+  std::vector<double> r;
+  std::vector<Eigen::RowVector3d> j;
+};
+
+// The bearing at which a region of constant depth of feature f is centred,
+// seen from p: the middle of the directions in which f echoes (for a wall,
+// the part of its angular extent within max_incidence of its normal; for a
+// corner, the direction to it). A wall cut short on one side shifts it.
+double predicted_centre(const sectors::Feature& f, Vec2 p, double max_incidence) {
+  if (f.kind == FeatureKind::Corner) return bearing(f.a - p);
+  const double back = bearing(-f.normal);
+  double lo = wrap_angle(bearing(f.a - p) - back), hi = wrap_angle(bearing(f.b - p) - back);
+  if (lo > hi) std::swap(lo, hi);
+  lo = std::max(lo, -max_incidence);
+  hi = std::min(hi, max_incidence);
+  if (lo > hi) {  // nothing within the incidence limit: the nearer end
+    return bearing(echo_point(f, p) - p);
+  }
+  return wrap_angle(back + 0.5 * (lo + hi));
+}
+
+void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Vector3d& x, double range,
+               double rel_bearing, double sr, double sb, double max_incidence) {
+  const Vec2 p{x.x(), x.y()};
+  bool on_line = false;
+  const Vec2 q = echo_point(f, p, &on_line);
+  if (on_line) {
+    // Distance to the wall's line (the nearest echo comes back along -normal).
+    out.r.push_back((dot(p - f.a, f.normal) - range) / sr);
+    out.j.emplace_back(f.normal.x / sr, f.normal.y / sr, 0.0);
+  } else {
+    const Vec2 d = q - p;
+    const double dist = std::max(norm(d), 1e-9);
+    out.r.push_back((dist - range) / sr);
+    out.j.emplace_back(-d.x / dist / sr, -d.y / dist / sr, 0.0);
+  }
+  // Bearing of the region's centre; its derivative by central differences.
+  const double c = predicted_centre(f, p, max_incidence);
+  out.r.push_back(wrap_angle(x.z() + rel_bearing - c) / sb);
+  const double h = 1e-6;
+  const double dcx = wrap_angle(predicted_centre(f, {p.x + h, p.y}, max_incidence) -
+                                predicted_centre(f, {p.x - h, p.y}, max_incidence)) /
+                     (2 * h);
+  const double dcy = wrap_angle(predicted_centre(f, {p.x, p.y + h}, max_incidence) -
+                                predicted_centre(f, {p.x, p.y - h}, max_incidence)) /
+                     (2 * h);
+  out.j.emplace_back(-dcx / sb, -dcy / sb, 1.0 / sb);
+}
+
+// Direction in which a match constrains position.
+Vec2 constraint_direction(const sectors::Feature& f, Vec2 p) {
+  bool on_line = false;
+  const Vec2 q = echo_point(f, p, &on_line);
+  return on_line ? f.normal : normalized(p - q);
+}
+
+}  // namespace
+
+const char* kind_name(LocalizationKind k) {
+  switch (k) {
+    case LocalizationKind::Precise:
+      return "precise";
+    case LocalizationKind::Relaxed:
+      return "relaxed";
+    case LocalizationKind::Failed:
+      return "failed";
+  }
+  return "failed";
+}
+
+void enclose_slab_cut(const Eigen::Vector2d& c, const Eigen::Matrix2d& a, const Eigen::Vector2d& n,
+                      double d, double w, Eigen::Vector2d& c_out, Eigen::Matrix2d& a_out) {
+  auto member = [&](double l, Eigen::Vector2d& cc, Eigen::Matrix2d& aa) {
+    const Eigen::Matrix2d b = a + l * n * n.transpose() / (w * w);
+    const Eigen::Vector2d bv = a * c + l * d * n / (w * w);
+    cc = b.ldlt().solve(bv);
+    const double rho = 1.0 + l - c.dot(a * c) - l * d * d / (w * w) + bv.dot(cc);
+    if (rho <= 1e-15) return false;
+    aa = b / rho;
+    return true;
+  };
+  c_out = c;
+  a_out = a;
+  double best_det = a.determinant();  // larger det: smaller ellipse
+  // The area is unimodal in l: golden-section search on log(l).
+  double lo = -12.0, hi = 12.0;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  auto det_at = [&](double t) {
+    Eigen::Vector2d cc;
+    Eigen::Matrix2d aa;
+    return member(std::exp(t), cc, aa) ? aa.determinant() : -1.0;
+  };
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+  double f1 = det_at(x1), f2 = det_at(x2);
+  for (int it = 0; it < 80; ++it) {
+    if (f1 > f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - g * (hi - lo);
+      f1 = det_at(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + g * (hi - lo);
+      f2 = det_at(x2);
+    }
+  }
+  Eigen::Vector2d cc;
+  Eigen::Matrix2d aa;
+  if (member(std::exp(0.5 * (lo + hi)), cc, aa) && aa.determinant() > best_det) {
+    c_out = cc;
+    a_out = aa;
+  }
+}
+
+SectorLocalizer::SectorLocalizer(const sectors::SectorMap& map, SectorLocalizerDef def)
+    : map_(map), def_(def) {}
+
+Localization SectorLocalizer::localize(const Belief& prior, const robot::Scan& scan) const {
+  return localize(prior, extract_features(scan, def_.rcd), scan.start.heading_rad);
+}
+
+Localization SectorLocalizer::localize(const Belief& prior,
+                                       const std::vector<MeasuredFeature>& measured,
+                                       double odometry_heading) const {
+  Localization out;
+  out.measured = measured;
+  out.belief = prior;
+  const double k = def_.k;
+  const Ellipse region = prior.ellipse(k);
+  const Ring region_poly = region.outer_polygon(32);
+  const double sigma_th = prior.heading_sigma_rad();
+  const Vec2 p0{prior.mean.x(), prior.mean.y()};
+  const auto& features = map_.features();
+  out.candidate_sectors = map_.sectors_in(region);
+  auto sigma_r = [&](double r) { return def_.range_sigma_m + def_.range_sigma_fraction * r; };
+  auto bearing_sigma = [&](const sectors::Feature& f) {
+    return f.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad : def_.bearing_sigma_rad;
+  };
+
+  // Hypotheses keyed by their match set: sectors that agree share one.
+  std::map<std::vector<std::pair<std::size_t, std::uint32_t>>, Hypothesis> by_matches;
+  for (const std::uint32_t s : out.candidate_sectors) {
+    const sectors::Sector& sector = map_.sectors()[s];
+    if (sector.features.empty()) continue;
+    Ring part = clip_convex(sector.polygon.outer, region_poly);
+    if (part.size() < 3) part = sector.polygon.outer;
+    // The best measured feature for each of the sector's features.
+    std::map<std::uint32_t, std::pair<double, std::size_t>> best;
+    for (const std::uint32_t f : sector.features) {
+      const sectors::ExpectedFeature fb = map_.expected(s, f, &part);
+      const sectors::Feature& feat = features[f];
+      const Vec2 q = echo_point(feat, p0);
+      const double pred_r = norm(q - p0);
+      for (std::size_t m = 0; m < measured.size(); ++m) {
+        const MeasuredFeature& mf = measured[m];
+        const double tol_r = k * sigma_r(mf.range_m);
+        if (mf.range_m < fb.range_m.lo - tol_r || mf.range_m > fb.range_m.hi + tol_r) continue;
+        const double world_bearing = prior.mean.z() + (mf.bearing_rad - odometry_heading);
+        const double sb = feat.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad
+                                                           : def_.bearing_sigma_rad;
+        const double tol_b = k * std::hypot(sigma_th, sb);
+        if (angle_gap(fb.bearing_rad, world_bearing) > tol_b) continue;
+        const double pred_b = predicted_centre(feat, p0, map_.sonar().max_incidence_rad);
+        const double score =
+            std::pow((mf.range_m - pred_r) / sigma_r(mf.range_m), 2) +
+            std::pow(wrap_angle(world_bearing - pred_b) / std::hypot(sigma_th, sb), 2);
+        auto it = best.find(f);
+        if (it == best.end() || score < it->second.first) best[f] = {score, m};
+      }
+    }
+    // A measured feature goes to one map feature only: the best-scoring.
+    std::map<std::size_t, std::pair<double, std::uint32_t>> owner;
+    for (const auto& [f, sm] : best) {
+      auto it = owner.find(sm.second);
+      if (it == owner.end() || sm.first < it->second.first) owner[sm.second] = {sm.first, f};
+    }
+    std::vector<std::pair<std::size_t, std::uint32_t>> key;
+    for (const auto& [m, sf] : owner) key.emplace_back(m, sf.second);
+    if (key.empty()) continue;
+    auto [it, fresh] = by_matches.try_emplace(key);
+    it->second.sectors.push_back(s);
+    if (!fresh) continue;
+    Hypothesis& h = it->second;
+    for (const auto& [m, f] : key) h.matches.push_back({measured[m], f});
+  }
+
+  const Eigen::Matrix3d prior_info = prior.cov.inverse();
+  std::vector<Hypothesis> hyps;
+  for (auto& [key, h0] : by_matches) {
+    Hypothesis h = h0;
+    // Precise: least squares, dropping the worst match while the residuals
+    // fail the chi-square test.
+    while (h.matches.size() >= 2) {
+      bool independent = false;
+      for (std::size_t i = 0; i < h.matches.size() && !independent; ++i)
+        for (std::size_t j = i + 1; j < h.matches.size() && !independent; ++j)
+          independent = std::abs(cross(constraint_direction(features[h.matches[i].feature], p0),
+                                       constraint_direction(features[h.matches[j].feature], p0))) >=
+                        def_.min_independence;
+      if (!independent) break;
+      Eigen::Vector3d x = prior.mean;
+      Eigen::Matrix3d jtj;
+      Residuals res;
+      bool ok = true;
+      for (int it = 0; it < 15; ++it) {
+        res = {};
+        for (const Match& m : h.matches)
+          add_match(res, features[m.feature], x, m.measured.range_m,
+                    m.measured.bearing_rad - odometry_heading, sigma_r(m.measured.range_m),
+                    bearing_sigma(features[m.feature]), map_.sonar().max_incidence_rad);
+        jtj.setZero();
+        Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+        for (std::size_t i = 0; i < res.r.size(); ++i) {
+          jtj += res.j[i].transpose() * res.j[i];
+          jtr += res.j[i].transpose() * res.r[i];
+        }
+        if (std::abs(jtj.determinant()) < 1e-12) {
+          ok = false;
+          break;
+        }
+        const Eigen::Vector3d dx = -jtj.ldlt().solve(jtr);
+        x += dx;
+        x.z() = wrap_angle(x.z());
+        if (dx.head<2>().norm() < 1e-7 && std::abs(dx.z()) < 1e-7) break;
+      }
+      if (!ok) break;
+      double chi2 = 0.0;
+      std::size_t worst = 0;
+      double worst_r = -1.0;
+      for (std::size_t m = 0; m < h.matches.size(); ++m) {
+        const double r2 = res.r[2 * m] * res.r[2 * m] + res.r[2 * m + 1] * res.r[2 * m + 1];
+        chi2 += r2;
+        if (r2 > worst_r) {
+          worst_r = r2;
+          worst = m;
+        }
+      }
+      const int dof = static_cast<int>(res.r.size()) - 3;
+      if (chi2 > chi2_quantile(std::max(dof, 1), def_.chi2_quantile)) {
+        h.matches.erase(h.matches.begin() + static_cast<long>(worst));
+        continue;
+      }
+      h.kind = LocalizationKind::Precise;
+      h.belief.mean = x;
+      h.belief.cov = jtj.inverse();
+      h.chi2 = chi2;
+      const Eigen::Vector3d dprior(x.x() - prior.mean.x(), x.y() - prior.mean.y(),
+                                   wrap_angle(x.z() - prior.mean.z()));
+      h.prior_distance2 = dprior.dot(prior_info * dprior);
+      break;
+    }
+    if (h.kind != LocalizationKind::Precise && !h.matches.empty()) {
+      // Relaxed: cut the k-sigma ellipse by each match's strip or annulus.
+      Eigen::Vector2d c = prior.mean.head<2>();
+      Eigen::Matrix2d a = (prior.cov.topLeftCorner<2, 2>() * k * k).inverse();
+      double th = prior.mean.z(), var_th = prior.cov(2, 2);
+      for (const Match& m : h.matches) {
+        const sectors::Feature& f = features[m.feature];
+        const Vec2 pc{c.x(), c.y()};
+        bool on_line = false;
+        const Vec2 q = echo_point(f, pc, &on_line);
+        const double w0 = k * sigma_r(m.measured.range_m);
+        Eigen::Vector2d n;
+        double d, w = w0;
+        if (on_line) {
+          n = {f.normal.x, f.normal.y};
+          d = dot(f.a, f.normal) + m.measured.range_m;
+        } else {
+          // An annulus about q, flattened to a strip across the ellipse and
+          // widened by the arc's sagitta over the ellipse's extent.
+          const Vec2 u = normalized(pc - q);
+          n = {u.x, u.y};
+          d = dot(q, u) + m.measured.range_m;
+          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(a);
+          const double extent = 2.0 / std::sqrt(std::max(es.eigenvalues()(0), 1e-18));
+          w += extent * extent / (8.0 * std::max(m.measured.range_m, 1e-3));
+        }
+        Eigen::Vector2d c2;
+        Eigen::Matrix2d a2;
+        enclose_slab_cut(c, a, n, d, w, c2, a2);
+        c = c2;
+        a = a2;
+        // Heading from the bearing, as a one-dimensional Kalman update.
+        const double expected = predicted_centre(f, pc, map_.sonar().max_incidence_rad);
+        const double measured_th =
+            wrap_angle(expected - (m.measured.bearing_rad - odometry_heading));
+        const double vb = bearing_sigma(f) * bearing_sigma(f);
+        const double gain = var_th / (var_th + vb);
+        th = wrap_angle(th + gain * wrap_angle(measured_th - th));
+        var_th = (1.0 - gain) * var_th;
+      }
+      h.kind = LocalizationKind::Relaxed;
+      h.belief.mean = {c.x(), c.y(), th};
+      h.belief.cov.setZero();
+      h.belief.cov.topLeftCorner<2, 2>() = a.inverse() / (k * k);
+      h.belief.cov(2, 2) = var_th;
+      h.chi2 = 0.0;
+      const Eigen::Vector2d dp = c - prior.mean.head<2>();
+      h.prior_distance2 = dp.dot(prior.cov.topLeftCorner<2, 2>().inverse() * dp);
+    }
+    if (h.kind != LocalizationKind::Failed) hyps.push_back(std::move(h));
+  }
+  std::sort(hyps.begin(), hyps.end(), [](const Hypothesis& x, const Hypothesis& y) {
+    if (x.kind != y.kind) return x.kind == LocalizationKind::Precise;
+    // More agreeing matches first: every one has passed the residual test.
+    if (x.matches.size() != y.matches.size()) return x.matches.size() > y.matches.size();
+    return x.score() < y.score();
+  });
+  out.hypotheses = std::move(hyps);
+  if (!out.hypotheses.empty()) {
+    const Hypothesis& best = out.hypotheses.front();
+    out.kind = best.kind;
+    out.belief = best.belief;
+    out.matches = best.matches;
+  }
+  return out;
+}
+
+}  // namespace sectornav::nav
