@@ -74,6 +74,18 @@ sectornav_cli_test(arcos_nobody_there 1 "cannot connect"
 sectornav_cli_test(serve_bad_tcp 2 "expected HOST:PORT"
   "serve-arcos;scenarios/paper_lab.yaml;--tcp;nowhere")
 
+# One localization from the command line.
+sectornav_cli_test(localize_lab 0 "precise"
+  "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,6,5;--json;${CMAKE_CURRENT_BINARY_DIR}/localize.json")
+add_test(NAME cli.localize_json
+         COMMAND python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['kind']=='precise'; assert d['error']['position_m'] < 0.05; assert d['ellipse']['contains_truth']; assert len(d['matches'])>=2 and len(d['covariance'])==3"
+                 ${CMAKE_CURRENT_BINARY_DIR}/localize.json)
+set_tests_properties(cli.localize_json PROPERTIES DEPENDS cli.localize_lab)
+sectornav_cli_test(localize_bad_sigma 2 "must be positive"
+  "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,0,5")
+sectornav_cli_test(localize_unknown_method 2 "method"
+  "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,6,5;--method;magic")
+
 # Formatting: every C++ file of the project is clang-format clean.
 add_test(NAME format.clang_format
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)

@@ -71,6 +71,15 @@ struct ServeArcosOptions {
 };
 int run_serve_arcos(const ServeArcosOptions& o);
 
+struct LocalizeOptions {
+  std::string scenario;
+  std::vector<double> truth, believed, sigma;  // scenario unit and degrees
+  std::string method = "sectors";
+  std::optional<std::uint64_t> seed;
+  std::string json;
+};
+int run_localize(const LocalizeOptions& o);
+
 /// Set by SIGINT and SIGTERM; long-running commands stop cleanly when it is.
 std::atomic<bool>& interrupted();
 

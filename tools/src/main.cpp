@@ -94,6 +94,28 @@ int main(int argc, char** argv) {
   serve->add_flag("--no-noise", serve_opt.no_noise, "No sonar noise or dropouts, no random slip");
   serve->add_option("--seed", serve_opt.seed, "Override sim.seed");
 
+  LocalizeOptions loc_opt;
+  CLI::App* loc = app.add_subcommand(
+      "localize", "One simulated scan at a true pose, one localization from a belief");
+  loc->add_option("scenario", loc_opt.scenario, "Scenario file (YAML)")->required();
+  loc->add_option("--true", loc_opt.truth, "X,Y,HEADING of the robot (scenario unit, degrees)")
+      ->delimiter(',')
+      ->expected(3)
+      ->required();
+  loc->add_option("--believed", loc_opt.believed, "X,Y,HEADING the robot believes")
+      ->delimiter(',')
+      ->expected(3)
+      ->required();
+  loc->add_option("--sigma", loc_opt.sigma, "SX,SY,SHEADING of the belief (unit, unit, degrees)")
+      ->delimiter(',')
+      ->expected(3)
+      ->required();
+  loc->add_option("--method", loc_opt.method, "sectors (the paper's localizer)")
+      ->check(CLI::IsMember({"sectors"}))
+      ->capture_default_str();
+  loc->add_option("--seed", loc_opt.seed, "Override sim.seed");
+  loc->add_option("--json", loc_opt.json, "Write the result as JSON ('-': standard output)");
+
   for (auto [sub, b] : {std::pair{scan, &scan_opt.backend}, std::pair{drive, &drive_opt.backend}}) {
     sub->add_option("--backend", b->backend, "sim (in-process simulator) or arcos")
         ->capture_default_str();
@@ -118,6 +140,7 @@ int main(int argc, char** argv) {
     if (*scan) return run_scan(scan_opt);
     if (*drive) return run_drive(drive_opt);
     if (*serve) return run_serve_arcos(serve_opt);
+    if (*loc) return run_localize(loc_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;
