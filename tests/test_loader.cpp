@@ -228,6 +228,25 @@ sim: {seed: 42, time_step: 0.005}
   EXPECT_DOUBLE_EQ(sc.sim.time_step_s, 0.005);
 }
 
+// alpha2 is per squared length and alpha4 a squared length: both follow the
+// file's unit (here centimetres).
+TEST(Loader, LocalizerSection) {
+  const Scenario d = parse_scenario(kValid, "room.yaml");
+  EXPECT_DOUBLE_EQ(d.localizer.sigma_k, 3.0);
+  const Scenario sc = parse_scenario(
+      std::string(kValid) +
+          "localizer: {alpha1: 0.01, alpha2: 2, alpha3: 0.03, alpha4: 1, sigma_k: 2}\n",
+      "room.yaml");
+  EXPECT_DOUBLE_EQ(sc.localizer.alpha1, 0.01);
+  EXPECT_NEAR(sc.localizer.alpha2, 2.0 / (0.01 * 0.01), 1e-9);
+  EXPECT_DOUBLE_EQ(sc.localizer.alpha3, 0.03);
+  EXPECT_NEAR(sc.localizer.alpha4, 1.0 * 0.01 * 0.01, 1e-15);
+  EXPECT_DOUBLE_EQ(sc.localizer.sigma_k, 2.0);
+  expect_error(std::string(kValid) + "localizer: {sigma_k: 0}\n", 18, 22,
+               "positive number of sigmas");
+  expect_error(std::string(kValid) + "localizer: {alpha5: 1}\n", 18, 13, "unknown key 'alpha5'");
+}
+
 TEST(Loader, RobotSubtype) {
   EXPECT_EQ(parse_scenario(kValid, "room.yaml").robot.subtype, "");
   EXPECT_EQ(
