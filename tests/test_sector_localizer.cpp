@@ -92,7 +92,7 @@ struct TrialStats {
 
 // Random true poses of the lab in sectors of visibility >= 2, beliefs drawn
 // with sigma 6 in and 5 degrees, one simulated scan with 1% range noise.
-TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can) {
+TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf = false) {
   Scenario sc = lab();
   if (!with_trash_can) sc.world.unknown_obstacles.clear();
   sc.sonar.range_noise_m = 0.0;
@@ -117,7 +117,8 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can) {
     const double sxy = 6 * kInch, sh = 5 * kDeg;
     const Pose2 believed{truth.x_m + sxy * rng.normal(), truth.y_m + sxy * rng.normal(),
                          wrap_angle(truth.heading_rad + sh * rng.normal())};
-    const Localization r = loc.localize(Belief::at(believed, sxy, sh), scan);
+    const Belief prior = Belief::at(believed, sxy, sh);
+    const Localization r = ekf ? loc.localize_ekf(prior, scan) : loc.localize(prior, scan);
     ++st.trials;
     if (r.kind == LocalizationKind::Precise) ++st.precise;
     if (r.kind == LocalizationKind::Relaxed) ++st.relaxed;
@@ -129,10 +130,11 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can) {
     }
   }
   std::printf(
-      "%d trials%s: precise %d, relaxed %d, failed %d; median error %.2f in, %.2f deg; "
+      "%s%d trials%s: precise %d, relaxed %d, failed %d; median error %.2f in, %.2f deg; "
       "truth inside 3-sigma %.1f%%\n",
-      st.trials, with_trash_can ? " (trash can)" : "", st.precise, st.relaxed, st.failed,
-      st.median(st.pos_err) / kInch, st.median(st.head_err) / kDeg, 100.0 * st.inside / st.trials);
+      ekf ? "EKF: " : "", st.trials, with_trash_can ? " (trash can)" : "", st.precise, st.relaxed,
+      st.failed, st.median(st.pos_err) / kInch, st.median(st.head_err) / kDeg,
+      100.0 * st.inside / st.trials);
   return st;
 }
 
@@ -156,6 +158,14 @@ TEST(SectorLocalizer, LabTrialsWithTheTrashCan) {
   EXPECT_GE(st.precise, 170);
   EXPECT_LE(st.median(st.pos_err), 1.0 * kInch);
   EXPECT_GE(st.inside, 180);
+}
+
+// The EKF baseline with the same data association, on the same trials.
+TEST(SectorLocalizer, EkfBaselineOnTheLab) {
+  const TrialStats st = lab_trials(200, 11, false, true);
+  EXPECT_GE(st.precise, 150);
+  EXPECT_LE(st.median(st.pos_err), 1.5 * kInch);
+  EXPECT_GE(st.inside, 170);
 }
 
 }  // namespace

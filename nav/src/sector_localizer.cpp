@@ -252,6 +252,7 @@ Localization SectorLocalizer::localize(const Belief& prior,
     if (!fresh) continue;
     Hypothesis& h = it->second;
     for (const auto& [m, f] : key) h.matches.push_back({measured[m], f});
+    h.proposed = h.matches;
   }
 
   const Eigen::Matrix3d prior_info = prior.cov.inverse();
@@ -383,6 +384,73 @@ Localization SectorLocalizer::localize(const Belief& prior,
     out.belief = best.belief;
     out.matches = best.matches;
   }
+  return out;
+}
+
+Localization SectorLocalizer::localize_ekf(const Belief& prior, const robot::Scan& scan) const {
+  Localization sectors = localize(prior, scan);
+  Localization out;
+  out.measured = std::move(sectors.measured);
+  out.candidate_sectors = std::move(sectors.candidate_sectors);
+  out.belief = prior;
+  // Data association from the sectors.
+  const Hypothesis* chosen = nullptr;
+  const auto home = map_.locate({prior.mean.x(), prior.mean.y()});
+  for (const Hypothesis& h : sectors.hypotheses) {
+    const bool at_home =
+        home && std::find(h.sectors.begin(), h.sectors.end(), *home) != h.sectors.end();
+    if (at_home) {
+      chosen = &h;
+      break;
+    }
+    if (!chosen || h.proposed.size() > chosen->proposed.size()) chosen = &h;
+  }
+  if (!chosen) return out;
+  const auto& features = map_.features();
+  auto sigma_r = [&](double r) { return def_.range_sigma_m + def_.range_sigma_fraction * r; };
+  const double odometry_heading = scan.start.heading_rad;
+  const double gate = chi2_quantile(2, def_.chi2_quantile);
+  Eigen::Vector3d x = prior.mean;
+  Eigen::Matrix3d p = prior.cov;
+  std::vector<Vec2> directions;
+  for (const Match& m : chosen->proposed) {
+    const sectors::Feature& f = features[m.feature];
+    Residuals res;
+    add_match(
+        res, f, x, m.measured.range_m, m.measured.bearing_rad - odometry_heading,
+        sigma_r(m.measured.range_m),
+        f.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad : def_.bearing_sigma_rad,
+        map_.sonar().max_incidence_rad);
+    // Normalised residuals: the measurement covariance is the identity.
+    Eigen::Matrix<double, 2, 3> j;
+    j.row(0) = res.j[0];
+    j.row(1) = res.j[1];
+    const Eigen::Vector2d innovation(-res.r[0], -res.r[1]);
+    const Eigen::Matrix2d s = j * p * j.transpose() + Eigen::Matrix2d::Identity();
+    if (innovation.dot(s.ldlt().solve(innovation)) > gate) continue;  // an outlier
+    const Eigen::Matrix<double, 3, 2> k = p * j.transpose() * s.inverse();
+    x += k * innovation;
+    x.z() = wrap_angle(x.z());
+    p = (Eigen::Matrix3d::Identity() - k * j) * p;
+    out.matches.push_back(m);
+    directions.push_back(constraint_direction(f, {x.x(), x.y()}));
+  }
+  bool independent = false;
+  for (std::size_t i = 0; i < directions.size() && !independent; ++i)
+    for (std::size_t j = i + 1; j < directions.size() && !independent; ++j)
+      independent = std::abs(cross(directions[i], directions[j])) >= def_.min_independence;
+  out.kind = out.matches.empty() ? LocalizationKind::Failed
+             : independent       ? LocalizationKind::Precise
+                                 : LocalizationKind::Relaxed;
+  out.belief.mean = x;
+  out.belief.cov = 0.5 * (p + p.transpose());
+  Hypothesis h;
+  h.kind = out.kind;
+  h.belief = out.belief;
+  h.matches = out.matches;
+  h.proposed = chosen->proposed;
+  h.sectors = chosen->sectors;
+  out.hypotheses.push_back(std::move(h));
   return out;
 }
 

@@ -58,7 +58,8 @@ int run_localize(const LocalizeOptions& o) {
                               std::pow(o.sigma[2] * kDeg, 2))
                   .asDiagonal();
   const auto t0 = std::chrono::steady_clock::now();
-  const nav::Localization r = localizer.localize(prior, scan);
+  const nav::Localization r =
+      o.method == "ekf" ? localizer.localize_ekf(prior, scan) : localizer.localize(prior, scan);
   const double took_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

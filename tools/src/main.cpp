@@ -110,8 +110,9 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(3)
       ->required();
-  loc->add_option("--method", loc_opt.method, "sectors (the paper's localizer)")
-      ->check(CLI::IsMember({"sectors"}))
+  loc->add_option("--method", loc_opt.method,
+                  "sectors (the paper's localizer) or ekf (one EKF update per matched feature)")
+      ->check(CLI::IsMember({"sectors", "ekf"}))
       ->capture_default_str();
   loc->add_option("--seed", loc_opt.seed, "Override sim.seed");
   loc->add_option("--json", loc_opt.json, "Write the result as JSON ('-': standard output)");

@@ -62,8 +62,9 @@ struct Match {
 /// One hypothesis: what one sector (or several with the same matches) says.
 struct Hypothesis {
   LocalizationKind kind = LocalizationKind::Failed;
-  Belief belief;                       ///< The estimate and its covariance.
-  std::vector<Match> matches;          ///< The matches it rests on.
+  Belief belief;                ///< The estimate and its covariance.
+  std::vector<Match> matches;   ///< The matches it rests on.
+  std::vector<Match> proposed;  ///< The matches its sectors proposed (before the residual test).
   std::vector<std::uint32_t> sectors;  ///< The sectors that proposed it.
   double chi2 = 0.0;                   ///< Sum of squared normalised residuals (precise).
   double prior_distance2 = 0.0;  ///< Squared Mahalanobis distance of the estimate to the prior.
@@ -93,6 +94,14 @@ class SectorLocalizer {
   /// odometry heading at the scan's start (bearings are relative to it).
   Localization localize(const Belief& prior, const std::vector<MeasuredFeature>& measured,
                         double odometry_heading_rad) const;
+
+  /// The EKF baseline (section III-B's suggestion): the same data
+  /// association — the matches proposed by the sector that holds the prior
+  /// mean (else by the candidate sector with the most) — then one extended
+  /// Kalman update per matched feature, linearised about that feature, with
+  /// a 99.9 % innovation gate. Precise when two updates in independent
+  /// directions pass the gate, relaxed with one.
+  Localization localize_ekf(const Belief& prior, const robot::Scan& scan) const;
 
   const SectorLocalizerDef& def() const { return def_; }
 
