@@ -1,5 +1,6 @@
-// Localization speed (issue target in docs/benchmarks.md): the sector
-// localizer <= 1 ms per scan on the lab.
+// Localization speed (issue targets in docs/benchmarks.md): the sector
+// localizer <= 1 ms per scan on the lab, and >= 10x faster than MCL with
+// 1000 particles and ray casting.
 // Run: build/release/bench/bench_nav
 
 #include <benchmark/benchmark.h>
@@ -8,6 +9,7 @@
 
 #include "sectornav/core/rng.hpp"
 #include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
@@ -59,6 +61,24 @@ void BM_SectorLocalizeLab(benchmark::State& state) {
       static_cast<double>(precise) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_SectorLocalizeLab)->Unit(benchmark::kMicrosecond);
+
+// The particle filter on the same cases: 1000 particles, three updates on
+// the scan, with the ray-cast (range 0) or the sector (range 1) model.
+void BM_MclLab(benchmark::State& state) {
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  nav::MclDef def;
+  def.model = state.range(0) == 0 ? nav::MclDef::Model::RayCast : nav::MclDef::Model::Sectors;
+  nav::Mcl mcl(sm, def);
+  const std::vector<Case> cases = lab_cases(sc, 10);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Case& c = cases[k++ % cases.size()];
+    benchmark::DoNotOptimize(mcl.localize(c.prior, c.scan).belief.mean.data());
+  }
+}
+BENCHMARK(BM_MclLab)->Arg(0)->Arg(1)->ArgName("sector_model")->Unit(benchmark::kMillisecond);
 
 void BM_ExtractFeaturesLab(benchmark::State& state) {
   const Scenario sc =

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "sectornav/core/rng.hpp"
+#include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
@@ -92,7 +93,8 @@ struct TrialStats {
 
 // Random true poses of the lab in sectors of visibility >= 2, beliefs drawn
 // with sigma 6 in and 5 degrees, one simulated scan with 1% range noise.
-TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf = false) {
+TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf = false,
+                      int mcl = 0) {
   Scenario sc = lab();
   if (!with_trash_can) sc.world.unknown_obstacles.clear();
   sc.sonar.range_noise_m = 0.0;
@@ -118,13 +120,19 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
     const Pose2 believed{truth.x_m + sxy * rng.normal(), truth.y_m + sxy * rng.normal(),
                          wrap_angle(truth.heading_rad + sh * rng.normal())};
     const Belief prior = Belief::at(believed, sxy, sh);
-    const Localization r = ekf ? loc.localize_ekf(prior, scan) : loc.localize(prior, scan);
+    MclDef md;
+    md.model = mcl == 1 ? MclDef::Model::RayCast : MclDef::Model::Sectors;
+    md.seed = seed + static_cast<std::uint64_t>(st.trials);
+    Mcl filter(sm, md);
+    const Localization r = mcl   ? filter.localize(prior, scan)
+                           : ekf ? loc.localize_ekf(prior, scan)
+                                 : loc.localize(prior, scan);
     ++st.trials;
     if (r.kind == LocalizationKind::Precise) ++st.precise;
     if (r.kind == LocalizationKind::Relaxed) ++st.relaxed;
     if (r.kind == LocalizationKind::Failed) ++st.failed;
     if (r.belief.ellipse(3).contains(truth.position())) ++st.inside;
-    if (r.kind == LocalizationKind::Precise) {
+    if (r.kind == LocalizationKind::Precise || mcl) {
       st.pos_err.push_back(norm(r.belief.pose().position() - truth.position()));
       st.head_err.push_back(std::abs(wrap_angle(r.belief.mean.z() - truth.heading_rad)));
     }
@@ -132,9 +140,12 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
   std::printf(
       "%s%d trials%s: precise %d, relaxed %d, failed %d; median error %.2f in, %.2f deg; "
       "truth inside 3-sigma %.1f%%\n",
-      ekf ? "EKF: " : "", st.trials, with_trash_can ? " (trash can)" : "", st.precise, st.relaxed,
-      st.failed, st.median(st.pos_err) / kInch, st.median(st.head_err) / kDeg,
-      100.0 * st.inside / st.trials);
+      mcl == 1   ? "MCL ray cast: "
+      : mcl == 2 ? "MCL sectors: "
+      : ekf      ? "EKF: "
+                 : "",
+      st.trials, with_trash_can ? " (trash can)" : "", st.precise, st.relaxed, st.failed,
+      st.median(st.pos_err) / kInch, st.median(st.head_err) / kDeg, 100.0 * st.inside / st.trials);
   return st;
 }
 
@@ -166,6 +177,14 @@ TEST(SectorLocalizer, EkfBaselineOnTheLab) {
   EXPECT_GE(st.precise, 150);
   EXPECT_LE(st.median(st.pos_err), 1.5 * kInch);
   EXPECT_GE(st.inside, 170);
+}
+
+// The particle filter with both perceptual models (1000 particles).
+TEST(SectorLocalizer, MclBaselinesOnTheLab) {
+  const TrialStats ray = lab_trials(40, 11, false, false, 1);
+  const TrialStats sec = lab_trials(40, 11, false, false, 2);
+  EXPECT_LE(ray.median(ray.pos_err), 2.0 * kInch);
+  EXPECT_LE(sec.median(sec.pos_err), 2.0 * kInch);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/robot/scan.hpp"
 #include "sectornav/sim/sim_robot.hpp"
@@ -58,8 +59,15 @@ int run_localize(const LocalizeOptions& o) {
                               std::pow(o.sigma[2] * kDeg, 2))
                   .asDiagonal();
   const auto t0 = std::chrono::steady_clock::now();
-  const nav::Localization r =
-      o.method == "ekf" ? localizer.localize_ekf(prior, scan) : localizer.localize(prior, scan);
+  nav::MclDef mcl_def;
+  mcl_def.model =
+      o.method == "mcl-raycast" ? nav::MclDef::Model::RayCast : nav::MclDef::Model::Sectors;
+  mcl_def.seed = sc.sim.seed;
+  mcl_def.beam_half_angle_rad = sc.sonar.beam_half_angle_rad;
+  nav::Mcl mcl(sm, mcl_def);
+  const nav::Localization r = o.method == "ekf"               ? localizer.localize_ekf(prior, scan)
+                              : o.method.rfind("mcl", 0) == 0 ? mcl.localize(prior, scan)
+                                                              : localizer.localize(prior, scan);
   const double took_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -111,8 +111,9 @@ int main(int argc, char** argv) {
       ->expected(3)
       ->required();
   loc->add_option("--method", loc_opt.method,
-                  "sectors (the paper's localizer) or ekf (one EKF update per matched feature)")
-      ->check(CLI::IsMember({"sectors", "ekf"}))
+                  "sectors (the paper's localizer), mcl (particle filter, sector model), "
+                  "mcl-raycast (particle filter, ray casting) or ekf")
+      ->check(CLI::IsMember({"sectors", "mcl", "mcl-raycast", "ekf"}))
       ->capture_default_str();
   loc->add_option("--seed", loc_opt.seed, "Override sim.seed");
   loc->add_option("--json", loc_opt.json, "Write the result as JSON ('-': standard output)");
