@@ -53,6 +53,68 @@ TEST(SectorLocalizer, LeastSquaresRecoversTheExactPose) {
   EXPECT_LT(r.belief.ellipse(3).semi_major_m, 0.1);
 }
 
+// An extra region that fits the bearing window of a wall but not the
+// geometry (as an unknown obstacle's echo would) is rejected by the residual
+// test and does not move the estimate.
+TEST(SectorLocalizer, ResidualTestRejectsAnInconsistentMatch) {
+  const Map room({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, {});
+  const sectors::SectorMap sm =
+      sectors::SectorMap::build(room, SonarDef::limits(0.1, 3.0, 15 * kDeg));
+  const Pose2 truth{1.3, 1.1, 0.0};
+  std::vector<MeasuredFeature> m(4);
+  m[0].range_m = 1.1;
+  m[0].bearing_rad = -std::numbers::pi / 2;
+  m[1].range_m = 1.3;
+  m[1].bearing_rad = std::numbers::pi;
+  m[2].range_m = 1.9;  // the top wall
+  m[2].bearing_rad = std::numbers::pi / 2;
+  m[3].range_m = 2.45;  // "the right wall", but 25 cm short: something stands in front of it
+  m[3].bearing_rad = 0.0;
+  SectorLocalizer loc(sm);
+  const Localization r = loc.localize(Belief::at({1.35, 1.05, 0.03}, 0.15, 5 * kDeg), m, 0.0);
+  ASSERT_EQ(r.kind, LocalizationKind::Precise);
+  EXPECT_NEAR(r.belief.mean.x(), truth.x_m, 0.01);
+  EXPECT_NEAR(r.belief.mean.y(), truth.y_m, 0.01);
+  for (const Match& x : r.matches) EXPECT_NE(x.measured.range_m, 2.45);
+}
+
+// The expected feature boundaries over the part of a sector inside an
+// ellipse hold the range and bearing of every feature seen from sampled
+// points of that part (brute force).
+TEST(SectorLocalizer, ExpectedFeatureBoundariesHoldSampledPoints) {
+  const Scenario sc = lab();
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const Ellipse e{{2.0, 2.4}, 0.35, 0.2, 0.6};
+  const Ring clip = e.outer_polygon(32);
+  Rng rng(8);
+  int checked = 0;
+  for (const std::uint32_t s : sm.sectors_in(e)) {
+    const sectors::Sector& sector = sm.sectors()[s];
+    for (const std::uint32_t f : sector.features) {
+      const sectors::ExpectedFeature fb = sm.expected(s, f);
+      const sectors::Feature& feat = sm.features()[f];
+      for (int k = 0; k < 200; ++k) {
+        const Vec2 p{
+            sector.bounds.min.x + rng.uniform() * (sector.bounds.max.x - sector.bounds.min.x),
+            sector.bounds.min.y + rng.uniform() * (sector.bounds.max.y - sector.bounds.min.y)};
+        if (!inside(sector.polygon, p) || !inside_ring(clip, p)) continue;
+        if (feat.kind == sectors::FeatureKind::Wall) {
+          const double d = dot(p - feat.a, feat.normal);
+          EXPECT_GE(d, fb.range_m.lo - 1e-9);
+          EXPECT_LE(d, fb.range_m.hi + 1e-9);
+        } else {
+          const double r = norm(feat.a - p);
+          EXPECT_GE(r, fb.range_m.lo - 1e-9);
+          EXPECT_LE(r, fb.range_m.hi + 1e-9);
+          EXPECT_TRUE(fb.bearing_rad.contains(bearing(feat.a - p)));
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
 // The enclosing ellipse of an ellipse cut by a slab contains every point of
 // the intersection (brute-force sampling) and is smaller than the ellipse.
 TEST(SectorLocalizer, SlabCutEnclosesTheIntersection) {
@@ -151,9 +213,9 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
 
 // The targets are >= 95% precise, median error <= 1 in and <= 1
 // degree, the truth inside the 3-sigma ellipse in >= 95% of trials. Recorded
-// at this seed: 93% precise (the others are sectors whose features are
-// parallel walls, or regions merged in the scan), 0.39 in, 0.61 degrees,
-// 96.5% inside. The bounds below guard those figures.
+// at this seed: 92.5% precise (the others are sectors whose features are
+// parallel walls, or regions merged in the scan), 0.38 in, 0.60 degrees,
+// 98% inside. The bounds below guard those figures.
 TEST(SectorLocalizer, LabTrials) {
   const TrialStats st = lab_trials(200, 11, false);
   EXPECT_GE(st.precise, 180);
