@@ -45,7 +45,7 @@ struct SectorLocalizerDef {
   /// The same for a corner: its region is often cut on one side by the
   /// nearer echo of an adjoining wall, so its centre is a poor bearing.
   double corner_bearing_sigma_rad = 0.15;
-  double chi2_quantile = 0.99;    ///< Residual test: reject above this chi-square quantile.
+  double chi2_quantile = 0.99;     ///< Residual test: reject above this chi-square quantile.
   double min_independence = 0.35;  ///< |sin| of the angle between two constraint directions.
   RcdDef rcd;                      ///< How regions of constant depth are grouped.
 };
