@@ -86,6 +86,15 @@ sectornav_cli_test(localize_bad_sigma 2 "must be positive"
 sectornav_cli_test(localize_unknown_method 2 "method"
   "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,6,5;--method;magic")
 
+sectornav_cli_test(eval_localize 0 "sectors .*ekf"
+  "eval-localize;scenarios/paper_lab.yaml;--trials;5;--methods;sectors,ekf;--min-visibility;2;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval.csv")
+add_test(NAME cli.eval_localize_csv
+         COMMAND python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); assert [x['method'] for x in r]==['sectors','ekf']; assert all(int(x['trials'])==5 and 0<=float(x['inside_rate'])<=1 for x in r)"
+                 ${CMAKE_CURRENT_BINARY_DIR}/eval.csv)
+set_tests_properties(cli.eval_localize_csv PROPERTIES DEPENDS cli.eval_localize)
+sectornav_cli_test(eval_localize_bad_visibility 2 "exceeds the largest visibility number"
+  "eval-localize;scenarios/paper_lab.yaml;--min-visibility;99")
+
 # Formatting: every C++ file of the project is clang-format clean.
 add_test(NAME format.clang_format
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)

@@ -1,6 +1,7 @@
 // `sectornav localize`: one simulated scan at a true pose, one localization
 // from a stated belief.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "sectornav/core/rng.hpp"
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
@@ -125,6 +127,147 @@ int run_localize(const LocalizeOptions& o) {
     write_text(o.json, out.dump(1) + "\n");
   }
   return r.kind == nav::LocalizationKind::Failed ? 1 : 0;
+}
+
+namespace {
+
+struct MethodStats {
+  std::string method;
+  int success = 0, precise = 0, relaxed = 0, failed = 0, inside = 0;
+  std::vector<double> pos_err, head_err;
+  double time_s = 0.0;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+}  // namespace
+
+int run_eval_localize(const EvalLocalizeOptions& o) {
+  Scenario sc = load_scenario(o.scenario);
+  if (o.seed) sc.sim.seed = *o.seed;
+  const double u = sc.unit_m();
+  const double sxy = o.sigma.empty() ? 0.15 : o.sigma[0] * u;
+  const double syy = o.sigma.empty() ? 0.15 : o.sigma[1] * u;
+  const double sh = o.sigma.empty() ? 5 * kDeg : o.sigma[2] * kDeg;
+  if (!(sxy > 0 && syy > 0 && sh > 0))
+    throw UsageError("--sigma: every standard deviation must be positive");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  if (o.min_visibility > static_cast<int>(sm.max_visibility_number()))
+    throw UsageError("--min-visibility " + std::to_string(o.min_visibility) +
+                     " exceeds the largest visibility number of the map (" +
+                     std::to_string(sm.max_visibility_number()) + ")");
+  nav::SectorLocalizerDef def;
+  def.k = sc.localizer.sigma_k;
+  const nav::SectorLocalizer localizer(sm, def);
+  sim::SimRobot robot(sc);
+  Rng rng = Rng(sc.sim.seed).stream(7);
+  std::vector<MethodStats> stats;
+  for (const std::string& m : o.methods) {
+    MethodStats st;
+    st.method = m;
+    stats.push_back(st);
+  }
+  const Box2 b = sc.map.bounds();
+  const double clearance = robot.description().radius_m + 0.02;
+  int done = 0;
+  long attempts = 0;
+  while (done < o.trials) {
+    if (++attempts > 1000L * o.trials + 100000)
+      throw UsageError("no room to turn in place in the free space of " + sc.source);
+    const Pose2 truth{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                      b.min.y + rng.uniform() * (b.max.y - b.min.y),
+                      wrap_angle(2 * std::numbers::pi * rng.uniform())};
+    if (!sc.map.in_free_space(truth.position()) || sc.map.clearance(truth.position()) < clearance)
+      continue;
+    if (robot.world().collides(truth)) continue;
+    const auto sector = sm.locate(truth.position());
+    if (!sector || static_cast<int>(sm.sectors()[*sector].visibility_number()) < o.min_visibility)
+      continue;
+    robot.place(truth);
+    const robot::Scan scan = robot::scan(robot);
+    nav::Belief prior;
+    prior.mean = {truth.x_m + sxy * rng.normal(), truth.y_m + syy * rng.normal(),
+                  wrap_angle(truth.heading_rad + sh * rng.normal())};
+    prior.cov = Eigen::Vector3d(sxy * sxy, syy * syy, sh * sh).asDiagonal();
+    for (MethodStats& st : stats) {
+      nav::MclDef md;
+      md.model =
+          st.method == "mcl-raycast" ? nav::MclDef::Model::RayCast : nav::MclDef::Model::Sectors;
+      md.seed = sc.sim.seed * 1000003ULL + static_cast<std::uint64_t>(done);
+      md.beam_half_angle_rad = sc.sonar.beam_half_angle_rad;
+      nav::Mcl mcl(sm, md);
+      const auto t0 = std::chrono::steady_clock::now();
+      const nav::Localization r = st.method == "ekf" ? localizer.localize_ekf(prior, scan)
+                                  : st.method.rfind("mcl", 0) == 0
+                                      ? mcl.localize(prior, scan)
+                                      : localizer.localize(prior, scan);
+      st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double pe = norm(r.belief.pose().position() - truth.position());
+      const double he = std::abs(wrap_angle(r.belief.mean.z() - truth.heading_rad));
+      if (r.kind == nav::LocalizationKind::Precise) ++st.precise;
+      if (r.kind == nav::LocalizationKind::Relaxed) ++st.relaxed;
+      if (r.kind == nav::LocalizationKind::Failed) ++st.failed;
+      if (r.belief.ellipse(def.k).contains(truth.position())) ++st.inside;
+      // Success: localized, and the position error is below the prior's sigma.
+      if (r.kind != nav::LocalizationKind::Failed && pe < std::min(sxy, syy)) ++st.success;
+      st.pos_err.push_back(pe);
+      st.head_err.push_back(he);
+    }
+    ++done;
+    if (interrupted().load()) throw UsageError("interrupted");
+  }
+  std::ostringstream table;
+  table << "eval-localize " << sc.name << ": " << o.trials << " trials, seed " << sc.sim.seed
+        << ", belief sigma " << fmt(sxy / u) << " x " << fmt(syy / u) << " " << unit_name(sc.units)
+        << ", " << fmt(sh / kDeg, 1) << " deg, visibility >= " << o.min_visibility << "\n";
+  table << "method        success  precise  relaxed  failed  pos_med  pos_p95  head_med  head_p95  "
+           "inside  ms/update\n";
+  std::ostringstream csv;
+  csv << "method,trials,success_rate,precise,relaxed,failed,median_position_error_m,"
+         "p95_position_error_m,median_heading_error_rad,p95_heading_error_rad,inside_rate,"
+         "mean_time_s\n";
+  json rows = json::array();
+  for (const MethodStats& st : stats) {
+    const double n = o.trials;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "%-12s  %6.1f%%  %7d  %7d  %6d  %7.2f  %7.2f  %8.2f  %8.2f  %5.1f%%  %9.3f\n",
+                  st.method.c_str(), 100 * st.success / n, st.precise, st.relaxed, st.failed,
+                  quantile(st.pos_err, 0.5) / u, quantile(st.pos_err, 0.95) / u,
+                  quantile(st.head_err, 0.5) / kDeg, quantile(st.head_err, 0.95) / kDeg,
+                  100 * st.inside / n, 1e3 * st.time_s / n);
+    table << line;
+    csv << st.method << "," << o.trials << "," << st.success / n << "," << st.precise << ","
+        << st.relaxed << "," << st.failed << "," << quantile(st.pos_err, 0.5) << ","
+        << quantile(st.pos_err, 0.95) << "," << quantile(st.head_err, 0.5) << ","
+        << quantile(st.head_err, 0.95) << "," << st.inside / n << "," << st.time_s / n << "\n";
+    rows.push_back({{"method", st.method},
+                    {"trials", o.trials},
+                    {"success_rate", st.success / n},
+                    {"precise", st.precise},
+                    {"relaxed", st.relaxed},
+                    {"failed", st.failed},
+                    {"median_position_error_m", quantile(st.pos_err, 0.5)},
+                    {"p95_position_error_m", quantile(st.pos_err, 0.95)},
+                    {"median_heading_error_rad", quantile(st.head_err, 0.5)},
+                    {"p95_heading_error_rad", quantile(st.head_err, 0.95)},
+                    {"inside_rate", st.inside / n},
+                    {"mean_time_s", st.time_s / n}});
+  }
+  table << "(units: " << unit_name(sc.units) << " and degrees; success: localized with a position "
+        << "error below the belief's sigma)\n";
+  (o.json == "-" ? std::cerr : std::cout) << table.str();
+  if (!o.csv.empty()) write_text(o.csv, csv.str());
+  if (!o.json.empty())
+    write_text(
+        o.json,
+        json({{"scenario", sc.name}, {"seed", sc.sim.seed}, {"methods", rows}}).dump(1) + "\n");
+  return 0;
 }
 
 }  // namespace sectornav::tools

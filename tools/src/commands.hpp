@@ -80,6 +80,17 @@ struct LocalizeOptions {
 };
 int run_localize(const LocalizeOptions& o);
 
+struct EvalLocalizeOptions {
+  std::string scenario;
+  int trials = 100;
+  std::vector<std::string> methods{"sectors", "ekf", "mcl", "mcl-raycast"};
+  std::vector<double> sigma;  // SX,SY,SHEADING (unit, unit, deg); default 0.15 m, 0.15 m, 5 deg
+  int min_visibility = 0;
+  std::optional<std::uint64_t> seed;
+  std::string csv, json;
+};
+int run_eval_localize(const EvalLocalizeOptions& o);
+
 /// Set by SIGINT and SIGTERM; long-running commands stop cleanly when it is.
 std::atomic<bool>& interrupted();
 

@@ -118,6 +118,28 @@ int main(int argc, char** argv) {
   loc->add_option("--seed", loc_opt.seed, "Override sim.seed");
   loc->add_option("--json", loc_opt.json, "Write the result as JSON ('-': standard output)");
 
+  EvalLocalizeOptions eval_opt;
+  CLI::App* eval = app.add_subcommand(
+      "eval-localize", "Localization methods side by side on random true poses and beliefs");
+  eval->add_option("scenario", eval_opt.scenario, "Scenario file (YAML)")->required();
+  eval->add_option("--trials", eval_opt.trials, "Number of random true poses")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  eval->add_option("--methods", eval_opt.methods, "Comma-separated: sectors, ekf, mcl, mcl-raycast")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"sectors", "mcl", "mcl-raycast", "ekf"}))
+      ->capture_default_str();
+  eval->add_option("--sigma", eval_opt.sigma,
+                   "SX,SY,SHEADING of the beliefs (scenario unit, degrees; default 0.15 m, 5 deg)")
+      ->delimiter(',')
+      ->expected(3);
+  eval->add_option("--min-visibility", eval_opt.min_visibility,
+                   "Only true poses in sectors of at least this visibility number")
+      ->capture_default_str();
+  eval->add_option("--seed", eval_opt.seed, "Override sim.seed (poses, beliefs, noise)");
+  eval->add_option("--csv", eval_opt.csv, "Write the table as CSV");
+  eval->add_option("--json", eval_opt.json, "Write the table as JSON ('-': standard output)");
+
   for (auto [sub, b] : {std::pair{scan, &scan_opt.backend}, std::pair{drive, &drive_opt.backend}}) {
     sub->add_option("--backend", b->backend, "sim (in-process simulator) or arcos")
         ->capture_default_str();
@@ -143,6 +165,7 @@ int main(int argc, char** argv) {
     if (*drive) return run_drive(drive_opt);
     if (*serve) return run_serve_arcos(serve_opt);
     if (*loc) return run_localize(loc_opt);
+    if (*eval) return run_eval_localize(eval_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;
