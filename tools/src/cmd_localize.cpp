@@ -16,6 +16,7 @@
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/robot/scan.hpp"
+#include "sectornav/sectors/features.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
 namespace sectornav::tools {
@@ -172,6 +173,24 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     st.method = m;
     stats.push_back(st);
   }
+  if (o.unknown_in_view && sc.world.unknown_obstacles.empty())
+    throw UsageError("--unknown-in-view: " + sc.source + " has no world.unknown_obstacles");
+  const sectors::Occluders occluders(sc.map);
+  // True when p sees a point of some unknown obstacle within sonar range.
+  auto unknown_in_view = [&](Vec2 p) {
+    for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
+      std::vector<Vec2> points;
+      if (u.shape == UnknownObstacle::Shape::Circle) {
+        const double d = norm(p - u.center);
+        if (d > u.radius_m) points.push_back(u.center + (p - u.center) * (u.radius_m / d));
+      } else {
+        points = u.polygon;
+      }
+      for (const Vec2 q : points)
+        if (norm(q - p) <= sc.sonar.max_range_m && occluders.sees(p, q)) return true;
+    }
+    return false;
+  };
   const Box2 b = sc.map.bounds();
   const double clearance = robot.description().radius_m + 0.02;
   int done = 0;
@@ -185,6 +204,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     if (!sc.map.in_free_space(truth.position()) || sc.map.clearance(truth.position()) < clearance)
       continue;
     if (robot.world().collides(truth)) continue;
+    if (o.unknown_in_view && !unknown_in_view(truth.position())) continue;
     const auto sector = sm.locate(truth.position());
     if (!sector || static_cast<int>(sm.sectors()[*sector].visibility_number()) < o.min_visibility)
       continue;
@@ -224,7 +244,8 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   std::ostringstream table;
   table << "eval-localize " << sc.name << ": " << o.trials << " trials, seed " << sc.sim.seed
         << ", belief sigma " << fmt(sxy / u) << " x " << fmt(syy / u) << " " << unit_name(sc.units)
-        << ", " << fmt(sh / kDeg, 1) << " deg, visibility >= " << o.min_visibility << "\n";
+        << ", " << fmt(sh / kDeg, 1) << " deg, visibility >= " << o.min_visibility
+        << (o.unknown_in_view ? ", an unknown obstacle in view" : "") << "\n";
   table << "method        success  precise  relaxed  failed  pos_med  pos_p95  head_med  head_p95  "
            "inside  ms/update\n";
   std::ostringstream csv;

@@ -86,6 +86,7 @@ struct EvalLocalizeOptions {
   std::vector<std::string> methods{"sectors", "ekf", "mcl", "mcl-raycast"};
   std::vector<double> sigma;  // SX,SY,SHEADING (unit, unit, deg); default 0.15 m, 0.15 m, 5 deg
   int min_visibility = 0;
+  bool unknown_in_view = false;  // only poses that see an unknown obstacle within range
   std::optional<std::uint64_t> seed;
   std::string csv, json;
 };

@@ -136,6 +136,8 @@ int main(int argc, char** argv) {
   eval->add_option("--min-visibility", eval_opt.min_visibility,
                    "Only true poses in sectors of at least this visibility number")
       ->capture_default_str();
+  eval->add_flag("--unknown-in-view", eval_opt.unknown_in_view,
+                 "Only true poses that see an unknown obstacle within sonar range");
   eval->add_option("--seed", eval_opt.seed, "Override sim.seed (poses, beliefs, noise)");
   eval->add_option("--csv", eval_opt.csv, "Write the table as CSV");
   eval->add_option("--json", eval_opt.json, "Write the table as JSON ('-': standard output)");
