@@ -89,17 +89,10 @@ double Mcl::weight_sectors(const Eigen::Vector3d& x, const std::vector<MeasuredF
     double best = 1e300;
     for (const std::uint32_t f : map_.features_of(*sector)) {
       const sectors::Feature& feat = features[f];
-      double r, b;
-      if (feat.kind == FeatureKind::Wall) {
-        const Vec2 e = feat.b - feat.a;
-        const double t = std::clamp(dot(p - feat.a, e) / dot(e, e), 0.0, 1.0);
-        const Vec2 q = feat.a + e * t;
-        r = norm(q - p);
-        b = (t > 0 && t < 1) ? bearing(-feat.normal) : bearing(q - p);
-      } else {
-        r = norm(feat.a - p);
-        b = bearing(feat.a - p);
-      }
+      bool on_line = false;
+      const Vec2 q = echo_point(feat, p, &on_line);
+      const double r = norm(q - p);
+      const double b = on_line ? bearing(-feat.normal) : bearing(q - p);
       const double sb = feat.kind == FeatureKind::Wall ? 0.05 : 0.15;
       const double d2 = std::pow((m.range_m - r) / (def_.hit_sigma_m + 0.01 * r), 2) +
                         std::pow(wrap_angle(world_bearing - b) / sb, 2);

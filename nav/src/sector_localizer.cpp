@@ -9,9 +9,18 @@ namespace sectornav::nav {
 
 using sectors::FeatureKind;
 
-namespace {
+Vec2 echo_point(const sectors::Feature& f, Vec2 p, bool* on_line) {
+  if (f.kind == FeatureKind::Corner) {
+    if (on_line) *on_line = false;
+    return f.a;
+  }
+  const Vec2 e = f.b - f.a;
+  const double t = dot(p - f.a, e) / dot(e, e);
+  if (on_line) *on_line = t > 0.0 && t < 1.0;
+  return f.a + e * std::clamp(t, 0.0, 1.0);
+}
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+namespace {
 
 // Chi-square quantile by the Wilson-Hilferty approximation.
 double chi2_quantile(int dof, double p) {
@@ -50,25 +59,6 @@ Ring clip_convex(const Ring& subject, const Ring& clip) {
   return out;
 }
 
-// The point of feature f that a sonar at p would range: the wall point
-// nearest to p (its perpendicular foot when that lies on the wall), or the
-// corner's vertex.
-Vec2 echo_point(const sectors::Feature& f, Vec2 p, bool* on_line = nullptr) {
-  if (f.kind == FeatureKind::Corner) {
-    if (on_line) *on_line = false;
-    return f.a;
-  }
-  const Vec2 e = f.b - f.a;
-  const double t = dot(p - f.a, e) / dot(e, e);
-  if (on_line) *on_line = t > 0.0 && t < 1.0;
-  return f.a + e * std::clamp(t, 0.0, 1.0);
-}
-
-struct Residuals {
-  std::vector<double> r;
-  std::vector<Eigen::RowVector3d> j;
-};
-
 // The bearing at which a region of constant depth of feature f is centred,
 // seen from p: the middle of the directions in which f echoes (for a wall,
 // the part of its angular extent within max_incidence of its normal; for a
@@ -85,6 +75,11 @@ double predicted_centre(const sectors::Feature& f, Vec2 p, double max_incidence)
   }
   return wrap_angle(back + 0.5 * (lo + hi));
 }
+
+struct Residuals {
+  std::vector<double> r;
+  std::vector<Eigen::RowVector3d> j;
+};
 
 void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Vector3d& x, double range,
                double rel_bearing, double sr, double sb, double max_incidence) {

@@ -27,12 +27,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::string fmt(double v, int precision = 2) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  return buf;
-}
-
 }  // namespace
 
 int run_localize(const LocalizeOptions& o) {
@@ -82,11 +76,11 @@ int run_localize(const LocalizeOptions& o) {
   std::ostringstream text;
   text << "localize in " << sc.name << " (" << o.method << ", seed " << sc.sim.seed
        << "): " << nav::kind_name(r.kind) << "\n";
-  text << "  estimate " << fmt(est.x_m / u) << ", " << fmt(est.y_m / u) << " " << unit << ", "
-       << fmt(est.heading_rad / kDeg, 1) << " deg; error " << fmt(pos_err / u) << " " << unit
-       << ", " << fmt(head_err / kDeg) << " deg\n";
-  text << "  " << fmt(def.k, 0) << "-sigma ellipse " << fmt(e.semi_major_m / u) << " x "
-       << fmt(e.semi_minor_m / u) << " " << unit << " at " << fmt(e.angle_rad / kDeg, 1)
+  text << "  estimate " << fixed(est.x_m / u, 2) << ", " << fixed(est.y_m / u, 2) << " " << unit
+       << ", " << fixed(est.heading_rad / kDeg, 1) << " deg; error " << fixed(pos_err / u, 2) << " "
+       << unit << ", " << fixed(head_err / kDeg, 2) << " deg\n";
+  text << "  " << fixed(def.k, 0) << "-sigma ellipse " << fixed(e.semi_major_m / u, 2) << " x "
+       << fixed(e.semi_minor_m / u, 2) << " " << unit << " at " << fixed(e.angle_rad / kDeg, 1)
        << " deg; truth " << (e.contains(truth.position()) ? "inside" : "outside") << "\n";
   text << "  " << r.measured.size() << " regions of constant depth, " << r.matches.size()
        << " matched:";
@@ -100,7 +94,7 @@ int run_localize(const LocalizeOptions& o) {
                        {"bearing", m.measured.bearing_rad}});
   }
   text << "\n  " << r.hypotheses.size() << " hypotheses from " << r.candidate_sectors.size()
-       << " candidate sectors; " << fmt(took_s * 1e3, 3) << " ms\n";
+       << " candidate sectors; " << fixed(took_s * 1e3, 3) << " ms\n";
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.json.empty()) {
     json cov = json::array();
@@ -243,8 +237,9 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   }
   std::ostringstream table;
   table << "eval-localize " << sc.name << ": " << o.trials << " trials, seed " << sc.sim.seed
-        << ", belief sigma " << fmt(sxy / u) << " x " << fmt(syy / u) << " " << unit_name(sc.units)
-        << ", " << fmt(sh / kDeg, 1) << " deg, visibility >= " << o.min_visibility
+        << ", belief sigma " << fixed(sxy / u, 2) << " x " << fixed(syy / u, 2) << " "
+        << unit_name(sc.units) << ", " << fixed(sh / kDeg, 1)
+        << " deg, visibility >= " << o.min_visibility
         << (o.unknown_in_view ? ", an unknown obstacle in view" : "") << "\n";
   table << "method        success  precise  relaxed  failed  pos_med  pos_p95  head_med  head_p95  "
            "inside  ms/update\n";

@@ -15,6 +15,12 @@ namespace sectornav::tools {
 
 using nlohmann::json;
 
+std::string fixed(double v, int precision) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  return buf;
+}
+
 void write_text(const std::string& path, const std::string& text) {
   if (path == "-") {
     std::cout << text;

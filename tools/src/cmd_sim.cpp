@@ -58,12 +58,6 @@ Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std:
   return sc;
 }
 
-std::string fmt(double v, int precision = 3) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  return buf;
-}
-
 // Distance from p to the nearest unknown obstacle.
 double unknown_clearance(const WorldDef& world, Vec2 p) {
   double d = 1e300;
@@ -131,7 +125,7 @@ int run_scan(const ScanOptions& o) {
                      : o.pose;
   const Pose2 pose{pv[0] * u, pv[1] * u, wrap_angle(pv[2] * kDeg)};
   if (!sc.map.in_free_space(pose.position()))
-    throw UsageError("--pose " + fmt(pv[0], 2) + "," + fmt(pv[1], 2) +
+    throw UsageError("--pose " + fixed(pv[0], 2) + "," + fixed(pv[1], 2) +
                      " lies outside the free space of " + sc.source);
   const auto robot = make_robot(sc, o.backend, pose);
   robot::ScanDef def;
@@ -141,8 +135,8 @@ int run_scan(const ScanOptions& o) {
 
   json readings = json::array();
   std::ostringstream text;
-  text << "scan of " << sc.name << " from " << fmt(pv[0], 2) << ", " << fmt(pv[1], 2) << " ("
-       << unit_name(sc.units) << "), heading " << fmt(pv[2], 1) << " deg, "
+  text << "scan of " << sc.name << " from " << fixed(pv[0], 2) << ", " << fixed(pv[1], 2) << " ("
+       << unit_name(sc.units) << "), heading " << fixed(pv[2], 1) << " deg, "
        << (hardware ? "ARCOS robot " + o.backend.connect : "seed " + std::to_string(sc.sim.seed))
        << ": " << scan.readings.size() << " readings\n";
   text << "sonar  bearing_deg  range_" << unit_name(sc.units) << "  source\n";
@@ -159,17 +153,17 @@ int run_scan(const ScanOptions& o) {
     std::string range_text = "-";
     if (r.reading.range_m) {
       item["range"] = *r.reading.range_m;
-      range_text = fmt(*r.reading.range_m / u, 2);
+      range_text = fixed(*r.reading.range_m / u, 2);
       ++echoes;
     }
     readings.push_back(item);
-    text << "  " << r.reading.sonar << "    " << fmt(r.bearing_rad / kDeg, 1) << "    "
+    text << "  " << r.reading.sonar << "    " << fixed(r.bearing_rad / kDeg, 1) << "    "
          << range_text << "    " << (r.reading.truth ? source_name(truth.source) : "?");
     if (truth.feature_id >= 0) text << " " << truth.feature_id;
     text << "\n";
   }
-  text << echoes << " echoes; " << (hardware ? "time " : "simulated time ") << fmt(robot->now(), 2)
-       << " s\n";
+  text << echoes << " echoes; " << (hardware ? "time " : "simulated time ")
+       << fixed(robot->now(), 2) << " s\n";
   if (!scan.complete) text << "scan incomplete: " << scan.problem << "\n";
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.json.empty()) {
@@ -209,7 +203,7 @@ int run_drive(const DriveOptions& o) {
         const Vec2 x = p + (q - p) * (s / 100.0);
         if (!sc.map.in_free_space(x) || sc.map.clearance(x) < clearance ||
             unknown_clearance(sc.world, x) < clearance)
-          throw UsageError("--square " + fmt(o.square, 2) + ": the " +
+          throw UsageError("--square " + fixed(o.square, 2) + ": the " +
                            (turn > 0 ? "counter-clockwise" : "clockwise") +
                            " square from robot.start leaves free space or comes within the "
                            "robot's radius of a wall or an obstacle");
@@ -221,7 +215,7 @@ int run_drive(const DriveOptions& o) {
 
   json runs = json::array();
   std::ostringstream text;
-  text << "square drive in " << sc.name << ": side " << fmt(o.square, 2) << " "
+  text << "square drive in " << sc.name << ": side " << fixed(o.square, 2) << " "
        << unit_name(sc.units) << ", " << o.laps << " lap(s), "
        << (hardware ? "ARCOS robot " + o.backend.connect : "seed " + std::to_string(sc.sim.seed))
        << "\n";
@@ -242,8 +236,8 @@ int run_drive(const DriveOptions& o) {
     }
     const Pose2 odom = robot.odometry().pose;
     const char* name = turn > 0 ? "ccw" : "cw";
-    text << "  " << name << ": odometry ends at " << fmt(odom.x_m / u, 2) << ", "
-         << fmt(odom.y_m / u, 2);
+    text << "  " << name << ": odometry ends at " << fixed(odom.x_m / u, 2) << ", "
+         << fixed(odom.y_m / u, 2);
     json run = {{"direction", name},
                 {"odometry_start", {odom0.x_m, odom0.y_m, odom0.heading_rad}},
                 {"odometry_end", {odom.x_m, odom.y_m, odom.heading_rad}},
@@ -254,9 +248,9 @@ int run_drive(const DriveOptions& o) {
       const Pose2 truth = sim_robot->true_pose();
       const Vec2 err = truth.position() - odom.position();
       const double herr = wrap_angle(truth.heading_rad - odom.heading_rad);
-      text << "; true end " << fmt(truth.x_m / u, 2) << ", " << fmt(truth.y_m / u, 2) << "; error "
-           << fmt(norm(err) / u, 2) << " " << unit_name(sc.units) << ", heading "
-           << fmt(herr / kDeg, 2) << " deg";
+      text << "; true end " << fixed(truth.x_m / u, 2) << ", " << fixed(truth.y_m / u, 2)
+           << "; error " << fixed(norm(err) / u, 2) << " " << unit_name(sc.units) << ", heading "
+           << fixed(herr / kDeg, 2) << " deg";
       run["true_end"] = {truth.x_m, truth.y_m, truth.heading_rad};
       run["error"] = {err.x, err.y};
       run["error_m"] = norm(err);

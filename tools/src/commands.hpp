@@ -95,6 +95,9 @@ int run_eval_localize(const EvalLocalizeOptions& o);
 /// Set by SIGINT and SIGTERM; long-running commands stop cleanly when it is.
 std::atomic<bool>& interrupted();
 
+/// A number with `precision` digits after the point, for text meant for people.
+std::string fixed(double v, int precision);
+
 /// Writes text to a file, or to standard output for "-". Throws UsageError.
 void write_text(const std::string& path, const std::string& text);
 

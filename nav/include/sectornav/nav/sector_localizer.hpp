@@ -110,6 +110,11 @@ class SectorLocalizer {
   SectorLocalizerDef def_;
 };
 
+/// The point of feature f that a sonar at p ranges: the wall point nearest to
+/// p (its perpendicular foot when that lies on the wall; then *on_line is
+/// true), or the corner's vertex.
+Vec2 echo_point(const sectors::Feature& f, Vec2 p, bool* on_line = nullptr);
+
 /// The smallest member of the family E(l) = {x : (x-c)^T A (x-c) +
 /// l (n.x - d)^2 / w^2 <= 1 + l}, l >= 0, that encloses the intersection of
 /// the ellipse (x-c)^T A (x-c) <= 1 and the slab |n.x - d| <= w. Returns the
