@@ -1,7 +1,12 @@
-# nav: belief and motion model, scan features, localizers, planner, navigator.
-# Uses core, sectors, the robot interface and Eigen — never sim.
-add_library(sectornav_nav src/belief.cpp src/scan_features.cpp src/sector_localizer.cpp src/mcl.cpp)
+# nav: belief and motion model, scan features, localizers, the roadmap planner
+# (OMPL) and the navigator loop. Uses core, sectors, the robot interface, Eigen
+# and OMPL — never sim (tests/CMakeLists.txt checks the link line).
+find_package(ompl REQUIRED)
+
+add_library(sectornav_nav src/belief.cpp src/scan_features.cpp src/sector_localizer.cpp src/mcl.cpp
+            src/roadmap.cpp src/subgoal.cpp src/navigator.cpp)
 add_library(sectornav::nav ALIAS sectornav_nav)
 target_include_directories(sectornav_nav PUBLIC include)
+target_include_directories(sectornav_nav SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(sectornav_nav PUBLIC sectornav::sectors sectornav::robot sectornav::core Eigen3::Eigen
-                      PRIVATE sectornav_warnings)
+                      PRIVATE ${OMPL_LIBRARIES} sectornav_warnings)

@@ -52,6 +52,37 @@ const char* unit_name(LengthUnit u) {
   return "m";
 }
 
+const char* sampler_name(PlannerDef::Sampler s) {
+  switch (s) {
+    case PlannerDef::Sampler::MedialAxis:
+      return "medial-axis";
+    case PlannerDef::Sampler::Uniform:
+      return "uniform";
+    case PlannerDef::Sampler::MaxClearance:
+      return "max-clearance";
+  }
+  return "medial-axis";
+}
+
+const char* strategy_name(NavigatorDef::Strategy s) {
+  switch (s) {
+    case NavigatorDef::Strategy::Sectors:
+      return "sectors";
+    case NavigatorDef::Strategy::FixedInterval:
+      return "fixed-interval";
+    case NavigatorDef::Strategy::DeadReckoning:
+      return "dead-reckoning";
+  }
+  return "sectors";
+}
+
+std::optional<NavigatorDef::Strategy> parse_strategy(std::string_view t) {
+  if (t == "sectors") return NavigatorDef::Strategy::Sectors;
+  if (t == "fixed-interval") return NavigatorDef::Strategy::FixedInterval;
+  if (t == "dead-reckoning") return NavigatorDef::Strategy::DeadReckoning;
+  return std::nullopt;
+}
+
 ScenarioError::ScenarioError(std::string file, int line, int column, std::string message)
     : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
                          message),
@@ -136,6 +167,13 @@ class Reader {
     for (std::size_t i = 0; i < n.size(); ++i)
       r.push_back(point(n[i], what + " vertex " + std::to_string(i), scale));
     return r;
+  }
+
+  std::uint64_t seed(const YAML::Node& n, const std::string& what) const {
+    const double v = number(n, what);
+    if (v != std::floor(v) || v < 0 || v > 9007199254740992.0)
+      fail(n, what + " must be a whole number from 0 to 2^53");
+    return static_cast<std::uint64_t>(v);
   }
 
   const std::string& source() const { return source_; }
@@ -294,15 +332,70 @@ LocalizerDef read_localizer(const Reader& r, const YAML::Node& n, double scale) 
   return d;
 }
 
+PlannerDef read_planner(const Reader& r, const YAML::Node& n, double scale) {
+  r.expect_map(n, "planner", {"nodes", "neighbours", "sampler", "sector_weight", "margin", "seed"});
+  PlannerDef d;
+  d.nodes = optional_int(r, n, "nodes", "planner.nodes", d.nodes, 2, 1000000);
+  d.neighbours = optional_int(r, n, "neighbours", "planner.neighbours", d.neighbours, 1, 1000);
+  if (const YAML::Node s = n["sampler"]) {
+    const std::string t = r.text(s, "planner.sampler");
+    if (t == "medial-axis")
+      d.sampler = PlannerDef::Sampler::MedialAxis;
+    else if (t == "uniform")
+      d.sampler = PlannerDef::Sampler::Uniform;
+    else if (t == "max-clearance")
+      d.sampler = PlannerDef::Sampler::MaxClearance;
+    else
+      r.fail(s, "unknown planner.sampler '" + t +
+                    "' (expected medial-axis, uniform or max-clearance)");
+  }
+  d.sector_weight = optional_number(r, n, "sector_weight", "planner.sector_weight", d.sector_weight,
+                                    Bounds{0, 1e6, false, false, "zero or positive"});
+  d.margin_m = optional_number(r, n, "margin", "planner.margin", d.margin_m / scale,
+                               Bounds{0, 1e300, false, false, "zero or positive"}) *
+               scale;
+  if (const YAML::Node seed = n["seed"]) d.seed = r.seed(seed, "planner.seed");
+  return d;
+}
+
+NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) {
+  r.expect_map(n, "navigator",
+               {"strategy", "interval", "max_subgoal_distance", "goal_tolerance", "goal_ellipse",
+                "max_speed", "lookahead", "max_iterations", "max_time", "scan_steps", "backoff",
+                "blocked_radius"});
+  NavigatorDef d;
+  if (const YAML::Node s = n["strategy"]) {
+    const auto st = parse_strategy(r.text(s, "navigator.strategy"));
+    if (!st)
+      r.fail(s, "unknown navigator.strategy '" + s.Scalar() +
+                    "' (expected sectors, fixed-interval or dead-reckoning)");
+    d.strategy = *st;
+  }
+  const Bounds positive{0, 1e300, true, false, "positive"};
+  const auto length = [&](const char* key, double fallback) {
+    return optional_number(r, n, key, std::string("navigator.") + key, fallback / scale, positive) *
+           scale;
+  };
+  d.interval_m = length("interval", d.interval_m);
+  d.max_subgoal_distance_m = length("max_subgoal_distance", d.max_subgoal_distance_m);
+  d.goal_tolerance_m = length("goal_tolerance", d.goal_tolerance_m);
+  d.goal_ellipse_m = length("goal_ellipse", d.goal_ellipse_m);
+  d.max_speed_mps = length("max_speed", d.max_speed_mps);
+  d.lookahead_m = length("lookahead", d.lookahead_m);
+  d.backoff_m = length("backoff", d.backoff_m);
+  d.blocked_radius_m = length("blocked_radius", d.blocked_radius_m);
+  d.max_iterations =
+      optional_int(r, n, "max_iterations", "navigator.max_iterations", d.max_iterations, 1, 100000);
+  d.max_time_s = optional_number(r, n, "max_time", "navigator.max_time", d.max_time_s,
+                                 Bounds{0, 1e9, true, false, "a positive time in seconds"});
+  d.scan_steps = optional_int(r, n, "scan_steps", "navigator.scan_steps", d.scan_steps, 0, 3600);
+  return d;
+}
+
 SimDef read_sim(const Reader& r, const YAML::Node& n) {
   r.expect_map(n, "sim", {"seed", "time_step"});
   SimDef s;
-  if (const YAML::Node seed = n["seed"]) {
-    const double v = r.number(seed, "sim.seed");
-    if (v != std::floor(v) || v < 0 || v > 9007199254740992.0)
-      r.fail(seed, "sim.seed must be a whole number from 0 to 2^53");
-    s.seed = static_cast<std::uint64_t>(v);
-  }
+  if (const YAML::Node seed = n["seed"]) s.seed = r.seed(seed, "sim.seed");
   s.time_step_s = optional_number(r, n, "time_step", "sim.time_step", s.time_step_s,
                                   Bounds{0, 0.1, true, false, "a time in (0, 0.1] seconds"});
   return s;
@@ -320,7 +413,8 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   }
   if (!root || root.IsNull()) throw ScenarioError(source, 1, 1, "the scenario file is empty");
   r.expect_map(root, "the scenario",
-               {"name", "units", "map", "world", "robot", "sonar", "slip", "sim", "localizer"});
+               {"name", "units", "map", "world", "robot", "sonar", "slip", "sim", "localizer",
+                "planner", "navigator"});
 
   Scenario sc;
   sc.source = source;
@@ -421,6 +515,10 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   if (const YAML::Node sim = root["sim"]; sim && !sim.IsNull()) sc.sim = read_sim(r, sim);
   if (const YAML::Node loc = root["localizer"]; loc && !loc.IsNull())
     sc.localizer = read_localizer(r, loc, scale);
+  if (const YAML::Node pl = root["planner"]; pl && !pl.IsNull())
+    sc.planner = read_planner(r, pl, scale);
+  if (const YAML::Node nv = root["navigator"]; nv && !nv.IsNull())
+    sc.navigator = read_navigator(r, nv, scale);
   return sc;
 }
 

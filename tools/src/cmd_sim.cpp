@@ -27,6 +27,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+}  // namespace
+
 const char* source_name(EchoSource s) {
   switch (s) {
     case EchoSource::Wall:
@@ -43,6 +45,8 @@ const char* source_name(EchoSource s) {
   return "none";
 }
 
+namespace {
+
 // Switches off every random part of the simulation (the systematic errors stay).
 void silence(Scenario& sc) {
   sc.sonar.range_noise_m = 0.0;
@@ -51,12 +55,16 @@ void silence(Scenario& sc) {
   sc.slip.slip_noise = 0.0;
 }
 
+}  // namespace
+
 Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std::uint64_t> seed) {
   Scenario sc = load_scenario(path);
   if (no_noise) silence(sc);
   if (seed) sc.sim.seed = *seed;
   return sc;
 }
+
+namespace {
 
 // Distance from p to the nearest unknown obstacle.
 double unknown_clearance(const WorldDef& world, Vec2 p) {
@@ -67,6 +75,8 @@ double unknown_clearance(const WorldDef& world, Vec2 p) {
                         : (inside_ring(u.polygon, p) ? 0.0 : distance_to_ring(u.polygon, p)));
   return d;
 }
+
+}  // namespace
 
 // The robot a command drives: the in-process simulator placed at `start`, or
 // an ARCOS robot whose odometry starts at `start`.
@@ -104,8 +114,6 @@ std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOption
   }
   return std::make_unique<robot::ArcosRobot>(e, def);
 }
-
-}  // namespace
 
 std::atomic<bool>& interrupted() {
   static std::atomic<bool> flag{false};

@@ -3,10 +3,14 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/robot/robot.hpp"
 
 namespace sectornav::tools {
 
@@ -91,6 +95,33 @@ struct EvalLocalizeOptions {
   std::string csv, json;
 };
 int run_eval_localize(const EvalLocalizeOptions& o);
+
+struct PlanOptions {
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  std::string png, json;
+};
+int run_plan(const PlanOptions& o);
+
+struct RunOptions {
+  BackendOptions backend;
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  std::string strategy;  // empty: navigator.strategy of the scenario
+  bool no_noise = false;
+  std::string json;
+};
+int run_run(const RunOptions& o);
+
+/// Loads a scenario for the simulator: `no_noise` switches off every random
+/// part (the systematic errors stay), `seed` overrides sim.seed.
+Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std::uint64_t> seed);
+/// The robot a command drives: the in-process simulator placed at `start`,
+/// or an ARCOS robot whose odometry starts at `start`. Throws UsageError.
+std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOptions& b,
+                                         const Pose2& start);
+/// The JSON name of an echo source (wall, corner, unknown_obstacle, ghost, none).
+const char* source_name(robot::EchoSource s);
 
 /// Set by SIGINT and SIGTERM; long-running commands stop cleanly when it is.
 std::atomic<bool>& interrupted();

@@ -142,7 +142,25 @@ int main(int argc, char** argv) {
   eval->add_option("--csv", eval_opt.csv, "Write the table as CSV");
   eval->add_option("--json", eval_opt.json, "Write the table as JSON ('-': standard output)");
 
-  for (auto [sub, b] : {std::pair{scan, &scan_opt.backend}, std::pair{drive, &drive_opt.backend}}) {
+  PlanOptions plan_opt;
+  CLI::App* plan = app.add_subcommand(
+      "plan", "The roadmap, its sector weighting and the path from start to goal, without driving");
+  plan->add_option("scenario", plan_opt.scenario, "Scenario file (YAML)")->required();
+  plan->add_option("--seed", plan_opt.seed, "Override sim.seed (and the roadmap's seed)");
+  plan->add_option("--png", plan_opt.png, "Draw the sectors, roadmap and path to a PNG");
+  plan->add_option("--json", plan_opt.json, "Write the roadmap and path as JSON ('-': stdout)");
+
+  RunOptions run_opt;
+  CLI::App* run = app.add_subcommand(
+      "run", "One navigation run: plan, drive to localizable subgoals, scan, localize, repeat");
+  run->add_option("scenario", run_opt.scenario, "Scenario file (YAML)")->required();
+  run->add_option("--seed", run_opt.seed, "Override sim.seed");
+  run->add_option("--strategy", run_opt.strategy,
+                  "sectors, fixed-interval or dead-reckoning (default: navigator.strategy)");
+  run->add_flag("--no-noise", run_opt.no_noise, "No sonar noise or dropouts, no random slip");
+  run->add_option("--json", run_opt.json, "Write the run record as JSON ('-': standard output)");
+  for (auto [sub, b] : {std::pair{scan, &scan_opt.backend}, std::pair{drive, &drive_opt.backend},
+                        std::pair{run, &run_opt.backend}}) {
     sub->add_option("--backend", b->backend, "sim (in-process simulator) or arcos")
         ->capture_default_str();
     sub->add_option("--connect", b->connect, "ARCOS robot: tcp:HOST:PORT or serial:DEVICE[:BAUD]");
@@ -168,6 +186,8 @@ int main(int argc, char** argv) {
     if (*serve) return run_serve_arcos(serve_opt);
     if (*loc) return run_localize(loc_opt);
     if (*eval) return run_eval_localize(eval_opt);
+    if (*plan) return run_plan(plan_opt);
+    if (*run) return run_run(run_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -41,6 +41,24 @@
 /// | `localizer.alpha3`           | 0.0008         | translation variance per squared translation (m^2/m^2) |
 /// | `localizer.alpha4`           | 0.0001 m^2/rad^2 | translation variance per squared rotation (file: unit^2 per rad^2) |
 /// | `localizer.sigma_k`          | 3              | the uncertainty region is the k-sigma ellipse, k > 0 |
+/// | `planner.nodes`              | 300            | roadmap nodes, >= 2 |
+/// | `planner.neighbours`         | 10             | k: connections tried from each node to its nearest nodes |
+/// | `planner.sampler`            | medial-axis    | medial-axis (MAPRM retraction), uniform, or max-clearance (OMPL's) |
+/// | `planner.sector_weight`      | 0.5            | w >= 0: a sample in a sector of visibility v is kept with odds (1 + w v) / (1 + w vmax); k grows by round(w v) |
+/// | `planner.margin`             | 0.03 m         | clearance kept beyond the robot's circumscribed radius |
+/// | `planner.seed`               | sim.seed       | seed of the roadmap's samples |
+/// | `navigator.strategy`         | sectors        | sectors (localizable subgoals), fixed-interval (localize every `interval`), dead-reckoning (never localize) |
+/// | `navigator.interval`         | 1 m            | fixed-interval: path length between two localizations |
+/// | `navigator.max_subgoal_distance` | 4 m        | a subgoal is at most this far along the path |
+/// | `navigator.goal_tolerance`   | 0.025 m        | the run ends when the believed position is this close to the goal... |
+/// | `navigator.goal_ellipse`     | 0.1 m          | ...and the semi-major axis of its uncertainty region is at most this |
+/// | `navigator.max_speed`        | 0.3 m/s        | cruise speed of the path follower |
+/// | `navigator.lookahead`        | 0.25 m         | pure-pursuit lookahead distance |
+/// | `navigator.max_iterations`   | 40             | plan-drive-scan-localize cycles before the run gives up |
+/// | `navigator.max_time`         | 1200 s         | robot clock time before the run gives up |
+/// | `navigator.scan_steps`       | 60             | stops of a 360-degree scan (0: continuous turn) |
+/// | `navigator.backoff`          | 0.15 m         | distance backed off after a stall or bump |
+/// | `navigator.blocked_radius`   | 0.2 m          | radius of the spot marked blocked in front of the robot after a bump |
 /// | `sim.seed`                   | 1              | seed of the run's random number generator |
 /// | `sim.time_step`              | 0.01           | seconds per physics step, in (0, 0.1] |
 // clang-format on
@@ -123,6 +141,41 @@ struct LocalizerDef {
   double sigma_k = 3.0;    ///< The uncertainty region is the k-sigma ellipse.
 };
 
+/// The roadmap planner (nav/roadmap.hpp). SI units.
+struct PlannerDef {
+  enum class Sampler { MedialAxis, Uniform, MaxClearance };
+  int nodes = 300;                        ///< Roadmap nodes.
+  int neighbours = 10;                    ///< k nearest nodes a new node tries to connect to.
+  Sampler sampler = Sampler::MedialAxis;  ///< How nodes are sampled.
+  /// w >= 0: a sample in a sector of visibility number v is kept with
+  /// odds (1 + w v) / (1 + w vmax) and tries round(w v) more connections.
+  double sector_weight = 0.5;
+  double margin_m = 0.03;             ///< Clearance beyond the circumscribed radius.
+  std::optional<std::uint64_t> seed;  ///< Seed of the samples; empty: the run's seed.
+};
+
+/// The navigator loop (nav/navigator.hpp). SI units.
+struct NavigatorDef {
+  enum class Strategy { Sectors, FixedInterval, DeadReckoning };
+  Strategy strategy = Strategy::Sectors;  ///< Where the robot stops to localize.
+  double interval_m = 1.0;                ///< FixedInterval: path length between localizations.
+  double max_subgoal_distance_m = 4.0;    ///< Path length to a subgoal, at most.
+  double goal_tolerance_m = 0.025;        ///< Believed position this close to the goal...
+  double goal_ellipse_m = 0.1;            ///< ...with a semi-major axis at most this: done.
+  double max_speed_mps = 0.3;             ///< Cruise speed of the path follower.
+  double lookahead_m = 0.25;              ///< Pure-pursuit lookahead.
+  int max_iterations = 40;                ///< Cycles before giving up.
+  double max_time_s = 1200.0;             ///< Robot-clock time before giving up.
+  int scan_steps = 60;                    ///< Stops of a scan; 0: continuous.
+  double backoff_m = 0.15;                ///< Backed off after a stall.
+  double blocked_radius_m = 0.2;          ///< Spot marked blocked ahead of the robot after a stall.
+};
+
+const char* sampler_name(PlannerDef::Sampler s);
+const char* strategy_name(NavigatorDef::Strategy s);
+/// Parses a strategy name ("sectors", "fixed-interval", "dead-reckoning").
+std::optional<NavigatorDef::Strategy> parse_strategy(std::string_view text);
+
 /// Simulation settings.
 struct SimDef {
   std::uint64_t seed = 1;     ///< Seed of the run's random number generator.
@@ -164,6 +217,8 @@ struct Scenario {
   SlipDef slip;
   SimDef sim;
   LocalizerDef localizer;
+  PlannerDef planner;
+  NavigatorDef navigator;
 
   /// Metres per unit of the scenario file.
   double unit_m() const { return metres_per(units); }

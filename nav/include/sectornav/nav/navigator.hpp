@@ -1,0 +1,119 @@
+#pragma once
+/// \file
+/// The navigator loop (the paper's Fig. 10) over the Robot interface and its
+/// clock: plan on the roadmap from the belief to the goal, choose a
+/// localizable subgoal, drive there with a path follower on the odometry
+/// belief, stop, scan, localize, update the belief, replan — until the
+/// belief is within the goal tolerance with a small enough ellipse.
+///
+/// Failures end the run with a reason, never a hang: no path (naming start
+/// and goal); localization failed (rescan, then move to the nearest roadmap
+/// node where precise localization is expected and retry); a stall or bump
+/// (back off, mark the spot ahead blocked, replan); the iteration and time
+/// limits of NavigatorDef. A RobotError (lost link) ends the run too, after
+/// the backend has stopped the robot.
+///
+/// The navigator never sees the simulator: a backend that knows the true
+/// pose may pass it in through NavigatorHooks::true_pose, for the record only.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/belief.hpp"
+#include "sectornav/nav/roadmap.hpp"
+#include "sectornav/nav/sector_localizer.hpp"
+#include "sectornav/nav/subgoal.hpp"
+#include "sectornav/robot/robot.hpp"
+#include "sectornav/robot/scan.hpp"
+
+namespace sectornav::nav {
+
+/// One sample of the robot's trail (about every 0.1 s of the robot's clock).
+struct TrailPoint {
+  double t_s = 0.0;
+  Pose2 believed;                  ///< The belief's mean.
+  Pose2 odometry;                  ///< The raw odometry pose.
+  std::optional<Pose2> true_pose;  ///< When the backend knows it.
+};
+
+/// One plan-drive-scan-localize cycle.
+struct IterationRecord {
+  int index = 0;
+  double t_start_s = 0.0, t_end_s = 0.0;
+  Belief belief_before;  ///< At the start of the cycle.
+  Path path;             ///< Planned from the belief to the goal.
+  Subgoal subgoal;
+  std::string drive;  ///< How the drive ended: done, stalled, timed-out.
+  bool scanned = false;
+  robot::Scan scan;                   ///< The scan at the subgoal (when scanned).
+  Belief belief_at_scan;              ///< Prior of the localization (at the scan's start).
+  Localization localization;          ///< Its result (kind Failed when not scanned).
+  Belief belief_after;                ///< At the end of the cycle.
+  std::optional<Pose2> true_at_scan;  ///< True pose at the scan's start, when known.
+  std::optional<Pose2> true_after;    ///< True pose at the cycle's end, when known.
+  std::string note;                   ///< What else happened (rescan, blocked spot, ...).
+};
+
+/// The whole run.
+struct RunRecord {
+  bool reached = false;
+  std::string reason;  ///< Why the run ended, in words.
+  std::vector<IterationRecord> iterations;
+  std::vector<TrailPoint> trail;
+  std::vector<BlockedSpot> blocked;  ///< Spots marked blocked during the run.
+  Belief final_belief;
+  std::optional<Pose2> final_true;
+  double travelled_m = 0.0;                  ///< Path length driven, by odometry.
+  int precise = 0, relaxed = 0, failed = 0;  ///< Localizations by kind.
+  double robot_time_s = 0.0;                 ///< Robot-clock time of the run.
+  double wall_time_s = 0.0;
+};
+
+/// What a backend may add: the true pose, an interrupt flag.
+struct NavigatorHooks {
+  std::function<std::optional<Pose2>()> true_pose;  ///< Empty or returns nullopt on hardware.
+  std::function<bool()> interrupted;                ///< When it returns true, the run stops.
+  /// Called after every iteration (progress output).
+  std::function<void(const IterationRecord&)> on_iteration;
+};
+
+class Navigator {
+ public:
+  /// Everything must outlive the navigator. The roadmap is shared by every
+  /// query of the run; spots found blocked are added to it.
+  Navigator(robot::Robot& robot, const Scenario& scenario, const sectors::SectorMap& sectors,
+            Roadmap& roadmap, NavigatorHooks hooks = {});
+
+  /// Runs from the robot's current odometry pose taken as the scenario's
+  /// start (the belief: the start with `start_sigma_m` / `start_sigma_rad`).
+  RunRecord run(double start_sigma_m = 0.01, double start_sigma_rad = 0.01);
+
+ private:
+  struct DriveOutcome;
+  Pose2 estimate(const Pose2& odometry) const;
+  DriveOutcome follow(const std::vector<Vec2>& path, RunRecord& rec);
+  void sample_trail(RunRecord& rec, const robot::Odometry& o);
+  bool localize_here(IterationRecord& it, RunRecord& rec);
+  void back_off(IterationRecord& it, RunRecord& rec);
+  bool goal_reached() const;
+
+  robot::Robot& robot_;
+  const Scenario& sc_;
+  const sectors::SectorMap& sectors_;
+  Roadmap& roadmap_;
+  NavigatorHooks hooks_;
+  SectorLocalizer localizer_;
+  NavigatorDef def_;
+  SubgoalDef subgoal_def_;
+
+  Belief belief_;       ///< World-frame belief, propagated in segments.
+  Pose2 ref_belief_;    ///< Belief mean at the reference...
+  Pose2 ref_odometry_;  ///< ...and the odometry pose then.
+  std::optional<MotionTracker> tracker_;
+  Pose2 last_odometry_;
+  double last_trail_t_ = -1e300;
+};
+
+}  // namespace sectornav::nav

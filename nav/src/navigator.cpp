@@ -1,0 +1,365 @@
+#include "sectornav/nav/navigator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "sectornav/robot/description.hpp"
+#include "sectornav/robot/motion.hpp"
+
+namespace sectornav::nav {
+
+namespace {
+
+std::string point_text(Vec2 p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m", p.x, p.y);
+  return buf;
+}
+
+Belief with_mean(Belief b, const Pose2& p) {
+  b.mean = Eigen::Vector3d(p.x_m, p.y_m, p.heading_rad);
+  return b;
+}
+
+}  // namespace
+
+struct Navigator::DriveOutcome {
+  enum class Status { Done, Stalled, TimedOut, Interrupted };
+  Status status = Status::Done;
+  const char* name() const {
+    switch (status) {
+      case Status::Done:
+        return "done";
+      case Status::Stalled:
+        return "stalled";
+      case Status::TimedOut:
+        return "timed-out";
+      case Status::Interrupted:
+        return "interrupted";
+    }
+    return "done";
+  }
+};
+
+Navigator::Navigator(robot::Robot& robot, const Scenario& scenario,
+                     const sectors::SectorMap& sectors, Roadmap& roadmap, NavigatorHooks hooks)
+    : robot_(robot),
+      sc_(scenario),
+      sectors_(sectors),
+      roadmap_(roadmap),
+      hooks_(std::move(hooks)),
+      localizer_(sectors,
+                 [&] {
+                   SectorLocalizerDef d;
+                   d.k = scenario.localizer.sigma_k;
+                   return d;
+                 }()),
+      def_(scenario.navigator) {
+  subgoal_def_.k = scenario.localizer.sigma_k;
+  subgoal_def_.max_distance_m = def_.max_subgoal_distance_m;
+}
+
+Pose2 Navigator::estimate(const Pose2& odometry) const {
+  const Pose2 p = robot::compose(ref_belief_, robot::between(ref_odometry_, odometry));
+  return {p.x_m, p.y_m, wrap_angle(p.heading_rad)};
+}
+
+void Navigator::sample_trail(RunRecord& rec, const robot::Odometry& o) {
+  rec.travelled_m += norm(o.pose.position() - last_odometry_.position());
+  last_odometry_ = o.pose;
+  if (o.t_s - last_trail_t_ < 0.1) return;
+  last_trail_t_ = o.t_s;
+  TrailPoint tp;
+  tp.t_s = o.t_s;
+  tp.believed = estimate(o.pose);
+  tp.odometry = o.pose;
+  if (hooks_.true_pose) tp.true_pose = hooks_.true_pose();
+  rec.trail.push_back(tp);
+}
+
+Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunRecord& rec) {
+  DriveOutcome out;
+  const robot::RobotDescription& d = robot_.description();
+  const double vmax = std::min(def_.max_speed_mps, 0.9 * d.max_speed_mps);
+  const double wmax = std::min(1.5, 0.9 * d.max_rot_speed_radps);
+  const double accel = d.max_accel_mps2 > 0.0 ? 0.5 * d.max_accel_mps2 : 0.3;
+  constexpr double kPeriod = 0.02, kDone = 0.01;
+  std::vector<double> cum{0.0};
+  for (std::size_t i = 1; i < path.size(); ++i)
+    cum.push_back(cum.back() + norm(path[i] - path[i - 1]));
+  const double total = cum.back();
+  const Vec2 end = path.back();
+  const double deadline = robot_.now() + 3.0 * total / vmax + 15.0;
+  std::size_t seg = 0;
+  while (true) {
+    if (hooks_.interrupted && hooks_.interrupted()) {
+      out.status = DriveOutcome::Status::Interrupted;
+      break;
+    }
+    const robot::Odometry o = robot_.odometry();
+    tracker_->update(belief_, o.pose);
+    sample_trail(rec, o);
+    if (o.stalled()) {
+      out.status = DriveOutcome::Status::Stalled;
+      break;
+    }
+    if (o.t_s > deadline) {
+      out.status = DriveOutcome::Status::TimedOut;
+      break;
+    }
+    const Pose2 pose = estimate(o.pose);
+    const Vec2 pos = pose.position();
+    // Progress: the nearest point on the path from the current segment on.
+    double best = std::numeric_limits<double>::infinity(), s_proj = cum[seg];
+    for (std::size_t i = seg; i + 1 < path.size() && i <= seg + 2; ++i) {
+      const Vec2 ab = path[i + 1] - path[i];
+      const double len = norm(ab);
+      const double t = len > 0.0 ? std::clamp(dot(pos - path[i], ab) / (len * len), 0.0, 1.0) : 0.0;
+      const double dist = norm(pos - (path[i] + ab * t));
+      if (dist < best - 1e-9) {
+        best = dist;
+        s_proj = cum[i] + t * len;
+        if (i > seg && t > 0.0) seg = i;
+      }
+    }
+    const double to_end = norm(end - pos);
+    const double alpha_end = wrap_angle(bearing(end - pos) - pose.heading_rad);
+    if (to_end < kDone || total - s_proj < kDone ||
+        (s_proj > 0.5 * total && to_end < 0.06 && std::abs(alpha_end) > 0.5 * std::numbers::pi))
+      break;
+    // Pure pursuit on the lookahead point.
+    Vec2 look = end;
+    const double s_look = s_proj + def_.lookahead_m;
+    for (std::size_t i = seg; i + 1 < path.size(); ++i)
+      if (cum[i + 1] >= s_look) {
+        const double len = cum[i + 1] - cum[i];
+        look = path[i] + (path[i + 1] - path[i]) * (len > 0 ? (s_look - cum[i]) / len : 1.0);
+        break;
+      }
+    const double dist_look = std::max(norm(look - pos), 1e-3);
+    const double alpha = wrap_angle(bearing(look - pos) - pose.heading_rad);
+    double v = 0.0, w = 0.0;
+    if (std::abs(alpha) > 0.7) {
+      w = std::clamp(2.0 * alpha, -wmax, wmax);
+    } else {
+      v = std::min(vmax, std::max(0.03, std::sqrt(2.0 * accel * std::max(0.0, to_end - 0.01))));
+      v *= std::max(0.2, std::cos(alpha));
+      w = std::clamp(2.0 * v * std::sin(alpha) / dist_look, -wmax, wmax);
+    }
+    robot_.command_velocity(v, w);
+    robot_.wait_until(o.t_s + kPeriod);
+  }
+  const robot::Odometry o = robot::stop_and_settle(robot_);
+  tracker_->flush(belief_, o.pose);
+  belief_ = with_mean(belief_, estimate(o.pose));
+  sample_trail(rec, o);
+  return out;
+}
+
+bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
+  robot::ScanDef sd;
+  sd.steps = def_.scan_steps;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    it.scan = robot::scan(robot_, sd);
+    it.scanned = true;
+    tracker_->flush(belief_, it.scan.start);
+    belief_ = with_mean(belief_, estimate(it.scan.start));
+    it.belief_at_scan = belief_;
+    if (hooks_.true_pose) it.true_at_scan = hooks_.true_pose();
+    if (!it.scan.complete) it.note += "scan incomplete (" + it.scan.problem + "); ";
+    it.localization = localizer_.localize(belief_, it.scan);
+    const LocalizationKind kind = it.localization.kind;
+    if (kind != LocalizationKind::Failed) {
+      (kind == LocalizationKind::Precise ? rec.precise : rec.relaxed)++;
+      belief_ = it.localization.belief;
+      ref_belief_ = belief_.pose();
+      ref_odometry_ = it.scan.start;
+    } else {
+      ++rec.failed;
+    }
+    tracker_->reset(it.scan.start);
+    tracker_->flush(belief_, it.scan.end);
+    belief_ = with_mean(belief_, estimate(it.scan.end));
+    const robot::Odometry o = robot_.odometry();
+    sample_trail(rec, o);
+    if (kind != LocalizationKind::Failed) return true;
+    if (attempt == 0) it.note += "localization failed, rescanning; ";
+  }
+  return false;
+}
+
+void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
+  const robot::Odometry before = robot::stop_and_settle(robot_);
+  tracker_->flush(belief_, before.pose);
+  const Pose2 est = estimate(before.pose);
+  const double ahead = robot_.description().radius_m + def_.blocked_radius_m;
+  const BlockedSpot spot{
+      est.position() + Vec2{std::cos(est.heading_rad), std::sin(est.heading_rad)} * ahead,
+      def_.blocked_radius_m};
+  roadmap_.add_blocked(spot);
+  robot::MotionDef md;
+  md.max_speed_mps = std::min(0.15, def_.max_speed_mps);
+  const robot::MotionResult r = robot::drive_straight(robot_, -def_.backoff_m, md);
+  tracker_->flush(belief_, r.end.pose);
+  belief_ = with_mean(belief_, estimate(r.end.pose));
+  sample_trail(rec, r.end);
+  it.note += "stalled: backed off, marked " + point_text(spot.center) + " blocked; ";
+}
+
+bool Navigator::goal_reached() const {
+  const double off = norm(Vec2{belief_.mean.x(), belief_.mean.y()} - sc_.robot.goal);
+  if (off > def_.goal_tolerance_m) return false;
+  if (def_.strategy == NavigatorDef::Strategy::DeadReckoning) return true;
+  return belief_.ellipse(sc_.localizer.sigma_k).semi_major_m <= def_.goal_ellipse_m;
+}
+
+RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunRecord rec;
+  const robot::Odometry o0 = robot_.odometry();
+  const double t0 = o0.t_s;
+  ref_odometry_ = o0.pose;
+  ref_belief_ = sc_.robot.start;
+  last_odometry_ = o0.pose;
+  belief_ = Belief::at(sc_.robot.start, start_sigma_m, start_sigma_rad);
+  tracker_.emplace(sc_.localizer, o0.pose);
+  sample_trail(rec, o0);
+
+  const Vec2 goal = sc_.robot.goal;
+  std::optional<Vec2> recovery;  // A place to localize after a failure.
+  int no_progress = 0;
+  int goal_attempts = 0;  // Cycles that ended at the goal without meeting the criteria.
+  bool done = false;
+  try {
+    for (int i = 0; i < def_.max_iterations && !done; ++i) {
+      if (hooks_.interrupted && hooks_.interrupted()) {
+        rec.reason = "interrupted";
+        break;
+      }
+      if (robot_.now() - t0 > def_.max_time_s) {
+        rec.reason = "time limit of " + std::to_string(def_.max_time_s) + " s reached";
+        break;
+      }
+      IterationRecord it;
+      it.index = i;
+      it.t_start_s = robot_.now();
+      it.belief_before = belief_;
+      const Vec2 from{belief_.mean.x(), belief_.mean.y()};
+      const Vec2 target = recovery.value_or(goal);
+      auto path = roadmap_.plan(from, target);
+      if (!path && recovery) {
+        it.note += "no path to the recovery point; ";
+        recovery.reset();
+        path = roadmap_.plan(from, goal);
+      }
+      if (!path) {
+        rec.reason = "no path from " + point_text(from) + " to the goal " + point_text(goal);
+        it.t_end_s = robot_.now();
+        it.belief_after = belief_;
+        rec.iterations.push_back(std::move(it));
+        break;
+      }
+      it.path = *path;
+      const double total = path->length_m();
+      switch (def_.strategy) {
+        case NavigatorDef::Strategy::Sectors:
+          it.subgoal = choose_subgoal(*path, belief_, sc_.localizer, roadmap_.free_space(),
+                                      sectors_, subgoal_def_);
+          break;
+        case NavigatorDef::Strategy::FixedInterval:
+        case NavigatorDef::Strategy::DeadReckoning: {
+          const bool whole =
+              def_.strategy == NavigatorDef::Strategy::DeadReckoning || total <= def_.interval_m;
+          it.subgoal.along_m = whole ? total : def_.interval_m;
+          it.subgoal.reason = whole ? SubgoalReason::Goal : SubgoalReason::Interval;
+          it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
+          it.subgoal.point = it.subgoal.path.back();
+          break;
+        }
+      }
+      // Never stand still twice: when the ellipse does not fit even after a
+      // localization, move on a little way regardless.
+      if (it.subgoal.along_m < 0.05 && it.subgoal.reason != SubgoalReason::Goal &&
+          ++no_progress >= 2) {
+        it.subgoal.along_m = std::min(total, 0.5);
+        it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
+        it.subgoal.point = it.subgoal.path.back();
+        it.note += "no localizable subgoal fits: forced progress; ";
+      } else if (it.subgoal.along_m >= 0.05) {
+        no_progress = 0;
+      }
+      const bool at_final = !recovery && it.subgoal.reason == SubgoalReason::Goal;
+
+      const DriveOutcome drive = follow(it.subgoal.path, rec);
+      it.drive = drive.name();
+      if (drive.status == DriveOutcome::Status::Interrupted) {
+        rec.reason = "interrupted";
+        rec.iterations.push_back(std::move(it));
+        break;
+      }
+      if (drive.status == DriveOutcome::Status::Stalled) back_off(it, rec);
+      if (drive.status == DriveOutcome::Status::TimedOut) it.note += "drive timed out; ";
+      if (recovery && drive.status == DriveOutcome::Status::Done) recovery.reset();
+
+      if (def_.strategy != NavigatorDef::Strategy::DeadReckoning) {
+        if (!localize_here(it, rec)) {
+          // Move to the nearest roadmap node where precise localization is
+          // expected, at least 0.3 m away, and retry there.
+          const Vec2 here{belief_.mean.x(), belief_.mean.y()};
+          double best = 3.0;
+          recovery.reset();
+          for (const RoadmapNode& n : roadmap_.nodes()) {
+            const double dist = norm(n.position - here);
+            if (n.sector < 0 || dist < 0.3 || dist >= best) continue;
+            if (localizability(sectors_, static_cast<std::uint32_t>(n.sector)) ==
+                Localizability::Precise) {
+              best = dist;
+              recovery = n.position;
+            }
+          }
+          it.note += recovery ? "localization failed: moving to " + point_text(*recovery) + "; "
+                              : "localization failed, no better place nearby; ";
+        }
+      }
+      it.belief_after = belief_;
+      it.t_end_s = robot_.now();
+      if (hooks_.true_pose) it.true_after = hooks_.true_pose();
+      if (hooks_.on_iteration) hooks_.on_iteration(it);
+      rec.iterations.push_back(std::move(it));
+      if (at_final && drive.status == DriveOutcome::Status::Done && goal_reached()) {
+        if (sc_.robot.goal_heading_rad) {
+          const robot::MotionResult r =
+              robot::turn_by(robot_, wrap_angle(*sc_.robot.goal_heading_rad - belief_.mean.z()));
+          tracker_->flush(belief_, r.end.pose);
+          belief_ = with_mean(belief_, estimate(r.end.pose));
+        }
+        rec.reached = true;
+        rec.reason = "goal reached";
+        done = true;
+      } else if (at_final && drive.status == DriveOutcome::Status::Done && ++goal_attempts >= 5) {
+        rec.reason =
+            "at the goal, but the belief did not meet the goal tolerance and ellipse in 5 "
+            "attempts";
+        done = true;
+      }
+    }
+    if (!done && rec.reason.empty())
+      rec.reason = "iteration limit of " + std::to_string(def_.max_iterations) + " reached";
+  } catch (const robot::RobotError& e) {
+    rec.reason = std::string("robot link lost: ") + e.what();
+  }
+  rec.final_belief = belief_;
+  if (hooks_.true_pose) rec.final_true = hooks_.true_pose();
+  rec.blocked = roadmap_.free_space().blocked();
+  try {
+    rec.robot_time_s = robot_.now() - t0;
+  } catch (const robot::RobotError&) {
+  }
+  rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return rec;
+}
+
+}  // namespace sectornav::nav

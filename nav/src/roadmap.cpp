@@ -1,0 +1,514 @@
+#include "sectornav/nav/roadmap.hpp"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/ValidStateSampler.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/MaximizeClearanceValidStateSampler.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+
+#include "sectornav/core/rng.hpp"
+
+namespace sectornav::nav {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+// ---------------------------------------------------------------- FreeSpace
+
+namespace {
+
+Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len2 = dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return a + ab * t;
+}
+
+double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  return norm(p - nearest_on_segment(p, a, b));
+}
+
+}  // namespace
+
+double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  if (segments_intersect(a, b, c, d)) return 0.0;
+  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d),
+                   point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
+}
+
+FreeSpace::FreeSpace(const Map& map, double radius_m) : map_(map), radius_m_(radius_m) {}
+
+double FreeSpace::wall_distance(Vec2 p) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Ring& ring : map_.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      best = std::min(best, point_segment_distance(p, ring[i], ring[(i + 1) % ring.size()]));
+  return best;
+}
+
+Vec2 FreeSpace::nearest_wall_point(Vec2 p) const {
+  double best = std::numeric_limits<double>::infinity();
+  Vec2 q = p;
+  for (const Ring& ring : map_.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Vec2 c = nearest_on_segment(p, ring[i], ring[(i + 1) % ring.size()]);
+      const double d = norm(p - c);
+      if (d < best) {
+        best = d;
+        q = c;
+      }
+    }
+  return q;
+}
+
+double FreeSpace::clearance(Vec2 p) const {
+  double c = wall_distance(p);
+  if (!map_.in_free_space(p)) return -c;
+  for (const BlockedSpot& s : blocked_) c = std::min(c, norm(p - s.center) - s.radius_m);
+  return c;
+}
+
+double FreeSpace::segment_wall_distance(Vec2 a, Vec2 b) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Ring& ring : map_.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      best = std::min(best, segment_distance(a, b, ring[i], ring[(i + 1) % ring.size()]));
+  return best;
+}
+
+bool FreeSpace::segment_valid(Vec2 a, Vec2 b, double radius) const {
+  if (radius < 0.0) radius = radius_m_;
+  if (!map_.in_free_space(a) || !map_.in_free_space(b)) return false;
+  for (const BlockedSpot& s : blocked_)
+    if (point_segment_distance(s.center, a, b) < s.radius_m + radius) return false;
+  // Both ends in free space and the segment at a positive distance from every
+  // wall: the whole segment is in free space.
+  return segment_wall_distance(a, b) >= radius;
+}
+
+std::optional<Vec2> retract_to_medial_axis(const FreeSpace& space, Vec2 p, double tolerance_m) {
+  const Vec2 q = space.nearest_wall_point(p);
+  const bool free = space.map().in_free_space(p);
+  Vec2 dir = free ? p - q : q - p;
+  if (norm(dir) < 1e-12) return std::nullopt;  // On a wall: no direction.
+  dir = normalized(dir);
+  const Box2 box = space.map().bounds();
+  const double reach = norm(box.max - box.min);
+  // f(t) > 0 once a wall point other than q is nearer to q + t dir than q.
+  const auto beyond = [&](double t) {
+    const Vec2 x = q + dir * t;
+    return t - space.wall_distance(x) > tolerance_m * 0.25;
+  };
+  // Grow the step until past the axis; start on the free side of q.
+  double lo = 0.0, hi = std::max(1e-3, free ? norm(p - q) : 1e-3);
+  while (!beyond(hi)) {
+    lo = hi;
+    hi *= 1.5;
+    if (hi > reach) return std::nullopt;
+  }
+  while (hi - lo > tolerance_m) {
+    const double mid = 0.5 * (lo + hi);
+    (beyond(mid) ? hi : lo) = mid;
+  }
+  const Vec2 x = q + dir * lo;
+  if (!box.contains(x) || !space.map().in_free_space(x)) return std::nullopt;
+  return x;
+}
+
+Localizability localizability(const sectors::SectorMap& map, std::uint32_t sector,
+                              double min_independence) {
+  const auto& ids = map.features_of(sector);
+  if (ids.empty()) return Localizability::None;
+  const auto& features = map.features();
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    for (std::size_t j = i + 1; j < ids.size(); ++j) {
+      const sectors::Feature& a = features[ids[i]];
+      const sectors::Feature& b = features[ids[j]];
+      const bool wall_a = a.kind == sectors::FeatureKind::Wall;
+      const bool wall_b = b.kind == sectors::FeatureKind::Wall;
+      if (!wall_a || !wall_b) return Localizability::Precise;
+      if (std::abs(cross(a.normal, b.normal)) >= min_independence) return Localizability::Precise;
+    }
+  return Localizability::Relaxed;
+}
+
+double Path::length_m() const {
+  double s = 0.0;
+  for (std::size_t i = 1; i < points.size(); ++i) s += norm(points[i] - points[i - 1]);
+  return s;
+}
+
+// ----------------------------------------------------------- OMPL adapters
+
+namespace {
+
+Vec2 position(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  return {v->values[0], v->values[1]};
+}
+
+void set_position(ob::State* s, Vec2 p) {
+  auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  v->values[0] = p.x;
+  v->values[1] = p.y;
+}
+
+// Exact validity with exact clearance (OMPL's optimizing planners and the
+// MaximizeClearance sampler read clearance()).
+class ClearanceChecker final : public ob::StateValidityChecker {
+ public:
+  ClearanceChecker(const ob::SpaceInformationPtr& si, const FreeSpace& space)
+      : ob::StateValidityChecker(si), space_(space) {
+    specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+  }
+  bool isValid(const ob::State* s) const override { return space_.valid(position(s)); }
+  double clearance(const ob::State* s) const override {
+    return space_.clearance(position(s)) - space_.radius_m();
+  }
+
+ private:
+  const FreeSpace& space_;
+};
+
+// Exact edges: segment-to-polygon distance against the disc's radius.
+class SegmentValidator final : public ob::MotionValidator {
+ public:
+  SegmentValidator(const ob::SpaceInformationPtr& si, const FreeSpace& space)
+      : ob::MotionValidator(si), space_(space) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const bool ok = space_.segment_valid(position(a), position(b));
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    if (checkMotion(a, b)) return true;
+    // The exact check gives no partial result; report the start as the last valid state.
+    if (last_valid.first) si_->copyState(last_valid.first, a);
+    last_valid.second = 0.0;
+    return false;
+  }
+
+ private:
+  const FreeSpace& space_;
+};
+
+// A uniform sampler over the bounds drawing from the scenario's generator
+// (OMPL's own generators share one process-wide seed sequence).
+class SeededUniformSampler final : public ob::StateSampler {
+ public:
+  SeededUniformSampler(const ob::StateSpace* space, Box2 box, Rng& rng)
+      : ob::StateSampler(space), box_(box), rng_(rng) {}
+  void sampleUniform(ob::State* s) override { set_position(s, draw()); }
+  void sampleUniformNear(ob::State* s, const ob::State* near, double distance) override {
+    const Vec2 c = position(near);
+    set_position(
+        s, {c.x + (2 * rng_.uniform() - 1) * distance, c.y + (2 * rng_.uniform() - 1) * distance});
+  }
+  void sampleGaussian(ob::State* s, const ob::State* mean, double sd) override {
+    const Vec2 c = position(mean);
+    set_position(s, {c.x + rng_.normal() * sd, c.y + rng_.normal() * sd});
+  }
+  Vec2 draw() {
+    return {box_.min.x + rng_.uniform() * (box_.max.x - box_.min.x),
+            box_.min.y + rng_.uniform() * (box_.max.y - box_.min.y)};
+  }
+
+ private:
+  Box2 box_;
+  Rng& rng_;
+};
+
+// OMPL's MaximizeClearance sampler (the baseline) on the seeded uniform sampler.
+class SeededMaxClearance final : public ob::MaximizeClearanceValidStateSampler {
+ public:
+  SeededMaxClearance(const ob::SpaceInformation* si, Box2 box, Rng& rng)
+      : ob::MaximizeClearanceValidStateSampler(si) {
+    sampler_ = std::make_shared<SeededUniformSampler>(si->getStateSpace().get(), box, rng);
+  }
+};
+
+struct SamplerContext {
+  const FreeSpace* space = nullptr;
+  const sectors::SectorMap* sectors = nullptr;
+  PlannerDef def;
+  Box2 box;
+  Rng* rng = nullptr;
+  int max_visibility = 0;
+  RoadmapStats* stats = nullptr;
+};
+
+int visibility_at(const sectors::SectorMap& m, Vec2 p) {
+  const auto s = m.locate(p);
+  return s ? static_cast<int>(m.sectors()[*s].visibility_number()) : 0;
+}
+
+// The valid-state sampler of the roadmap: draws by the configured method,
+// then keeps the sample with the sector weighting's odds.
+class RoadmapSampler final : public ob::ValidStateSampler {
+ public:
+  RoadmapSampler(const ob::SpaceInformation* si, SamplerContext ctx)
+      : ob::ValidStateSampler(si),
+        ctx_(ctx),
+        uniform_(si->getStateSpace().get(), ctx.box, *ctx.rng),
+        max_clearance_(si, ctx.box, *ctx.rng) {
+    name_ = sampler_name(ctx.def.sampler);
+  }
+
+  bool sample(ob::State* s) override {
+    ++ctx_.stats->samples_drawn;
+    std::optional<Vec2> p = draw(s);
+    if (!p || !ctx_.space->valid(*p) || !keep(*p)) {
+      ++ctx_.stats->samples_rejected;
+      return false;
+    }
+    set_position(s, *p);
+    return true;
+  }
+  bool sampleNear(ob::State* s, const ob::State*, double) override { return sample(s); }
+
+ private:
+  std::optional<Vec2> draw(ob::State* s) {
+    switch (ctx_.def.sampler) {
+      case PlannerDef::Sampler::MedialAxis:
+        return retract_to_medial_axis(*ctx_.space, uniform_.draw());
+      case PlannerDef::Sampler::Uniform:
+        return uniform_.draw();
+      case PlannerDef::Sampler::MaxClearance:
+        if (!max_clearance_.sample(s)) return std::nullopt;
+        return position(s);
+    }
+    return std::nullopt;
+  }
+
+  bool keep(Vec2 p) {
+    const double w = ctx_.def.sector_weight;
+    if (w <= 0.0 || ctx_.max_visibility == 0) return true;
+    const double odds = (1.0 + w * visibility_at(*ctx_.sectors, p)) /
+                        (1.0 + w * static_cast<double>(ctx_.max_visibility));
+    return ctx_.rng->uniform() < odds;
+  }
+
+  SamplerContext ctx_;
+  SeededUniformSampler uniform_;
+  SeededMaxClearance max_clearance_;
+};
+
+// OMPL's PRM with the sector-weighted connection strategy: a node tries its
+// k + round(w v) nearest nodes.
+class SectorPrm final : public og::PRM {
+ public:
+  SectorPrm(const ob::SpaceInformationPtr& si, const sectors::SectorMap& sectors,
+            const PlannerDef& def)
+      : og::PRM(si), sectors_(sectors), def_(def) {
+    setNearestNeighbors<ompl::NearestNeighborsLinear>();
+    // PRM::setup sets the distance only on a structure it creates itself.
+    nn_->setDistanceFunction(
+        [this](const Vertex a, const Vertex b) { return distanceFunction(a, b); });
+    setConnectionStrategy([this](const Vertex v) -> const std::vector<Vertex>& {
+      const Vec2 p = position(stateProperty_[v]);
+      const int k = def_.neighbours +
+                    static_cast<int>(std::lround(def_.sector_weight * visibility_at(sectors_, p)));
+      nn_->nearestK(v, static_cast<std::size_t>(k), neighbours_);
+      return neighbours_;
+    });
+  }
+  Vec2 position_of(Vertex v) const { return position(stateProperty_[v]); }
+
+ private:
+  const sectors::SectorMap& sectors_;
+  PlannerDef def_;
+  std::vector<Vertex> neighbours_;
+};
+
+std::size_t count_components(std::size_t n,
+                             const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::size_t c = n;
+  for (const auto& [a, b] : edges) {
+    const auto ra = find(a), rb = find(b);
+    if (ra != rb) {
+      parent[ra] = rb;
+      --c;
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+Roadmap Roadmap::build(const Map& map, const sectors::SectorMap& sectors, double radius_m,
+                       const PlannerDef& def, std::uint64_t seed) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Roadmap rm(map, radius_m + def.margin_m);
+  rm.def_ = def;
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+
+  const Box2 box = map.bounds();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, box.min.x);
+  bounds.setLow(1, box.min.y);
+  bounds.setHigh(0, box.max.x);
+  bounds.setHigh(1, box.max.y);
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<ClearanceChecker>(si, rm.space_));
+  si->setMotionValidator(std::make_shared<SegmentValidator>(si, rm.space_));
+
+  Rng rng(def.seed.value_or(seed));
+  SamplerContext ctx;
+  ctx.space = &rm.space_;
+  ctx.sectors = &sectors;
+  ctx.def = def;
+  ctx.box = box;
+  ctx.rng = &rng;
+  ctx.max_visibility = static_cast<int>(sectors.max_visibility_number());
+  ctx.stats = &rm.stats_;
+  si->setValidStateSamplerAllocator(
+      [ctx](const ob::SpaceInformation* s) -> ob::ValidStateSamplerPtr {
+        return std::make_shared<RoadmapSampler>(s, ctx);
+      });
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  SectorPrm prm(si, sectors, def);
+  prm.setProblemDefinition(pdef);
+  prm.setup();
+  // Count-based termination: the same seed gives the same roadmap on any machine.
+  const auto n = static_cast<unsigned>(def.nodes);
+  std::size_t attempts_left = static_cast<std::size_t>(def.nodes) * 2000;
+  prm.growRoadmap(ob::PlannerTerminationCondition(
+      [&] { return prm.milestoneCount() >= n || --attempts_left == 0; }));
+
+  const og::PRM::Graph& g = prm.getRoadmap();
+  const std::size_t count = boost::num_vertices(g);
+  rm.nodes_.resize(count);
+  rm.adjacency_.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    RoadmapNode& node = rm.nodes_[i];
+    node.position = prm.position_of(static_cast<og::PRM::Vertex>(i));
+    node.clearance_m = rm.space_.clearance(node.position);
+    if (const auto s = sectors.locate(node.position)) {
+      node.sector = static_cast<int>(*s);
+      node.visibility = static_cast<int>(sectors.sectors()[*s].visibility_number());
+    }
+  }
+  for (auto [it, end] = boost::edges(g); it != end; ++it) {
+    const auto a = static_cast<std::uint32_t>(boost::source(*it, g));
+    const auto b = static_cast<std::uint32_t>(boost::target(*it, g));
+    rm.edges_.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(rm.edges_.begin(), rm.edges_.end());
+  for (const auto& [a, b] : rm.edges_) {
+    const double len = norm(rm.nodes_[a].position - rm.nodes_[b].position);
+    rm.adjacency_[a].emplace_back(b, len);
+    rm.adjacency_[b].emplace_back(a, len);
+  }
+  rm.stats_.components = count_components(count, rm.edges_);
+  rm.stats_.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rm;
+}
+
+bool Roadmap::edge_open(std::uint32_t a, std::uint32_t b) const {
+  const Vec2 pa = nodes_[a].position, pb = nodes_[b].position;
+  for (const BlockedSpot& s : space_.blocked())
+    if (point_segment_distance(s.center, pa, pb) < s.radius_m + space_.radius_m()) return false;
+  return true;
+}
+
+std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance_m) const {
+  const double r = space_.radius_m();
+  if (space_.segment_valid(from, to)) return Path{{from, to}};
+  const std::size_t n = nodes_.size();
+  // Entry and exit: the nearest nodes reachable by a valid segment.
+  const auto links = [&](Vec2 p, bool escape) {
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return norm(nodes_[a].position - p) < norm(nodes_[b].position - p);
+    });
+    std::vector<std::pair<std::uint32_t, double>> out;
+    const std::size_t want = static_cast<std::size_t>(def_.neighbours);
+    for (const std::uint32_t i : order) {
+      const Vec2 q = nodes_[i].position;
+      const bool ok = escape ? space_.map().in_free_space(p) &&
+                                   space_.segment_wall_distance(p, q) > 0.0 && space_.valid(q)
+                             : space_.segment_valid(p, q);
+      if (ok) out.emplace_back(i, norm(q - p));
+      if (out.size() >= want) break;
+    }
+    return out;
+  };
+  auto entry = links(from, false);
+  if (entry.empty()) entry = links(from, true);
+  const auto exit = links(to, false);
+  if (entry.empty() || exit.empty()) return std::nullopt;
+
+  // A* over the nodes; index n is the goal.
+  std::vector<double> cost(n + 1, std::numeric_limits<double>::infinity());
+  std::vector<std::int64_t> prev(n + 1, -1);
+  std::vector<double> to_goal(n, std::numeric_limits<double>::infinity());
+  for (const auto& [i, d] : exit) to_goal[i] = d;
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const auto h = [&](std::uint32_t i) { return i == n ? 0.0 : norm(nodes_[i].position - to); };
+  for (const auto& [i, d] : entry) {
+    cost[i] = d;
+    open.emplace(d + h(i), i);
+  }
+  while (!open.empty()) {
+    const auto [f, u] = open.top();
+    open.pop();
+    if (u == n) break;
+    if (f > cost[u] + h(u) + 1e-12) continue;
+    const auto relax = [&](std::uint32_t v, double w) {
+      if (cost[u] + w < cost[v]) {
+        cost[v] = cost[u] + w;
+        prev[v] = u;
+        open.emplace(cost[v] + h(v), v);
+      }
+    };
+    if (std::isfinite(to_goal[u])) relax(static_cast<std::uint32_t>(n), to_goal[u]);
+    for (const auto& [v, w] : adjacency_[u])
+      if (space_.blocked().empty() || edge_open(u, v)) relax(v, w);
+  }
+  if (!std::isfinite(cost[n])) return std::nullopt;
+  std::vector<Vec2> raw{to};
+  for (std::int64_t v = prev[n]; v >= 0; v = prev[static_cast<std::size_t>(v)])
+    raw.push_back(nodes_[static_cast<std::size_t>(v)].position);
+  raw.push_back(from);
+  std::reverse(raw.begin(), raw.end());
+
+  // Greedy shortcuts that keep the extra clearance (the medial axis keeps the
+  // robot away from walls; a shortcut must not give that up entirely).
+  Path path{{raw.front()}};
+  for (std::size_t i = 0; i + 1 < raw.size();) {
+    std::size_t j = raw.size() - 1;
+    while (j > i + 1 && !space_.segment_valid(raw[i], raw[j], r + smoothing_clearance_m)) --j;
+    path.points.push_back(raw[j]);
+    i = j;
+  }
+  return path;
+}
+
+}  // namespace sectornav::nav

@@ -1,0 +1,191 @@
+// sectornav run / plan: the navigator end to end, and the roadmap alone.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+#include "commands.hpp"
+#include "draw.hpp"
+#include "opencv_canvas.hpp"
+#include "run_json.hpp"
+#include "sectornav/nav/navigator.hpp"
+#include "sectornav/nav/roadmap.hpp"
+#include "sectornav/robot/description.hpp"
+#include "sectornav/sectors/sector_map.hpp"
+#include "sectornav/sim/sim_robot.hpp"
+
+namespace sectornav::tools {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// True when the body outline at `pose` crosses a wall of the known map or
+// leaves its free space (a collision with a known obstacle).
+bool hits_known_map(const Map& map, const Ring& footprint, const Pose2& pose) {
+  Ring body;
+  for (const Vec2 v : footprint) body.push_back(robot::compose(pose, {v.x, v.y, 0.0}).position());
+  for (const Vec2 v : body)
+    if (!map.in_closed_free_space(v)) return true;
+  for (const Ring& ring : map.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      for (std::size_t j = 0; j < body.size(); ++j)
+        if (segments_cross_properly(ring[i], ring[(i + 1) % ring.size()], body[j],
+                                    body[(j + 1) % body.size()]))
+          return true;
+  return false;
+}
+
+std::string in_unit(double metres, const Scenario& sc, int precision = 2) {
+  return fixed(metres / sc.unit_m(), precision) + " " + unit_name(sc.units);
+}
+
+std::string point_in_unit(Vec2 p, const Scenario& sc) {
+  return "(" + fixed(p.x / sc.unit_m(), 1) + ", " + fixed(p.y / sc.unit_m(), 1) + ")";
+}
+
+}  // namespace
+
+nav::Roadmap build_roadmap(const Scenario& sc, const sectors::SectorMap& sm) {
+  const robot::RobotDescription d = robot::amigobot();
+  return nav::Roadmap::build(sc.map, sm, d.radius_m, sc.planner, sc.sim.seed);
+}
+
+void draw_roadmap(Canvas& c, const nav::Roadmap& rm, const nav::Path* path) {
+  for (const auto& [a, b] : rm.edges())
+    c.line({rm.nodes()[a].position, rm.nodes()[b].position}, false, Rgb{150, 150, 170}, 1.0);
+  for (const nav::RoadmapNode& n : rm.nodes())
+    c.circle(n.position, 2.0 / c.scale_px_per_m(), Rgb{70, 70, 110}, 0.0);
+  for (const nav::BlockedSpot& s : rm.free_space().blocked())
+    c.circle(s.center, s.radius_m, Rgb{200, 40, 40}, 2.0);
+  if (path) c.line(path->points, false, Rgb{20, 110, 220}, 3.0);
+}
+
+int run_plan(const PlanOptions& o) {
+  Scenario sc = load_scenario(o.scenario);
+  if (o.seed) sc.sim.seed = *o.seed;
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const nav::Roadmap rm = build_roadmap(sc, sm);
+  const auto path = rm.plan(sc.robot.start.position(), sc.robot.goal);
+  const nav::RoadmapStats& st = rm.stats();
+  std::ostringstream text;
+  text << "roadmap of " << sc.name << ": " << rm.nodes().size() << " nodes, " << rm.edges().size()
+       << " edges, " << st.components << " component(s), " << sampler_name(sc.planner.sampler)
+       << " sampler, sector weight " << fixed(sc.planner.sector_weight, 2) << ", seed "
+       << sc.planner.seed.value_or(sc.sim.seed) << "\n";
+  text << "samples drawn " << st.samples_drawn << ", rejected " << st.samples_rejected << "; build "
+       << fixed(st.build_s * 1e3, 1) << " ms\n";
+  // Sector weighting: nodes per visibility number against the free area's share.
+  std::vector<std::size_t> per_vis(sm.max_visibility_number() + 1, 0);
+  std::vector<double> area(per_vis.size(), 0.0);
+  for (const auto& n : rm.nodes())
+    if (n.visibility >= 0) ++per_vis[static_cast<std::size_t>(n.visibility)];
+  for (const auto& s : sm.sectors()) area[s.visibility_number()] += s.area_m2;
+  const double free = sc.map.free_area();
+  text << "visibility  nodes  share_of_nodes  share_of_area\n";
+  for (std::size_t k = 0; k < per_vis.size(); ++k)
+    text << "  " << k << "  " << per_vis[k] << "  "
+         << fixed(100.0 * per_vis[k] / std::max<std::size_t>(1, rm.nodes().size()), 1) << " %  "
+         << fixed(100.0 * area[k] / free, 1) << " %\n";
+  int status = 0;
+  if (path) {
+    text << "path from " << point_in_unit(sc.robot.start.position(), sc) << " to "
+         << point_in_unit(sc.robot.goal, sc) << ": " << path->points.size() << " waypoints, "
+         << in_unit(path->length_m(), sc) << "\n";
+  } else {
+    text << "no path from " << point_in_unit(sc.robot.start.position(), sc) << " to "
+         << point_in_unit(sc.robot.goal, sc) << " " << unit_name(sc.units) << "\n";
+    status = 1;
+  }
+  (o.json == "-" ? std::cerr : std::cout) << text.str();
+  if (!o.png.empty()) {
+    OpenCvCanvas canvas(1300, 1000, sc.map.bounds(), 250);
+    draw_sector_scene(canvas, sc, sm, false);
+    draw_roadmap(canvas, rm, path ? &*path : nullptr);
+    canvas.write_png(o.png);
+  }
+  if (!o.json.empty()) {
+    json j = roadmap_json(rm);
+    j["scenario"] = sc.name;
+    j["path"] = path ? points_json(path->points) : json(nullptr);
+    write_text(o.json, j.dump(1) + "\n");
+  }
+  return status;
+}
+
+int run_run(const RunOptions& o) {
+  Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
+  if (!o.strategy.empty()) {
+    const auto s = parse_strategy(o.strategy);
+    if (!s) throw UsageError("--strategy must be sectors, fixed-interval or dead-reckoning");
+    sc.navigator.strategy = *s;
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  nav::Roadmap rm = build_roadmap(sc, sm);
+  const auto robot = make_robot(sc, o.backend, sc.robot.start);
+  auto* sim_robot = dynamic_cast<sim::SimRobot*>(robot.get());
+
+  int known_collisions = 0;
+  const Ring footprint = robot->description().footprint;
+  nav::NavigatorHooks hooks;
+  if (sim_robot)
+    hooks.true_pose = [&]() -> std::optional<Pose2> {
+      const Pose2 p = sim_robot->true_pose();
+      if (hits_known_map(sc.map, footprint, p)) ++known_collisions;
+      return p;
+    };
+  const bool quiet = o.json == "-";
+  std::ostream& out = quiet ? std::cerr : std::cout;
+  out << "run of " << sc.name << ", " << strategy_name(sc.navigator.strategy) << " strategy, "
+      << (sim_robot ? "seed " + std::to_string(sc.sim.seed) : "ARCOS robot " + o.backend.connect)
+      << "; roadmap " << rm.nodes().size() << " nodes in " << fixed(rm.stats().build_s * 1e3, 1)
+      << " ms\n";
+  hooks.on_iteration = [&](const nav::IterationRecord& it) {
+    const Vec2 believed{it.belief_after.mean.x(), it.belief_after.mean.y()};
+    out << "iter " << it.index << ": subgoal " << point_in_unit(it.subgoal.point, sc) << " ("
+        << nav::reason_name(it.subgoal.reason) << "), drive " << it.drive << ", "
+        << (it.scanned ? std::string("localization ") + nav::kind_name(it.localization.kind) +
+                             " (" + std::to_string(it.localization.matches.size()) + " matches)"
+                       : std::string("no scan"))
+        << ", believed " << in_unit(norm(believed - sc.robot.goal), sc) << " from the goal";
+    if (it.true_after)
+      out << ", true error " << in_unit(norm(believed - it.true_after->position()), sc);
+    if (!it.note.empty()) out << "; " << it.note.substr(0, it.note.size() - 2);
+    out << "\n";
+  };
+  hooks.interrupted = [] { return interrupted().load(); };
+  nav::Navigator navigator(*robot, sc, sm, rm, hooks);
+  const nav::RunRecord rec = navigator.run();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  const Vec2 final_believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
+  out << (rec.reached ? "reached" : "not reached") << ": " << rec.reason << "\n";
+  if (rec.final_true)
+    out << "true final error " << in_unit(norm(rec.final_true->position() - sc.robot.goal), sc)
+        << " (believed " << in_unit(norm(final_believed - sc.robot.goal), sc) << ")";
+  else
+    out << "believed final error " << in_unit(norm(final_believed - sc.robot.goal), sc);
+  out << ", path length " << in_unit(rec.travelled_m, sc) << ", " << rec.iterations.size()
+      << " iterations, localizations: " << rec.precise << " precise, " << rec.relaxed
+      << " relaxed, " << rec.failed << " failed\n";
+  out << (sim_robot ? "simulated time " : "robot time ") << fixed(rec.robot_time_s, 1)
+      << " s, wall time " << fixed(wall_s, 2) << " s";
+  if (sim_robot) out << ", collisions with known obstacles: " << known_collisions;
+  out << "\n";
+  if (!o.json.empty()) {
+    json j = run_json(sc, rec, rm);
+    j["collisions_known"] = sim_robot ? json(known_collisions) : json(nullptr);
+    j["wall_time_s"] = wall_s;
+    write_text(o.json, j.dump() + "\n");
+  }
+  return rec.reached ? 0 : 1;
+}
+
+}  // namespace sectornav::tools
