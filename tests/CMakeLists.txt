@@ -127,3 +127,25 @@ set(SECTORNAV_TEST_LIBS sectornav::nav sectornav::sim)
 sectornav_test(test_belief test_belief.cpp)
 sectornav_test(test_scan_features test_scan_features.cpp)
 sectornav_test(test_sector_localizer test_sector_localizer.cpp)
+sectornav_test(test_roadmap test_roadmap.cpp)
+sectornav_test(test_subgoal test_subgoal.cpp)
+sectornav_test(test_navigator test_navigator.cpp)
+
+# nav/ includes nothing of sim/ or Box2D (the link closure is checked when configuring).
+add_test(NAME design.nav_does_not_use_sim
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/nav -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_sim.cmake)
+
+# The navigator from the command line: a lab run reaches the goal and writes its record.
+sectornav_cli_test(run_lab 0 "reached: goal reached"
+  "run;scenarios/paper_lab.yaml;--json;${CMAKE_CURRENT_BINARY_DIR}/run_lab.json")
+add_test(NAME cli.run_record
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_json.py ${CMAKE_CURRENT_BINARY_DIR}/run_lab.json)
+set_tests_properties(cli.run_record PROPERTIES DEPENDS cli.run_lab)
+sectornav_cli_test(run_blocked 1 "not reached: no path from"
+  "run;tests/data/office_blocked.yaml")
+sectornav_cli_test(run_bad_strategy 2 "--strategy must be"
+  "run;scenarios/paper_lab.yaml;--strategy;teleport")
+sectornav_cli_test(plan_lab 0 "path from .30.0, 30.0. to .220.0, 240.0.: [0-9]+ waypoints"
+  "plan;scenarios/paper_lab.yaml;--png;${CMAKE_CURRENT_BINARY_DIR}/plan_lab.png")
+sectornav_cli_test(plan_bad_sampler 2 "bad_sampler.yaml:5:12: unknown planner.sampler 'grid'"
+  "plan;tests/data/bad_sampler.yaml")

@@ -192,7 +192,13 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
 }
 
 void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
-  const robot::Odometry before = robot::stop_and_settle(robot_);
+  robot::Odometry before = robot::stop_and_settle(robot_);
+  // Backends hold a stall flag for a while after the motors last strained
+  // (ARCOS for a SIP cycle or more): wait for it to clear, up to a second.
+  for (const double until = robot_.now() + 1.0; before.stalled() && robot_.now() < until;) {
+    robot_.wait_until(robot_.now() + 0.02);
+    before = robot_.odometry();
+  }
   tracker_->flush(belief_, before.pose);
   const Pose2 est = estimate(before.pose);
   const double ahead = robot_.description().radius_m + def_.blocked_radius_m;
@@ -206,7 +212,8 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   tracker_->flush(belief_, r.end.pose);
   belief_ = with_mean(belief_, estimate(r.end.pose));
   sample_trail(rec, r.end);
-  it.note += "stalled: backed off, marked " + point_text(spot.center) + " blocked; ";
+  it.note += "stalled: backed off (" + r.describe() + "), marked " + point_text(spot.center) +
+             " blocked; ";
 }
 
 bool Navigator::goal_reached() const {

@@ -58,7 +58,7 @@
 /// | `navigator.max_time`         | 1200 s         | robot clock time before the run gives up |
 /// | `navigator.scan_steps`       | 60             | stops of a 360-degree scan (0: continuous turn) |
 /// | `navigator.backoff`          | 0.15 m         | distance backed off after a stall or bump |
-/// | `navigator.blocked_radius`   | 0.2 m          | radius of the spot marked blocked in front of the robot after a bump |
+/// | `navigator.blocked_radius`   | 0.3 m          | radius of the spot marked blocked in front of the robot after a bump |
 /// | `sim.seed`                   | 1              | seed of the run's random number generator |
 /// | `sim.time_step`              | 0.01           | seconds per physics step, in (0, 0.1] |
 // clang-format on
@@ -168,7 +168,7 @@ struct NavigatorDef {
   double max_time_s = 1200.0;             ///< Robot-clock time before giving up.
   int scan_steps = 60;                    ///< Stops of a scan; 0: continuous.
   double backoff_m = 0.15;                ///< Backed off after a stall.
-  double blocked_radius_m = 0.2;          ///< Spot marked blocked ahead of the robot after a stall.
+  double blocked_radius_m = 0.3;          ///< Spot marked blocked ahead of the robot after a stall.
 };
 
 const char* sampler_name(PlannerDef::Sampler s);

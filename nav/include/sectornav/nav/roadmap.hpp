@@ -132,7 +132,7 @@ class Roadmap {
   /// from every wall; empty when there is none. A `from` too near a wall
   /// (after a bump) is joined to the roadmap by a segment that only has to
   /// stay out of the walls.
-  std::optional<Path> plan(Vec2 from, Vec2 to, double smoothing_clearance_m = 0.1) const;
+  std::optional<Path> plan(Vec2 from, Vec2 to, double smoothing_clearance_m = 0.2) const;
 
   /// Marks a spot blocked for every later query.
   void add_blocked(const BlockedSpot& s) { space_.add_blocked(s); }

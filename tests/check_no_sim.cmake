@@ -1,0 +1,13 @@
+# Fails when a file under DIR includes a header of sim/ or of Box2D.
+file(GLOB_RECURSE files "${DIR}/*.cpp" "${DIR}/*.hpp")
+if(NOT files)
+  message(FATAL_ERROR "no sources under ${DIR}")
+endif()
+foreach(f IN LISTS files)
+  file(STRINGS "${f}" hits REGEX "#include [<\"](sectornav/sim/|box2d/)")
+  if(hits)
+    message(FATAL_ERROR "${f} includes the simulator: ${hits}")
+  endif()
+endforeach()
+list(LENGTH files n)
+message(STATUS "${n} files of nav/ checked")

@@ -1,0 +1,25 @@
+# The office floor with its only doorway into the goal room blocked by a box
+# the robot does not know: the run must end, not reached, with a reason.
+name: office-blocked
+units: m
+map:
+  boundary: [[0,0],[4.95,0],[4.95,2.45],[2.4,2.45],[2.4,2.55],[7.5,2.55],[7.5,2.45],
+             [5.05,2.45],[5.05,0],[10,0],[10,2.45],[8.4,2.45],[8.4,2.55],[10,2.55],
+             [10,3.45],[6.9,3.45],[6.9,3.55],[10,3.55],[10,6],[5.05,6],[5.05,3.55],
+             [6.0,3.55],[6.0,3.45],[3.9,3.45],[3.9,3.55],[4.95,3.55],[4.95,6],[0,6],
+             [0,3.55],[3.0,3.55],[3.0,3.45],[0,3.45],[0,2.55],[1.5,2.55],[1.5,2.45],
+             [0,2.45]]
+  obstacles:
+    - [[1.0,4.6],[2.6,4.6],[2.6,5.4],[1.0,5.4]]     # desk in the top-left room
+    - [[8.2,0.3],[9.6,0.3],[9.6,0.8],[8.2,0.8]]     # cabinet in the bottom-right room
+world:
+  unknown_obstacles:
+    - polygon: [[6.08,3.3],[6.82,3.3],[6.82,3.7],[6.08,3.7]]   # a box in the doorway
+robot:
+  model: amigobot
+  start: [1.0, 1.0, 0]
+  goal: [8.5, 5.0]
+sonar:
+  min_range: 0.15
+  max_range: 2.5
+  max_incidence: 15
