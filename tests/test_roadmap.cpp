@@ -24,7 +24,8 @@ Scenario office() {
 // A 4 x 3 m room with a 1 cm thick wall across most of it: the classic case
 // where resolution-based edge checks tunnel.
 Map thin_wall_room() {
-  return Map({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, {{{1.995, 0.4}, {2.005, 0.4}, {2.005, 2.6}, {1.995, 2.6}}});
+  return Map({{0, 0}, {4, 0}, {4, 3}, {0, 3}},
+             {{{1.995, 0.4}, {2.005, 0.4}, {2.005, 2.6}, {1.995, 2.6}}});
 }
 
 // Brute force: the distance from a segment to the walls by dense sampling of
@@ -54,7 +55,8 @@ TEST(FreeSpace, SegmentValidityMatchesBruteForceAcrossAThinWall) {
     // The sampled clearance overestimates by at most half a step.
     if (!left && std::abs(c - 0.2) < 2e-4) continue;
     const bool expect = !left && c >= 0.2;
-    EXPECT_EQ(space.segment_valid(a, b), expect) << a.x << "," << a.y << " -> " << b.x << "," << b.y;
+    EXPECT_EQ(space.segment_valid(a, b), expect)
+        << a.x << "," << a.y << " -> " << b.x << "," << b.y;
     EXPECT_NEAR(space.segment_wall_distance(a, b), left ? 0.0 : c, 2e-4);
     (expect ? valid : invalid)++;
     if (left) ++crossing;
@@ -69,7 +71,8 @@ TEST(FreeSpace, ASegmentThroughTheThinWallIsInvalidWhateverItsLength) {
   const FreeSpace space(map, 0.05);
   // Both ends far from the wall; a sampled check with 5 cm resolution would
   // step over the 1 cm wall at most offsets.
-  for (double y = 0.8; y < 2.3; y += 0.1) EXPECT_FALSE(space.segment_valid({1.0, y}, {3.0, y + 0.013}));
+  for (double y = 0.8; y < 2.3; y += 0.1)
+    EXPECT_FALSE(space.segment_valid({1.0, y}, {3.0, y + 0.013}));
   EXPECT_TRUE(space.segment_valid({1.0, 2.9 - 0.06}, {3.0, 2.9 - 0.06}) == false);
   EXPECT_TRUE(space.segment_valid({0.5, 0.2}, {3.5, 0.2}));
 }
@@ -248,8 +251,18 @@ TEST_F(LabRoadmap, PlansAValidPathAndRoutesAroundBlockedSpots) {
 
 TEST(Roadmap, NoPathThroughADoorwayNarrowerThanTheRobot) {
   // Two rooms joined by a 0.3 m doorway: a 0.36 m robot cannot pass.
-  const Map map({{0, 0}, {3, 0}, {3, 1.35}, {3.1, 1.35}, {3.1, 0}, {6, 0}, {6, 3}, {3.1, 3},
-                 {3.1, 1.65}, {3, 1.65}, {3, 3}, {0, 3}},
+  const Map map({{0, 0},
+                 {3, 0},
+                 {3, 1.35},
+                 {3.1, 1.35},
+                 {3.1, 0},
+                 {6, 0},
+                 {6, 3},
+                 {3.1, 3},
+                 {3.1, 1.65},
+                 {3, 1.65},
+                 {3, 3},
+                 {0, 3}},
                 {});
   const auto sm = sectors::SectorMap::build(map, SonarDef::limits(0.1, 2.0, 0.26));
   Roadmap rm = Roadmap::build(map, sm, 0.18, PlannerDef{}, 1);

@@ -74,8 +74,11 @@ TEST(SimDeterminism, SameSeedSameRunBitForBit) {
   EXPECT_NE(run(7), run(8));
 }
 
+// Recorded after the robot's shell was inset by Box2D's contact skins (the
+// robot used to stop 2 cm short of walls). A change of this value means the
+// simulation changed: say why in the commit that updates it.
 TEST(SimDeterminism, GoldenHash) {
-  EXPECT_EQ(run(1), 0x3d3fd006b1206024ULL) << std::hex << "hash 0x" << run(1);
+  EXPECT_EQ(run(1), 0x3733f9373f50c2a7ULL) << std::hex << "hash 0x" << run(1);
 }
 
 }  // namespace

@@ -18,14 +18,7 @@ constexpr double kDeg = M_PI / 180.0;
 // side walls are scannable (relaxed), except near the ends and within reach
 // of the niche's walls and corners (precise).
 struct Corridor {
-  Map map{{{0, 0},
-           {14, 0},
-           {14, 1.2},
-           {7.6, 1.2},
-           {7.6, 1.6},
-           {7.0, 1.6},
-           {7.0, 1.2},
-           {0, 1.2}},
+  Map map{{{0, 0}, {14, 0}, {14, 1.2}, {7.6, 1.2}, {7.6, 1.6}, {7.0, 1.6}, {7.0, 1.2}, {0, 1.2}},
           {}};
   sectors::SectorMap sm = sectors::SectorMap::build(map, SonarDef::limits(0.1, 1.0, 15 * kDeg));
   FreeSpace space{map, 0.21};

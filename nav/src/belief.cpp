@@ -1,5 +1,6 @@
 #include "sectornav/nav/belief.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -77,6 +78,15 @@ void MotionTracker::update(Belief& b, const Pose2& odometry) {
   const double a = std::abs(wrap_angle(odometry.heading_rad - last_.heading_rad));
   if (d < segment_m_ && a < segment_rad_) return;
   propagate(b, odometry_step(last_, odometry), model_);
+  last_ = odometry;
+}
+
+void MotionTracker::turned(Belief& b, double angle_rad, const Pose2& odometry) {
+  // The end pose alone would show only what the turn left over (a full turn
+  // looks like none); the model's noise grows with all of it.
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(angle_rad) / segment_rad_)));
+  for (int i = 0; i < n; ++i) propagate(b, OdometryStep{angle_rad / n, 0.0, 0.0}, model_);
+  b.mean.z() = wrap_angle(b.mean.z());
   last_ = odometry;
 }
 

@@ -19,6 +19,10 @@ std::string point_text(Vec2 p) {
   return buf;
 }
 
+// A cycle that moves less than this along the path makes no progress; two in
+// a row and the next subgoal is taken twice as far, fit or not.
+constexpr double kMinProgress_m = 0.25;
+
 Belief with_mean(Belief b, const Pose2& p) {
   b.mean = Eigen::Vector3d(p.x_m, p.y_m, p.heading_rad);
   return b;
@@ -181,7 +185,10 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
       ++rec.failed;
     }
     tracker_->reset(it.scan.start);
-    tracker_->flush(belief_, it.scan.end);
+    // A complete scan turned once around, counter-clockwise.
+    const double turn = wrap_angle(it.scan.end.heading_rad - it.scan.start.heading_rad) +
+                        (it.scan.complete ? 2.0 * std::numbers::pi : 0.0);
+    tracker_->turned(belief_, turn, it.scan.end);
     belief_ = with_mean(belief_, estimate(it.scan.end));
     const robot::Odometry o = robot_.odometry();
     sample_trail(rec, o);
@@ -201,19 +208,26 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   }
   tracker_->flush(belief_, before.pose);
   const Pose2 est = estimate(before.pose);
-  const double ahead = robot_.description().radius_m + def_.blocked_radius_m;
-  const BlockedSpot spot{
-      est.position() + Vec2{std::cos(est.heading_rad), std::sin(est.heading_rad)} * ahead,
-      def_.blocked_radius_m};
-  roadmap_.add_blocked(spot);
+  const Vec2 heading{std::cos(est.heading_rad), std::sin(est.heading_rad)};
+  const Vec2 contact = est.position() + heading * robot_.description().radius_m;
+  // A bump where the map has a wall (within the uncertainty) is the belief's
+  // error, not an unknown obstacle: do not block the way for it.
+  const double known = roadmap_.free_space().wall_distance(contact);
+  if (known <= belief_.ellipse(sc_.localizer.sigma_k).semi_major_m + 0.05) {
+    it.note += "bumped into a known wall; ";
+  } else {
+    const BlockedSpot spot{contact + heading * (0.5 * def_.blocked_radius_m),
+                           def_.blocked_radius_m};
+    roadmap_.add_blocked(spot);
+    it.note += "marked " + point_text(spot.center) + " blocked; ";
+  }
   robot::MotionDef md;
   md.max_speed_mps = std::min(0.15, def_.max_speed_mps);
   const robot::MotionResult r = robot::drive_straight(robot_, -def_.backoff_m, md);
   tracker_->flush(belief_, r.end.pose);
   belief_ = with_mean(belief_, estimate(r.end.pose));
   sample_trail(rec, r.end);
-  it.note += "stalled: backed off (" + r.describe() + "), marked " + point_text(spot.center) +
-             " blocked; ";
+  it.note += "stalled, backed off (" + r.describe() + "); ";
 }
 
 bool Navigator::goal_reached() const {
@@ -289,13 +303,13 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       }
       // Never stand still twice: when the ellipse does not fit even after a
       // localization, move on a little way regardless.
-      if (it.subgoal.along_m < 0.05 && it.subgoal.reason != SubgoalReason::Goal &&
+      if (it.subgoal.along_m < kMinProgress_m && it.subgoal.reason != SubgoalReason::Goal &&
           ++no_progress >= 2) {
-        it.subgoal.along_m = std::min(total, 0.5);
+        it.subgoal.along_m = std::min(total, 2.0 * kMinProgress_m);
         it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
         it.subgoal.point = it.subgoal.path.back();
         it.note += "no localizable subgoal fits: forced progress; ";
-      } else if (it.subgoal.along_m >= 0.05) {
+      } else if (it.subgoal.along_m >= kMinProgress_m) {
         no_progress = 0;
       }
       const bool at_final = !recovery && it.subgoal.reason == SubgoalReason::Goal;

@@ -400,6 +400,16 @@ Roadmap Roadmap::build(const Map& map, const sectors::SectorMap& sectors, double
   prm.growRoadmap(ob::PlannerTerminationCondition(
       [&] { return prm.milestoneCount() >= n || --attempts_left == 0; }));
 
+  rm.export_graph(prm, sectors);
+  rm.bridge_components();
+  rm.stats_.components = count_components(rm.nodes_.size(), rm.edges_);
+  rm.stats_.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rm;
+}
+
+template <class Prm>
+void Roadmap::export_graph(const Prm& prm, const sectors::SectorMap& sectors) {
+  Roadmap& rm = *this;
   const og::PRM::Graph& g = prm.getRoadmap();
   const std::size_t count = boost::num_vertices(g);
   rm.nodes_.resize(count);
@@ -424,9 +434,42 @@ Roadmap Roadmap::build(const Map& map, const sectors::SectorMap& sectors, double
     rm.adjacency_[a].emplace_back(b, len);
     rm.adjacency_[b].emplace_back(a, len);
   }
-  rm.stats_.components = count_components(count, rm.edges_);
-  rm.stats_.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return rm;
+}
+
+void Roadmap::bridge_components() {
+  // PRM's k-nearest connections can leave a narrow passage (a doorway in a
+  // thin wall) unbridged when each side's nearest nodes are all on its own
+  // side. Join components deterministically: for every node, try the nearest
+  // nodes of other components, nearest pairs first, until one edge joins them.
+  const std::size_t n = nodes_.size();
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& [a, b] : edges_) parent[find(a)] = find(b);
+  struct Pair {
+    double d;
+    std::uint32_t a, b;
+  };
+  std::vector<Pair> pairs;
+  for (std::uint32_t a = 0; a < n; ++a)
+    for (std::uint32_t b = a + 1; b < n; ++b)
+      if (find(a) != find(b))
+        pairs.push_back({norm(nodes_[a].position - nodes_[b].position), a, b});
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
+    return x.d < y.d || (x.d == y.d && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+  });
+  for (const Pair& p : pairs) {
+    if (find(p.a) == find(p.b)) continue;
+    if (!space_.segment_valid(nodes_[p.a].position, nodes_[p.b].position)) continue;
+    parent[find(p.a)] = find(p.b);
+    edges_.emplace_back(p.a, p.b);
+    adjacency_[p.a].emplace_back(p.b, p.d);
+    adjacency_[p.b].emplace_back(p.a, p.d);
+    ++stats_.bridges;
+  }
 }
 
 bool Roadmap::edge_open(std::uint32_t a, std::uint32_t b) const {
@@ -441,7 +484,10 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
   if (space_.segment_valid(from, to)) return Path{{from, to}};
   const std::size_t n = nodes_.size();
   // Entry and exit: the nearest nodes reachable by a valid segment.
-  const auto links = [&](Vec2 p, bool escape) {
+  // Links to the nearest nodes; with `extra` the segment must keep the
+  // smoothing clearance (so that the path does not graze a door jamb on its
+  // way to the roadmap), with `escape` it only has to stay out of the walls.
+  const auto links = [&](Vec2 p, double extra, bool escape) {
     std::vector<std::uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -453,15 +499,20 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
       const Vec2 q = nodes_[i].position;
       const bool ok = escape ? space_.map().in_free_space(p) &&
                                    space_.segment_wall_distance(p, q) > 0.0 && space_.valid(q)
-                             : space_.segment_valid(p, q);
+                             : space_.segment_valid(p, q, r + extra);
       if (ok) out.emplace_back(i, norm(q - p));
       if (out.size() >= want) break;
     }
     return out;
   };
-  auto entry = links(from, false);
-  if (entry.empty()) entry = links(from, true);
-  const auto exit = links(to, false);
+  const auto best_links = [&](Vec2 p, bool may_escape) {
+    auto l = links(p, smoothing_clearance_m, false);
+    if (l.empty()) l = links(p, 0.0, false);
+    if (l.empty() && may_escape) l = links(p, 0.0, true);
+    return l;
+  };
+  const auto entry = best_links(from, true);
+  const auto exit = best_links(to, false);
   if (entry.empty() || exit.empty()) return std::nullopt;
 
   // A* over the nodes; index n is the goal.

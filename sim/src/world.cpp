@@ -29,6 +29,20 @@ void add_edges(b2Body* body, const Ring& ring, float friction) {
   }
 }
 
+// A convex counter-clockwise polygon with every edge moved inwards by d.
+Ring inset_convex(const Ring& ring, double d) {
+  const std::size_t n = ring.size();
+  Ring out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 prev = ring[(i + n - 1) % n], cur = ring[i], next = ring[(i + 1) % n];
+    // Outward normals of the edges before and after the vertex.
+    const Vec2 e1 = normalized(cur - prev), e2 = normalized(next - cur);
+    const Vec2 n1{e1.y, -e1.x}, n2{e2.y, -e2.x};
+    out.push_back(cur - (n1 + n2) * (d / (1.0 + dot(n1, n2))));
+  }
+  return out;
+}
+
 // Friction between the robot's shell and walls (plastic on painted walls).
 constexpr float kWallFriction = 0.3f;
 
@@ -73,7 +87,9 @@ World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng
     if (u.shape == UnknownObstacle::Shape::Circle) {
       b2CircleShape circle;
       circle.m_p = to_b2(u.center);
-      circle.m_radius = static_cast<float>(u.radius_m);
+      // A circle has no skin of its own: it grows by the second skin of the
+      // shell's inset below.
+      circle.m_radius = static_cast<float>(u.radius_m) + b2_polygonRadius;
       b2FixtureDef fd;
       fd.shape = &circle;
       fd.friction = kWallFriction;
@@ -90,7 +106,11 @@ World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng
   physics_->robot = w.CreateBody(&def);
   b2PolygonShape shell;
   std::vector<b2Vec2> pts;
-  for (const Vec2 p : robot.footprint) pts.push_back(to_b2(p));
+  // Box2D keeps shapes apart by their skins (b2_polygonRadius on the shell
+  // and on each wall edge): inset the shell by both so that contact happens
+  // at the true footprint.
+  for (const Vec2 p : inset_convex(robot.footprint, 2.0 * b2_polygonRadius))
+    pts.push_back(to_b2(p));
   shell.Set(pts.data(), static_cast<int>(pts.size()));
   b2FixtureDef fd;
   fd.shape = &shell;

@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "draw.hpp"
 #include "opencv_canvas.hpp"
+#include "run_exec.hpp"
 #include "run_json.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
@@ -25,9 +26,10 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// True when the body outline at `pose` crosses a wall of the known map or
-// leaves its free space (a collision with a known obstacle).
-bool hits_known_map(const Map& map, const Ring& footprint, const Pose2& pose) {
+// True when the body outline at `pose` touches (within 5 mm) or crosses a
+// wall of the known map: a collision with a known obstacle. Box2D keeps the
+// bodies from overlapping, so a collision shows as contact.
+bool touches_known_map(const Map& map, const Ring& footprint, const Pose2& pose) {
   Ring body;
   for (const Vec2 v : footprint) body.push_back(robot::compose(pose, {v.x, v.y, 0.0}).position());
   for (const Vec2 v : body)
@@ -35,8 +37,8 @@ bool hits_known_map(const Map& map, const Ring& footprint, const Pose2& pose) {
   for (const Ring& ring : map.rings())
     for (std::size_t i = 0; i < ring.size(); ++i)
       for (std::size_t j = 0; j < body.size(); ++j)
-        if (segments_cross_properly(ring[i], ring[(i + 1) % ring.size()], body[j],
-                                    body[(j + 1) % body.size()]))
+        if (nav::segment_distance(ring[i], ring[(i + 1) % ring.size()], body[j],
+                                  body[(j + 1) % body.size()]) < 0.005)
           return true;
   return false;
 }
@@ -118,53 +120,91 @@ int run_plan(const PlanOptions& o) {
   return status;
 }
 
-int run_run(const RunOptions& o) {
-  Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
-  if (!o.strategy.empty()) {
-    const auto s = parse_strategy(o.strategy);
-    if (!s) throw UsageError("--strategy must be sectors, fixed-interval or dead-reckoning");
-    sc.navigator.strategy = *s;
-  }
+RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::ostream* log,
+                       bool want_record) {
+  RunOutcome r;
   const auto wall0 = std::chrono::steady_clock::now();
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
   nav::Roadmap rm = build_roadmap(sc, sm);
-  const auto robot = make_robot(sc, o.backend, sc.robot.start);
+  const auto robot = make_robot(sc, backend, sc.robot.start);
   auto* sim_robot = dynamic_cast<sim::SimRobot*>(robot.get());
 
-  int known_collisions = 0;
+  int contacts = 0;
   const Ring footprint = robot->description().footprint;
   nav::NavigatorHooks hooks;
   if (sim_robot)
     hooks.true_pose = [&]() -> std::optional<Pose2> {
       const Pose2 p = sim_robot->true_pose();
-      if (hits_known_map(sc.map, footprint, p)) ++known_collisions;
+      if (touches_known_map(sc.map, footprint, p)) ++contacts;
       return p;
     };
-  const bool quiet = o.json == "-";
-  std::ostream& out = quiet ? std::cerr : std::cout;
-  out << "run of " << sc.name << ", " << strategy_name(sc.navigator.strategy) << " strategy, "
-      << (sim_robot ? "seed " + std::to_string(sc.sim.seed) : "ARCOS robot " + o.backend.connect)
-      << "; roadmap " << rm.nodes().size() << " nodes in " << fixed(rm.stats().build_s * 1e3, 1)
-      << " ms\n";
-  hooks.on_iteration = [&](const nav::IterationRecord& it) {
-    const Vec2 believed{it.belief_after.mean.x(), it.belief_after.mean.y()};
-    out << "iter " << it.index << ": subgoal " << point_in_unit(it.subgoal.point, sc) << " ("
-        << nav::reason_name(it.subgoal.reason) << "), drive " << it.drive << ", "
-        << (it.scanned ? std::string("localization ") + nav::kind_name(it.localization.kind) +
-                             " (" + std::to_string(it.localization.matches.size()) + " matches)"
-                       : std::string("no scan"))
-        << ", believed " << in_unit(norm(believed - sc.robot.goal), sc) << " from the goal";
-    if (it.true_after)
-      out << ", true error " << in_unit(norm(believed - it.true_after->position()), sc);
-    if (!it.note.empty()) out << "; " << it.note.substr(0, it.note.size() - 2);
-    out << "\n";
-  };
+  if (log) {
+    *log << "run of " << sc.name << ", " << strategy_name(sc.navigator.strategy) << " strategy, "
+         << (sim_robot ? "seed " + std::to_string(sc.sim.seed) : "ARCOS robot " + backend.connect)
+         << "; roadmap " << rm.nodes().size() << " nodes in " << fixed(rm.stats().build_s * 1e3, 1)
+         << " ms\n";
+    hooks.on_iteration = [&](const nav::IterationRecord& it) {
+      const Vec2 believed{it.belief_after.mean.x(), it.belief_after.mean.y()};
+      *log << "iter " << it.index << ": subgoal " << point_in_unit(it.subgoal.point, sc) << " ("
+           << nav::reason_name(it.subgoal.reason) << "), drive " << it.drive << ", "
+           << (it.scanned ? std::string("localization ") + nav::kind_name(it.localization.kind) +
+                                " (" + std::to_string(it.localization.matches.size()) + " matches)"
+                          : std::string("no scan"))
+           << ", believed " << in_unit(norm(believed - sc.robot.goal), sc) << " from the goal";
+      if (it.true_after)
+        *log << ", true error " << in_unit(norm(believed - it.true_after->position()), sc);
+      if (!it.note.empty()) *log << "; " << it.note.substr(0, it.note.size() - 2);
+      *log << "\n";
+    };
+  }
   hooks.interrupted = [] { return interrupted().load(); };
   nav::Navigator navigator(*robot, sc, sm, rm, hooks);
-  const nav::RunRecord rec = navigator.run();
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.rec = navigator.run();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (sim_robot) r.known_contacts = contacts;
+  r.hardware = sim_robot == nullptr;
+  if (want_record) {
+    r.record = run_json(sc, r.rec, rm);
+    r.record["collisions_known"] = r.known_contacts ? json(*r.known_contacts) : json(nullptr);
+    r.record["wall_time_s"] = r.wall_s;
+  }
+  return r;
+}
 
+json run_summary(const Scenario& sc, const RunOutcome& r) {
+  const nav::RunRecord& rec = r.rec;
+  return {{"scenario", sc.name},
+          {"file", sc.source},
+          {"seed", sc.sim.seed},
+          {"strategy", strategy_name(sc.navigator.strategy)},
+          {"reached", rec.reached},
+          {"reason", rec.reason},
+          {"final_true_error_m",
+           rec.final_true ? json(norm(rec.final_true->position() - sc.robot.goal)) : json(nullptr)},
+          {"final_believed_error_m",
+           norm(Vec2{rec.final_belief.mean.x(), rec.final_belief.mean.y()} - sc.robot.goal)},
+          {"path_length_m", rec.travelled_m},
+          {"iterations", rec.iterations.size()},
+          {"localizations",
+           {{"precise", rec.precise}, {"relaxed", rec.relaxed}, {"failed", rec.failed}}},
+          {"collisions_known", r.known_contacts ? json(*r.known_contacts) : json(nullptr)},
+          {"sim_time_s", rec.robot_time_s},
+          {"wall_time_s", r.wall_s}};
+}
+
+void apply_strategy(Scenario& sc, const std::string& strategy) {
+  if (strategy.empty()) return;
+  const auto s = parse_strategy(strategy);
+  if (!s) throw UsageError("--strategy must be sectors, fixed-interval or dead-reckoning");
+  sc.navigator.strategy = *s;
+}
+
+int run_run(const RunOptions& o) {
+  Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
+  apply_strategy(sc, o.strategy);
+  std::ostream& out = o.json == "-" ? std::cerr : std::cout;
+  const RunOutcome r = execute_run(sc, o.backend, &out, !o.json.empty());
+  const nav::RunRecord& rec = r.rec;
   const Vec2 final_believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
   out << (rec.reached ? "reached" : "not reached") << ": " << rec.reason << "\n";
   if (rec.final_true)
@@ -175,16 +215,11 @@ int run_run(const RunOptions& o) {
   out << ", path length " << in_unit(rec.travelled_m, sc) << ", " << rec.iterations.size()
       << " iterations, localizations: " << rec.precise << " precise, " << rec.relaxed
       << " relaxed, " << rec.failed << " failed\n";
-  out << (sim_robot ? "simulated time " : "robot time ") << fixed(rec.robot_time_s, 1)
-      << " s, wall time " << fixed(wall_s, 2) << " s";
-  if (sim_robot) out << ", collisions with known obstacles: " << known_collisions;
+  out << (r.hardware ? "robot time " : "simulated time ") << fixed(rec.robot_time_s, 1)
+      << " s, wall time " << fixed(r.wall_s, 2) << " s";
+  if (r.known_contacts) out << ", contacts with known walls: " << *r.known_contacts;
   out << "\n";
-  if (!o.json.empty()) {
-    json j = run_json(sc, rec, rm);
-    j["collisions_known"] = sim_robot ? json(known_collisions) : json(nullptr);
-    j["wall_time_s"] = wall_s;
-    write_text(o.json, j.dump() + "\n");
-  }
+  if (!o.json.empty()) write_text(o.json, r.record.dump() + "\n");
   return rec.reached ? 0 : 1;
 }
 

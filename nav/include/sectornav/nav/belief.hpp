@@ -53,6 +53,10 @@ class MotionTracker {
   void update(Belief& b, const Pose2& odometry);
   /// Propagates what remains of the current segment, up to `odometry`.
   void flush(Belief& b, const Pose2& odometry);
+  /// Propagates a turn in place of `angle_rad` in total (a 360-degree scan:
+  /// about 2 pi) that ended at `odometry`; the mean's heading turns by it,
+  /// the position is left to the caller (a turn in place keeps it).
+  void turned(Belief& b, double angle_rad, const Pose2& odometry);
   /// Restarts from an odometry pose without propagating (after a relocalisation).
   void reset(const Pose2& odometry) { last_ = odometry; }
 

@@ -116,6 +116,7 @@ struct RoadmapStats {
   std::size_t samples_drawn = 0;
   std::size_t samples_rejected = 0;  ///< By validity or by the sector weighting.
   std::size_t components = 0;        ///< Connected components of the graph.
+  std::size_t bridges = 0;           ///< Edges added to join PRM's components.
 };
 
 class Roadmap {
@@ -146,6 +147,9 @@ class Roadmap {
  private:
   Roadmap(const Map& map, double radius_m) : space_(map, radius_m) {}
   bool edge_open(std::uint32_t a, std::uint32_t b) const;
+  template <class Prm>
+  void export_graph(const Prm& prm, const sectors::SectorMap& sectors);
+  void bridge_components();
 
   FreeSpace space_;
   PlannerDef def_;

@@ -1,0 +1,32 @@
+#pragma once
+// One navigation run on a backend, shared by `run` and `batch`.
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "commands.hpp"
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/navigator.hpp"
+
+namespace sectornav::tools {
+
+struct RunOutcome {
+  nav::RunRecord rec;
+  std::optional<int> known_contacts;  ///< Trail samples touching a known wall (simulator only).
+  bool hardware = false;
+  double wall_s = 0.0;    ///< Sectors, roadmap and navigation.
+  nlohmann::json record;  ///< The full run record (when asked for).
+};
+
+/// Builds the sectors and roadmap of `sc` and runs the navigator on the
+/// backend; per-iteration lines go to `log` when given.
+RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::ostream* log,
+                       bool want_record);
+/// The one-line record of a run (batch JSON Lines).
+nlohmann::json run_summary(const Scenario& sc, const RunOutcome& r);
+/// Applies --strategy (empty: keep the scenario's). Throws UsageError.
+void apply_strategy(Scenario& sc, const std::string& strategy);
+
+}  // namespace sectornav::tools
