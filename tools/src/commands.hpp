@@ -113,6 +113,19 @@ struct RunOptions {
 };
 int run_run(const RunOptions& o);
 
+struct BatchOptions {
+  std::vector<std::string> scenarios;
+  int seeds = 10;
+  std::uint64_t first_seed = 1;
+  int jobs = 1;
+  std::string shard;                    // K/M
+  std::vector<std::string> strategies;  // empty: each scenario's navigator.strategy
+  std::string out;
+  int video_every = 0;
+  double success_error_m = 3 * 0.0254;
+};
+int run_batch(const BatchOptions& o);
+
 /// Loads a scenario for the simulator: `no_noise` switches off every random
 /// part (the systematic errors stay), `seed` overrides sim.seed.
 Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std::uint64_t> seed);

@@ -159,6 +159,24 @@ int main(int argc, char** argv) {
                   "sectors, fixed-interval or dead-reckoning (default: navigator.strategy)");
   run->add_flag("--no-noise", run_opt.no_noise, "No sonar noise or dropouts, no random slip");
   run->add_option("--json", run_opt.json, "Write the run record as JSON ('-': standard output)");
+  BatchOptions batch_opt;
+  CLI::App* batch = app.add_subcommand(
+      "batch", "Every scenario x strategy x seed run in parallel worker processes, with records");
+  batch->add_option("scenarios", batch_opt.scenarios, "Scenario files (YAML)")->required();
+  batch->add_option("--seeds", batch_opt.seeds, "Seeds per scenario and strategy")
+      ->capture_default_str();
+  batch->add_option("--first-seed", batch_opt.first_seed, "The first seed")->capture_default_str();
+  batch->add_option("--jobs", batch_opt.jobs, "Worker processes")->capture_default_str();
+  batch->add_option("--shard", batch_opt.shard,
+                    "K/M: run only the K-th of M slices (job arrays; outputs concatenate)");
+  batch
+      ->add_option("--strategies", batch_opt.strategies,
+                   "sectors, fixed-interval, dead-reckoning (default: each scenario's)")
+      ->delimiter(',');
+  batch->add_option("--out", batch_opt.out, "Output directory")->required();
+  batch->add_option("--success-error", batch_opt.success_error_m,
+                    "A run succeeds within this true final error, metres (default 3 in)");
+
   for (auto [sub, b] : {std::pair{scan, &scan_opt.backend}, std::pair{drive, &drive_opt.backend},
                         std::pair{run, &run_opt.backend}}) {
     sub->add_option("--backend", b->backend, "sim (in-process simulator) or arcos")
@@ -188,6 +206,7 @@ int main(int argc, char** argv) {
     if (*eval) return run_eval_localize(eval_opt);
     if (*plan) return run_plan(plan_opt);
     if (*run) return run_run(run_opt);
+    if (*batch) return run_batch(batch_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;

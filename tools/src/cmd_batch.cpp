@@ -1,0 +1,299 @@
+// sectornav batch: every scenario x strategy x seed run in worker processes,
+// one JSON Lines record per run, a per-run CSV and an aggregate table.
+#include <sys/wait.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "commands.hpp"
+#include "run_exec.hpp"
+
+namespace sectornav::tools {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Task {
+  std::size_t index = 0;  // Global index over every scenario x strategy x seed.
+  std::size_t scenario = 0;
+  std::string strategy;  // Empty: the scenario's.
+  std::uint64_t seed = 0;
+};
+
+std::string record_path(const fs::path& dir, std::size_t index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%07zu.json", index);
+  return (dir / "runs" / name).string();
+}
+
+// Runs `tasks` one after the other in this process; reports each on `fd`.
+void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks,
+          const fs::path& dir, int fd) {
+  for (const Task& t : tasks) {
+    Scenario sc = scenarios[t.scenario];
+    sc.sim.seed = t.seed;
+    json line;
+    try {
+      apply_strategy(sc, t.strategy);
+      const RunOutcome r = execute_run(sc, BackendOptions{}, nullptr, false);
+      line = run_summary(sc, r);
+    } catch (const std::exception& e) {
+      line = {{"scenario", sc.name},
+              {"file", sc.source},
+              {"seed", t.seed},
+              {"strategy", t.strategy},
+              {"reached", false},
+              {"reason", std::string("error: ") + e.what()},
+              {"final_true_error_m", nullptr}};
+    }
+    line["task"] = t.index;
+    const std::string path = record_path(dir, t.index);
+    {
+      std::ofstream out(path + ".part");
+      out << line.dump() << "\n";
+    }
+    fs::rename(path + ".part", path);
+    const char ok = line["reached"].get<bool>() ? 'y' : 'n';
+    if (::write(fd, &ok, 1) != 1) return;
+  }
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+std::string csv_field(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    std::string out = "\"";
+    for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+  }
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  if (v.is_number_float()) {
+    std::ostringstream o;
+    o.precision(9);
+    o << v.get<double>();
+    return o.str();
+  }
+  return v.dump();
+}
+
+}  // namespace
+
+int run_batch(const BatchOptions& o) {
+  if (o.scenarios.empty()) throw UsageError("batch needs at least one scenario file");
+  if (o.seeds < 1) throw UsageError("--seeds must be at least 1");
+  if (o.jobs < 1) throw UsageError("--jobs must be at least 1");
+  if (o.out.empty()) throw UsageError("--out DIR is required");
+  int shard_k = 1, shard_m = 1;
+  if (!o.shard.empty()) {
+    char slash = 0;
+    std::istringstream in(o.shard);
+    if (!(in >> shard_k >> slash >> shard_m) || slash != '/' || !in.eof() || shard_m < 1 ||
+        shard_k < 1 || shard_k > shard_m)
+      throw UsageError("--shard must be K/M with 1 <= K <= M, got '" + o.shard + "'");
+  }
+  std::vector<std::string> strategies = o.strategies;
+  if (strategies.empty()) strategies.push_back("");
+  for (const std::string& s : strategies)
+    if (!s.empty() && !parse_strategy(s))
+      throw UsageError("--strategies: unknown strategy '" + s +
+                       "' (expected sectors, fixed-interval or dead-reckoning)");
+  // Every scenario is read before any run starts: a bad file stops the batch at once.
+  std::vector<Scenario> scenarios;
+  for (const std::string& f : o.scenarios) scenarios.push_back(load_scenario(f));
+
+  std::vector<Task> all;
+  for (std::size_t s = 0; s < scenarios.size(); ++s)
+    for (const std::string& st : strategies)
+      for (int k = 0; k < o.seeds; ++k)
+        all.push_back({all.size(), s, st, o.first_seed + static_cast<std::uint64_t>(k)});
+  std::vector<Task> mine;
+  for (const Task& t : all)
+    if (static_cast<int>(t.index % static_cast<std::size_t>(shard_m)) == shard_k - 1)
+      mine.push_back(t);
+
+  const fs::path dir(o.out);
+  std::error_code ec;
+  fs::create_directories(dir / "runs", ec);
+  if (ec) throw UsageError("cannot create " + (dir / "runs").string() + ": " + ec.message());
+  for (const Task& t : mine) fs::remove(record_path(dir, t.index), ec);
+
+  // Workers: task i of this shard goes to worker i mod J.
+  const int jobs = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, mine.size())));
+  int pipe_fd[2];
+  if (::pipe(pipe_fd) != 0) throw std::runtime_error("cannot create a pipe");
+  std::vector<pid_t> workers;
+  std::cout.flush();
+  std::cerr.flush();
+  for (int j = 0; j < jobs; ++j) {
+    std::vector<Task> share;
+    for (std::size_t i = static_cast<std::size_t>(j); i < mine.size();
+         i += static_cast<std::size_t>(jobs))
+      share.push_back(mine[i]);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("cannot start a worker process");
+    if (pid == 0) {
+      ::close(pipe_fd[0]);
+      int status = 0;
+      try {
+        work(scenarios, share, dir, pipe_fd[1]);
+      } catch (...) {
+        status = 1;
+      }
+      ::close(pipe_fd[1]);
+      std::fflush(nullptr);
+      ::_exit(status);
+    }
+    workers.push_back(pid);
+  }
+  ::close(pipe_fd[1]);
+
+  // Progress: a bar on a terminal, plain lines otherwise.
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t done = 0, failures = 0, last_line = 0;
+  char c;
+  while (::read(pipe_fd[0], &c, 1) == 1) {
+    ++done;
+    if (c != 'y') ++failures;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double left = el / static_cast<double>(done) * static_cast<double>(mine.size() - done);
+    if (tty) {
+      const int width = 30;
+      const int fill = static_cast<int>(width * done / mine.size());
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu runs, %zu not reached, %.0f s left   ",
+                   std::string(static_cast<std::size_t>(fill), '#').c_str(),
+                   std::string(static_cast<std::size_t>(width - fill), '.').c_str(), done,
+                   mine.size(), failures, left);
+    } else if (done == mine.size() ||
+               done - last_line >= std::max<std::size_t>(1, mine.size() / 20)) {
+      std::fprintf(stderr,
+                   "batch: %zu/%zu runs done, %zu not reached, %.0f s elapsed, %.0f s left\n", done,
+                   mine.size(), failures, el, left);
+      last_line = done;
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  ::close(pipe_fd[0]);
+  bool worker_failed = false;
+  for (const pid_t pid : workers) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    worker_failed = worker_failed || !WIFEXITED(status) || WEXITSTATUS(status) != 0;
+  }
+
+  // Outputs in task order, whatever the number of workers.
+  std::ofstream jsonl(dir / "runs.jsonl");
+  std::ofstream csv(dir / "summary.csv");
+  const std::vector<std::string> cols{"scenario",
+                                      "file",
+                                      "strategy",
+                                      "seed",
+                                      "reached",
+                                      "reason",
+                                      "final_true_error_m",
+                                      "final_believed_error_m",
+                                      "path_length_m",
+                                      "iterations",
+                                      "precise",
+                                      "relaxed",
+                                      "failed",
+                                      "collisions_known",
+                                      "sim_time_s",
+                                      "wall_time_s"};
+  if (shard_k == 1) {
+    for (std::size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
+    csv << "\n";
+  }
+  struct Group {
+    int runs = 0, reached = 0, ok = 0, collided = 0;
+    std::vector<double> err, sim_s, locs;
+  };
+  std::map<std::pair<std::string, std::string>, Group> groups;
+  std::size_t missing = 0;
+  for (const Task& t : mine) {
+    std::ifstream in(record_path(dir, t.index));
+    std::string text;
+    if (!in || !std::getline(in, text)) {
+      ++missing;
+      continue;
+    }
+    jsonl << text << "\n";
+    const json r = json::parse(text);
+    json flat = r;
+    if (r.contains("localizations"))
+      for (const char* k : {"precise", "relaxed", "failed"}) flat[k] = r["localizations"][k];
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      csv << (i ? "," : "") << (flat.contains(cols[i]) ? csv_field(flat[cols[i]]) : "");
+    csv << "\n";
+    Group& g = groups[{r.value("scenario", std::string()), r.value("strategy", std::string())}];
+    ++g.runs;
+    const bool reached = r.value("reached", false);
+    g.reached += reached;
+    const bool collided = r.contains("collisions_known") && r["collisions_known"].is_number() &&
+                          r["collisions_known"].get<int>() > 0;
+    g.collided += collided;
+    if (r.contains("final_true_error_m") && r["final_true_error_m"].is_number()) {
+      const double e = r["final_true_error_m"].get<double>();
+      g.err.push_back(e);
+      g.ok += reached && !collided && e <= o.success_error_m;
+    }
+    if (r.contains("sim_time_s")) g.sim_s.push_back(r["sim_time_s"].get<double>());
+    if (r.contains("localizations"))
+      g.locs.push_back(r["localizations"]["precise"].get<double>() +
+                       r["localizations"]["relaxed"].get<double>());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ofstream agg(dir / "aggregate.csv");
+  agg << "scenario,strategy,runs,reached,success,collided,median_error_m,p95_error_m,max_error_m,"
+         "mean_localizations,mean_sim_time_s\n";
+  std::printf("%-16s %-15s %5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy", "runs",
+              "reached", "success", "collided", "median_err", "p95_err", "locs", "sim_s");
+  for (const auto& [key, g] : groups) {
+    const auto mean = [](const std::vector<double>& v) {
+      double s = 0;
+      for (double x : v) s += x;
+      return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+    };
+    std::printf("%-16s %-15s %5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
+                key.first.c_str(), key.second.c_str(), g.runs, 100.0 * g.reached / g.runs,
+                100.0 * g.ok / g.runs, g.collided, quantile(g.err, 0.5), quantile(g.err, 0.95),
+                mean(g.locs), mean(g.sim_s));
+    agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.ok << ","
+        << g.collided << "," << quantile(g.err, 0.5) << "," << quantile(g.err, 0.95) << ","
+        << (g.err.empty() ? std::nan("") : *std::max_element(g.err.begin(), g.err.end())) << ","
+        << mean(g.locs) << "," << mean(g.sim_s) << "\n";
+  }
+  std::printf(
+      "success: reached, no contact with a known wall, true final error <= %.4f m; "
+      "%zu runs in %.1f s with %d worker(s)%s\n",
+      o.success_error_m, mine.size(), wall, jobs,
+      o.shard.empty() ? "" : (", shard " + o.shard).c_str());
+  if (missing || worker_failed) {
+    std::fprintf(stderr, "batch: %zu run(s) left no record%s\n", missing,
+                 worker_failed ? "; a worker failed" : "");
+    return 1;
+  }
+  return interrupted() ? 1 : 0;
+}
+
+}  // namespace sectornav::tools
