@@ -73,7 +73,9 @@ TEST(FreeSpace, ASegmentThroughTheThinWallIsInvalidWhateverItsLength) {
   // step over the 1 cm wall at most offsets.
   for (double y = 0.8; y < 2.3; y += 0.1)
     EXPECT_FALSE(space.segment_valid({1.0, y}, {3.0, y + 0.013}));
-  EXPECT_TRUE(space.segment_valid({1.0, 2.9 - 0.06}, {3.0, 2.9 - 0.06}) == false);
+  // Passing 2 cm above the wall's end is too close for the 5 cm radius; 10 cm is fine.
+  EXPECT_FALSE(space.segment_valid({1.0, 2.62}, {3.0, 2.62}));
+  EXPECT_TRUE(space.segment_valid({1.0, 2.7}, {3.0, 2.7}));
   EXPECT_TRUE(space.segment_valid({0.5, 0.2}, {3.5, 0.2}));
 }
 
@@ -83,7 +85,8 @@ TEST(FreeSpace, BlockedSpotsInvalidatePointsAndSegments) {
   EXPECT_TRUE(space.segment_valid({0.5, 0.2}, {3.5, 0.2}));
   space.add_blocked({{2.0, 0.1}, 0.05});
   EXPECT_FALSE(space.segment_valid({0.5, 0.2}, {3.5, 0.2}));
-  EXPECT_NEAR(space.clearance({2.0, 0.3}), 0.15, 1e-12);
+  // Nearer the spot (0.1 m beyond its rim) than the floor's edge or the wall.
+  EXPECT_NEAR(space.clearance({2.0, 0.25}), 0.1, 1e-12);
 }
 
 // The medial axis: a point with two distinct nearest wall points.
@@ -244,9 +247,16 @@ TEST_F(LabRoadmap, PlansAValidPathAndRoutesAroundBlockedSpots) {
   rm.add_blocked({mid, 0.3});
   const auto q = rm.plan(from, to);
   ASSERT_TRUE(q);
-  for (std::size_t i = 1; i < q->points.size(); ++i)
+  bool old_still_valid = true;
+  for (std::size_t i = 1; i < p->points.size(); ++i)
+    old_still_valid =
+        old_still_valid && rm.free_space().segment_valid(p->points[i - 1], p->points[i]);
+  EXPECT_FALSE(old_still_valid);
+  for (std::size_t i = 1; i < q->points.size(); ++i) {
     EXPECT_TRUE(rm.free_space().segment_valid(q->points[i - 1], q->points[i]));
-  EXPECT_GT(q->length_m(), p->length_m());
+    EXPECT_GE(distance_to_segment(mid, q->points[i - 1], q->points[i]),
+              0.3 + rm.free_space().radius_m() - 1e-9);
+  }
 }
 
 TEST(Roadmap, NoPathThroughADoorwayNarrowerThanTheRobot) {

@@ -13,14 +13,14 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// A 14 x 1.2 m corridor with a niche (alcove) in its upper wall at
-// x = 7.0 ... 7.6. Sonar range 1.0 m: along the corridor only the parallel
+// A 14 x 1.2 m corridor with a 0.3 m deep niche (alcove) in its upper wall at
+// x = 7.0 ... 7.6. Sonar range 1.5 m: along the corridor only the parallel
 // side walls are scannable (relaxed), except near the ends and within reach
-// of the niche's walls and corners (precise).
+// of the niche's concave corners (precise).
 struct Corridor {
   Map map{{{0, 0}, {14, 0}, {14, 1.2}, {7.6, 1.2}, {7.6, 1.6}, {7.0, 1.6}, {7.0, 1.2}, {0, 1.2}},
           {}};
-  sectors::SectorMap sm = sectors::SectorMap::build(map, SonarDef::limits(0.1, 1.0, 15 * kDeg));
+  sectors::SectorMap sm = sectors::SectorMap::build(map, SonarDef::limits(0.1, 1.5, 15 * kDeg));
   FreeSpace space{map, 0.21};
 
   Localizability at(double x) const {
@@ -108,14 +108,14 @@ TEST(Subgoal, StopsWhereTheEllipseStopsFitting) {
 }
 
 TEST(Subgoal, ReportsEllipseLimitWhereNothingIsScannable) {
-  // A 10 x 3 m hall with a 0.5 m sonar: the middle sees nothing.
-  const Map map({{0, 0}, {10, 0}, {10, 3}, {0, 3}}, {});
-  const auto sm = sectors::SectorMap::build(map, SonarDef::limits(0.1, 0.5, 15 * kDeg));
+  // A 10 x 1.4 m hall with a 0.3 m sonar: its centre line sees nothing.
+  const Map map({{0, 0}, {10, 0}, {10, 1.4}, {0, 1.4}}, {});
+  const auto sm = sectors::SectorMap::build(map, SonarDef::limits(0.1, 0.3, 15 * kDeg));
   const FreeSpace space(map, 0.21);
-  const Path path{{{2.0, 1.5}, {8.0, 1.5}}};
+  const Path path{{{2.0, 0.7}, {8.0, 0.7}}};
   SubgoalDef def;
   def.max_distance_m = 10.0;
-  const Belief start = Belief::at({2.0, 1.5, 0.0}, 0.01, 3 * kDeg);
+  const Belief start = Belief::at({2.0, 0.7, 0.0}, 0.01, 3 * kDeg);
   const Subgoal g = choose_subgoal(path, start, LocalizerDef{}, space, sm, def);
   EXPECT_EQ(g.reason, SubgoalReason::EllipseLimit);
   EXPECT_GT(g.along_m, 0.5);

@@ -23,6 +23,21 @@ std::string point_text(Vec2 p) {
 // a row and the next subgoal is taken twice as far, fit or not.
 constexpr double kMinProgress_m = 0.25;
 
+// Distance from p along the direction to the first wall of the map.
+double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
+  const Vec2 d{std::cos(direction_rad), std::sin(direction_rad)};
+  double best = std::numeric_limits<double>::infinity();
+  for (const Ring& ring : map.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Vec2 a = ring[i], e = ring[(i + 1) % ring.size()] - a;
+      const double den = cross(d, e);
+      if (std::abs(den) < 1e-12) continue;
+      const double t = cross(a - p, e) / den, u = cross(a - p, d) / den;
+      if (t >= 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
+    }
+  return best;
+}
+
 Belief with_mean(Belief b, const Pose2& p) {
   b.mean = Eigen::Vector3d(p.x_m, p.y_m, p.heading_rad);
   return b;
@@ -209,11 +224,19 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   tracker_->flush(belief_, before.pose);
   const Pose2 est = estimate(before.pose);
   const Vec2 heading{std::cos(est.heading_rad), std::sin(est.heading_rad)};
-  const Vec2 contact = est.position() + heading * robot_.description().radius_m;
-  // A bump where the map has a wall (within the uncertainty) is the belief's
-  // error, not an unknown obstacle: do not block the way for it.
-  const double known = roadmap_.free_space().wall_distance(contact);
-  if (known <= belief_.ellipse(sc_.localizer.sigma_k).semi_major_m + 0.05) {
+  const double radius = robot_.description().radius_m;
+  const Vec2 contact = est.position() + heading * radius;
+  // A bump where the map has a wall just ahead (within the uncertainty) is the
+  // belief's error, not an unknown obstacle: do not block the way for it,
+  // unless it happens again at the same place.
+  double ahead = std::numeric_limits<double>::infinity();
+  for (int k = -3; k <= 3; ++k)
+    ahead = std::min(
+        ahead, ray_to_walls(sc_.map, est.position(), est.heading_rad + k * 0.6 / 3.0) - radius);
+  const double slack = belief_.ellipse(sc_.localizer.sigma_k).semi_major_m + 0.05;
+  const bool again = last_bump_ && norm(*last_bump_ - contact) < def_.blocked_radius_m;
+  last_bump_ = contact;
+  if (ahead <= slack && !again) {
     it.note += "bumped into a known wall; ";
   } else {
     const BlockedSpot spot{contact + heading * (0.5 * def_.blocked_radius_m),

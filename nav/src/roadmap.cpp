@@ -484,6 +484,14 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
   if (space_.segment_valid(from, to)) return Path{{from, to}};
   const std::size_t n = nodes_.size();
   // Entry and exit: the nearest nodes reachable by a valid segment.
+  // An escape from inside a blocked spot's reach must not get nearer to it.
+  const auto moves_away_from_blocked = [&](Vec2 p, Vec2 q) {
+    for (const BlockedSpot& s : space_.blocked()) {
+      const double need = std::min(norm(p - s.center), s.radius_m + r);
+      if (point_segment_distance(s.center, p, q) < need - 1e-9) return false;
+    }
+    return true;
+  };
   // Links to the nearest nodes; with `extra` the segment must keep the
   // smoothing clearance (so that the path does not graze a door jamb on its
   // way to the roadmap), with `escape` it only has to stay out of the walls.
@@ -498,7 +506,8 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
     for (const std::uint32_t i : order) {
       const Vec2 q = nodes_[i].position;
       const bool ok = escape ? space_.map().in_free_space(p) &&
-                                   space_.segment_wall_distance(p, q) > 0.0 && space_.valid(q)
+                                   space_.segment_wall_distance(p, q) > 0.0 && space_.valid(q) &&
+                                   moves_away_from_blocked(p, q)
                              : space_.segment_valid(p, q, r + extra);
       if (ok) out.emplace_back(i, norm(q - p));
       if (out.size() >= want) break;

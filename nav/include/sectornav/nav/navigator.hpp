@@ -114,6 +114,7 @@ class Navigator {
   std::optional<MotionTracker> tracker_;
   Pose2 last_odometry_;
   double last_trail_t_ = -1e300;
+  std::optional<Vec2> last_bump_;  ///< Estimated contact point of the last stall.
 };
 
 }  // namespace sectornav::nav
