@@ -22,6 +22,8 @@ std::string point_text(Vec2 p) {
 // A cycle that moves less than this along the path makes no progress; two in
 // a row and the next subgoal is taken twice as far, fit or not.
 constexpr double kMinProgress_m = 0.25;
+// Drive-scan-localize cycles at the goal before a run gives up on the goal criteria.
+constexpr int kGoalAttempts = 8;
 
 // Distance from p along the direction to the first wall of the map.
 double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
@@ -326,13 +328,16 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       }
       // Never stand still twice: when the ellipse does not fit even after a
       // localization, move on a little way regardless.
-      if (it.subgoal.along_m < kMinProgress_m && it.subgoal.reason != SubgoalReason::Goal &&
+      // Progress is measured as the crow flies: a path that leaves and comes
+      // back to a subgoal beside the robot makes none.
+      const double progress = norm(it.subgoal.point - from);
+      if (progress < kMinProgress_m && it.subgoal.reason != SubgoalReason::Goal &&
           ++no_progress >= 2) {
         it.subgoal.along_m = std::min(total, 2.0 * kMinProgress_m);
         it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
         it.subgoal.point = it.subgoal.path.back();
         it.note += "no localizable subgoal fits: forced progress; ";
-      } else if (it.subgoal.along_m >= kMinProgress_m) {
+      } else if (progress >= kMinProgress_m) {
         no_progress = 0;
       }
       const bool at_final = !recovery && it.subgoal.reason == SubgoalReason::Goal;

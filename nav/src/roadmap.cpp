@@ -15,7 +15,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <queue>
 
@@ -394,15 +396,26 @@ Roadmap Roadmap::build(const Map& map, const sectors::SectorMap& sectors, double
   SectorPrm prm(si, sectors, def);
   prm.setProblemDefinition(pdef);
   prm.setup();
-  // Count-based termination: the same seed gives the same roadmap on any machine.
-  const auto n = static_cast<unsigned>(def.nodes);
-  std::size_t attempts_left = static_cast<std::size_t>(def.nodes) * 2000;
-  prm.growRoadmap(ob::PlannerTerminationCondition(
-      [&] { return prm.milestoneCount() >= n || --attempts_left == 0; }));
-
-  rm.export_graph(prm, sectors);
-  rm.bridge_components();
-  rm.stats_.components = count_components(rm.nodes_.size(), rm.edges_);
+  // Count-based termination: the same seed gives the same roadmap on any
+  // machine. While the graph (with its bridges) has several components, grow
+  // it by a quarter more nodes, up to three times the nodes asked for.
+  unsigned target = static_cast<unsigned>(def.nodes);
+  std::size_t attempts_left = static_cast<std::size_t>(def.nodes) * 6000;
+  while (true) {
+    prm.growRoadmap(ob::PlannerTerminationCondition(
+        [&] { return prm.milestoneCount() >= target || --attempts_left == 0; }));
+    rm.nodes_.clear();
+    rm.edges_.clear();
+    rm.adjacency_.clear();
+    rm.stats_.bridges = 0;
+    rm.export_graph(prm, sectors);
+    rm.bridge_components();
+    rm.stats_.components = count_components(rm.nodes_.size(), rm.edges_);
+    if (rm.stats_.components <= 1 || attempts_left == 0 ||
+        target >= 3 * static_cast<unsigned>(def.nodes))
+      break;
+    target += std::max(1u, static_cast<unsigned>(def.nodes) / 4);
+  }
   rm.stats_.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rm;
 }
@@ -472,6 +485,41 @@ void Roadmap::bridge_components() {
   }
 }
 
+std::vector<Vec2> Roadmap::centre_in_passages(const std::vector<Vec2>& path,
+                                              double wanted_m) const {
+  // Where a segment passes closer to a wall than wanted (a roadmap edge that
+  // crosses a doorway at a slant), insert the medial-axis point retracted
+  // from its tightest spot, if that opens it up: the path then crosses the
+  // doorway in its middle, where the uncertainty ellipse fits best.
+  std::vector<Vec2> out{path.front()};
+  const std::function<void(Vec2, Vec2, int)> refine = [&](Vec2 a, Vec2 b, int depth) {
+    const double len = norm(b - a);
+    const int n = std::max(2, static_cast<int>(len / 0.02));
+    double worst = std::numeric_limits<double>::infinity();
+    Vec2 tight = a;
+    for (int i = 1; i < n; ++i) {
+      const Vec2 p = a + (b - a) * (static_cast<double>(i) / n);
+      const double c = space_.clearance(p);
+      if (c < worst) {
+        worst = c;
+        tight = p;
+      }
+    }
+    if (depth > 0 && worst < wanted_m) {
+      const auto m = retract_to_medial_axis(space_, tight);
+      if (m && space_.clearance(*m) > worst + 0.02 && space_.segment_valid(a, *m) &&
+          space_.segment_valid(*m, b)) {
+        refine(a, *m, depth - 1);
+        refine(*m, b, depth - 1);
+        return;
+      }
+    }
+    out.push_back(b);
+  };
+  for (std::size_t i = 1; i < path.size(); ++i) refine(path[i - 1], path[i], 3);
+  return out;
+}
+
 bool Roadmap::edge_open(std::uint32_t a, std::uint32_t b) const {
   const Vec2 pa = nodes_[a].position, pb = nodes_[b].position;
   for (const BlockedSpot& s : space_.blocked())
@@ -502,7 +550,7 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
       return norm(nodes_[a].position - p) < norm(nodes_[b].position - p);
     });
     std::vector<std::pair<std::uint32_t, double>> out;
-    const std::size_t want = static_cast<std::size_t>(def_.neighbours);
+    const std::size_t want = 3 * static_cast<std::size_t>(def_.neighbours);
     for (const std::uint32_t i : order) {
       const Vec2 q = nodes_[i].position;
       const bool ok = escape ? space_.map().in_free_space(p) &&
@@ -514,9 +562,12 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
     }
     return out;
   };
+  // Links that keep the smoothing clearance, and links that keep only the
+  // radius at half again their length: A* takes a tight link only when it
+  // saves a detour.
   const auto best_links = [&](Vec2 p, bool may_escape) {
     auto l = links(p, smoothing_clearance_m, false);
-    if (l.empty()) l = links(p, 0.0, false);
+    for (auto [i, d] : links(p, 0.0, false)) l.emplace_back(i, 1.5 * d);
     if (l.empty() && may_escape) l = links(p, 0.0, true);
     return l;
   };
@@ -528,14 +579,15 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
   std::vector<double> cost(n + 1, std::numeric_limits<double>::infinity());
   std::vector<std::int64_t> prev(n + 1, -1);
   std::vector<double> to_goal(n, std::numeric_limits<double>::infinity());
-  for (const auto& [i, d] : exit) to_goal[i] = d;
+  for (const auto& [i, d] : exit) to_goal[i] = std::min(to_goal[i], d);
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   const auto h = [&](std::uint32_t i) { return i == n ? 0.0 : norm(nodes_[i].position - to); };
-  for (const auto& [i, d] : entry) {
-    cost[i] = d;
-    open.emplace(d + h(i), i);
-  }
+  for (const auto& [i, d] : entry)
+    if (d < cost[i]) {
+      cost[i] = d;
+      open.emplace(d + h(i), i);
+    }
   while (!open.empty()) {
     const auto [f, u] = open.top();
     open.pop();
@@ -558,6 +610,8 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
     raw.push_back(nodes_[static_cast<std::size_t>(v)].position);
   raw.push_back(from);
   std::reverse(raw.begin(), raw.end());
+
+  raw = centre_in_passages(raw, r + smoothing_clearance_m);
 
   // Greedy shortcuts that keep the extra clearance (the medial axis keeps the
   // robot away from walls; a shortcut must not give that up entirely).

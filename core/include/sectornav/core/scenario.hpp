@@ -41,7 +41,7 @@
 /// | `localizer.alpha3`           | 0.0008         | translation variance per squared translation (m^2/m^2) |
 /// | `localizer.alpha4`           | 0.0001 m^2/rad^2 | translation variance per squared rotation (file: unit^2 per rad^2) |
 /// | `localizer.sigma_k`          | 3              | the uncertainty region is the k-sigma ellipse, k > 0 |
-/// | `planner.nodes`              | 300            | roadmap nodes, >= 2 |
+/// | `planner.nodes`              | 300            | roadmap nodes, >= 2; grown by a quarter at a time (up to 3x) while the graph is disconnected |
 /// | `planner.neighbours`         | 10             | k: connections tried from each node to its nearest nodes |
 /// | `planner.sampler`            | medial-axis    | medial-axis (MAPRM retraction), uniform, or max-clearance (OMPL's) |
 /// | `planner.sector_weight`      | 0.5            | w >= 0: a sample in a sector of visibility v is kept with odds (1 + w v) / (1 + w vmax); k grows by round(w v) |
@@ -50,7 +50,7 @@
 /// | `navigator.strategy`         | sectors        | sectors (localizable subgoals), fixed-interval (localize every `interval`), dead-reckoning (never localize) |
 /// | `navigator.interval`         | 1 m            | fixed-interval: path length between two localizations |
 /// | `navigator.max_subgoal_distance` | 4 m        | a subgoal is at most this far along the path |
-/// | `navigator.goal_tolerance`   | 0.025 m        | the run ends when the believed position is this close to the goal... |
+/// | `navigator.goal_tolerance`   | 0.03 m         | the run ends when the believed position is this close to the goal... |
 /// | `navigator.goal_ellipse`     | 0.1 m          | ...and the semi-major axis of its uncertainty region is at most this |
 /// | `navigator.max_speed`        | 0.3 m/s        | cruise speed of the path follower |
 /// | `navigator.lookahead`        | 0.25 m         | pure-pursuit lookahead distance |
@@ -144,7 +144,7 @@ struct LocalizerDef {
 /// The roadmap planner (nav/roadmap.hpp). SI units.
 struct PlannerDef {
   enum class Sampler { MedialAxis, Uniform, MaxClearance };
-  int nodes = 300;                        ///< Roadmap nodes.
+  int nodes = 300;                        ///< Roadmap nodes (more while disconnected, up to 3x).
   int neighbours = 10;                    ///< k nearest nodes a new node tries to connect to.
   Sampler sampler = Sampler::MedialAxis;  ///< How nodes are sampled.
   /// w >= 0: a sample in a sector of visibility number v is kept with
@@ -160,7 +160,7 @@ struct NavigatorDef {
   Strategy strategy = Strategy::Sectors;  ///< Where the robot stops to localize.
   double interval_m = 1.0;                ///< FixedInterval: path length between localizations.
   double max_subgoal_distance_m = 4.0;    ///< Path length to a subgoal, at most.
-  double goal_tolerance_m = 0.025;        ///< Believed position this close to the goal...
+  double goal_tolerance_m = 0.03;         ///< Believed position this close to the goal...
   double goal_ellipse_m = 0.1;            ///< ...with a semi-major axis at most this: done.
   double max_speed_mps = 0.3;             ///< Cruise speed of the path follower.
   double lookahead_m = 0.25;              ///< Pure-pursuit lookahead.

@@ -128,9 +128,11 @@ class Roadmap {
   static Roadmap build(const Map& map, const sectors::SectorMap& sectors, double radius_m,
                        const PlannerDef& def, std::uint64_t seed);
 
-  /// A path from `from` to `to` through the roadmap, shortened where a
-  /// straight segment keeps `smoothing_clearance_m` more than the radius
-  /// from every wall; empty when there is none. A `from` too near a wall
+  /// A path from `from` to `to` through the roadmap, centred in narrow
+  /// passages (a segment tighter than radius + `smoothing_clearance_m` gets
+  /// the medial-axis point of its tightest spot as a waypoint), then
+  /// shortened where a straight segment keeps that clearance; empty when
+  /// there is none. A `from` too near a wall
   /// (after a bump) is joined to the roadmap by a segment that only has to
   /// stay out of the walls.
   std::optional<Path> plan(Vec2 from, Vec2 to, double smoothing_clearance_m = 0.2) const;
@@ -147,6 +149,7 @@ class Roadmap {
  private:
   Roadmap(const Map& map, double radius_m) : space_(map, radius_m) {}
   bool edge_open(std::uint32_t a, std::uint32_t b) const;
+  std::vector<Vec2> centre_in_passages(const std::vector<Vec2>& path, double wanted_m) const;
   template <class Prm>
   void export_graph(const Prm& prm, const sectors::SectorMap& sectors);
   void bridge_components();
