@@ -10,3 +10,7 @@ target_compile_definitions(bench_sim PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_nav bench_nav.cpp)
 target_link_libraries(bench_nav PRIVATE sectornav::nav sectornav::sim benchmark::benchmark sectornav_warnings)
 target_compile_definitions(bench_nav PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_navigation bench_navigation.cpp)
+target_link_libraries(bench_navigation PRIVATE sectornav::nav sectornav::sim benchmark::benchmark sectornav_warnings)
+target_compile_definitions(bench_navigation PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -173,7 +173,21 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
 
 json run_summary(const Scenario& sc, const RunOutcome& r) {
   const nav::RunRecord& rec = r.rec;
-  return {{"scenario", sc.name},
+  // The paper's hardware figure: the true position error of the belief just
+  // before and just after the first successful localization.
+  json first = nullptr;
+  for (const nav::IterationRecord& it : rec.iterations)
+    if (it.scanned && it.localization.kind != nav::LocalizationKind::Failed && it.true_at_scan) {
+      const Vec2 t = it.true_at_scan->position();
+      const nav::Belief& before = it.belief_at_scan;
+      const nav::Belief& after = it.localization.belief;
+      first = {{"kind", nav::kind_name(it.localization.kind)},
+               {"error_before_m", norm(Vec2{before.mean.x(), before.mean.y()} - t)},
+               {"error_after_m", norm(Vec2{after.mean.x(), after.mean.y()} - t)}};
+      break;
+    }
+  return {{"first_localization", first},
+          {"scenario", sc.name},
           {"file", sc.source},
           {"seed", sc.sim.seed},
           {"strategy", strategy_name(sc.navigator.strategy)},

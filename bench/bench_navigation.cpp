@@ -1,0 +1,86 @@
+// Planning and navigation speed (issue targets in docs/benchmarks.md): the
+// lab's roadmap in <= 100 ms, a whole lab run (sectors, roadmap, navigation
+// on the simulated robot, no video) in <= 2 s of wall time.
+// Run: build/release/bench/bench_navigation
+
+#include <benchmark/benchmark.h>
+
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/navigator.hpp"
+#include "sectornav/nav/roadmap.hpp"
+#include "sectornav/robot/description.hpp"
+#include "sectornav/sectors/sector_map.hpp"
+#include "sectornav/sim/sim_robot.hpp"
+
+namespace {
+
+using namespace sectornav;
+
+Scenario scenario(const char* file) {
+  return load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/" + file);
+}
+
+// Roadmap construction for the lab (sectors built once outside the loop).
+void BM_RoadmapBuild(benchmark::State& state, const char* file, PlannerDef::Sampler sampler) {
+  const Scenario sc = scenario(file);
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  PlannerDef def = sc.planner;
+  def.sampler = sampler;
+  std::uint64_t seed = 1;
+  std::size_t nodes = 0;
+  for (auto _ : state) {
+    const nav::Roadmap rm =
+        nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, def, seed++);
+    nodes = rm.nodes().size();
+    benchmark::DoNotOptimize(nodes);
+  }
+  state.counters["nodes"] = static_cast<double>(nodes);
+}
+BENCHMARK_CAPTURE(BM_RoadmapBuild, lab_medial_axis, "paper_lab.yaml",
+                  PlannerDef::Sampler::MedialAxis)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RoadmapBuild, lab_uniform, "paper_lab.yaml", PlannerDef::Sampler::Uniform)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RoadmapBuild, lab_max_clearance, "paper_lab.yaml",
+                  PlannerDef::Sampler::MaxClearance)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RoadmapBuild, office_medial_axis, "office_floor.yaml",
+                  PlannerDef::Sampler::MedialAxis)
+    ->Unit(benchmark::kMillisecond);
+
+// One query on the lab's roadmap, start to goal.
+void BM_PlanQuery(benchmark::State& state) {
+  const Scenario sc = scenario("paper_lab.yaml");
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const nav::Roadmap rm =
+      nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, 1);
+  for (auto _ : state) benchmark::DoNotOptimize(rm.plan(sc.robot.start.position(), sc.robot.goal));
+}
+BENCHMARK(BM_PlanQuery)->Unit(benchmark::kMillisecond);
+
+// A whole run as `sectornav run` does it, seeds 1, 2, 3, ... in turn.
+void BM_LabRun(benchmark::State& state) {
+  Scenario sc = scenario("paper_lab.yaml");
+  std::uint64_t seed = 1;
+  double sim_s = 0.0;
+  int reached = 0, runs = 0;
+  for (auto _ : state) {
+    sc.sim.seed = seed++;
+    const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+    nav::Roadmap rm =
+        nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, sc.sim.seed);
+    sim::SimRobot robot(sc);
+    nav::Navigator navigator(robot, sc, sm, rm);
+    const nav::RunRecord rec = navigator.run();
+    sim_s += rec.robot_time_s;
+    reached += rec.reached;
+    ++runs;
+  }
+  state.counters["sim_s_per_run"] = sim_s / runs;
+  state.counters["reached"] = static_cast<double>(reached) / runs;
+}
+BENCHMARK(BM_LabRun)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+}  // namespace
+
+BENCHMARK_MAIN();
