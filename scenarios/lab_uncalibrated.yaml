@@ -1,9 +1,11 @@
 # The paper's lab with an uncalibrated robot (UMBmark Ed 1.015: the right
 # wheel 1.5 % larger) that localizes only every 130 in of path: the belief is
 # about 10 in off when it first scans, as in the paper's hardware trial
-# (8.5 in before the first localization, 4.5 in after). The default motion
-# model does not bound this systematic drift, so runs often bump or fail:
-# the scenario measures the first localization, not the navigator.
+# (8.5 in before the first localization, 4.5 in after). The motion model is
+# widened to bound the drift (without that the prior ellipse misses the
+# truth and the localizer matches the wrong walls). The long stretches of
+# dead reckoning still make runs bump into walls: the scenario measures the
+# first localization, not the navigator.
 units: inch
 map:
   boundary: [[0,0],[256,0],[256,120],[236,120],[236,150],[256,150],[256,269],
@@ -29,3 +31,6 @@ slip:
 navigator:
   strategy: fixed-interval
   interval: 130
+localizer:
+  alpha1: 0.01
+  alpha3: 0.004
