@@ -130,6 +130,7 @@ sectornav_test(test_sector_localizer test_sector_localizer.cpp)
 sectornav_test(test_roadmap test_roadmap.cpp)
 sectornav_test(test_subgoal test_subgoal.cpp)
 sectornav_test(test_navigator test_navigator.cpp)
+sectornav_test(test_scenarios test_scenarios.cpp)
 
 # nav/ includes nothing of sim/ or Box2D (the link closure is checked when configuring).
 add_test(NAME design.nav_does_not_use_sim
