@@ -150,3 +150,11 @@ sectornav_cli_test(plan_lab 0 "path from .30.0, 30.0. to .220.0, 240.0.: [0-9]+ 
   "plan;scenarios/paper_lab.yaml;--png;${CMAKE_CURRENT_BINARY_DIR}/plan_lab.png")
 sectornav_cli_test(plan_bad_sampler 2 "bad_sampler.yaml:5:12: unknown planner.sampler 'grid'"
   "plan;tests/data/bad_sampler.yaml")
+
+# Videos of runs (tools/, OpenCV).
+set(SECTORNAV_TEST_LIBS sectornav_tools_lib)
+sectornav_test(test_video test_video.cpp)
+sectornav_cli_test(run_video 0 "video .*lab_run.mp4: [0-9]+ frames"
+  "run;scenarios/paper_lab.yaml;--video;${CMAKE_CURRENT_BINARY_DIR}/lab_run.mp4;--size;640x360;--png;${CMAKE_CURRENT_BINARY_DIR}/lab_run.png")
+sectornav_cli_test(run_bad_size 2 "--size must be WIDTHxHEIGHT"
+  "run;scenarios/paper_lab.yaml;--video;x.mp4;--size;big")

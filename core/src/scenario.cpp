@@ -392,6 +392,29 @@ NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) 
   return d;
 }
 
+VideoDef read_video(const Reader& r, const YAML::Node& n) {
+  r.expect_map(n, "video", {"fps", "speed", "size", "sectors"});
+  VideoDef d;
+  d.fps = optional_number(r, n, "fps", "video.fps", d.fps,
+                          Bounds{0, 240, true, false, "a frame rate in (0, 240]"});
+  d.speed = optional_number(r, n, "speed", "video.speed", d.speed,
+                            Bounds{0, 1e6, true, false, "a positive speed-up"});
+  if (const YAML::Node size = n["size"]) {
+    const auto v = r.numbers(size, "video.size [width, height]", 2, 2);
+    for (const double x : v)
+      if (x != std::floor(x) || x < 64 || x > 7680)
+        r.fail(size, "video.size must be two whole numbers of pixels from 64 to 7680");
+    d.width_px = static_cast<int>(v[0]);
+    d.height_px = static_cast<int>(v[1]);
+  }
+  if (const YAML::Node sec = n["sectors"]) {
+    if (!sec.IsScalar() || (sec.Scalar() != "true" && sec.Scalar() != "false"))
+      r.fail(sec, "video.sectors must be true or false");
+    d.sectors = sec.Scalar() == "true";
+  }
+  return d;
+}
+
 SimDef read_sim(const Reader& r, const YAML::Node& n) {
   r.expect_map(n, "sim", {"seed", "time_step"});
   SimDef s;
@@ -414,7 +437,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   if (!root || root.IsNull()) throw ScenarioError(source, 1, 1, "the scenario file is empty");
   r.expect_map(root, "the scenario",
                {"name", "units", "map", "world", "robot", "sonar", "slip", "sim", "localizer",
-                "planner", "navigator"});
+                "planner", "navigator", "video"});
 
   Scenario sc;
   sc.source = source;
@@ -519,6 +542,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
     sc.planner = read_planner(r, pl, scale);
   if (const YAML::Node nv = root["navigator"]; nv && !nv.IsNull())
     sc.navigator = read_navigator(r, nv, scale);
+  if (const YAML::Node v = root["video"]; v && !v.IsNull()) sc.video = read_video(r, v);
   return sc;
 }
 

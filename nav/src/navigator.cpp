@@ -96,6 +96,7 @@ void Navigator::sample_trail(RunRecord& rec, const robot::Odometry& o) {
   TrailPoint tp;
   tp.t_s = o.t_s;
   tp.believed = estimate(o.pose);
+  tp.ellipse = with_mean(belief_, tp.believed).ellipse(sc_.localizer.sigma_k);
   tp.odometry = o.pose;
   if (hooks_.true_pose) tp.true_pose = hooks_.true_pose();
   rec.trail.push_back(tp);

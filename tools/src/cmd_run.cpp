@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -121,7 +122,7 @@ int run_plan(const PlanOptions& o) {
 }
 
 RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::ostream* log,
-                       bool want_record) {
+                       bool want_record, const VideoOutput* video) {
   RunOutcome r;
   const auto wall0 = std::chrono::steady_clock::now();
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
@@ -161,6 +162,11 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
   nav::Navigator navigator(*robot, sc, sm, rm, hooks);
   r.rec = navigator.run();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (video) {
+    VideoOutput v = *video;
+    v.hardware = sim_robot == nullptr;
+    r.video = write_run_video(sc, sm, rm, r.rec, v);
+  }
   if (sim_robot) r.known_contacts = contacts;
   r.hardware = sim_robot == nullptr;
   if (want_record) {
@@ -216,8 +222,32 @@ void apply_strategy(Scenario& sc, const std::string& strategy) {
 int run_run(const RunOptions& o) {
   Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
   apply_strategy(sc, o.strategy);
+  VideoOutput video;
+  video.mp4 = o.video;
+  video.png = o.png;
+  video.def = sc.video;
+  if (o.fps) video.def.fps = *o.fps;
+  if (o.speed) video.def.speed = *o.speed;
+  if (o.no_sectors) video.def.sectors = false;
+  if (!(video.def.fps > 0.0 && video.def.fps <= 240.0))
+    throw UsageError("--fps must be in (0, 240]");
+  if (!(video.def.speed > 0.0)) throw UsageError("--speed must be positive");
+  if (!o.size.empty()) {
+    int w = 0, h = 0;
+    char x = 0;
+    std::istringstream in(o.size);
+    if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || !in.eof() || w < 64 || h < 64 ||
+        w > 7680 || h > 7680)
+      throw UsageError("--size must be WIDTHxHEIGHT in pixels (64 to 7680), got '" + o.size + "'");
+    video.def.width_px = w;
+    video.def.height_px = h;
+  }
+  if (!video.mp4.empty() && std::filesystem::path(video.mp4).extension() != ".mp4")
+    throw UsageError("--video must name an .mp4 file, got '" + video.mp4 + "'");
+  const bool want_video = !video.mp4.empty() || !video.png.empty();
   std::ostream& out = o.json == "-" ? std::cerr : std::cout;
-  const RunOutcome r = execute_run(sc, o.backend, &out, !o.json.empty());
+  const RunOutcome r =
+      execute_run(sc, o.backend, &out, !o.json.empty(), want_video ? &video : nullptr);
   const nav::RunRecord& rec = r.rec;
   const Vec2 final_believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
   out << (rec.reached ? "reached" : "not reached") << ": " << rec.reason << "\n";
@@ -233,6 +263,11 @@ int run_run(const RunOptions& o) {
       << " s, wall time " << fixed(r.wall_s, 2) << " s";
   if (r.known_contacts) out << ", contacts with known walls: " << *r.known_contacts;
   out << "\n";
+  if (!video.mp4.empty())
+    out << "video " << video.mp4 << ": " << r.video.frames << " frames, "
+        << fixed(r.video.seconds, 1) << " s at " << fixed(video.def.fps, 0) << " fps, "
+        << fixed(video.def.speed, 1) << "x, rendered in " << fixed(r.video.render_s, 2) << " s\n";
+  if (!video.png.empty()) out << "final frame " << video.png << "\n";
   if (!o.json.empty()) write_text(o.json, r.record.dump() + "\n");
   return rec.reached ? 0 : 1;
 }

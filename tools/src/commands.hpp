@@ -110,6 +110,10 @@ struct RunOptions {
   std::string strategy;  // empty: navigator.strategy of the scenario
   bool no_noise = false;
   std::string json;
+  std::string video, png;            // MP4 of the run, PNG of its final frame
+  std::optional<double> fps, speed;  // override video.fps, video.speed
+  std::string size;                  // WxH, overrides video.size
+  bool no_sectors = false;           // video.sectors: false
 };
 int run_run(const RunOptions& o);
 

@@ -159,6 +159,15 @@ int main(int argc, char** argv) {
                   "sectors, fixed-interval or dead-reckoning (default: navigator.strategy)");
   run->add_flag("--no-noise", run_opt.no_noise, "No sonar noise or dropouts, no random slip");
   run->add_option("--json", run_opt.json, "Write the run record as JSON ('-': standard output)");
+  run->add_option("--video", run_opt.video,
+                  "Write an MP4 video (H.264) of the run in simulated time");
+  run->add_option("--fps", run_opt.fps, "Frames per second of the video (default video.fps, 30)");
+  run->add_option("--speed", run_opt.speed,
+                  "Simulated seconds per second of video (default video.speed, 10)");
+  run->add_option("--size", run_opt.size,
+                  "WIDTHxHEIGHT of the video (default video.size, 1280x720)");
+  run->add_option("--png", run_opt.png, "Write the final frame as PNG");
+  run->add_flag("--no-sectors", run_opt.no_sectors, "Do not tint the sectors in the video");
   BatchOptions batch_opt;
   CLI::App* batch = app.add_subcommand(
       "batch", "Every scenario x strategy x seed run in parallel worker processes, with records");

@@ -25,6 +25,9 @@ class OpenCvCanvas final : public Canvas {
   double scale_px_per_m() const override { return scale_; }
 
   const cv::Mat& image() const { return image_; }
+  /// Replaces the pixels with `image` (same size; a pre-drawn background),
+  /// keeping the world transform.
+  void set_image(const cv::Mat& image) { image.copyTo(image_); }
   /// Writes the image; throws std::runtime_error naming the file on failure.
   void write_png(const std::string& path) const;
 

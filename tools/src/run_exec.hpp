@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "run_video.hpp"
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
 
@@ -18,12 +19,14 @@ struct RunOutcome {
   bool hardware = false;
   double wall_s = 0.0;    ///< Sectors, roadmap and navigation.
   nlohmann::json record;  ///< The full run record (when asked for).
+  VideoStats video;       ///< When a video or final frame was asked for.
 };
 
 /// Builds the sectors and roadmap of `sc` and runs the navigator on the
-/// backend; per-iteration lines go to `log` when given.
+/// backend; per-iteration lines go to `log` when given; `video` (optional)
+/// asks for a video and/or a final frame of the run.
 RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::ostream* log,
-                       bool want_record);
+                       bool want_record, const VideoOutput* video = nullptr);
 /// The one-line record of a run (batch JSON Lines).
 nlohmann::json run_summary(const Scenario& sc, const RunOutcome& r);
 /// Applies --strategy (empty: keep the scenario's). Throws UsageError.

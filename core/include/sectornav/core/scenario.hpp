@@ -59,6 +59,10 @@
 /// | `navigator.scan_steps`       | 60             | stops of a 360-degree scan (0: continuous turn) |
 /// | `navigator.backoff`          | 0.15 m         | distance backed off after a stall or bump |
 /// | `navigator.blocked_radius`   | 0.3 m          | radius of the spot marked blocked in front of the robot after a bump |
+/// | `video.fps`                  | 30             | frames per second of a run's video |
+/// | `video.speed`                | 10             | simulated seconds per second of video |
+/// | `video.size`                 | [1280, 720]    | frame width and height in pixels |
+/// | `video.sectors`              | true           | tint the sectors by visibility number |
 /// | `sim.seed`                   | 1              | seed of the run's random number generator |
 /// | `sim.time_step`              | 0.01           | seconds per physics step, in (0, 0.1] |
 // clang-format on
@@ -171,6 +175,15 @@ struct NavigatorDef {
   double blocked_radius_m = 0.3;          ///< Spot marked blocked ahead of the robot after a stall.
 };
 
+/// Videos of runs (tools/). Command-line options override these.
+struct VideoDef {
+  double fps = 30.0;     ///< Frames per second.
+  double speed = 10.0;   ///< Simulated seconds per second of video.
+  int width_px = 1280;   ///< Frame size.
+  int height_px = 720;
+  bool sectors = true;   ///< Tint the sectors by visibility number.
+};
+
 const char* sampler_name(PlannerDef::Sampler s);
 const char* strategy_name(NavigatorDef::Strategy s);
 /// Parses a strategy name ("sectors", "fixed-interval", "dead-reckoning").
@@ -219,6 +232,7 @@ struct Scenario {
   LocalizerDef localizer;
   PlannerDef planner;
   NavigatorDef navigator;
+  VideoDef video;
 
   /// Metres per unit of the scenario file.
   double unit_m() const { return metres_per(units); }

@@ -34,6 +34,7 @@ namespace sectornav::nav {
 struct TrailPoint {
   double t_s = 0.0;
   Pose2 believed;                  ///< The belief's mean.
+  Ellipse ellipse;                 ///< Its k-sigma ellipse.
   Pose2 odometry;                  ///< The raw odometry pose.
   std::optional<Pose2> true_pose;  ///< When the backend knows it.
 };

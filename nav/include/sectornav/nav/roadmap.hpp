@@ -40,6 +40,7 @@ namespace sectornav::nav {
 struct BlockedSpot {
   Vec2 center;
   double radius_m = 0.0;
+  double t_s = 0.0;  ///< When it was marked (the robot's clock), for records.
 };
 
 /// Where a disc robot of a given radius may be: the known map's free space

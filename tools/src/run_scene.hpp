@@ -1,0 +1,70 @@
+#pragma once
+// Drawing a navigation run through the Canvas interface: the static scene
+// (map, sectors, roadmap, legend) and, at any time of the run, what the robot
+// believed, where it truly was, the path, the subgoal and the current scan.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sectornav/core/canvas.hpp"
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/navigator.hpp"
+#include "sectornav/nav/roadmap.hpp"
+#include "sectornav/sectors/sector_map.hpp"
+
+namespace sectornav::tools {
+
+/// The robot's poses over the run, from the trail and, during scans, from
+/// the readings' odometry (the trail has no samples while a scan turns).
+class RunTimeline {
+ public:
+  struct Sample {
+    double t_s = 0.0;
+    Pose2 believed, odometry;
+    std::optional<Pose2> truth;
+    Ellipse ellipse;
+  };
+  /// `k`: the size of the uncertainty ellipse, sigmas.
+  RunTimeline(const nav::RunRecord& rec, double k);
+  /// The state at time t, interpolated (clamped to the run).
+  Sample at(double t_s) const;
+  /// The samples up to time t (for trails).
+  std::vector<const Sample*> until(double t_s) const;
+  double start_s() const { return samples_.empty() ? 0.0 : samples_.front().t_s; }
+  double end_s() const { return samples_.empty() ? 0.0 : samples_.back().t_s; }
+  /// Index of the iteration running at time t (-1 before the first).
+  int iteration_at(double t_s) const;
+
+ private:
+  const nav::RunRecord& rec_;
+  double k_;
+  std::vector<Sample> samples_;
+};
+
+/// Pixels on the right of a run's frame for the heads-up lines and legend.
+constexpr double kRunLegendPx = 330;
+
+/// What a frame shows.
+struct SceneOptions {
+  bool sectors = true;    ///< Tint the sectors by visibility number.
+  bool roadmap = true;    ///< Draw the roadmap's edges.
+  bool hardware = false;  ///< No true pose: draw belief, readings and map only.
+};
+
+/// The static part: sectors (optional), map, unknown obstacles, roadmap,
+/// start, goal, legend and scale bar.
+void draw_run_background(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm,
+                         const nav::Roadmap& rm, const SceneOptions& o);
+
+/// The moving part at time t: blocked spots, path and subgoal of the current
+/// iteration, trails, true footprint, odometry pose, belief and ellipse, the
+/// current scan's beams coloured by what produced the echo, and a heads-up
+/// line with time, iteration, localization status and errors.
+void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
+                    const RunTimeline& timeline, double t_s, const Ring& footprint,
+                    const SceneOptions& o);
+
+/// A round scale bar at screen position (x, y) in the scenario's unit.
+void draw_scale_bar(Canvas& c, const Scenario& sc, double x_px, double y_px);
+
+}  // namespace sectornav::tools

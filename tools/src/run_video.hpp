@@ -1,0 +1,33 @@
+#pragma once
+// Videos and final frames of navigation runs (OpenCV: H.264 through FFmpeg).
+#include <string>
+
+#include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/navigator.hpp"
+#include "sectornav/nav/roadmap.hpp"
+#include "sectornav/sectors/sector_map.hpp"
+
+namespace sectornav::tools {
+
+struct VideoOutput {
+  std::string mp4;  ///< Video file; empty: none.
+  std::string png;  ///< Final frame; empty: none.
+  VideoDef def;     ///< Frame rate, speed-up, size, sector tint.
+  bool hardware = false;
+};
+
+/// Figures of a written video.
+struct VideoStats {
+  int frames = 0;
+  double seconds = 0.0;   ///< Length of the video.
+  double render_s = 0.0;  ///< Wall time spent drawing and encoding.
+};
+
+/// Renders the run in simulated time: one frame every def.speed / def.fps
+/// seconds of the robot's clock, from the run's start to its end, and the
+/// final frame as PNG. Throws std::runtime_error naming the file when it
+/// cannot be written.
+VideoStats write_run_video(const Scenario& sc, const sectors::SectorMap& sm, const nav::Roadmap& rm,
+                           const nav::RunRecord& rec, const VideoOutput& out);
+
+}  // namespace sectornav::tools
