@@ -17,7 +17,7 @@ PACKAGES=(
   libcgal-dev libbox2d-dev libgmp-dev libmpfr-dev libboost-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libompl-dev libboost-filesystem-dev libboost-serialization-dev
-  libopencv-dev
+  libopencv-dev python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
@@ -55,8 +55,14 @@ fi
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
 if [ "$mode" = run ]; then
+  # The main job: the lab scenario end to end, with its video, final frame,
+  # run record and summary in out/ (and the lab's sectors beside them).
   mkdir -p out
-  exec ./build/release/tools/sectornav sectors scenarios/paper_lab.yaml \
+  ./build/release/tools/sectornav sectors scenarios/paper_lab.yaml \
     --png out/paper_lab_sectors.png --geojson out/paper_lab_sectors.geojson \
-    --json out/paper_lab_sectors.json
+    --json out/paper_lab_sectors.json >/dev/null
+  ./build/release/tools/sectornav run scenarios/paper_lab.yaml \
+    --video out/paper_lab_run.mp4 --png out/paper_lab_run.png --json out/paper_lab_run.json \
+    | tee out/paper_lab_summary.txt
+  exit "${PIPESTATUS[0]}"
 fi

@@ -158,3 +158,9 @@ sectornav_cli_test(run_video 0 "video .*lab_run.mp4: [0-9]+ frames"
   "run;scenarios/paper_lab.yaml;--video;${CMAKE_CURRENT_BINARY_DIR}/lab_run.mp4;--size;640x360;--png;${CMAKE_CURRENT_BINARY_DIR}/lab_run.png")
 sectornav_cli_test(run_bad_size 2 "--size must be WIDTHxHEIGHT"
   "run;scenarios/paper_lab.yaml;--video;x.mp4;--size;big")
+
+# Batches: the same records with 1 or 2 workers and as shards, the CSV, the report.
+add_test(NAME cli.batch_and_report
+         COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_batch.py $<TARGET_FILE:sectornav>
+                 scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -29,6 +29,7 @@ struct Task {
   std::size_t scenario = 0;
   std::string strategy;  // Empty: the scenario's.
   std::uint64_t seed = 0;
+  std::size_t seed_index = 0;  // 0 for the first seed.
 };
 
 std::string record_path(const fs::path& dir, std::size_t index) {
@@ -39,15 +40,27 @@ std::string record_path(const fs::path& dir, std::size_t index) {
 
 // Runs `tasks` one after the other in this process; reports each on `fd`.
 void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks,
-          const fs::path& dir, int fd) {
+          const fs::path& dir, int video_every, int fd) {
   for (const Task& t : tasks) {
     Scenario sc = scenarios[t.scenario];
     sc.sim.seed = t.seed;
     json line;
     try {
       apply_strategy(sc, t.strategy);
-      const RunOutcome r = execute_run(sc, BackendOptions{}, nullptr, false);
+      // Every video_every-th seed of each scenario and strategy gets a video.
+      std::optional<VideoOutput> video;
+      if (video_every > 0 && t.seed_index % static_cast<std::size_t>(video_every) == 0) {
+        video.emplace();
+        video->def = sc.video;
+        video->mp4 = (dir / "videos" /
+                      (sc.name + "-" + strategy_name(sc.navigator.strategy) + "-" +
+                       std::to_string(t.seed) + ".mp4"))
+                         .string();
+      }
+      const RunOutcome r =
+          execute_run(sc, BackendOptions{}, nullptr, false, video ? &*video : nullptr);
       line = run_summary(sc, r);
+      if (video) line["video"] = fs::relative(video->mp4, dir).string();
     } catch (const std::exception& e) {
       line = {{"scenario", sc.name},
               {"file", sc.source},
@@ -102,6 +115,7 @@ int run_batch(const BatchOptions& o) {
   if (o.scenarios.empty()) throw UsageError("batch needs at least one scenario file");
   if (o.seeds < 1) throw UsageError("--seeds must be at least 1");
   if (o.jobs < 1) throw UsageError("--jobs must be at least 1");
+  if (o.video_every < 0) throw UsageError("--video-every must be 0 (none) or positive");
   if (o.out.empty()) throw UsageError("--out DIR is required");
   int shard_k = 1, shard_m = 1;
   if (!o.shard.empty()) {
@@ -125,7 +139,8 @@ int run_batch(const BatchOptions& o) {
   for (std::size_t s = 0; s < scenarios.size(); ++s)
     for (const std::string& st : strategies)
       for (int k = 0; k < o.seeds; ++k)
-        all.push_back({all.size(), s, st, o.first_seed + static_cast<std::uint64_t>(k)});
+        all.push_back({all.size(), s, st, o.first_seed + static_cast<std::uint64_t>(k),
+                       static_cast<std::size_t>(k)});
   std::vector<Task> mine;
   for (const Task& t : all)
     if (static_cast<int>(t.index % static_cast<std::size_t>(shard_m)) == shard_k - 1)
@@ -134,6 +149,7 @@ int run_batch(const BatchOptions& o) {
   const fs::path dir(o.out);
   std::error_code ec;
   fs::create_directories(dir / "runs", ec);
+  if (!ec && o.video_every > 0) fs::create_directories(dir / "videos", ec);
   if (ec) throw UsageError("cannot create " + (dir / "runs").string() + ": " + ec.message());
   for (const Task& t : mine) fs::remove(record_path(dir, t.index), ec);
 
@@ -155,7 +171,7 @@ int run_batch(const BatchOptions& o) {
       ::close(pipe_fd[0]);
       int status = 0;
       try {
-        work(scenarios, share, dir, pipe_fd[1]);
+        work(scenarios, share, dir, o.video_every, pipe_fd[1]);
       } catch (...) {
         status = 1;
       }
@@ -219,7 +235,8 @@ int run_batch(const BatchOptions& o) {
                                       "failed",
                                       "collisions_known",
                                       "sim_time_s",
-                                      "wall_time_s"};
+                                      "wall_time_s",
+                                      "video"};
   if (shard_k == 1) {
     for (std::size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
     csv << "\n";

@@ -130,6 +130,13 @@ struct BatchOptions {
 };
 int run_batch(const BatchOptions& o);
 
+struct ReportOptions {
+  std::string dir;  // a batch output directory
+  std::string out = "report.html";
+  double success_error_m = 3 * 0.0254;
+};
+int run_report(const ReportOptions& o);
+
 /// Loads a scenario for the simulator: `no_noise` switches off every random
 /// part (the systematic errors stay), `seed` overrides sim.seed.
 Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std::uint64_t> seed);

@@ -183,8 +183,20 @@ int main(int argc, char** argv) {
                    "sectors, fixed-interval, dead-reckoning (default: each scenario's)")
       ->delimiter(',');
   batch->add_option("--out", batch_opt.out, "Output directory")->required();
+  batch
+      ->add_option("--video-every", batch_opt.video_every,
+                   "Write a video of every N-th seed of each scenario and strategy (0: none)")
+      ->capture_default_str();
   batch->add_option("--success-error", batch_opt.success_error_m,
                     "A run succeeds within this true final error, metres (default 3 in)");
+
+  ReportOptions report_opt;
+  CLI::App* report = app.add_subcommand(
+      "report", "A self-contained HTML page of a batch: summary, success, errors, videos");
+  report->add_option("dir", report_opt.dir, "Batch output directory (with runs.jsonl)")->required();
+  report->add_option("--out", report_opt.out, "HTML file to write")->capture_default_str();
+  report->add_option("--success-error", report_opt.success_error_m,
+                     "A run succeeds within this true final error, metres (default 3 in)");
 
   for (auto [sub, b] : {std::pair{scan, &scan_opt.backend}, std::pair{drive, &drive_opt.backend},
                         std::pair{run, &run_opt.backend}}) {
@@ -216,6 +228,7 @@ int main(int argc, char** argv) {
     if (*plan) return run_plan(plan_opt);
     if (*run) return run_run(run_opt);
     if (*batch) return run_batch(batch_opt);
+    if (*report) return run_report(report_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -1,0 +1,254 @@
+// sectornav report: a self-contained HTML page of a batch directory — the
+// summary table, success per scenario and strategy, error distributions
+// (PNG plots from tools/report_plots.py, embedded), links to the videos.
+#include <sys/wait.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "commands.hpp"
+
+#ifndef SECTORNAV_TOOLS_DIR
+#define SECTORNAV_TOOLS_DIR "tools"
+#endif
+
+namespace sectornav::tools {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8 |
+                       (unsigned char)bytes[i + 2];
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = (unsigned char)bytes[i] << 16;
+    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8;
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The Python with matplotlib: $SECTORNAV_PYTHON, else the system's.
+std::string python() {
+  if (const char* p = std::getenv("SECTORNAV_PYTHON")) return p;
+  return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
+// Runs a command without a shell; returns its exit status.
+int run_command(const std::vector<std::string>& argv) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execvp(args[0], args.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+std::string num(double v, int precision) {
+  if (std::isnan(v)) return "–";
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(precision);
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+int run_report(const ReportOptions& o) {
+  const fs::path dir(o.dir);
+  const fs::path runs_path = dir / "runs.jsonl";
+  std::ifstream in(runs_path);
+  if (!in)
+    throw UsageError("cannot open " + runs_path.string() + " (is " + o.dir +
+                     " a batch output directory?)");
+  std::vector<json> runs;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    try {
+      runs.push_back(json::parse(line));
+    } catch (const json::parse_error& e) {
+      throw UsageError(runs_path.string() + ":" + std::to_string(n) + ":" + std::to_string(e.byte) +
+                       ": not a JSON record");
+    }
+    if (!runs.back().is_object() || !runs.back().contains("scenario") ||
+        !runs.back().contains("reached"))
+      throw UsageError(runs_path.string() + ":" + std::to_string(n) +
+                       ":1: a run record needs 'scenario' and 'reached'");
+  }
+  if (runs.empty()) throw UsageError(runs_path.string() + " holds no runs");
+
+  // Plots: PNGs from the matplotlib script, embedded as data URIs.
+  const fs::path plots =
+      fs::temp_directory_path() / ("sectornav_report_" + std::to_string(::getpid()));
+  fs::create_directories(plots);
+  const std::string script = (fs::path(SECTORNAV_TOOLS_DIR) / "report_plots.py").string();
+  const int rc = run_command(
+      {python(), script, runs_path.string(), plots.string(), std::to_string(o.success_error_m)});
+  if (rc != 0) {
+    fs::remove_all(plots);
+    throw std::runtime_error("the plotting script " + script + " failed (exit status " +
+                             std::to_string(rc) + "); it needs python3 with matplotlib " +
+                             "(Debian: python3-matplotlib), or set SECTORNAV_PYTHON");
+  }
+
+  struct Group {
+    int runs = 0, reached = 0, ok = 0, collided = 0;
+    std::vector<double> err, locs, sim_s;
+    std::vector<std::pair<std::uint64_t, std::string>> videos;
+  };
+  std::map<std::pair<std::string, std::string>, Group> groups;
+  std::map<std::string, int> reasons;
+  for (const json& r : runs) {
+    Group& g = groups[{r.value("scenario", ""), r.value("strategy", "")}];
+    ++g.runs;
+    const bool reached = r.value("reached", false);
+    g.reached += reached;
+    const bool collided = r.contains("collisions_known") && r["collisions_known"].is_number() &&
+                          r["collisions_known"].get<int>() > 0;
+    g.collided += collided;
+    if (r.contains("final_true_error_m") && r["final_true_error_m"].is_number()) {
+      const double e = r["final_true_error_m"].get<double>();
+      g.err.push_back(e);
+      g.ok += reached && !collided && e <= o.success_error_m;
+    }
+    if (r.contains("localizations") && r["localizations"].is_object())
+      g.locs.push_back(r["localizations"].value("precise", 0.0) +
+                       r["localizations"].value("relaxed", 0.0));
+    if (r.contains("sim_time_s") && r["sim_time_s"].is_number())
+      g.sim_s.push_back(r["sim_time_s"].get<double>());
+    if (r.contains("video") && r["video"].is_string())
+      g.videos.emplace_back(r.value("seed", std::uint64_t{0}), r["video"].get<std::string>());
+    if (!reached) ++reasons[r.value("reason", std::string("?")).substr(0, 60)];
+  }
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sectornav report: "
+    << html_escape(o.dir) << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;"
+    << "margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
+    << "padding:4px 8px;text-align:right}th{background:#f3f3f3}td.l,th.l{text-align:left}"
+    << "img{max-width:100%}</style></head><body>\n";
+  h << "<h1>sectornav batch report</h1>\n<p>" << runs.size() << " runs from <code>"
+    << html_escape(runs_path.string()) << "</code>. A run <b>succeeds</b> when it reached the goal "
+    << "without touching a known wall and ends within " << num(o.success_error_m * 100, 1)
+    << " cm of the goal (true position).</p>\n";
+  h << "<h2>Summary</h2>\n<table><tr><th class=l>scenario</th><th "
+       "class=l>strategy</th><th>runs</th>"
+    << "<th>reached</th><th>success</th><th>contact with a known wall</th><th>median error "
+       "(cm)</th>"
+    << "<th>95th percentile (cm)</th><th>max (cm)</th><th>localizations per run</th>"
+    << "<th>simulated time per run (s)</th></tr>\n";
+  const auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (const double x : v) s += x;
+    return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+  };
+  for (const auto& [key, g] : groups) {
+    h << "<tr><td class=l>" << html_escape(key.first) << "</td><td class=l>"
+      << html_escape(key.second) << "</td><td>" << g.runs << "</td><td>"
+      << num(100.0 * g.reached / g.runs, 1) << " %</td><td><b>" << num(100.0 * g.ok / g.runs, 1)
+      << " %</b></td><td>" << g.collided << "</td><td>" << num(100 * quantile(g.err, 0.5), 2)
+      << "</td><td>" << num(100 * quantile(g.err, 0.95), 2) << "</td><td>"
+      << num(g.err.empty() ? std::nan("") : 100 * *std::max_element(g.err.begin(), g.err.end()), 2)
+      << "</td><td>" << num(mean(g.locs), 1) << "</td><td>" << num(mean(g.sim_s), 1)
+      << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  for (const auto& [file, title] : std::vector<std::pair<std::string, std::string>>{
+           {"success.png", "Success per scenario and strategy"},
+           {"errors.png", "True final error"},
+           {"effort.png", "Localizations and time per run"}})
+    h << "<h2>" << title << "</h2>\n<img alt=\"" << title << "\" src=\"data:image/png;base64,"
+      << base64(read_file(plots / file)) << "\">\n";
+  if (!reasons.empty()) {
+    h << "<h2>Why runs did not reach the goal</h2>\n<table><tr><th "
+         "class=l>reason</th><th>runs</th></tr>\n";
+    for (const auto& [reason, n] : reasons)
+      h << "<tr><td class=l>" << html_escape(reason) << "</td><td>" << n << "</td></tr>\n";
+    h << "</table>\n";
+  }
+  bool any_video = false;
+  for (const auto& [key, g] : groups) any_video = any_video || !g.videos.empty();
+  if (any_video) {
+    h << "<h2>Videos</h2>\n<ul>\n";
+    const fs::path report_dir = fs::absolute(fs::path(o.out)).parent_path();
+    for (const auto& [key, g] : groups)
+      for (std::size_t i = 0; i < g.videos.size() && i < 6; ++i) {
+        const fs::path target = fs::relative(fs::absolute(dir / g.videos[i].second), report_dir);
+        h << "<li><a href=\"" << html_escape(target.string()) << "\">" << html_escape(key.first)
+          << ", " << html_escape(key.second) << ", seed " << g.videos[i].first << "</a></li>\n";
+      }
+    h << "</ul>\n";
+  }
+  h << "</body></html>\n";
+  fs::remove_all(plots);
+  write_text(o.out, h.str());
+  std::printf("report %s: %zu runs, %zu scenario x strategy groups\n", o.out.c_str(), runs.size(),
+              groups.size());
+  return 0;
+}
+
+}  // namespace sectornav::tools
