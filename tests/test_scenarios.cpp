@@ -26,7 +26,7 @@ std::vector<std::string> scenario_files() {
 
 TEST(Scenarios, EveryFileLoadsPlansAndRunsTwoCycles) {
   const auto files = scenario_files();
-  ASSERT_GE(files.size(), 5u);
+  ASSERT_GE(files.size(), 8u);
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
     Scenario sc = load_scenario(f);

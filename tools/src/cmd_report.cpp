@@ -75,6 +75,8 @@ std::string read_file(const fs::path& p) {
   return s.str();
 }
 
+}  // namespace
+
 // The Python with matplotlib: $SECTORNAV_PYTHON, else the system's.
 std::string python() {
   if (const char* p = std::getenv("SECTORNAV_PYTHON")) return p;
@@ -96,6 +98,14 @@ int run_command(const std::vector<std::string>& argv) {
   ::waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+int run_python(const std::string& script, const std::vector<std::string>& args) {
+  std::vector<std::string> argv{python(), (fs::path(SECTORNAV_TOOLS_DIR) / script).string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_command(argv);
+}
+
+namespace {
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");

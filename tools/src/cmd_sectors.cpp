@@ -1,9 +1,12 @@
 // `sectornav sectors` and `sectornav sweep`.
 
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+
+#include <filesystem>
 #include <sstream>
 
 #include "commands.hpp"
@@ -131,41 +134,18 @@ struct SweepRow {
   double seconds;
 };
 
-void draw_sweep(const std::vector<SweepRow>& rows, const std::string& unit,
-                const std::string& path) {
-  std::size_t top = 1, vmax = 1;
-  for (const auto& r : rows) {
-    top = std::max(top, r.sectors);
-    vmax = std::max(vmax, r.max_vis);
+std::string sweep_csv(const std::vector<SweepRow>& rows, std::size_t width,
+                      const std::string& unit) {
+  std::ostringstream csv;
+  csv << "max_range_" << unit << ",sectors,max_visibility_number,sectors_at_max";
+  for (std::size_t k = 0; k < width; ++k) csv << ",vis_" << k;
+  csv << "\n";
+  for (const SweepRow& r : rows) {
+    csv << r.range << "," << r.sectors << "," << r.max_vis << "," << r.at_max;
+    for (std::size_t k = 0; k < width; ++k) csv << "," << (k < r.hist.size() ? r.hist[k] : 0);
+    csv << "\n";
   }
-  const double n = double(rows.size());
-  OpenCvCanvas c(1000, 650, Box2{{-0.6, -0.08 * double(top)}, {n - 0.4, 1.05 * double(top)}}, 190,
-                 false);
-  c.line({{-0.5, 0}, {n - 0.5, 0}}, false, {0, 0, 0}, 1);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    double y = 0;
-    for (std::size_t k = 0; k < rows[i].hist.size(); ++k) {
-      const double h = double(rows[i].hist[k]);
-      if (h == 0) continue;
-      const double x0 = double(i) - 0.35, x1 = double(i) + 0.35;
-      c.fill({{{x0, y}, {x1, y}, {x1, y + h}, {x0, y + h}}}, visibility_color(k, vmax), 1.0);
-      y += h;
-    }
-    char label[64];
-    std::snprintf(label, sizeof label, "%g", rows[i].range);
-    c.text({double(i), -0.04 * double(top)}, label, {0, 0, 0}, 14);
-    c.text({double(i), double(rows[i].sectors) + 0.03 * double(top)},
-           std::to_string(rows[i].sectors), {0, 0, 0}, 14);
-  }
-  c.screen_text(30, 8, "sectors by visibility number against max range (" + unit + ")", {0, 0, 0},
-                16);
-  const double x0 = c.width_px() - 175;
-  c.screen_text(x0, 40, "visibility number", {0, 0, 0}, 14);
-  for (std::size_t k = 0; k <= vmax; ++k) {
-    c.screen_rect(x0, 64 + 18.0 * k, 16, 12, visibility_color(k, vmax));
-    c.screen_text(x0 + 24, 62 + 18.0 * k, std::to_string(k), {0, 0, 0}, 12);
-  }
-  c.write_png(path);
+  return csv.str();
 }
 
 }  // namespace
@@ -197,18 +177,7 @@ int run_sweep(const SweepOptions& o) {
   }
   std::size_t width = 0;
   for (const auto& r : rows) width = std::max(width, r.hist.size());
-  if (!o.csv.empty()) {
-    std::ostringstream csv;
-    csv << "max_range_" << unit_name(base.units) << ",sectors,max_visibility_number,sectors_at_max";
-    for (std::size_t k = 0; k < width; ++k) csv << ",vis_" << k;
-    csv << "\n";
-    for (const auto& r : rows) {
-      csv << r.range << "," << r.sectors << "," << r.max_vis << "," << r.at_max;
-      for (std::size_t k = 0; k < width; ++k) csv << "," << (k < r.hist.size() ? r.hist[k] : 0);
-      csv << "\n";
-    }
-    write_text(o.csv, csv.str());
-  }
+  if (!o.csv.empty()) write_text(o.csv, sweep_csv(rows, width, unit_name(base.units)));
   if (!o.json.empty()) {
     json j = json::array();
     for (const auto& r : rows)
@@ -222,7 +191,23 @@ int run_sweep(const SweepOptions& o) {
         o.json,
         json{{"scenario", base.name}, {"unit", unit_name(base.units)}, {"rows", j}}.dump(2) + "\n");
   }
-  if (!o.png.empty()) draw_sweep(rows, unit_name(base.units), o.png);
+  if (!o.png.empty()) {
+    // The figure comes from the same matplotlib tooling as the batch report.
+    std::string csv_path = o.csv;
+    const bool temporary = csv_path.empty() || csv_path == "-";
+    if (temporary) {
+      csv_path = (std::filesystem::temp_directory_path() /
+                  ("sectornav_sweep_" + std::to_string(::getpid()) + ".csv"))
+                     .string();
+      write_text(csv_path, sweep_csv(rows, width, unit_name(base.units)));
+    }
+    const int rc = run_python("sweep_plot.py", {csv_path, o.png});
+    if (temporary) std::filesystem::remove(csv_path);
+    if (rc != 0)
+      throw std::runtime_error("the plotting script sweep_plot.py failed (exit status " +
+                               std::to_string(rc) + ") writing " + o.png +
+                               "; it needs python3 with matplotlib (Debian: python3-matplotlib)");
+  }
   return 0;
 }
 

@@ -147,6 +147,10 @@ std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOption
 /// The JSON name of an echo source (wall, corner, unknown_obstacle, ghost, none).
 const char* source_name(robot::EchoSource s);
 
+/// Runs one of the Python scripts of tools/ ($SECTORNAV_PYTHON, else the
+/// system's python3, which has matplotlib); returns its exit status.
+int run_python(const std::string& script, const std::vector<std::string>& args);
+
 /// Set by SIGINT and SIGTERM; long-running commands stop cleanly when it is.
 std::atomic<bool>& interrupted();
 
