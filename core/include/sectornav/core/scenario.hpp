@@ -177,11 +177,11 @@ struct NavigatorDef {
 
 /// Videos of runs (tools/). Command-line options override these.
 struct VideoDef {
-  double fps = 30.0;     ///< Frames per second.
-  double speed = 10.0;   ///< Simulated seconds per second of video.
-  int width_px = 1280;   ///< Frame size.
+  double fps = 30.0;    ///< Frames per second.
+  double speed = 10.0;  ///< Simulated seconds per second of video.
+  int width_px = 1280;  ///< Frame size.
   int height_px = 720;
-  bool sectors = true;   ///< Tint the sectors by visibility number.
+  bool sectors = true;  ///< Tint the sectors by visibility number.
 };
 
 const char* sampler_name(PlannerDef::Sampler s);
