@@ -430,6 +430,39 @@ Localization SectorLocalizer::localize_ekf(const Belief& prior, const robot::Sca
     out.matches.push_back(m);
     directions.push_back(constraint_direction(f, {x.x(), x.y()}));
   }
+  // Iterated update: the sequential pass above linearises each match about
+  // the estimate of the one before; relinearise all gated matches together
+  // about the current estimate (Gauss-Newton on the prior and the matches —
+  // the iterated EKF), which keeps the covariance honest when the prior is
+  // wide.
+  if (!out.matches.empty()) {
+    const Eigen::Matrix3d p0_inv = prior.cov.inverse();
+    Eigen::Matrix3d info = p0_inv;
+    for (int iter = 0; iter < 8; ++iter) {
+      info = p0_inv;
+      Eigen::Vector3d d = x - prior.mean;
+      d.z() = wrap_angle(d.z());
+      Eigen::Vector3d g = p0_inv * d;
+      for (const Match& m : out.matches) {
+        const sectors::Feature& f = features[m.feature];
+        Residuals res;
+        add_match(
+            res, f, x, m.measured.range_m, m.measured.bearing_rad - odometry_heading,
+            sigma_r(m.measured.range_m),
+            f.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad : def_.bearing_sigma_rad,
+            map_.sonar().max_incidence_rad);
+        for (std::size_t i = 0; i < res.r.size(); ++i) {
+          info += res.j[i].transpose() * res.j[i];
+          g += res.j[i].transpose() * res.r[i];
+        }
+      }
+      const Eigen::Vector3d step = -info.ldlt().solve(g);
+      x += step;
+      x.z() = wrap_angle(x.z());
+      if (step.head<2>().norm() < 1e-6 && std::abs(step.z()) < 1e-7) break;
+    }
+    p = info.inverse();
+  }
   bool independent = false;
   for (std::size_t i = 0; i < directions.size() && !independent; ++i)
     for (std::size_t j = i + 1; j < directions.size() && !independent; ++j)
