@@ -5,7 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(sectornav_tools_lib STATIC src/opencv_canvas.cpp src/draw.cpp src/geojson.cpp src/cmd_sectors.cpp
             src/cmd_sim.cpp src/cmd_localize.cpp src/cmd_run.cpp src/run_json.cpp src/cmd_batch.cpp
-            src/run_scene.cpp src/run_video.cpp src/cmd_report.cpp)
+            src/run_scene.cpp src/run_video.cpp src/cmd_report.cpp src/run_stats.cpp)
 target_include_directories(sectornav_tools_lib PUBLIC src)
 target_link_libraries(sectornav_tools_lib PUBLIC sectornav::sectors sectornav::sim sectornav::nav nlohmann_json::nlohmann_json
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PRIVATE sectornav_warnings)

@@ -408,14 +408,20 @@ Localization SectorLocalizer::localize_ekf(const Belief& prior, const robot::Sca
   Eigen::Vector3d x = prior.mean;
   Eigen::Matrix3d p = prior.cov;
   std::vector<Vec2> directions;
-  for (const Match& m : chosen->proposed) {
+  // The normalised range and bearing residuals of one match about `at`.
+  const auto residuals = [&](const Match& m, const Eigen::Vector3d& at) {
     const sectors::Feature& f = features[m.feature];
     Residuals res;
     add_match(
-        res, f, x, m.measured.range_m, m.measured.bearing_rad - odometry_heading,
+        res, f, at, m.measured.range_m, m.measured.bearing_rad - odometry_heading,
         sigma_r(m.measured.range_m),
         f.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad : def_.bearing_sigma_rad,
         map_.sonar().max_incidence_rad);
+    return res;
+  };
+  for (const Match& m : chosen->proposed) {
+    const sectors::Feature& f = features[m.feature];
+    const Residuals res = residuals(m, x);
     // Normalised residuals: the measurement covariance is the identity.
     Eigen::Matrix<double, 2, 3> j;
     j.row(0) = res.j[0];
@@ -444,13 +450,7 @@ Localization SectorLocalizer::localize_ekf(const Belief& prior, const robot::Sca
       d.z() = wrap_angle(d.z());
       Eigen::Vector3d g = p0_inv * d;
       for (const Match& m : out.matches) {
-        const sectors::Feature& f = features[m.feature];
-        Residuals res;
-        add_match(
-            res, f, x, m.measured.range_m, m.measured.bearing_rad - odometry_heading,
-            sigma_r(m.measured.range_m),
-            f.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad : def_.bearing_sigma_rad,
-            map_.sonar().max_incidence_rad);
+        const Residuals res = residuals(m, x);
         for (std::size_t i = 0; i < res.r.size(); ++i) {
           info += res.j[i].transpose() * res.j[i];
           g += res.j[i].transpose() * res.r[i];

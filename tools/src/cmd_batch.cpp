@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "run_exec.hpp"
+#include "run_stats.hpp"
 
 namespace sectornav::tools {
 
@@ -80,15 +81,6 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks
     const char ok = line["reached"].get<bool>() ? 'y' : 'n';
     if (::write(fd, &ok, 1) != 1) return;
   }
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 std::string csv_field(const json& v) {
@@ -241,11 +233,7 @@ int run_batch(const BatchOptions& o) {
     for (std::size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
     csv << "\n";
   }
-  struct Group {
-    int runs = 0, reached = 0, ok = 0, collided = 0;
-    std::vector<double> err, sim_s, locs;
-  };
-  std::map<std::pair<std::string, std::string>, Group> groups;
+  std::map<std::pair<std::string, std::string>, RunGroup> groups;
   std::size_t missing = 0;
   for (const Task& t : mine) {
     std::ifstream in(record_path(dir, t.index));
@@ -262,22 +250,8 @@ int run_batch(const BatchOptions& o) {
     for (std::size_t i = 0; i < cols.size(); ++i)
       csv << (i ? "," : "") << (flat.contains(cols[i]) ? csv_field(flat[cols[i]]) : "");
     csv << "\n";
-    Group& g = groups[{r.value("scenario", std::string()), r.value("strategy", std::string())}];
-    ++g.runs;
-    const bool reached = r.value("reached", false);
-    g.reached += reached;
-    const bool collided = r.contains("collisions_known") && r["collisions_known"].is_number() &&
-                          r["collisions_known"].get<int>() > 0;
-    g.collided += collided;
-    if (r.contains("final_true_error_m") && r["final_true_error_m"].is_number()) {
-      const double e = r["final_true_error_m"].get<double>();
-      g.err.push_back(e);
-      g.ok += reached && !collided && e <= o.success_error_m;
-    }
-    if (r.contains("sim_time_s")) g.sim_s.push_back(r["sim_time_s"].get<double>());
-    if (r.contains("localizations"))
-      g.locs.push_back(r["localizations"]["precise"].get<double>() +
-                       r["localizations"]["relaxed"].get<double>());
+    groups[{r.value("scenario", std::string()), r.value("strategy", std::string())}].add(
+        r, o.success_error_m);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ofstream agg(dir / "aggregate.csv");
@@ -286,19 +260,15 @@ int run_batch(const BatchOptions& o) {
   std::printf("%-16s %-15s %5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy", "runs",
               "reached", "success", "collided", "median_err", "p95_err", "locs", "sim_s");
   for (const auto& [key, g] : groups) {
-    const auto mean = [](const std::vector<double>& v) {
-      double s = 0;
-      for (double x : v) s += x;
-      return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
-    };
+    const double max_err =
+        g.error_m.empty() ? std::nan("") : *std::max_element(g.error_m.begin(), g.error_m.end());
     std::printf("%-16s %-15s %5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
                 key.first.c_str(), key.second.c_str(), g.runs, 100.0 * g.reached / g.runs,
-                100.0 * g.ok / g.runs, g.collided, quantile(g.err, 0.5), quantile(g.err, 0.95),
-                mean(g.locs), mean(g.sim_s));
-    agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.ok << ","
-        << g.collided << "," << quantile(g.err, 0.5) << "," << quantile(g.err, 0.95) << ","
-        << (g.err.empty() ? std::nan("") : *std::max_element(g.err.begin(), g.err.end())) << ","
-        << mean(g.locs) << "," << mean(g.sim_s) << "\n";
+                100.0 * g.succeeded / g.runs, g.collided, quantile(g.error_m, 0.5),
+                quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
+    agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.succeeded
+        << "," << g.collided << "," << quantile(g.error_m, 0.5) << "," << quantile(g.error_m, 0.95)
+        << "," << max_err << "," << mean(g.localizations) << "," << mean(g.sim_s) << "\n";
   }
   std::printf(
       "success: reached, no contact with a known wall, true final error <= %.4f m; "

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "run_stats.hpp"
 
 #ifndef SECTORNAV_TOOLS_DIR
 #define SECTORNAV_TOOLS_DIR "tools"
@@ -107,15 +108,6 @@ int run_python(const std::string& script, const std::vector<std::string>& args) 
 
 namespace {
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 std::string num(double v, int precision) {
   if (std::isnan(v)) return "–";
   std::ostringstream o;
@@ -165,33 +157,17 @@ int run_report(const ReportOptions& o) {
                              "(Debian: python3-matplotlib), or set SECTORNAV_PYTHON");
   }
 
-  struct Group {
-    int runs = 0, reached = 0, ok = 0, collided = 0;
-    std::vector<double> err, locs, sim_s;
-    std::vector<std::pair<std::uint64_t, std::string>> videos;
-  };
-  std::map<std::pair<std::string, std::string>, Group> groups;
+  // Per scenario and strategy: the statistics and up to six videos.
+  std::map<std::pair<std::string, std::string>, RunGroup> groups;
+  std::map<std::pair<std::string, std::string>, std::vector<std::pair<std::uint64_t, std::string>>>
+      videos;
   std::map<std::string, int> reasons;
   for (const json& r : runs) {
-    Group& g = groups[{r.value("scenario", ""), r.value("strategy", "")}];
-    ++g.runs;
+    const std::pair<std::string, std::string> key{r.value("scenario", ""), r.value("strategy", "")};
+    groups[key].add(r, o.success_error_m);
     const bool reached = r.value("reached", false);
-    g.reached += reached;
-    const bool collided = r.contains("collisions_known") && r["collisions_known"].is_number() &&
-                          r["collisions_known"].get<int>() > 0;
-    g.collided += collided;
-    if (r.contains("final_true_error_m") && r["final_true_error_m"].is_number()) {
-      const double e = r["final_true_error_m"].get<double>();
-      g.err.push_back(e);
-      g.ok += reached && !collided && e <= o.success_error_m;
-    }
-    if (r.contains("localizations") && r["localizations"].is_object())
-      g.locs.push_back(r["localizations"].value("precise", 0.0) +
-                       r["localizations"].value("relaxed", 0.0));
-    if (r.contains("sim_time_s") && r["sim_time_s"].is_number())
-      g.sim_s.push_back(r["sim_time_s"].get<double>());
     if (r.contains("video") && r["video"].is_string())
-      g.videos.emplace_back(r.value("seed", std::uint64_t{0}), r["video"].get<std::string>());
+      videos[key].emplace_back(r.value("seed", std::uint64_t{0}), r["video"].get<std::string>());
     if (!reached) ++reasons[r.value("reason", std::string("?")).substr(0, 60)];
   }
 
@@ -211,19 +187,17 @@ int run_report(const ReportOptions& o) {
        "(cm)</th>"
     << "<th>95th percentile (cm)</th><th>max (cm)</th><th>localizations per run</th>"
     << "<th>simulated time per run (s)</th></tr>\n";
-  const auto mean = [](const std::vector<double>& v) {
-    double s = 0;
-    for (const double x : v) s += x;
-    return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
-  };
   for (const auto& [key, g] : groups) {
     h << "<tr><td class=l>" << html_escape(key.first) << "</td><td class=l>"
       << html_escape(key.second) << "</td><td>" << g.runs << "</td><td>"
-      << num(100.0 * g.reached / g.runs, 1) << " %</td><td><b>" << num(100.0 * g.ok / g.runs, 1)
-      << " %</b></td><td>" << g.collided << "</td><td>" << num(100 * quantile(g.err, 0.5), 2)
-      << "</td><td>" << num(100 * quantile(g.err, 0.95), 2) << "</td><td>"
-      << num(g.err.empty() ? std::nan("") : 100 * *std::max_element(g.err.begin(), g.err.end()), 2)
-      << "</td><td>" << num(mean(g.locs), 1) << "</td><td>" << num(mean(g.sim_s), 1)
+      << num(100.0 * g.reached / g.runs, 1) << " %</td><td><b>"
+      << num(100.0 * g.succeeded / g.runs, 1) << " %</b></td><td>" << g.collided << "</td><td>"
+      << num(100 * quantile(g.error_m, 0.5), 2) << "</td><td>"
+      << num(100 * quantile(g.error_m, 0.95), 2) << "</td><td>"
+      << num(g.error_m.empty() ? std::nan("")
+                               : 100 * *std::max_element(g.error_m.begin(), g.error_m.end()),
+             2)
+      << "</td><td>" << num(mean(g.localizations), 1) << "</td><td>" << num(mean(g.sim_s), 1)
       << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -241,15 +215,15 @@ int run_report(const ReportOptions& o) {
     h << "</table>\n";
   }
   bool any_video = false;
-  for (const auto& [key, g] : groups) any_video = any_video || !g.videos.empty();
+  for (const auto& [key, list] : videos) any_video = any_video || !list.empty();
   if (any_video) {
     h << "<h2>Videos</h2>\n<ul>\n";
     const fs::path report_dir = fs::absolute(fs::path(o.out)).parent_path();
-    for (const auto& [key, g] : groups)
-      for (std::size_t i = 0; i < g.videos.size() && i < 6; ++i) {
-        const fs::path target = fs::relative(fs::absolute(dir / g.videos[i].second), report_dir);
+    for (const auto& [key, list] : videos)
+      for (std::size_t i = 0; i < list.size() && i < 6; ++i) {
+        const fs::path target = fs::relative(fs::absolute(dir / list[i].second), report_dir);
         h << "<li><a href=\"" << html_escape(target.string()) << "\">" << html_escape(key.first)
-          << ", " << html_escape(key.second) << ", seed " << g.videos[i].first << "</a></li>\n";
+          << ", " << html_escape(key.second) << ", seed " << list[i].first << "</a></li>\n";
       }
     h << "</ul>\n";
   }
