@@ -155,8 +155,14 @@ void draw_run_background(Canvas& c, const Scenario& sc, const sectors::SectorMap
   c.circle(sc.robot.start.position(), mark, {0, 140, 0}, 2);
   c.circle(sc.robot.goal, mark * 1.4, {220, 120, 0}, 2);
   c.circle(sc.robot.goal, mark * 0.4, {220, 120, 0}, 0);
+}
 
-  // Legend.
+void draw_run_legend(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm,
+                     const SceneOptions& o) {
+  const std::size_t vmax = std::max<std::size_t>(1, sm.max_visibility_number());
+  // The column is cleared first: beams and ghosts may reach past the map.
+  c.screen_rect(c.width_px() - legend_px(c, sc) + 4, 0, legend_px(c, sc) - 4, c.height_px(),
+                {255, 255, 255});
   const double x0 = c.width_px() - legend_px(c, sc) + 12;
   double y = 16.0 * 7 + 14;
   const auto item = [&](Rgb col, const std::string& s, bool swatch = false) {
@@ -298,6 +304,8 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   }
   c.line(now.ellipse.outer_polygon(48), true, kBelief, 2);
   c.fill({arrow(now.believed, arrow_m)}, kBelief, 1.0);
+
+  draw_run_legend(c, sc, *o.sectors_map, o);
 
   // Heads-up lines.
   char buf[256];

@@ -49,17 +49,20 @@ struct SceneOptions {
   bool sectors = true;    ///< Tint the sectors by visibility number.
   bool roadmap = true;    ///< Draw the roadmap's edges.
   bool hardware = false;  ///< No true pose: draw belief, readings and map only.
+  const sectors::SectorMap* sectors_map = nullptr;  ///< For the legend's visibility swatches.
 };
 
 /// The static part: sectors (optional), map, unknown obstacles, roadmap,
-/// start, goal, legend and scale bar.
+/// start and goal.
 void draw_run_background(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm,
                          const nav::Roadmap& rm, const SceneOptions& o);
 
 /// The moving part at time t: blocked spots, path and subgoal of the current
 /// iteration, trails, true footprint, odometry pose, belief and ellipse, the
 /// current scan's beams coloured by what produced the echo, and a heads-up
-/// line with time, iteration, localization status and errors.
+/// line with time, iteration, localization status and errors, the legend
+/// and the scale bar (drawn last, over anything that reached past the map).
+/// `o.sectors_map` must be set.
 void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
                     const RunTimeline& timeline, double t_s, const Ring& footprint,
                     const SceneOptions& o);

@@ -21,6 +21,7 @@ VideoStats write_run_video(const Scenario& sc, const sectors::SectorMap& sm, con
   SceneOptions so;
   so.sectors = d.sectors;
   so.hardware = out.hardware;
+  so.sectors_map = &sm;
   OpenCvCanvas canvas(w, h, sc.map.bounds(), static_cast<int>(kRunLegendPx));
   draw_run_background(canvas, sc, sm, rm, so);
   const cv::Mat background = canvas.image().clone();
