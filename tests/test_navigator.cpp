@@ -105,6 +105,12 @@ TEST(Navigator, ADoorwayBlockedByAnUnknownObstacleEndsWithAReason) {
   const Outcome o = navigate(sc, 1);
   EXPECT_FALSE(o.rec.reached);
   EXPECT_GE(o.blocked, 1u);  // it bumped, backed off and marked the spot
+  ASSERT_EQ(o.rec.blocked.size(), o.blocked);
+  for (const BlockedSpot& s : o.rec.blocked) {
+    // Marked during the run, at a time the record can show it from.
+    EXPECT_GT(s.t_s, 0.0);
+    EXPECT_LE(s.t_s, o.rec.robot_time_s);
+  }
   EXPECT_NE(o.rec.reason.find("no path"), std::string::npos) << o.rec.reason;
   bool stalled = false;
   for (const auto& it : o.rec.iterations) stalled = stalled || it.drive == "stalled";

@@ -242,8 +242,8 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   if (ahead <= slack && !again) {
     it.note += "bumped into a known wall; ";
   } else {
-    const BlockedSpot spot{contact + heading * (0.5 * def_.blocked_radius_m),
-                           def_.blocked_radius_m};
+    const BlockedSpot spot{contact + heading * (0.5 * def_.blocked_radius_m), def_.blocked_radius_m,
+                           robot_.now()};
     roadmap_.add_blocked(spot);
     it.note += "marked " + point_text(spot.center) + " blocked; ";
   }
@@ -287,7 +287,9 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         break;
       }
       if (robot_.now() - t0 > def_.max_time_s) {
-        rec.reason = "time limit of " + std::to_string(def_.max_time_s) + " s reached";
+        char limit[48];
+        std::snprintf(limit, sizeof limit, "%g", def_.max_time_s);
+        rec.reason = std::string("time limit of ") + limit + " s reached";
         break;
       }
       IterationRecord it;
