@@ -19,8 +19,8 @@ std::string point_text(Vec2 p) {
   return buf;
 }
 
-// A cycle that moves less than this along the path makes no progress; two in
-// a row and the next subgoal is taken twice as far, fit or not.
+// A cycle makes progress when the remaining path to the goal is this much
+// shorter than it has ever been.
 constexpr double kMinProgress_m = 0.25;
 // Drive-scan-localize cycles at the goal before a run gives up on the goal criteria.
 constexpr int kGoalAttempts = 8;
@@ -277,7 +277,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
 
   const Vec2 goal = sc_.robot.goal;
   std::optional<Vec2> recovery;  // A place to localize after a failure.
-  int no_progress = 0;
+  int no_progress = 0;           // Cycles since the remaining path last got shorter.
+  double best_remaining = std::numeric_limits<double>::infinity();
   int goal_attempts = 0;  // Cycles that ended at the goal without meeting the criteria.
   bool done = false;
   try {
@@ -329,19 +330,22 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
           break;
         }
       }
-      // Never stand still twice: when the ellipse does not fit even after a
-      // localization, move on a little way regardless.
-      // Progress is measured as the crow flies: a path that leaves and comes
-      // back to a subgoal beside the robot makes none.
-      const double progress = norm(it.subgoal.point - from);
-      if (progress < kMinProgress_m && it.subgoal.reason != SubgoalReason::Goal &&
-          ++no_progress >= 2) {
-        it.subgoal.along_m = std::min(total, 2.0 * kMinProgress_m);
-        it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
-        it.subgoal.point = it.subgoal.path.back();
-        it.note += "no localizable subgoal fits: forced progress; ";
-      } else if (progress >= kMinProgress_m) {
-        no_progress = 0;
+      // Never stand still: progress is a shorter remaining path to the goal
+      // than ever before (a path that leaves and comes back to a subgoal
+      // beside the robot makes none). After two cycles without it, the
+      // subgoal is pushed on along the path regardless of the ellipse, a
+      // little farther each time.
+      if (!recovery) {
+        if (total < best_remaining - kMinProgress_m) {
+          best_remaining = total;
+          no_progress = 0;
+        } else if (++no_progress >= 2 && it.subgoal.reason != SubgoalReason::Goal) {
+          it.subgoal.along_m =
+              std::min(total, it.subgoal.along_m + 2.0 * kMinProgress_m * (no_progress - 1));
+          it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
+          it.subgoal.point = it.subgoal.path.back();
+          it.note += "no progress: subgoal pushed on; ";
+        }
       }
       const bool at_final = !recovery && it.subgoal.reason == SubgoalReason::Goal;
 
@@ -352,7 +356,10 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         rec.iterations.push_back(std::move(it));
         break;
       }
-      if (drive.status == DriveOutcome::Status::Stalled) back_off(it, rec);
+      if (drive.status == DriveOutcome::Status::Stalled) {
+        back_off(it, rec);
+        best_remaining = std::numeric_limits<double>::infinity();  // the way may have changed
+      }
       if (drive.status == DriveOutcome::Status::TimedOut) it.note += "drive timed out; ";
       if (recovery && drive.status == DriveOutcome::Status::Done) recovery.reset();
 
