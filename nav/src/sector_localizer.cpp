@@ -462,6 +462,16 @@ Localization SectorLocalizer::localize_ekf(const Belief& prior, const robot::Sca
       if (step.head<2>().norm() < 1e-6 && std::abs(step.z()) < 1e-7) break;
     }
     p = info.inverse();
+    // Consistency: when the matches disagree more than their noise model
+    // says (chi-square per degree of freedom above 1), widen the covariance
+    // by that factor rather than report a confidence the data do not have.
+    double chi2 = 0.0;
+    for (const Match& m : out.matches) {
+      const Residuals res = residuals(m, x);
+      for (const double r : res.r) chi2 += r * r;
+    }
+    const int dof = 2 * static_cast<int>(out.matches.size()) - 3;
+    if (dof > 0 && chi2 > dof) p *= chi2 / dof;
   }
   bool independent = false;
   for (std::size_t i = 0; i < directions.size() && !independent; ++i)
