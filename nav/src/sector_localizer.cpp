@@ -309,6 +309,9 @@ Localization SectorLocalizer::localize(const Belief& prior,
       h.kind = LocalizationKind::Precise;
       h.belief.mean = x;
       h.belief.cov = jtj.inverse();
+      // Widen by the chi-square per degree of freedom when the matches
+      // disagree more than their noise model says.
+      if (dof > 0 && chi2 > dof) h.belief.cov *= chi2 / dof;
       h.chi2 = chi2;
       const Eigen::Vector3d dprior(x.x() - prior.mean.x(), x.y() - prior.mean.y(),
                                    wrap_angle(x.z() - prior.mean.z()));

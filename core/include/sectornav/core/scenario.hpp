@@ -51,7 +51,7 @@
 /// | `navigator.interval`         | 1 m            | fixed-interval: path length between two localizations |
 /// | `navigator.max_subgoal_distance` | 4 m        | a subgoal is at most this far along the path |
 /// | `navigator.goal_tolerance`   | 0.03 m         | the run ends when the believed position is this close to the goal... |
-/// | `navigator.goal_ellipse`     | 0.1 m          | ...and the semi-major axis of its uncertainty region is at most this |
+/// | `navigator.goal_ellipse`     | 0.15 m         | ...and the semi-major axis of its uncertainty region is at most this |
 /// | `navigator.max_speed`        | 0.3 m/s        | cruise speed of the path follower |
 /// | `navigator.lookahead`        | 0.25 m         | pure-pursuit lookahead distance |
 /// | `navigator.max_iterations`   | 40             | plan-drive-scan-localize cycles before the run gives up |
@@ -165,7 +165,7 @@ struct NavigatorDef {
   double interval_m = 1.0;                ///< FixedInterval: path length between localizations.
   double max_subgoal_distance_m = 4.0;    ///< Path length to a subgoal, at most.
   double goal_tolerance_m = 0.03;         ///< Believed position this close to the goal...
-  double goal_ellipse_m = 0.1;            ///< ...with a semi-major axis at most this: done.
+  double goal_ellipse_m = 0.15;           ///< ...with a semi-major axis at most this: done.
   double max_speed_mps = 0.3;             ///< Cruise speed of the path follower.
   double lookahead_m = 0.25;              ///< Pure-pursuit lookahead.
   int max_iterations = 40;                ///< Cycles before giving up.
