@@ -336,23 +336,28 @@ class SectorPrm final : public og::PRM {
   std::vector<Vertex> neighbours_;
 };
 
-std::size_t count_components(std::size_t n,
-                             const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  const auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  std::size_t c = n;
-  for (const auto& [a, b] : edges) {
-    const auto ra = find(a), rb = find(b);
-    if (ra != rb) {
-      parent[ra] = rb;
-      --c;
+// The PRM's graph as plain nodes (located in the sectors) and sorted edges.
+void export_prm(const SectorPrm& prm, const sectors::SectorMap& sectors, const FreeSpace& space,
+                std::vector<RoadmapNode>& nodes,
+                std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
+  const og::PRM::Graph& g = prm.getRoadmap();
+  nodes.assign(boost::num_vertices(g), RoadmapNode{});
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    RoadmapNode& node = nodes[i];
+    node.position = prm.position_of(static_cast<og::PRM::Vertex>(i));
+    node.clearance_m = space.clearance(node.position);
+    if (const auto s = sectors.locate(node.position)) {
+      node.sector = static_cast<int>(*s);
+      node.visibility = static_cast<int>(sectors.sectors()[*s].visibility_number());
     }
   }
-  return c;
+  edges.clear();
+  for (auto [it, end] = boost::edges(g); it != end; ++it) {
+    const auto a = static_cast<std::uint32_t>(boost::source(*it, g));
+    const auto b = static_cast<std::uint32_t>(boost::target(*it, g));
+    edges.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(edges.begin(), edges.end());
 }
 
 }  // namespace
@@ -404,52 +409,28 @@ Roadmap Roadmap::build(const Map& map, const sectors::SectorMap& sectors, double
   while (true) {
     prm.growRoadmap(ob::PlannerTerminationCondition(
         [&] { return prm.milestoneCount() >= target || --attempts_left == 0; }));
-    rm.nodes_.clear();
-    rm.edges_.clear();
-    rm.adjacency_.clear();
-    rm.stats_.bridges = 0;
-    rm.export_graph(prm, sectors);
-    rm.bridge_components();
-    rm.stats_.components = count_components(rm.nodes_.size(), rm.edges_);
+    export_prm(prm, sectors, rm.space_, rm.nodes_, rm.edges_);
+    rm.stats_.components = rm.bridge_components();
     if (rm.stats_.components <= 1 || attempts_left == 0 ||
         target >= 3 * static_cast<unsigned>(def.nodes))
       break;
     target += std::max(1u, static_cast<unsigned>(def.nodes) / 4);
   }
+  rm.index_edges();
   rm.stats_.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rm;
 }
 
-template <class Prm>
-void Roadmap::export_graph(const Prm& prm, const sectors::SectorMap& sectors) {
-  Roadmap& rm = *this;
-  const og::PRM::Graph& g = prm.getRoadmap();
-  const std::size_t count = boost::num_vertices(g);
-  rm.nodes_.resize(count);
-  rm.adjacency_.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    RoadmapNode& node = rm.nodes_[i];
-    node.position = prm.position_of(static_cast<og::PRM::Vertex>(i));
-    node.clearance_m = rm.space_.clearance(node.position);
-    if (const auto s = sectors.locate(node.position)) {
-      node.sector = static_cast<int>(*s);
-      node.visibility = static_cast<int>(sectors.sectors()[*s].visibility_number());
-    }
-  }
-  for (auto [it, end] = boost::edges(g); it != end; ++it) {
-    const auto a = static_cast<std::uint32_t>(boost::source(*it, g));
-    const auto b = static_cast<std::uint32_t>(boost::target(*it, g));
-    rm.edges_.emplace_back(std::min(a, b), std::max(a, b));
-  }
-  std::sort(rm.edges_.begin(), rm.edges_.end());
-  for (const auto& [a, b] : rm.edges_) {
-    const double len = norm(rm.nodes_[a].position - rm.nodes_[b].position);
-    rm.adjacency_[a].emplace_back(b, len);
-    rm.adjacency_[b].emplace_back(a, len);
+void Roadmap::index_edges() {
+  adjacency_.assign(nodes_.size(), {});
+  for (const auto& [a, b] : edges_) {
+    const double len = norm(nodes_[a].position - nodes_[b].position);
+    adjacency_[a].emplace_back(b, len);
+    adjacency_[b].emplace_back(a, len);
   }
 }
 
-void Roadmap::bridge_components() {
+std::size_t Roadmap::bridge_components() {
   // PRM's k-nearest connections can leave a narrow passage (a doorway in a
   // thin wall) unbridged when each side's nearest nodes are all on its own
   // side. Join components deterministically: for every node, try the nearest
@@ -462,6 +443,7 @@ void Roadmap::bridge_components() {
     return x;
   };
   for (const auto& [a, b] : edges_) parent[find(a)] = find(b);
+  std::size_t bridges = 0;
   struct Pair {
     double d;
     std::uint32_t a, b;
@@ -479,10 +461,12 @@ void Roadmap::bridge_components() {
     if (!space_.segment_valid(nodes_[p.a].position, nodes_[p.b].position)) continue;
     parent[find(p.a)] = find(p.b);
     edges_.emplace_back(p.a, p.b);
-    adjacency_[p.a].emplace_back(p.b, p.d);
-    adjacency_[p.b].emplace_back(p.a, p.d);
-    ++stats_.bridges;
+    ++bridges;
   }
+  stats_.bridges = bridges;
+  std::size_t components = 0;
+  for (std::uint32_t a = 0; a < n; ++a) components += find(a) == a;
+  return components;
 }
 
 std::vector<Vec2> Roadmap::centre_in_passages(const std::vector<Vec2>& path,

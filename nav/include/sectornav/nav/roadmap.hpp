@@ -151,9 +151,10 @@ class Roadmap {
   Roadmap(const Map& map, double radius_m) : space_(map, radius_m) {}
   bool edge_open(std::uint32_t a, std::uint32_t b) const;
   std::vector<Vec2> centre_in_passages(const std::vector<Vec2>& path, double wanted_m) const;
-  template <class Prm>
-  void export_graph(const Prm& prm, const sectors::SectorMap& sectors);
-  void bridge_components();
+  /// Joins the components of the graph with valid edges; returns how many remain.
+  std::size_t bridge_components();
+  /// Builds the adjacency lists of the edges (in their order).
+  void index_edges();
 
   FreeSpace space_;
   PlannerDef def_;
