@@ -72,6 +72,51 @@ TEST(ScanFeatures, NoEchoAndRangeJumpsSplitRegions) {
   EXPECT_NEAR(f[2].range_m, 1.5, 1e-9);
 }
 
+// Two transducers of each stop look along the same bearings from different
+// places: one hears a near wall (0.6 m), the other a far corner (1.1 m). The
+// readings alternate in bearing order, and each feature is one region.
+TEST(ScanFeatures, InterleavedReadingsOfTwoFeaturesGiveTwoRegions) {
+  std::vector<std::pair<double, double>> readings;
+  for (int b = 0; b <= 30; ++b) readings.emplace_back(b, b % 2 ? 1.1 : 0.6);
+  const auto f = extract_features(hand_scan(readings));
+  ASSERT_EQ(f.size(), 2u);
+  const MeasuredFeature& near = f[0].range_m < f[1].range_m ? f[0] : f[1];
+  const MeasuredFeature& far = f[0].range_m < f[1].range_m ? f[1] : f[0];
+  EXPECT_NEAR(near.range_m, 0.6, 1e-9);
+  EXPECT_NEAR(far.range_m, 1.1, 1e-9);
+  EXPECT_EQ(near.readings, 16);
+  EXPECT_EQ(far.readings, 15);
+  EXPECT_NEAR(near.bearing_rad, 15 * kDeg, 1e-9);
+  EXPECT_NEAR(far.bearing_rad, 15 * kDeg, 1e-9);
+}
+
+// Near a wall, transducers on either side of the robot read it some
+// centimetres apart: after a reading that does not link to the open track,
+// two tracks run side by side (1.00 m and 1.06 m, each reading nearer in
+// range to its own). They are one region.
+TEST(ScanFeatures, SideBySideTracksOfOneFeatureMerge) {
+  std::vector<std::pair<double, double>> readings{{0, 1.00}, {1, 1.09}};
+  for (int b = 2; b <= 30; ++b) readings.emplace_back(b, b % 2 ? 1.06 : 1.00);
+  const auto f = extract_features(hand_scan(readings));
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].readings, 31);
+  EXPECT_NEAR(f[0].width_rad(), 30 * kDeg, 1e-9);
+  EXPECT_NEAR(f[0].range_m, 1.00, 1e-9);  // the median of 16 at 1.00, 14 at 1.06, one at 1.09
+}
+
+// A region that crosses bearing 0 while another region is open beside it.
+TEST(ScanFeatures, RegionsCrossTheSeamBesideOthers) {
+  std::vector<std::pair<double, double>> readings;
+  for (int b = -20; b <= 20; b += 2) readings.emplace_back(b, 2.0);
+  for (int b = 340; b <= 350; b += 2) readings.emplace_back(b, 0.8);  // near, to one side
+  const auto f = extract_features(hand_scan(readings));
+  ASSERT_EQ(f.size(), 2u);
+  const MeasuredFeature& wide = f[0].readings > f[1].readings ? f[0] : f[1];
+  EXPECT_EQ(wide.readings, 21);
+  EXPECT_NEAR(wide.bearing_rad, 0.0, 1e-9);
+  EXPECT_NEAR(wide.width_rad(), 40 * kDeg, 1e-9);
+}
+
 // A noise-free scan of the AmigoBot's eight sonars in a 4 x 3 m room: every
 // wall within range shows as a region at its perpendicular distance from the
 // robot, centred on the wall's normal.

@@ -145,7 +145,8 @@ TEST(SectorLocalizer, SlabCutEnclosesTheIntersection) {
 
 struct TrialStats {
   int trials = 0, precise = 0, relaxed = 0, failed = 0, inside = 0;
-  std::vector<double> pos_err, head_err;
+  std::vector<double> pos_err, head_err;  // of precise results (of every result for MCL)
+  std::vector<double> all_pos_err;        // of every trial
   double median(std::vector<double> v) const {
     if (v.empty()) return 0;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -194,6 +195,7 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
     if (r.kind == LocalizationKind::Relaxed) ++st.relaxed;
     if (r.kind == LocalizationKind::Failed) ++st.failed;
     if (r.belief.ellipse(3).contains(truth.position())) ++st.inside;
+    st.all_pos_err.push_back(norm(r.belief.pose().position() - truth.position()));
     if (r.kind == LocalizationKind::Precise || mcl) {
       st.pos_err.push_back(norm(r.belief.pose().position() - truth.position()));
       st.head_err.push_back(std::abs(wrap_angle(r.belief.mean.z() - truth.heading_rad)));
@@ -211,42 +213,52 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
   return st;
 }
 
-// The targets are >= 95% precise, median error <= 1 in and <= 1
-// degree, the truth inside the 3-sigma ellipse in >= 95% of trials. Recorded
-// at this seed: 92.5% precise (the others are sectors whose features are
-// parallel walls, or regions merged in the scan), 0.38 in, 0.60 degrees,
-// 98% inside. The bounds below guard those figures.
+// The targets: >= 95% precise, median error <= 1 in and <= 1 degree, the
+// truth inside the 3-sigma ellipse in >= 95% of trials. Recorded at this
+// seed: 98% precise (the rest are sectors whose two features are parallel
+// walls, and a squeeze into a corner), 0.22 in, 0.41 degrees, 100% inside.
 TEST(SectorLocalizer, LabTrials) {
   const TrialStats st = lab_trials(200, 11, false);
-  EXPECT_GE(st.precise, 180);
+  EXPECT_GE(st.precise, 190);
   EXPECT_LE(st.median(st.pos_err), 1.0 * kInch);
   EXPECT_LE(st.median(st.head_err), 1.0 * kDeg);
   EXPECT_GE(st.inside, 190);
 }
 
 // With the lab's trash can (an unknown obstacle) in the world: its echoes
-// match no feature, or fail the residual test, and do not pull the estimate.
+// match no feature, or fail the residual test, and do not pull the estimate
+// (recorded: 99% precise, 0.18 in, 100% inside).
 TEST(SectorLocalizer, LabTrialsWithTheTrashCan) {
   const TrialStats st = lab_trials(200, 12, true);
-  EXPECT_GE(st.precise, 170);
+  EXPECT_GE(st.precise, 190);
   EXPECT_LE(st.median(st.pos_err), 1.0 * kInch);
-  EXPECT_GE(st.inside, 180);
+  EXPECT_GE(st.inside, 190);
 }
 
-// The EKF baseline with the same data association, on the same trials.
+// The EKF baseline with the same data association, on the same trials
+// (recorded: 90.5% precise, 0.32 in, 98.5% inside).
 TEST(SectorLocalizer, EkfBaselineOnTheLab) {
   const TrialStats st = lab_trials(200, 11, false, true);
-  EXPECT_GE(st.precise, 150);
-  EXPECT_LE(st.median(st.pos_err), 1.5 * kInch);
-  EXPECT_GE(st.inside, 170);
+  EXPECT_GE(st.precise, 170);
+  EXPECT_LE(st.median(st.pos_err), 1.0 * kInch);
+  EXPECT_GE(st.inside, 190);
 }
 
-// The particle filter with both perceptual models (1000 particles).
+// The particle filter with both perceptual models (1000 particles), and the
+// sector localizer on the same scans and beliefs: every trial counts, relaxed
+// results too.
 TEST(SectorLocalizer, MclBaselinesOnTheLab) {
-  const TrialStats ray = lab_trials(40, 11, false, false, 1);
-  const TrialStats sec = lab_trials(40, 11, false, false, 2);
+  const TrialStats ray = lab_trials(60, 11, false, false, 1);
+  const TrialStats sec = lab_trials(60, 11, false, false, 2);
+  const TrialStats ours = lab_trials(60, 11, false);
+  std::printf(
+      "median position error over all 60 trials: sectors %.2f in, MCL ray cast %.2f in, "
+      "MCL sectors %.2f in\n",
+      ours.median(ours.all_pos_err) / kInch, ray.median(ray.all_pos_err) / kInch,
+      sec.median(sec.all_pos_err) / kInch);
   EXPECT_LE(ray.median(ray.pos_err), 2.0 * kInch);
   EXPECT_LE(sec.median(sec.pos_err), 2.0 * kInch);
+  EXPECT_LE(ours.median(ours.all_pos_err), 1.25 * ray.median(ray.all_pos_err));
 }
 
 }  // namespace

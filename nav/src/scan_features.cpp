@@ -17,7 +17,15 @@ double ccw(double from, double to) {  // angle from `from` to `to`, in [0, 2 pi)
 
 struct Item {
   double bearing;  // [0, 2 pi)
-  double range;    // from the centre; < 0: no echo
+  double raw;      // the reading's range, from its transducer
+  Vec2 offset;     // transducer position relative to the scan centre
+  double range;    // from the centre along the beam axis
+};
+
+struct Group {
+  std::vector<std::size_t> items;
+  double last_bearing = 0.0;
+  double last_range = 0.0;
 };
 
 }  // namespace
@@ -30,93 +38,146 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
   const Vec2 centre = scan.start.position();
   std::vector<Item> items;
   for (const robot::ScanReading& r : scan.readings) {
-    const double b = ccw(0.0, r.bearing_rad);
-    if (!r.reading.range_m) {
-      items.push_back({b, -1.0});
-      continue;
-    }
+    if (!r.reading.range_m) continue;  // dropouts: the bearing gap rule splits regions
     const Vec2 dir{std::cos(r.bearing_rad), std::sin(r.bearing_rad)};
-    items.push_back({b, *r.reading.range_m + dot(r.origin - centre, dir)});
+    const Vec2 offset = r.origin - centre;
+    items.push_back({ccw(0.0, r.bearing_rad), *r.reading.range_m, offset,
+                     *r.reading.range_m + dot(offset, dir)});
   }
   std::vector<MeasuredFeature> out;
-  std::size_t n = items.size();
-  if (n < 2) return out;
-  std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+  const std::size_t n = items.size();
+  if (n == 0) return out;
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
     return a.bearing < b.bearing || (a.bearing == b.bearing && a.range < b.range);
   });
   auto tolerance = [&](double r) {
     return std::max(def.range_tolerance_m, def.range_tolerance_fraction * r);
   };
-  // Neighbours link when both echo, are close in bearing and in range. A
-  // lone dropout between two linking echoes does not split a region.
-  auto linked = [&](std::size_t i, std::size_t j) {
-    const Item &a = items[i], &b = items[j];
-    if (a.range < 0 || b.range < 0) return false;
-    if (ccw(a.bearing, b.bearing) > def.max_gap_rad) return false;
-    return std::abs(a.range - b.range) <= tolerance(std::min(a.range, b.range));
+  auto links = [&](double range_a, double range_b) {
+    return std::abs(range_a - range_b) <= tolerance(std::min(range_a, range_b));
   };
-  // Drop lone dropouts that sit inside a region.
-  {
-    std::vector<Item> kept;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Item& prev = items[(i + n - 1) % n];
-      const Item& next = items[(i + 1) % n];
-      const bool lone_dropout =
-          items[i].range < 0 && prev.range >= 0 && next.range >= 0 &&
-          std::abs(prev.range - next.range) <= tolerance(std::min(prev.range, next.range)) &&
-          ccw(prev.bearing, next.bearing) <= def.max_gap_rad;
-      if (!lone_dropout) kept.push_back(items[i]);
-    }
-    items.swap(kept);
-  }
-  n = items.size();
-  if (n < 2) return out;
-  // Start the circular walk after a break (there is one unless one region
-  // surrounds the robot, which then is split at its widest gap).
-  std::size_t start = n;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!linked((i + n - 1) % n, i)) {
-      start = i;
-      break;
-    }
-  bool whole_circle = false;
-  if (start == n) {
-    whole_circle = true;
-    double widest = -1;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double g = ccw(items[(i + n - 1) % n].bearing, items[i].bearing);
-      if (g > widest) {
-        widest = g;
-        start = i;
+  // Tracks in bearing order: each reading continues the open group whose
+  // last reading is within max_gap in bearing and nearest in range (within
+  // the tolerance), else opens a group. Several groups may be open at the
+  // same bearings, since the transducers of one stop look at the same
+  // bearing from different places and may hear a near and a far feature.
+  std::vector<Group> groups;
+  std::vector<std::size_t> open;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double b = items[i].bearing;
+    open.erase(
+        std::remove_if(open.begin(), open.end(),
+                       [&](std::size_t g) { return b - groups[g].last_bearing > def.max_gap_rad; }),
+        open.end());
+    std::size_t best = groups.size();
+    double best_diff = 0.0;
+    for (const std::size_t g : open) {
+      const double diff = std::abs(items[i].range - groups[g].last_range);
+      if (links(items[i].range, groups[g].last_range) &&
+          (best == groups.size() || diff < best_diff)) {
+        best = g;
+        best_diff = diff;
       }
     }
-  }
-  std::vector<std::size_t> group;
-  auto close_group = [&]() {
-    if (group.empty()) return;
-    const Item& first = items[group.front()];
-    const Item& last = items[group.back()];
-    if (first.range >= 0 && static_cast<int>(group.size()) >= def.min_readings) {
-      MeasuredFeature f;
-      f.bearing_from_rad = wrap_angle(first.bearing);
-      f.bearing_to_rad = wrap_angle(last.bearing);
-      f.readings = static_cast<int>(group.size());
-      std::vector<double> ranges;
-      for (std::size_t k : group) ranges.push_back(items[k].range);
-      std::nth_element(ranges.begin(), ranges.begin() + static_cast<long>(ranges.size() / 2),
-                       ranges.end());
-      f.range_m = ranges[ranges.size() / 2];
-      f.bearing_rad = wrap_angle(first.bearing + 0.5 * ccw(first.bearing, last.bearing));
-      if (f.width_rad() >= def.min_width_rad) out.push_back(f);
+    if (best == groups.size()) {
+      open.push_back(best);
+      groups.push_back({});
     }
-    group.clear();
-  };
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = (start + k) % n;
-    if (!group.empty() && (!linked(group.back(), i) || (whole_circle && k == 0))) close_group();
-    group.push_back(i);
+    Group& g = groups[best];
+    g.items.push_back(i);
+    g.last_bearing = b;
+    g.last_range = items[i].range;
   }
-  close_group();
+  // Across the seam at bearing 0: a group ending just before 2 pi continues
+  // the nearest-in-range group that starts just after 0.
+  std::vector<bool> merged(groups.size(), false);
+  for (std::size_t z = 0; z < groups.size(); ++z) {
+    Group& tail = groups[z];
+    if (merged[z] || 2.0 * std::numbers::pi - tail.last_bearing > def.max_gap_rad) continue;
+    std::size_t best = groups.size();
+    double best_diff = 0.0;
+    for (std::size_t a = 0; a < groups.size(); ++a) {
+      if (a == z || merged[a]) continue;
+      const Item& head = items[groups[a].items.front()];
+      if (head.bearing + 2.0 * std::numbers::pi - tail.last_bearing > def.max_gap_rad) continue;
+      const double diff = std::abs(head.range - tail.last_range);
+      if (links(head.range, tail.last_range) && (best == groups.size() || diff < best_diff)) {
+        best = a;
+        best_diff = diff;
+      }
+    }
+    if (best == groups.size()) continue;
+    tail.items.insert(tail.items.end(), groups[best].items.begin(), groups[best].items.end());
+    merged[best] = true;
+  }
+  for (std::size_t g = groups.size(); g-- > 0;)
+    if (merged[g]) groups.erase(groups.begin() + static_cast<long>(g));
+  auto summary = [&](const Group& g) {
+    const Item& first = items[g.items.front()];
+    const Item& last = items[g.items.back()];
+    MeasuredFeature f;
+    f.bearing_from_rad = wrap_angle(first.bearing);
+    f.bearing_to_rad = wrap_angle(last.bearing);
+    f.readings = static_cast<int>(g.items.size());
+    f.bearing_rad = wrap_angle(first.bearing + 0.5 * ccw(first.bearing, last.bearing));
+    // The echo of a wall comes back along its normal and that of a corner
+    // along the direction to it; both are the region's centre, so each
+    // transducer's offset counts along that direction, not its beam axis.
+    // The range is the median of the central half of the region: a wall's
+    // echo is flat only while the beam holds its normal and rises on both
+    // flanks, so that the flanks' readings, all above the wall's distance,
+    // would lift a median over the whole region by about half the noise.
+    const Vec2 c{std::cos(f.bearing_rad), std::sin(f.bearing_rad)};
+    const double quarter = 0.25 * f.width_rad();
+    std::vector<double> ranges, central;
+    for (const std::size_t k : g.items) {
+      const double r = items[k].raw + dot(items[k].offset, c);
+      ranges.push_back(r);
+      if (std::abs(wrap_angle(items[k].bearing - f.bearing_rad)) <= quarter) central.push_back(r);
+    }
+    if (static_cast<int>(central.size()) >= def.min_readings) ranges.swap(central);
+    std::nth_element(ranges.begin(), ranges.begin() + static_cast<long>(ranges.size() / 2),
+                     ranges.end());
+    f.range_m = ranges[ranges.size() / 2];
+    return f;
+  };
+  // Two tracks of the same feature: near a wall, transducers on either side
+  // of the robot read it a few centimetres apart, and the tracks can run side
+  // by side. Groups that overlap over half the narrower one's bearings with
+  // ranges that link are one region.
+  std::vector<MeasuredFeature> summaries;
+  for (const Group& g : groups) summaries.push_back(summary(g));
+  for (bool again = true; again;) {
+    again = false;
+    for (std::size_t i = 0; i < groups.size() && !again; ++i)
+      for (std::size_t j = i + 1; j < groups.size() && !again; ++j) {
+        const MeasuredFeature &a = summaries[i], &b = summaries[j];
+        const double wa = a.width_rad(), wb = b.width_rad();
+        const double a0 = 0.0, a1 = wa;
+        const double b0 = wrap_angle(b.bearing_from_rad - a.bearing_from_rad), b1 = b0 + wb;
+        const double overlap = std::min(a1, b1) - std::max(a0, b0);
+        if (overlap < 0.5 * std::min(wa, wb) || !links(a.range_m, b.range_m)) continue;
+        // Readings in bearing order from the earlier start of the two.
+        const double ref = b0 < 0.0 ? b.bearing_from_rad : a.bearing_from_rad;
+        std::vector<std::size_t>& merged_items = groups[i].items;
+        merged_items.insert(merged_items.end(), groups[j].items.begin(), groups[j].items.end());
+        std::stable_sort(merged_items.begin(), merged_items.end(),
+                         [&](std::size_t x, std::size_t y) {
+                           return ccw(ref, items[x].bearing) < ccw(ref, items[y].bearing);
+                         });
+        summaries[i] = summary(groups[i]);
+        groups.erase(groups.begin() + static_cast<long>(j));
+        summaries.erase(summaries.begin() + static_cast<long>(j));
+        again = true;
+      }
+  }
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    if (static_cast<int>(groups[g].items.size()) >= def.min_readings &&
+        summaries[g].width_rad() >= def.min_width_rad)
+      out.push_back(summaries[g]);
+  std::sort(out.begin(), out.end(), [](const MeasuredFeature& a, const MeasuredFeature& b) {
+    return a.bearing_from_rad < b.bearing_from_rad;
+  });
   return out;
 }
 

@@ -109,6 +109,29 @@ void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Vector3d&
   out.j.emplace_back(-dcx / sb, -dcy / sb, 1.0 / sb);
 }
 
+// The widest region one feature gives: a corner is heard while the beam
+// holds it, a wall while the beam holds a direction within max_incidence of
+// its normal; plus a bearing gap of slack for the scan's stops.
+double widest_region(const sectors::Feature& f, const SonarDef& sonar, const RcdDef& rcd) {
+  const double incidence = f.kind == FeatureKind::Wall ? sonar.max_incidence_rad : 0.0;
+  return 2.0 * (sonar.beam_half_angle_rad + incidence) + rcd.max_gap_rad;
+}
+
+// Centre-bearing noise of the region `m` of feature f seen from p. A wall
+// whose perpendicular from p misses it echoes from its end only, over a few
+// degrees at the incidence limit, and its region is cut as unevenly as a
+// corner's; a region wider than one wall can be is two features run
+// together (a wall and the corner at its end, at nearly the same range),
+// and its centre is off the wall's normal. Both get the corner's noise.
+double bearing_sigma_at(const SectorLocalizerDef& def, const SonarDef& sonar,
+                        const sectors::Feature& f, const MeasuredFeature& m, Vec2 p) {
+  if (f.kind == FeatureKind::Corner) return def.corner_bearing_sigma_rad;
+  bool on_line = false;
+  echo_point(f, p, &on_line);
+  const bool merged = m.width_rad() > widest_region(f, sonar, def.rcd);
+  return on_line && !merged ? def.bearing_sigma_rad : def.corner_bearing_sigma_rad;
+}
+
 // Direction in which a match constrains position.
 Vec2 constraint_direction(const sectors::Feature& f, Vec2 p) {
   bool on_line = false;
@@ -198,9 +221,6 @@ Localization SectorLocalizer::localize(const Belief& prior,
   const auto& features = map_.features();
   out.candidate_sectors = map_.sectors_in(region);
   auto sigma_r = [&](double r) { return def_.range_sigma_m + def_.range_sigma_fraction * r; };
-  auto bearing_sigma = [&](const sectors::Feature& f) {
-    return f.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad : def_.bearing_sigma_rad;
-  };
 
   // Hypotheses keyed by their match set: sectors that agree share one.
   std::map<std::vector<std::pair<std::size_t, std::uint32_t>>, Hypothesis> by_matches;
@@ -221,14 +241,27 @@ Localization SectorLocalizer::localize(const Belief& prior,
         const double tol_r = k * sigma_r(mf.range_m);
         if (mf.range_m < fb.range_m.lo - tol_r || mf.range_m > fb.range_m.hi + tol_r) continue;
         const double world_bearing = prior.mean.z() + (mf.bearing_rad - odometry_heading);
-        const double sb = feat.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad
-                                                           : def_.bearing_sigma_rad;
+        // A corner is not heard over more bearings than its beam holds it.
+        if (feat.kind == FeatureKind::Corner &&
+            mf.width_rad() > widest_region(feat, map_.sonar(), def_.rcd))
+          continue;
+        const double sb = bearing_sigma_at(def_, map_.sonar(), feat, mf, p0);
         const double tol_b = k * std::hypot(sigma_th, sb);
         if (angle_gap(fb.bearing_rad, world_bearing) > tol_b) continue;
         const double pred_b = predicted_centre(feat, p0, map_.sonar().max_incidence_rad);
-        const double score =
-            std::pow((mf.range_m - pred_r) / sigma_r(mf.range_m), 2) +
-            std::pow(wrap_angle(world_bearing - pred_b) / std::hypot(sigma_th, sb), 2);
+        // Squared Mahalanobis distance of the innovation: the prediction
+        // from the prior mean is as uncertain as the prior's position along
+        // the constraint (and, for a corner's bearing, across it).
+        const Vec2 dir = constraint_direction(feat, p0);
+        const Eigen::Vector2d along(dir.x, dir.y);
+        const Eigen::Vector2d across(-along.y(), along.x());
+        const Eigen::Matrix2d pos_cov = prior.cov.topLeftCorner<2, 2>();
+        const double var_r = std::pow(sigma_r(mf.range_m), 2) + along.dot(pos_cov * along);
+        double var_b = sigma_th * sigma_th + sb * sb;
+        if (feat.kind == FeatureKind::Corner)
+          var_b += across.dot(pos_cov * across) / std::max(pred_r * pred_r, 1e-6);
+        const double score = std::pow(mf.range_m - pred_r, 2) / var_r +
+                             std::pow(wrap_angle(world_bearing - pred_b), 2) / var_b;
         auto it = best.find(f);
         if (it == best.end() || score < it->second.first) best[f] = {score, m};
       }
@@ -271,9 +304,11 @@ Localization SectorLocalizer::localize(const Belief& prior,
       for (int it = 0; it < 15; ++it) {
         res = {};
         for (const Match& m : h.matches)
-          add_match(res, features[m.feature], x, m.measured.range_m,
-                    m.measured.bearing_rad - odometry_heading, sigma_r(m.measured.range_m),
-                    bearing_sigma(features[m.feature]), map_.sonar().max_incidence_rad);
+          add_match(
+              res, features[m.feature], x, m.measured.range_m,
+              m.measured.bearing_rad - odometry_heading, sigma_r(m.measured.range_m),
+              bearing_sigma_at(def_, map_.sonar(), features[m.feature], m.measured, {x.x(), x.y()}),
+              map_.sonar().max_incidence_rad);
         jtj.setZero();
         Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
         for (std::size_t i = 0; i < res.r.size(); ++i) {
@@ -353,7 +388,7 @@ Localization SectorLocalizer::localize(const Belief& prior,
         const double expected = predicted_centre(f, pc, map_.sonar().max_incidence_rad);
         const double measured_th =
             wrap_angle(expected - (m.measured.bearing_rad - odometry_heading));
-        const double vb = bearing_sigma(f) * bearing_sigma(f);
+        const double vb = std::pow(bearing_sigma_at(def_, map_.sonar(), f, m.measured, pc), 2);
         const double gain = var_th / (var_th + vb);
         th = wrap_angle(th + gain * wrap_angle(measured_th - th));
         var_th = (1.0 - gain) * var_th;
@@ -415,11 +450,10 @@ Localization SectorLocalizer::localize_ekf(const Belief& prior, const robot::Sca
   const auto residuals = [&](const Match& m, const Eigen::Vector3d& at) {
     const sectors::Feature& f = features[m.feature];
     Residuals res;
-    add_match(
-        res, f, at, m.measured.range_m, m.measured.bearing_rad - odometry_heading,
-        sigma_r(m.measured.range_m),
-        f.kind == FeatureKind::Corner ? def_.corner_bearing_sigma_rad : def_.bearing_sigma_rad,
-        map_.sonar().max_incidence_rad);
+    add_match(res, f, at, m.measured.range_m, m.measured.bearing_rad - odometry_heading,
+              sigma_r(m.measured.range_m),
+              bearing_sigma_at(def_, map_.sonar(), f, m.measured, {at.x(), at.y()}),
+              map_.sonar().max_incidence_rad);
     return res;
   };
   for (const Match& m : chosen->proposed) {

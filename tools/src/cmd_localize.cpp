@@ -97,6 +97,21 @@ int run_localize(const LocalizeOptions& o) {
        << " candidate sectors; " << fixed(took_s * 1e3, 3) << " ms\n";
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.json.empty()) {
+    // Every region of constant depth (bearings in the scan's odometry frame),
+    // with the feature it was matched to, if any.
+    json region_list = json::array();
+    for (const nav::MeasuredFeature& mf : r.measured) {
+      json matched = nullptr;
+      for (const nav::Match& m : r.matches)
+        if (m.measured.bearing_rad == mf.bearing_rad && m.measured.range_m == mf.range_m)
+          matched = m.feature;
+      region_list.push_back({{"range", mf.range_m},
+                             {"bearing", mf.bearing_rad},
+                             {"bearing_from", mf.bearing_from_rad},
+                             {"bearing_to", mf.bearing_to_rad},
+                             {"readings", mf.readings},
+                             {"feature", matched}});
+    }
     json cov = json::array();
     for (int i = 0; i < 3; ++i)
       cov.push_back({r.belief.cov(i, 0), r.belief.cov(i, 1), r.belief.cov(i, 2)});
@@ -117,6 +132,7 @@ int run_localize(const LocalizeOptions& o) {
                         {"contains_truth", e.contains(truth.position())}}},
                       {"matches", matches},
                       {"regions", r.measured.size()},
+                      {"region_list", region_list},
                       {"hypotheses", r.hypotheses.size()},
                       {"time_s", took_s}};
     write_text(o.json, out.dump(1) + "\n");
@@ -187,6 +203,10 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   };
   const Box2 b = sc.map.bounds();
   const double clearance = robot.description().radius_m + 0.02;
+  std::ostringstream trials_csv;
+  trials_csv << "trial,method,true_x,true_y,true_heading,believed_x,believed_y,believed_heading,"
+                "sector,visibility_number,regions,kind,estimate_x,estimate_y,estimate_heading,"
+                "position_error,heading_error,inside,hypotheses,matched_features\n";
   int done = 0;
   long attempts = 0;
   while (done < o.trials) {
@@ -231,6 +251,21 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
       if (r.kind != nav::LocalizationKind::Failed && pe < std::min(sxy, syy)) ++st.success;
       st.pos_err.push_back(pe);
       st.head_err.push_back(he);
+      if (!o.trials_csv.empty()) {
+        std::string ids;
+        for (const nav::Match& m : r.matches) {
+          if (!ids.empty()) ids += ' ';
+          ids += std::to_string(m.feature);
+        }
+        trials_csv << done << "," << st.method << "," << truth.x_m / u << "," << truth.y_m / u
+                   << "," << truth.heading_rad / kDeg << "," << prior.mean.x() / u << ","
+                   << prior.mean.y() / u << "," << prior.mean.z() / kDeg << "," << *sector << ","
+                   << sm.sectors()[*sector].visibility_number() << "," << r.measured.size() << ","
+                   << nav::kind_name(r.kind) << "," << r.belief.mean.x() / u << ","
+                   << r.belief.mean.y() / u << "," << r.belief.mean.z() / kDeg << "," << pe / u
+                   << "," << he / kDeg << "," << r.belief.ellipse(def.k).contains(truth.position())
+                   << "," << r.hypotheses.size() << "," << ids << "\n";
+      }
     }
     ++done;
     if (interrupted().load()) throw UsageError("interrupted");
@@ -279,6 +314,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
         << "error below the belief's sigma)\n";
   (o.json == "-" ? std::cerr : std::cout) << table.str();
   if (!o.csv.empty()) write_text(o.csv, csv.str());
+  if (!o.trials_csv.empty()) write_text(o.trials_csv, trials_csv.str());
   if (!o.json.empty())
     write_text(
         o.json,

@@ -93,6 +93,7 @@ struct EvalLocalizeOptions {
   bool unknown_in_view = false;  // only poses that see an unknown obstacle within range
   std::optional<std::uint64_t> seed;
   std::string csv, json;
+  std::string trials_csv;  // one row per trial and method
 };
 int run_eval_localize(const EvalLocalizeOptions& o);
 

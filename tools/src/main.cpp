@@ -140,6 +140,8 @@ int main(int argc, char** argv) {
                  "Only true poses that see an unknown obstacle within sonar range");
   eval->add_option("--seed", eval_opt.seed, "Override sim.seed (poses, beliefs, noise)");
   eval->add_option("--csv", eval_opt.csv, "Write the table as CSV");
+  eval->add_option("--trials-csv", eval_opt.trials_csv,
+                   "Write one row per trial and method (poses, sector, kind, errors, matches)");
   eval->add_option("--json", eval_opt.json, "Write the table as JSON ('-': standard output)");
 
   PlanOptions plan_opt;

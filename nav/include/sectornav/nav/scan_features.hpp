@@ -32,9 +32,17 @@ struct MeasuredFeature {
   double width_rad() const;
 };
 
-/// Regions of constant depth of a scan. Ranges are taken from the scan's
-/// centre (its start position) by adding, for each reading, the offset of its
-/// transducer along the beam; readings without echo separate regions.
+/// Regions of constant depth of a scan. Readings are taken in bearing order;
+/// each continues the region whose last reading is within `max_gap_rad` in
+/// bearing and nearest in range (within the tolerance), so that regions at
+/// different ranges may overlap in bearing (the transducers of one stop look
+/// along the same bearing from different places, and one may hear a near
+/// wall where another hears a far corner). Readings without echo are skipped;
+/// a bearing gap wider than `max_gap_rad` ends a region. Ranges are taken
+/// from the scan's centre (its start position): while grouping, by adding
+/// each transducer's offset along its beam; for the region's range (the
+/// median), along the region's centre bearing, the direction from which a
+/// wall's or a corner's echo returns.
 std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const RcdDef& def = {});
 
 }  // namespace sectornav::nav
