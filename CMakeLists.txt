@@ -14,6 +14,7 @@ option(SECTORNAV_WERROR "Treat warnings as errors" OFF)
 option(SECTORNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SECTORNAV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SECTORNAV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SECTORNAV_TCMALLOC "Link the programs against tcmalloc (see sectors/CMakeLists.txt)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -29,6 +30,11 @@ if(SECTORNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+  # AddressSanitizer brings its own allocator.
+  set(SECTORNAV_TCMALLOC OFF)
+endif()
+if(SECTORNAV_TCMALLOC)
+  find_library(SECTORNAV_TCMALLOC_LIBRARY NAMES tcmalloc_minimal REQUIRED)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

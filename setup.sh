@@ -16,7 +16,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   libcgal-dev libbox2d-dev libgmp-dev libmpfr-dev libboost-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libompl-dev libboost-filesystem-dev libboost-serialization-dev
+  libompl-dev libboost-filesystem-dev libboost-serialization-dev libgoogle-perftools-dev
   libopencv-dev python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
 )

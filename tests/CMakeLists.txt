@@ -136,6 +136,14 @@ sectornav_test(test_scenarios test_scenarios.cpp)
 add_test(NAME design.nav_does_not_use_sim
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/nav -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_sim.cmake)
 
+# The sector build's speed depends on tcmalloc (sectors/CMakeLists.txt):
+# the programs must really load it.
+if(SECTORNAV_TCMALLOC)
+  add_test(NAME build.sectornav_uses_tcmalloc
+           COMMAND ${CMAKE_COMMAND} -DFILE=$<TARGET_FILE:sectornav> -DLIB=libtcmalloc_minimal
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_linked.cmake)
+endif()
+
 # The navigator from the command line: a lab run reaches the goal and writes its record.
 sectornav_cli_test(run_lab 0 "reached: goal reached"
   "run;scenarios/paper_lab.yaml;--json;${CMAKE_CURRENT_BINARY_DIR}/run_lab.json")
