@@ -3,6 +3,8 @@
 // reason (an unreachable goal, a doorway blocked by an unknown obstacle).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
@@ -105,11 +107,22 @@ TEST(Navigator, ADoorwayBlockedByAnUnknownObstacleEndsWithAReason) {
   const Outcome o = navigate(sc, 1);
   EXPECT_FALSE(o.rec.reached);
   EXPECT_GE(o.blocked, 1u);  // it bumped, backed off and marked the spot
-  ASSERT_EQ(o.rec.blocked.size(), o.blocked);
+  // The first spot left no path: it was forgotten, the robot tried again,
+  // bumped at the same place and the spot, marked again, was confirmed and
+  // kept. The record holds both; no third attempt.
+  ASSERT_EQ(o.rec.blocked.size(), 2u);
+  const BlockedSpot &first = o.rec.blocked[0], &again = o.rec.blocked[1];
+  EXPECT_TRUE(std::isfinite(first.forgotten_s));
+  EXPECT_FALSE(first.confirmed);
+  EXPECT_TRUE(again.confirmed);
+  EXPECT_FALSE(std::isfinite(again.forgotten_s));
+  EXPECT_LT(norm(first.center - again.center), first.radius_m);
+  EXPECT_EQ(o.blocked, 1u);
   for (const BlockedSpot& s : o.rec.blocked) {
     // Marked during the run, at a time the record can show it from.
     EXPECT_GT(s.t_s, 0.0);
     EXPECT_LE(s.t_s, o.rec.robot_time_s);
+    EXPECT_LE(s.t_s, s.forgotten_s);
   }
   EXPECT_NE(o.rec.reason.find("no path"), std::string::npos) << o.rec.reason;
   bool stalled = false;

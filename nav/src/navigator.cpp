@@ -242,9 +242,13 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   if (ahead <= slack && !again) {
     it.note += "bumped into a known wall; ";
   } else {
-    const BlockedSpot spot{contact + heading * (0.5 * def_.blocked_radius_m), def_.blocked_radius_m,
-                           robot_.now()};
+    BlockedSpot spot{contact + heading * (0.5 * def_.blocked_radius_m), def_.blocked_radius_m,
+                     robot_.now()};
+    for (const BlockedSpot& s : blocked_history_)
+      if (std::isfinite(s.forgotten_s) && norm(s.center - spot.center) < def_.blocked_radius_m)
+        spot.confirmed = true;
     roadmap_.add_blocked(spot);
+    blocked_history_.push_back(spot);
     it.note += "marked " + point_text(spot.center) + " blocked; ";
   }
   robot::MotionDef md;
@@ -303,6 +307,22 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       if (!path && recovery) {
         it.note += "no path to the recovery point; ";
         recovery.reset();
+        path = roadmap_.plan(from, goal);
+      }
+      // Spots marked blocked may close every way (several bumps into one
+      // unknown object, or marked where the belief was off): forget them,
+      // oldest first, until a path opens, as a costmap is cleared. A spot
+      // marked again where a forgotten one was is confirmed and kept.
+      while (!path) {
+        const auto& active = roadmap_.free_space().blocked();
+        const auto oldest = std::find_if(active.begin(), active.end(),
+                                         [](const BlockedSpot& s) { return !s.confirmed; });
+        if (oldest == active.end()) break;
+        const BlockedSpot spot = *oldest;
+        roadmap_.forget_blocked(static_cast<std::size_t>(oldest - active.begin()));
+        for (BlockedSpot& s : blocked_history_)
+          if (s.t_s == spot.t_s && s.center == spot.center) s.forgotten_s = robot_.now();
+        it.note += "forgot the blocked spot at " + point_text(spot.center) + "; ";
         path = roadmap_.plan(from, goal);
       }
       if (!path) {
@@ -412,7 +432,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   }
   rec.final_belief = belief_;
   if (hooks_.true_pose) rec.final_true = hooks_.true_pose();
-  rec.blocked = roadmap_.free_space().blocked();
+  rec.blocked = blocked_history_;
   try {
     rec.robot_time_s = robot_.now() - t0;
   } catch (const robot::RobotError&) {

@@ -1,5 +1,7 @@
 #include "run_json.hpp"
 
+#include <cmath>
+
 #include "commands.hpp"
 
 namespace sectornav::tools {
@@ -124,7 +126,11 @@ json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap&
                      {"true", optional_pose(t.true_pose)}});
   json blocked = json::array();
   for (const nav::BlockedSpot& s : rec.blocked)
-    blocked.push_back({{"center", {s.center.x, s.center.y}}, {"radius_m", s.radius_m}});
+    blocked.push_back({{"center", {s.center.x, s.center.y}},
+                       {"radius_m", s.radius_m},
+                       {"t_s", s.t_s},
+                       {"forgotten_s", std::isfinite(s.forgotten_s) ? json(s.forgotten_s) : json()},
+                       {"confirmed", s.confirmed}});
   const Vec2 believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
   return {{"scenario", sc.name},
           {"seed", sc.sim.seed},

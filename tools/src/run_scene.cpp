@@ -218,7 +218,7 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   const nav::IterationRecord* it = k >= 0 ? &rec.iterations[static_cast<std::size_t>(k)] : nullptr;
 
   for (const nav::BlockedSpot& s : rec.blocked)
-    if (s.t_s <= t) c.circle(s.center, s.radius_m, {200, 40, 40}, 2);
+    if (s.t_s <= t && t < s.forgotten_s) c.circle(s.center, s.radius_m, {200, 40, 40}, 2);
 
   if (it && !it->path.points.empty()) {
     c.line(it->path.points, false, kPath, 2);

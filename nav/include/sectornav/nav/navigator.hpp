@@ -63,7 +63,8 @@ struct RunRecord {
   std::string reason;  ///< Why the run ended, in words.
   std::vector<IterationRecord> iterations;
   std::vector<TrailPoint> trail;
-  std::vector<BlockedSpot> blocked;  ///< Spots marked blocked during the run.
+  /// Spots marked blocked during the run, with when they were forgotten.
+  std::vector<BlockedSpot> blocked;
   Belief final_belief;
   std::optional<Pose2> final_true;
   double travelled_m = 0.0;                  ///< Path length driven, by odometry.
@@ -115,7 +116,8 @@ class Navigator {
   std::optional<MotionTracker> tracker_;
   Pose2 last_odometry_;
   double last_trail_t_ = -1e300;
-  std::optional<Vec2> last_bump_;  ///< Estimated contact point of the last stall.
+  std::optional<Vec2> last_bump_;             ///< Estimated contact point of the last stall.
+  std::vector<BlockedSpot> blocked_history_;  ///< Every spot marked, for the record.
 };
 
 }  // namespace sectornav::nav

@@ -25,6 +25,7 @@
 /// edges that spots marked blocked (unknown obstacles met on the way) make
 /// invalid, so replanning never rebuilds the roadmap.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,10 @@ struct BlockedSpot {
   Vec2 center;
   double radius_m = 0.0;
   double t_s = 0.0;  ///< When it was marked (the robot's clock), for records.
+  /// When it was forgotten again (records only; infinity: never).
+  double forgotten_s = std::numeric_limits<double>::infinity();
+  /// Marked again where a forgotten spot was: the obstacle is real.
+  bool confirmed = false;
 };
 
 /// Where a disc robot of a given radius may be: the known map's free space
@@ -67,6 +72,8 @@ class FreeSpace {
   double segment_wall_distance(Vec2 a, Vec2 b) const;
 
   void add_blocked(const BlockedSpot& s) { blocked_.push_back(s); }
+  /// Drops the i-th spot of blocked().
+  void forget_blocked(std::size_t i) { blocked_.erase(blocked_.begin() + static_cast<long>(i)); }
   const std::vector<BlockedSpot>& blocked() const { return blocked_; }
   double radius_m() const { return radius_m_; }
   const Map& map() const { return map_; }
@@ -140,6 +147,8 @@ class Roadmap {
 
   /// Marks a spot blocked for every later query.
   void add_blocked(const BlockedSpot& s) { space_.add_blocked(s); }
+  /// Forgets the i-th spot of free_space().blocked().
+  void forget_blocked(std::size_t i) { space_.forget_blocked(i); }
   const FreeSpace& free_space() const { return space_; }
   const std::vector<RoadmapNode>& nodes() const { return nodes_; }
   /// Edges as node index pairs.
