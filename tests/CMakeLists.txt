@@ -78,7 +78,7 @@ sectornav_cli_test(serve_bad_tcp 2 "expected HOST:PORT"
 sectornav_cli_test(localize_lab 0 "precise"
   "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,6,5;--json;${CMAKE_CURRENT_BINARY_DIR}/localize.json")
 add_test(NAME cli.localize_json
-         COMMAND python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['kind']=='precise'; assert d['error']['position_m'] < 0.05; assert d['ellipse']['contains_truth']; assert len(d['matches'])>=2 and len(d['covariance'])==3"
+         COMMAND python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['kind']=='precise'; assert d['error']['position_m'] < 0.05; assert d['ellipse']['contains_truth']; assert len(d['matches'])>=2 and len(d['covariance'])==3; rl=d['region_list']; assert len(rl)==d['regions']; assert sorted(r['feature'] for r in rl if r['feature'] is not None)==sorted(m['feature'] for m in d['matches']); assert all(r['readings']>=3 and r['range']>0 for r in rl)"
                  ${CMAKE_CURRENT_BINARY_DIR}/localize.json)
 set_tests_properties(cli.localize_json PROPERTIES DEPENDS cli.localize_lab)
 sectornav_cli_test(localize_bad_sigma 2 "must be positive"
@@ -87,7 +87,12 @@ sectornav_cli_test(localize_unknown_method 2 "method"
   "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,6,5;--method;magic")
 
 sectornav_cli_test(eval_localize 0 "sectors .*ekf"
-  "eval-localize;scenarios/paper_lab.yaml;--trials;5;--methods;sectors,ekf;--min-visibility;2;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval.csv")
+  "eval-localize;scenarios/paper_lab.yaml;--trials;5;--methods;sectors,ekf;--min-visibility;2;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval.csv;--trials-csv;${CMAKE_CURRENT_BINARY_DIR}/eval_trials.csv")
+add_test(NAME cli.eval_localize_trials_csv
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_eval_trials.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/eval_trials.csv ${CMAKE_CURRENT_BINARY_DIR}/eval.csv
+                 5 2 0.0254)
+set_tests_properties(cli.eval_localize_trials_csv PROPERTIES DEPENDS cli.eval_localize)
 add_test(NAME cli.eval_localize_csv
          COMMAND python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); assert [x['method'] for x in r]==['sectors','ekf']; assert all(int(x['trials'])==5 and 0<=float(x['inside_rate'])<=1 for x in r)"
                  ${CMAKE_CURRENT_BINARY_DIR}/eval.csv)

@@ -1,0 +1,30 @@
+"""`eval-localize --trials-csv` against the same run's summary `--csv`: one
+row per trial and method, each trial's truth in a sector of the requested
+visibility, and the per-trial kinds and errors add up to the summary."""
+import csv
+import sys
+
+trials_csv, summary_csv, trials, min_visibility, unit_m = (
+    sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), float(sys.argv[5]))
+rows = list(csv.DictReader(open(trials_csv)))
+summary = {r["method"]: r for r in csv.DictReader(open(summary_csv))}
+assert set(r["method"] for r in rows) == set(summary), (set(r["method"] for r in rows), summary)
+for method, s in summary.items():
+    mine = [r for r in rows if r["method"] == method]
+    assert len(mine) == trials, (method, len(mine))
+    assert sorted(int(r["trial"]) for r in mine) == list(range(trials))
+    assert all(int(r["visibility_number"]) >= min_visibility for r in mine)
+    for kind in ("precise", "relaxed", "failed"):
+        n = sum(r["kind"] == kind for r in mine)
+        assert n == int(s[kind]), (method, kind, n, s[kind])
+    inside = sum(int(r["inside"]) for r in mine) / trials
+    assert abs(inside - float(s["inside_rate"])) < 1e-9, (method, inside, s["inside_rate"])
+    errors = sorted(float(r["position_error"]) * unit_m for r in mine)
+    median = errors[int(0.5 * (trials - 1) + 0.5)]
+    want = float(s["median_position_error_m"])
+    assert abs(median - want) <= 1e-4 * max(want, 1e-6), (method, median, want)
+    # A precise result names at least two matched features.
+    for r in mine:
+        if r["kind"] == "precise":
+            assert len(r["matched_features"].split()) >= 2, r
+print("ok")
