@@ -359,6 +359,15 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         if (total < best_remaining - kMinProgress_m) {
           best_remaining = total;
           no_progress = 0;
+        } else if (it.subgoal.reason == SubgoalReason::EllipseLimit &&
+                   it.subgoal.along_m < kMinProgress_m) {
+          // The ellipse already stops the robot where it stands, just after a
+          // scan: scanning again here cannot shrink it. Push on at once.
+          ++no_progress;
+          it.subgoal.along_m = std::min(total, it.subgoal.along_m + 2.0 * kMinProgress_m);
+          it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
+          it.subgoal.point = it.subgoal.path.back();
+          it.note += "ellipse limit at the robot: subgoal pushed on; ";
         } else if (++no_progress >= 2 && it.subgoal.reason != SubgoalReason::Goal) {
           it.subgoal.along_m =
               std::min(total, it.subgoal.along_m + 2.0 * kMinProgress_m * (no_progress - 1));
