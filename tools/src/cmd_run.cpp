@@ -49,7 +49,14 @@ std::string in_unit(double metres, const Scenario& sc, int precision = 2) {
 }
 
 std::string point_in_unit(Vec2 p, const Scenario& sc) {
-  return "(" + fixed(p.x / sc.unit_m(), 1) + ", " + fixed(p.y / sc.unit_m(), 1) + ")";
+  // Appended piece by piece: "(" + std::string trips g++ 12's -Wrestrict
+  // false positive at -O3.
+  std::string out = "(";
+  out += fixed(p.x / sc.unit_m(), 1);
+  out += ", ";
+  out += fixed(p.y / sc.unit_m(), 1);
+  out += ")";
+  return out;
 }
 
 }  // namespace
