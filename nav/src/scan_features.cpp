@@ -22,11 +22,8 @@ struct Item {
   double range;    // from the centre along the beam axis
 };
 
-struct Group {
-  std::vector<std::size_t> items;
-  double last_bearing = 0.0;
-  double last_range = 0.0;
-};
+// A region being grown: its readings (indices into the sorted items).
+using Group = std::vector<std::size_t>;
 
 }  // namespace
 
@@ -56,6 +53,23 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
   auto links = [&](double range_a, double range_b) {
     return std::abs(range_a - range_b) <= tolerance(std::min(range_a, range_b));
   };
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  // Of the candidate groups, the one whose reading `end` (its last or its
+  // first) is nearest in range to `range` and links to it; kNone if none.
+  auto nearest_linking = [&](const std::vector<Group>& groups,
+                             const std::vector<std::size_t>& candidates, double range, bool last) {
+    std::size_t best = kNone;
+    double best_diff = 0.0;
+    for (const std::size_t g : candidates) {
+      const double r = items[last ? groups[g].back() : groups[g].front()].range;
+      const double diff = std::abs(range - r);
+      if (links(range, r) && (best == kNone || diff < best_diff)) {
+        best = g;
+        best_diff = diff;
+      }
+    }
+    return best;
+  };
   // Tracks in bearing order: each reading continues the open group whose
   // last reading is within max_gap in bearing and nearest in range (within
   // the tolerance), else opens a group. Several groups may be open at the
@@ -65,60 +79,45 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
   std::vector<std::size_t> open;
   for (std::size_t i = 0; i < n; ++i) {
     const double b = items[i].bearing;
-    open.erase(
-        std::remove_if(open.begin(), open.end(),
-                       [&](std::size_t g) { return b - groups[g].last_bearing > def.max_gap_rad; }),
-        open.end());
-    std::size_t best = groups.size();
-    double best_diff = 0.0;
-    for (const std::size_t g : open) {
-      const double diff = std::abs(items[i].range - groups[g].last_range);
-      if (links(items[i].range, groups[g].last_range) &&
-          (best == groups.size() || diff < best_diff)) {
-        best = g;
-        best_diff = diff;
-      }
-    }
-    if (best == groups.size()) {
+    open.erase(std::remove_if(open.begin(), open.end(),
+                              [&](std::size_t g) {
+                                return b - items[groups[g].back()].bearing > def.max_gap_rad;
+                              }),
+               open.end());
+    std::size_t best = nearest_linking(groups, open, items[i].range, true);
+    if (best == kNone) {
+      best = groups.size();
       open.push_back(best);
-      groups.push_back({});
+      groups.emplace_back();
     }
-    Group& g = groups[best];
-    g.items.push_back(i);
-    g.last_bearing = b;
-    g.last_range = items[i].range;
+    groups[best].push_back(i);
   }
   // Across the seam at bearing 0: a group ending just before 2 pi continues
   // the nearest-in-range group that starts just after 0.
   std::vector<bool> merged(groups.size(), false);
   for (std::size_t z = 0; z < groups.size(); ++z) {
-    Group& tail = groups[z];
-    if (merged[z] || 2.0 * std::numbers::pi - tail.last_bearing > def.max_gap_rad) continue;
-    std::size_t best = groups.size();
-    double best_diff = 0.0;
-    for (std::size_t a = 0; a < groups.size(); ++a) {
-      if (a == z || merged[a]) continue;
-      const Item& head = items[groups[a].items.front()];
-      if (head.bearing + 2.0 * std::numbers::pi - tail.last_bearing > def.max_gap_rad) continue;
-      const double diff = std::abs(head.range - tail.last_range);
-      if (links(head.range, tail.last_range) && (best == groups.size() || diff < best_diff)) {
-        best = a;
-        best_diff = diff;
-      }
-    }
-    if (best == groups.size()) continue;
-    tail.items.insert(tail.items.end(), groups[best].items.begin(), groups[best].items.end());
+    const Item& end = items[groups[z].back()];
+    if (merged[z] || 2.0 * std::numbers::pi - end.bearing > def.max_gap_rad) continue;
+    std::vector<std::size_t> heads;
+    for (std::size_t a = 0; a < groups.size(); ++a)
+      if (a != z && !merged[a] &&
+          items[groups[a].front()].bearing + 2.0 * std::numbers::pi - end.bearing <=
+              def.max_gap_rad)
+        heads.push_back(a);
+    const std::size_t best = nearest_linking(groups, heads, end.range, false);
+    if (best == kNone) continue;
+    groups[z].insert(groups[z].end(), groups[best].begin(), groups[best].end());
     merged[best] = true;
   }
   for (std::size_t g = groups.size(); g-- > 0;)
     if (merged[g]) groups.erase(groups.begin() + static_cast<long>(g));
   auto summary = [&](const Group& g) {
-    const Item& first = items[g.items.front()];
-    const Item& last = items[g.items.back()];
+    const Item& first = items[g.front()];
+    const Item& last = items[g.back()];
     MeasuredFeature f;
     f.bearing_from_rad = wrap_angle(first.bearing);
     f.bearing_to_rad = wrap_angle(last.bearing);
-    f.readings = static_cast<int>(g.items.size());
+    f.readings = static_cast<int>(g.size());
     f.bearing_rad = wrap_angle(first.bearing + 0.5 * ccw(first.bearing, last.bearing));
     // The echo of a wall comes back along its normal and that of a corner
     // along the direction to it; both are the region's centre, so each
@@ -130,7 +129,7 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
     const Vec2 c{std::cos(f.bearing_rad), std::sin(f.bearing_rad)};
     const double quarter = 0.25 * f.width_rad();
     std::vector<double> ranges, central;
-    for (const std::size_t k : g.items) {
+    for (const std::size_t k : g) {
       const double r = items[k].raw + dot(items[k].offset, c);
       ranges.push_back(r);
       if (std::abs(wrap_angle(items[k].bearing - f.bearing_rad)) <= quarter) central.push_back(r);
@@ -159,8 +158,8 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
         if (overlap < 0.5 * std::min(wa, wb) || !links(a.range_m, b.range_m)) continue;
         // Readings in bearing order from the earlier start of the two.
         const double ref = b0 < 0.0 ? b.bearing_from_rad : a.bearing_from_rad;
-        std::vector<std::size_t>& merged_items = groups[i].items;
-        merged_items.insert(merged_items.end(), groups[j].items.begin(), groups[j].items.end());
+        Group& merged_items = groups[i];
+        merged_items.insert(merged_items.end(), groups[j].begin(), groups[j].end());
         std::stable_sort(merged_items.begin(), merged_items.end(),
                          [&](std::size_t x, std::size_t y) {
                            return ccw(ref, items[x].bearing) < ccw(ref, items[y].bearing);
@@ -172,7 +171,7 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
       }
   }
   for (std::size_t g = 0; g < groups.size(); ++g)
-    if (static_cast<int>(groups[g].items.size()) >= def.min_readings &&
+    if (static_cast<int>(groups[g].size()) >= def.min_readings &&
         summaries[g].width_rad() >= def.min_width_rad)
       out.push_back(summaries[g]);
   std::sort(out.begin(), out.end(), [](const MeasuredFeature& a, const MeasuredFeature& b) {

@@ -246,7 +246,8 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
       if (r.kind == nav::LocalizationKind::Precise) ++st.precise;
       if (r.kind == nav::LocalizationKind::Relaxed) ++st.relaxed;
       if (r.kind == nav::LocalizationKind::Failed) ++st.failed;
-      if (r.belief.ellipse(def.k).contains(truth.position())) ++st.inside;
+      const bool inside = r.belief.ellipse(def.k).contains(truth.position());
+      if (inside) ++st.inside;
       // Success: localized, and the position error is below the prior's sigma.
       if (r.kind != nav::LocalizationKind::Failed && pe < std::min(sxy, syy)) ++st.success;
       st.pos_err.push_back(pe);
@@ -263,8 +264,8 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
                    << sm.sectors()[*sector].visibility_number() << "," << r.measured.size() << ","
                    << nav::kind_name(r.kind) << "," << r.belief.mean.x() / u << ","
                    << r.belief.mean.y() / u << "," << r.belief.mean.z() / kDeg << "," << pe / u
-                   << "," << he / kDeg << "," << r.belief.ellipse(def.k).contains(truth.position())
-                   << "," << r.hypotheses.size() << "," << ids << "\n";
+                   << "," << he / kDeg << "," << inside << "," << r.hypotheses.size() << "," << ids
+                   << "\n";
       }
     }
     ++done;
