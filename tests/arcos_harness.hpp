@@ -110,6 +110,11 @@ class ServedArcosRobot final : public robot::Robot {
   std::vector<robot::SonarReading> take_sonar() override { return arcos_.take_sonar(); }
   double now() override { return arcos_.now(); }
   void wait_until(double t) override { arcos_.wait_until(t); }
+  bool has_position_control() const override { return arcos_.has_position_control(); }
+  void command_turn(double a, double w) override { arcos_.command_turn(a, w); }
+  void command_move(double d, double v) override { arcos_.command_move(d, v); }
+  double feedback_delay_s() const override { return arcos_.feedback_delay_s(); }
+  std::optional<Pose2> ground_truth() override { return arcos_.ground_truth(); }
 
  private:
   static robot::ArcosDef with_start(robot::ArcosDef d) {

@@ -105,7 +105,9 @@ TEST_P(RobotConformance, SonarReadingsArriveOnceInTimeOrder) {
     EXPECT_GE(s.sonar, 0);
     EXPECT_LT(s.sonar, static_cast<int>(d.sonars.size()));
     EXPECT_GE(s.t_s, last);
-    EXPECT_GE(s.t_s, t0 - 1e-9);
+    // A reading may have been fired up to the feedback delay before it
+    // arrives (ARCOS: somewhere between two SIPs).
+    EXPECT_GE(s.t_s, t0 - robot().feedback_delay_s() - 1e-9);
     EXPECT_LE(s.t_s, robot().now() + 1e-9);
     if (s.range_m) {
       EXPECT_GE(*s.range_m, 0.0);

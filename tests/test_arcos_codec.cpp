@@ -151,6 +151,145 @@ TEST(ArcosCodec, ConfigAndIdentityRoundTrip) {
   EXPECT_FALSE(parse_subtype("p3dx"));
 }
 
+// The fact sheet's field list of the config packet, written out by hand as
+// ARIA's config-packet reader takes it, against encode_config.
+TEST(ArcosCodec, ConfigPacketCarriesEveryFieldInTheProtocolsOrder) {
+  ConfigPacket c;
+  c.robot_type = "Pioneer";
+  c.subtype = "amigo";
+  c.serial = "SIM";
+  c.rot_vel_top = 300;
+  c.trans_vel_top = 1000;
+  c.rot_acc_top = 200;
+  c.trans_acc_top = 500;
+  c.pwm_max = 1000;
+  c.name = "bot";
+  c.sip_cycle = 100;
+  c.watchdog_ms = 2000;
+  c.rot_vel_max = 250;
+  c.trans_vel_max = 750;
+  c.rot_accel = 150;
+  c.rot_decel = 160;
+  c.trans_accel = 300;
+  c.trans_decel = 310;
+  c.sonar_cycle = 40;
+  c.drift_factor = -3;
+  c.firmware = "1.0";
+  c.lat_decel = 7;
+  c.charge_threshold = 9;
+  PacketReader r;
+  r.feed(encode_config(c));
+  const Packet p = *r.next();
+  Bytes want{0x20};
+  auto str = [&](const char* t) {
+    for (const char* q = t; *q; ++q) want.push_back(static_cast<std::uint8_t>(*q));
+    want.push_back(0);
+  };
+  auto u8 = [&](int v) { want.push_back(static_cast<std::uint8_t>(v)); };
+  auto u16 = [&](int v) {
+    want.push_back(static_cast<std::uint8_t>(v & 0xFF));
+    want.push_back(static_cast<std::uint8_t>((v >> 8) & 0xFF));
+  };
+  // 1. type, subtype, serial; 2. four-motor flag, the tops, PWM max.
+  str("Pioneer"), str("amigo"), str("SIM"), u8(0), u16(300), u16(1000), u16(200), u16(500);
+  u16(1000);
+  // 3. name, SIP cycle, bauds, gripper, sonars, battery, revcount, watchdog,
+  // NormalMPacs, stall value and count, joystick speeds.
+  str("bot"), u8(100), u8(0), u8(0), u16(0), u16(1), u8(1), u16(110), u16(0), u16(2000), u8(0);
+  u16(0), u16(0), u16(0), u16(0);
+  // 4. the current limits ARIA adopts, with the gains between them.
+  u16(250), u16(750), u16(150), u16(160), u16(0), u16(0), u16(0), u16(300), u16(310);
+  u16(0), u16(0), u16(0);
+  // 5. bumpers, charger, sonar cycle, reset baud, gyro, drift, aux bauds,
+  // ticks/mm, shutdown voltage, firmware, gyro errors, kinematics delay,
+  // lateral tops and limits, charge threshold.
+  u8(0), u8(0), u8(0), u8(40), u8(0), u8(0), u16(0xFFFD), u8(0), u8(0), u16(0), u16(0);
+  str("1.0"), u16(0), u16(0), u8(0), u16(0), u16(0), u16(0), u16(0), u16(7), u16(9);
+  EXPECT_EQ(p.body, want);
+
+  const auto k = decode_config(p);
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->rot_vel_max, 250);
+  EXPECT_EQ(k->trans_vel_max, 750);
+  EXPECT_EQ(k->trans_decel, 310);
+  EXPECT_EQ(k->drift_factor, -3);
+  EXPECT_EQ(k->firmware, "1.0");
+  EXPECT_EQ(k->charge_threshold, 9);
+  EXPECT_EQ(k->fields, 57);
+
+  // Old firmware ends after the watchdog: the rest reads as 0.
+  Bytes old(want.begin(), want.begin() + 1 + 8 + 6 + 4 + 11 + 4 + 3 + 5 + 6);
+  const auto o = decode_config(Packet{old});
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->watchdog_ms, 2000);
+  EXPECT_EQ(o->trans_vel_max, 0);
+  EXPECT_EQ(o->fields, 19);
+  // Ending before the speed tops is an error naming where.
+  std::string err;
+  EXPECT_FALSE(decode_config(Packet{Bytes(want.begin(), want.begin() + 24)}, &err));
+  EXPECT_NE(err.find("before the speed limits"), std::string::npos) << err;
+  EXPECT_FALSE(decode_config(Packet{Bytes(want.begin(), want.begin() + 18)}, &err));
+  EXPECT_NE(err.find("serial number at byte 15 has no terminating NUL"), std::string::npos) << err;
+}
+
+// ARIA sends VEL2 as one signed 16-bit argument: negative (0x1B) whenever the
+// left byte is negative. Both signs decode to the same two wheel speeds.
+TEST(ArcosCodec, Vel2WithNegativeWheelSpeedsAsAriaSendsThem) {
+  // left -5, right +5 x 20 mm/s: ARIA computes (short)(0xFB << 8) + 0x05 = -1275.
+  const Bytes aria = frame(hex({32, 0x1B, 1275 & 0xFF, 1275 >> 8}));
+  PacketReader r;
+  r.feed(aria);
+  const auto d = decode_command(*r.next());
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->arg.value, -1275);
+  const auto [l, rr] = vel2_speeds(d->arg.value, 20.0);
+  EXPECT_DOUBLE_EQ(l, -100.0);
+  EXPECT_DOUBLE_EQ(rr, 100.0);
+  // Our encoder sends the same 16 bits as a positive argument.
+  r.feed(vel2(-100.0, 100.0, 20.0));
+  const auto ours = decode_command(*r.next());
+  EXPECT_EQ(vel2_speeds(ours->arg.value, 20.0), std::make_pair(-100.0, 100.0));
+  // Both wheels backwards, and the extremes.
+  EXPECT_EQ(vel2_speeds(-static_cast<int>(0x10000 - 0xF6F6), 20.0), std::make_pair(-200.0, -200.0));
+  EXPECT_EQ(vel2_speeds(-32768, 20.0), std::make_pair(-2560.0, 0.0));
+  EXPECT_EQ(vel2_speeds(0x7F80, 20.0), std::make_pair(2540.0, -2560.0));
+}
+
+TEST(ArcosCodec, SimStatCarriesTheTruePoseAtItsOffsets) {
+  SimStat s;
+  s.flags = 1;
+  s.x_mm = -1234;
+  s.y_mm = 56789;
+  s.heading_deg = -45;
+  PacketReader r;
+  r.feed(encode_simstat(s));
+  const Packet p = *r.next();
+  EXPECT_EQ(p.id(), kSimStatPacket);
+  ASSERT_GE(p.body.size(), 29u);
+  // Two empty reserved strings, flags u32, three u16 intervals, then x, y, z,
+  // heading as s32 from byte 13.
+  EXPECT_EQ(p.body[1], 0);
+  EXPECT_EQ(p.body[2], 0);
+  auto s32 = [&](std::size_t at) {
+    return static_cast<std::int32_t>(p.body[at] | (p.body[at + 1] << 8) | (p.body[at + 2] << 16) |
+                                     (static_cast<std::uint32_t>(p.body[at + 3]) << 24));
+  };
+  EXPECT_EQ(s32(13), -1234);
+  EXPECT_EQ(s32(17), 56789);
+  EXPECT_EQ(s32(25), -45);
+  const auto d = decode_simstat(p);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->x_mm, -1234);
+  EXPECT_EQ(d->heading_deg, -45);
+  // Truncated before the heading: an error naming the bytes.
+  std::string err;
+  EXPECT_FALSE(decode_simstat(Packet{Bytes(p.body.begin(), p.body.begin() + 20)}, &err));
+  EXPECT_NE(err.find("before the true heading"), std::string::npos) << err;
+  // SIM_SET_POSE: type byte, then three s32.
+  const Bytes set = sim_set_pose(1000, -2000, 90);
+  EXPECT_EQ(set, frame(hex({224, 0x3B, 0xE8, 0x03, 0, 0, 0x30, 0xF8, 0xFF, 0xFF, 90, 0, 0, 0})));
+}
+
 TEST(PacketReader, ResynchronisesAfterGarbageAndCorruption) {
   PacketReader r;
   Bytes stream = hex({0x00, 0xFA, 0x12, 0xFB, 0xFA});  // noise, including a lone FA

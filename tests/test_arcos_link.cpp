@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "arcos_harness.hpp"
 #include "robot_conformance.hpp"
@@ -342,4 +343,81 @@ TEST(ArcosFaults, InterruptStopsAndClosesTheRobot) {
 }
 
 }  // namespace
+
+namespace {
+
+// A robot at the end of a real line: 100 ms SIPs, commands acting 100 +- 50 ms
+// after they arrive, 3 % of the packets lost each way and 1 % corrupted.
+sim::ArcosServerDef realistic_timing() {
+  sim::ArcosServerDef d;
+  d.sip_period_s = 0.1;
+  d.faults.latency_s = 0.1;
+  d.faults.jitter_s = 0.05;
+  d.faults.drop = 0.03;
+  d.faults.corrupt = 0.01;
+  d.faults.seed = 7;
+  return d;
+}
+
+// Three 60-stop scans in a row against the realistic-timing server: each
+// completes, and the bearing of every kept reading agrees with the truth
+// that the server reports in SIMSTAT. SIMSTAT gives whole degrees, so a
+// bearing can be up to 0.5 deg from it when exact; the bound is 0.5 deg of
+// our own error on top of that, and the median must stay below 0.5 deg.
+TEST(ArcosRealTiming, ThreeStepScansCompleteWithTheTrueBearings) {
+  ServedSim sim(ServedSim::Link::Tcp, realistic_timing());
+  ArcosDef def;
+  def.initial_pose = testing::open_room().robot.start;  // odometry in the map's frame
+  auto client = std::make_unique<ArcosRobot>(robot::parse_endpoint(sim.endpoint()), def);
+  ArcosRobot& r = *client;
+  ASSERT_TRUE(r.is_simulator());
+  for (int i = 0; i < 40 && !r.ground_truth(); ++i) r.wait_until(r.now() + 0.05);
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  std::vector<double> errors;
+  for (int k = 0; k < 3; ++k) {
+    // The true heading at each stop: the robot stands still from the end of
+    // one turn to the start of the next, so SIMSTAT then is its pose there.
+    std::vector<std::pair<double, double>> stops;  // (odometry, true heading)
+    auto record = [&] {
+      const auto t = r.ground_truth();
+      ASSERT_TRUE(t);
+      stops.emplace_back(r.odometry().pose.heading_rad, t->heading_rad);
+    };
+    record();
+    robot::ScanDef sd;
+    sd.steps = 60;
+    sd.progress = [&](int, int) { record(); };
+    const robot::Scan s = robot::scan(r, sd);
+    ASSERT_TRUE(s.complete) << "scan " << k + 1 << ": " << s.problem;
+    ASSERT_EQ(stops.size(), 61u);
+    std::set<std::size_t> heard;
+    for (const robot::ScanReading& x : s.readings) {
+      // The stop whose odometry heading the reading's is nearest.
+      std::size_t j = 0;
+      for (std::size_t i = 1; i < stops.size(); ++i)
+        if (std::abs(wrap_angle(x.reading.odometry.heading_rad - stops[i].first)) <
+            std::abs(wrap_angle(x.reading.odometry.heading_rad - stops[j].first)))
+          j = i;
+      heard.insert(j % 60);
+      const double e = wrap_angle(x.reading.odometry.heading_rad - stops[j].second);
+      errors.push_back(std::abs(e));
+      EXPECT_LE(std::abs(e), 1.0 * kDeg) << "scan " << k + 1 << ", stop " << j;
+    }
+    EXPECT_EQ(heard.size(), 60u) << "scan " << k + 1 << ": every stop heard something";
+  }
+  ASSERT_FALSE(errors.empty());
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  EXPECT_LE(errors[errors.size() / 2], 0.5 * kDeg);
+  const robot::ArcosStats st = r.stats();
+  EXPECT_GT(st.simstats, 100);
+  EXPECT_GT(st.reader.bad_checksum + st.reader.bad_length, 0);  // corruption was met
+  client.reset();  // closes the robot and the link: the session ends
+  for (int i = 0; i < 100 && sim.sessions() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const sim::ArcosSessionStats ss = sim.stats();
+  EXPECT_GT(ss.dropped_in + ss.dropped_out, 0);  // and lost packets
+}
+
+}  // namespace
+
 }  // namespace sectornav

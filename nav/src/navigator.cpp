@@ -184,6 +184,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunReco
 bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
   robot::ScanDef sd;
   sd.steps = def_.scan_steps;
+  sd.progress = hooks_.scan_progress;
   for (int attempt = 0; attempt < 2; ++attempt) {
     it.scan = robot::scan(robot_, sd);
     it.scanned = true;

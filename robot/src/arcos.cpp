@@ -13,6 +13,10 @@ void put_u16(Bytes& b, std::uint16_t v) {
   b.push_back(static_cast<std::uint8_t>(v >> 8));
 }
 
+void put_u32(Bytes& b, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) b.push_back(static_cast<std::uint8_t>((v >> (8 * k)) & 0xFF));
+}
+
 void put_string(Bytes& b, const std::string& s) {
   b.insert(b.end(), s.begin(), s.end());
   b.push_back(0);
@@ -29,6 +33,12 @@ class Cursor {
   std::uint16_t u16() {
     const std::uint16_t v = static_cast<std::uint16_t>(b_[at_] | (b_[at_ + 1] << 8));
     at_ += 2;
+    return v;
+  }
+  std::uint32_t u32() {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(b_[at_ + k]) << (8 * k);
+    at_ += 4;
     return v;
   }
   std::optional<std::string> cstring() {
@@ -101,6 +111,20 @@ std::string command_name(std::uint8_t id) {
       return "SIM_SET_POSE";
     case Command::SimReset:
       return "SIM_RESET";
+    case Command::Encoder:
+      return "ENCODER";
+    case Command::SetRVDir:
+      return "SETRVDIR";
+    case Command::IoRequest:
+      return "IOREQUEST";
+    case Command::SoundTog:
+      return "SOUNDTOG";
+    case Command::SimCtrl:
+      return "SIM_CTRL";
+    case Command::SimStat:
+      return "SIM_STAT";
+    case Command::SimMessage:
+      return "SIM_MESSAGE";
   }
   return "#" + std::to_string(id);
 }
@@ -158,6 +182,21 @@ Bytes vel2(double left_mms, double right_mms, double divisor) {
   const std::uint8_t b[4] = {static_cast<std::uint8_t>(Command::Vel2), kArgPositive,
                              static_cast<std::uint8_t>(packed & 0xFF),
                              static_cast<std::uint8_t>(packed >> 8)};
+  return frame(b);
+}
+
+std::pair<double, double> vel2_speeds(int value, double divisor) {
+  // The 16 bits as sent, whichever sign the argument carried.
+  const auto raw = static_cast<std::uint16_t>(value);
+  return {static_cast<std::int8_t>(raw >> 8) * divisor,
+          static_cast<std::int8_t>(raw & 0xFF) * divisor};
+}
+
+Bytes sim_set_pose(std::int32_t x_mm, std::int32_t y_mm, std::int32_t heading_deg) {
+  Bytes b{static_cast<std::uint8_t>(Command::SimSetPose), kArgPositive};
+  put_u32(b, static_cast<std::uint32_t>(x_mm));
+  put_u32(b, static_cast<std::uint32_t>(y_mm));
+  put_u32(b, static_cast<std::uint32_t>(heading_deg));
   return frame(b);
 }
 
@@ -321,27 +360,78 @@ Bytes encode_sip(const Sip& s) {
   return frame(b);
 }
 
+namespace {
+
+// One visitor over the config packet's fields in wire order, for the encoder
+// and the decoder alike, so that the two cannot disagree on the order.
+template <class F>
+bool config_fields(ConfigPacket& c, F&& f) {
+  return f.str(c.robot_type, "robot type") && f.str(c.subtype, "subtype") &&
+         f.str(c.serial, "serial number") && f.u8(c.four_mot) && f.u16(c.rot_vel_top) &&
+         f.u16(c.trans_vel_top) && f.u16(c.rot_acc_top) && f.u16(c.trans_acc_top) &&
+         f.u16(c.pwm_max) && f.str(c.name, "name") && f.u8(c.sip_cycle) && f.u8(c.host_baud) &&
+         f.u8(c.aux_baud) && f.u16(c.gripper) && f.u16(c.front_sonar) && f.u8(c.rear_sonar) &&
+         f.u16(c.low_battery) && f.u16(c.rev_count) && f.u16(c.watchdog_ms) &&
+         f.u8(c.normal_mpacs) && f.u16(c.stall_val) && f.u16(c.stall_count) && f.u16(c.joy_vel) &&
+         f.u16(c.joy_rot_vel) && f.u16(c.rot_vel_max) && f.u16(c.trans_vel_max) &&
+         f.u16(c.rot_accel) && f.u16(c.rot_decel) && f.u16(c.rot_kp) && f.u16(c.rot_kv) &&
+         f.u16(c.rot_ki) && f.u16(c.trans_accel) && f.u16(c.trans_decel) && f.u16(c.trans_kp) &&
+         f.u16(c.trans_kv) && f.u16(c.trans_ki) && f.u8(c.front_bumps) && f.u8(c.rear_bumps) &&
+         f.u8(c.has_charger) && f.u8(c.sonar_cycle) && f.u8(c.reset_baud) && f.u8(c.gyro_type) &&
+         f.s16(c.drift_factor) && f.u8(c.aux2_baud) && f.u8(c.aux3_baud) && f.u16(c.ticks_mm) &&
+         f.u16(c.shutdown_voltage) && f.str(c.firmware, "firmware version") && f.u16(c.gyro_cw) &&
+         f.u16(c.gyro_ccw) && f.u8(c.kinematics_delay) && f.u16(c.lat_vel_top) &&
+         f.u16(c.lat_acc_top) && f.u16(c.lat_vel_max) && f.u16(c.lat_accel) &&
+         f.u16(c.lat_decel) && f.u16(c.charge_threshold);
+}
+
+struct ConfigWriter {
+  Bytes& b;
+  int& fields;
+  bool str(const std::string& s, const char*) { return put_string(b, s), ++fields; }
+  bool u8(std::uint8_t v) { return b.push_back(v), ++fields; }
+  bool u16(std::uint16_t v) { return put_u16(b, v), ++fields; }
+  bool s16(std::int16_t v) { return u16(static_cast<std::uint16_t>(v)); }
+};
+
+struct ConfigZero {
+  bool str(std::string& s, const char*) { return s.clear(), true; }
+  bool u8(std::uint8_t& v) { return v = 0, true; }
+  bool u16(std::uint16_t& v) { return v = 0, true; }
+  bool s16(std::int16_t& v) { return v = 0, true; }
+};
+
+struct ConfigReader {
+  Cursor& c;
+  int& fields;
+  std::string* error;
+  bool bad = false;
+  bool str(std::string& out, const char* what) {
+    if (!c.has(1)) return false;  // the packet ends here: the rest stays 0
+    auto s = c.cstring();
+    if (!s) {
+      bad = true;
+      return fail(error, std::string("config packet: ") + what + " at byte " +
+                             std::to_string(c.at()) + " has no terminating NUL");
+    }
+    out = *s;
+    return ++fields;
+  }
+  bool u8(std::uint8_t& v) { return c.has(1) && (v = c.u8(), ++fields); }
+  bool u16(std::uint16_t& v) { return c.has(2) && (v = c.u16(), ++fields); }
+  bool s16(std::int16_t& v) {
+    std::uint16_t u = 0;
+    return u16(u) && (v = static_cast<std::int16_t>(u), true);
+  }
+};
+
+}  // namespace
+
 Bytes encode_config(const ConfigPacket& c) {
   Bytes b{kConfigPacket};
-  put_string(b, c.robot_type);
-  put_string(b, c.subtype);
-  put_string(b, c.serial);
-  b.push_back(c.four_mot);
-  put_u16(b, c.rot_vel_top);
-  put_u16(b, c.trans_vel_top);
-  put_u16(b, c.rot_acc_top);
-  put_u16(b, c.trans_acc_top);
-  put_u16(b, c.pwm_max);
-  put_string(b, c.name);
-  b.push_back(c.sip_cycle);
-  b.push_back(c.host_baud);
-  b.push_back(c.aux_baud);
-  put_u16(b, c.gripper);
-  put_u16(b, c.front_sonar);
-  b.push_back(c.rear_sonar);
-  put_u16(b, c.low_battery);
-  put_u16(b, c.rev_count);
-  put_u16(b, c.watchdog_ms);
+  ConfigPacket copy = c;
+  int fields = 0;
+  config_fields(copy, ConfigWriter{b, fields});
   return frame(b);
 }
 
@@ -351,47 +441,67 @@ std::optional<ConfigPacket> decode_config(const Packet& p, std::string* error) {
     return std::nullopt;
   }
   Cursor c(p.body);
+  // Every field starts at 0 or empty: what the packet does not carry is 0.
   ConfigPacket k;
-  auto str = [&](std::string& out, const char* what) {
-    auto s = c.cstring();
-    if (!s)
-      return fail(error, std::string("config packet: ") + what + " at byte " +
-                             std::to_string(c.at()) + " has no terminating NUL");
-    out = *s;
-    return true;
-  };
-  if (!str(k.robot_type, "robot type") || !str(k.subtype, "subtype") ||
-      !str(k.serial, "serial number"))
-    return std::nullopt;
-  if (!c.has(11)) {
+  config_fields(k, ConfigZero{});
+  ConfigReader r{c, k.fields, error};
+  config_fields(k, r);
+  if (r.bad) return std::nullopt;
+  // The speed tops (field 5) are what every client needs.
+  if (k.fields < 9) {
     fail(error, "config packet ends at byte " + std::to_string(p.body.size()) +
-                    " before the speed limits");
+                    " before the speed limits (field " + std::to_string(k.fields + 1) + ")");
     return std::nullopt;
-  }
-  k.four_mot = c.u8();
-  k.rot_vel_top = c.u16();
-  k.trans_vel_top = c.u16();
-  k.rot_acc_top = c.u16();
-  k.trans_acc_top = c.u16();
-  k.pwm_max = c.u16();
-  if (!str(k.name, "name")) return std::nullopt;
-  // The rest is optional for a reader: take what is there.
-  if (c.has(3)) {
-    k.sip_cycle = c.u8();
-    k.host_baud = c.u8();
-    k.aux_baud = c.u8();
-  }
-  if (c.has(5)) {
-    k.gripper = c.u16();
-    k.front_sonar = c.u16();
-    k.rear_sonar = c.u8();
-  }
-  if (c.has(6)) {
-    k.low_battery = c.u16();
-    k.rev_count = c.u16();
-    k.watchdog_ms = c.u16();
   }
   return k;
+}
+
+Bytes encode_simstat(const SimStat& s) {
+  Bytes b{kSimStatPacket, 0, 0};  // two empty strings, reserved
+  put_u32(b, s.flags);
+  put_u16(b, s.sim_interval_ms);
+  put_u16(b, s.real_interval_ms);
+  put_u16(b, s.last_interval_ms);
+  for (std::int32_t v : {s.x_mm, s.y_mm, s.z_mm, s.heading_deg, s.latitude, s.longitude,
+                         s.altitude_cm, s.gps_quality, s.odom_error_x, s.odom_error_y,
+                         s.odom_error_heading})
+    put_u32(b, static_cast<std::uint32_t>(v));
+  return frame(b);
+}
+
+std::optional<SimStat> decode_simstat(const Packet& p, std::string* error) {
+  if (p.id() != kSimStatPacket) {
+    fail(error, "not a SIMSTAT packet");
+    return std::nullopt;
+  }
+  Cursor c(p.body);
+  // Two reserved NUL-terminated strings (empty in current simulators).
+  if (!c.cstring() || !c.cstring()) {
+    fail(error, "SIMSTAT: reserved strings at byte 1 are not NUL-terminated");
+    return std::nullopt;
+  }
+  if (!c.has(4 + 6 + 16)) {
+    fail(error, "SIMSTAT of " + std::to_string(p.body.size()) + " bytes ends at byte " +
+                    std::to_string(p.body.size()) + " before the true heading (byte " +
+                    std::to_string(c.at() + 22) + ")");
+    return std::nullopt;
+  }
+  SimStat s;
+  s.flags = c.u32();
+  s.sim_interval_ms = c.u16();
+  s.real_interval_ms = c.u16();
+  s.last_interval_ms = c.u16();
+  auto i32 = [&] { return static_cast<std::int32_t>(c.u32()); };
+  s.x_mm = i32();
+  s.y_mm = i32();
+  s.z_mm = i32();
+  s.heading_deg = i32();
+  for (std::int32_t* v : {&s.latitude, &s.longitude, &s.altitude_cm, &s.gps_quality,
+                          &s.odom_error_x, &s.odom_error_y, &s.odom_error_heading}) {
+    if (!c.has(4)) break;
+    *v = i32();
+  }
+  return s;
 }
 
 Bytes encode_sync2_reply(const Identity& id) {

@@ -1,7 +1,9 @@
 #include "sectornav/robot/arcos_robot.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <numbers>
 #include <thread>
@@ -21,6 +23,12 @@ void sleep_s(double s) {
 }
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+std::string fixed1(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
 
 }  // namespace
 
@@ -120,10 +128,17 @@ void ArcosRobot::connect() {
                        "', not an AmigoBot subtype (amigo, amigo-sh); name the subtype to use it");
     }
     send(command(Command::Open));
-    send(command(Command::Config, 1));
-    if (auto c = await(2.0, kConfigPacket)) {
-      std::string err;
-      if (auto k = decode_config(*c, &err)) config_ = *k;
+    // CONFIG, asked again if the reply is lost on the way.
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      send(command(Command::Config, 1));
+      if (auto c = await(1.0, kConfigPacket)) {
+        std::string err;
+        if (auto k = decode_config(*c, &err)) {
+          config_ = *k;
+          break;
+        }
+        note(where + ": config packet dropped: " + err);
+      }
     }
     if (endpoint_ && endpoint_->kind == Endpoint::Kind::Serial && def_.baud != 9600) {
       send(command(Command::HostBaud, host_baud_code(def_.baud)));
@@ -132,15 +147,52 @@ void ArcosRobot::connect() {
     }
     send(command(Command::Enable, 1));
     send(command(Command::Sonar, 1));
+    enabled_sent_s_ = now();
+    // MobileSim and AMRISim name themselves in SYNC2; serve-arcos and
+    // AMRISim give "SIM" as the serial number.
+    std::string lower = identity_.name;
+    for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    simulator_ = lower.find("sim") != std::string::npos || config_.serial == "SIM";
+    if (simulator_) {
+      note(where + ": '" + identity_.name + "' is a simulator");
+      if (def_.place_at && !placed_) {
+        const Pose2& p = *def_.place_at;
+        send(sim_set_pose(static_cast<std::int32_t>(std::lround(p.x_m * 1000.0)),
+                          static_cast<std::int32_t>(std::lround(p.y_m * 1000.0)),
+                          static_cast<std::int32_t>(std::lround(p.heading_rad * kRadToDeg))));
+      }
+      if (def_.ground_truth) {
+        send(command(Command::SimStat, 2));
+        simstat_asked_s_ = now();
+      }
+    } else if (def_.place_at) {
+      note(where + ": not a simulator; place the robot at the start by hand");
+    }
     open_ = true;
     desc_ = amigobot(subtype_);
-    desc_.sonar_cycle_s = def_.sonar_cycle_s;
+    const double sip_cycle = config_.sip_cycle > 0 ? config_.sip_cycle / 1000.0 : 0.1;
+    const double sonar_cycle =
+        def_.sonar_cycle_s > 0     ? def_.sonar_cycle_s
+        : config_.sonar_cycle > 0 ? config_.sonar_cycle / 1000.0 * static_cast<double>(desc_.sonars.size())
+                                  : 0.35;
+    desc_.sonar_cycle_s = std::max(sonar_cycle, sip_cycle);
     if (config_.trans_vel_top > 0)
       desc_.max_speed_mps = std::min(desc_.max_speed_mps, config_.trans_vel_top / 1000.0);
     if (config_.rot_vel_top > 0)
       desc_.max_rot_speed_radps =
           std::min(desc_.max_rot_speed_radps, config_.rot_vel_top / kRadToDeg);
+    // The firmware's current maxima (SETV, SETRV) cap VEL and RVEL too; as
+    // ARIA does, take them as the limits. Position control lowers them for a
+    // motion; velocity commands put them back.
+    if (config_.trans_vel_max > 0)
+      desc_.max_speed_mps = std::min(desc_.max_speed_mps, config_.trans_vel_max / 1000.0);
+    if (config_.rot_vel_max > 0)
+      desc_.max_rot_speed_radps =
+          std::min(desc_.max_rot_speed_radps, config_.rot_vel_max / kRadToDeg);
+    setv_default_ = setv_sent_ = static_cast<int>(std::lround(desc_.max_speed_mps * 1000.0));
+    setrv_default_ = setrv_sent_ = static_cast<int>(std::lround(desc_.max_rot_speed_radps * kRadToDeg));
     have_base_ = false;
+    have_previous_sip_ = false;
     last_sip_s_ = now();
     // The first SIP sets the odometry base.
     const double deadline = now() + def_.link_timeout_s;
@@ -148,6 +200,10 @@ void ArcosRobot::connect() {
     if (!have_base_)
       throw RobotError(where + ": no SIP within " + std::to_string(def_.link_timeout_s) +
                        " s after OPEN");
+    if (simulator_ && def_.place_at && !placed_) {
+      placed_ = true;  // once: a reconnection does not move the robot again
+      place();
+    }
   } catch (const TransportError& e) {
     throw RobotError(e.what());
   }
@@ -205,17 +261,61 @@ void ArcosRobot::recover(const std::string& why) {
                    " times: " + last);
 }
 
+void ArcosRobot::place() {
+  // SIM_SET_POSE until SIMSTAT shows the robot there (the command or the
+  // reply may be lost).
+  const Pose2& p = *def_.place_at;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    if (attempt > 0)
+      send(sim_set_pose(static_cast<std::int32_t>(std::lround(p.x_m * 1000.0)),
+                        static_cast<std::int32_t>(std::lround(p.y_m * 1000.0)),
+                        static_cast<std::int32_t>(std::lround(p.heading_rad * kRadToDeg))));
+    const long before = stats_.simstats;
+    const double until = now() + 1.0;
+    while (now() < until) {
+      service(std::min(until, now() + 0.1));
+      if (stats_.simstats > before + 1 && truth_ && norm(truth_->position() - p.position()) < 0.01 &&
+          std::abs(wrap_angle(truth_->heading_rad - p.heading_rad)) < 1.0 / kRadToDeg)
+        return;
+    }
+  }
+  note(link_->describe() + ": the simulator did not confirm SIM_SET_POSE (no SIMSTAT at the pose)");
+}
+
+void ArcosRobot::note(const std::string& line) {
+  if (def_.log) def_.log(line);
+}
+
 void ArcosRobot::on_packet(const Packet& p) {
-  if (p.id() != kSipStopped && p.id() != kSipMoving) return;
+  if (p.id() == kSimStatPacket) {
+    std::string err;
+    if (const auto st = decode_simstat(p, &err)) {
+      ++stats_.simstats;
+      last_simstat_s_ = now();
+      truth_ = Pose2{st->x_mm / 1000.0, st->y_mm / 1000.0,
+                     wrap_angle(st->heading_deg / kRadToDeg)};
+    } else if (++stats_.bad_simstats == 1) {
+      note(link_->describe() + ": SIMSTAT packet dropped: " + err);
+    }
+    return;
+  }
+  if (p.id() != kSipStopped && p.id() != kSipMoving) {
+    ++stats_.other_packets;
+    return;
+  }
   std::string err;
   const auto sip = decode_sip(p, &err);
   if (!sip) {
-    ++stats_.bad_sips;
+    last_problem_ = "SIP (id 0x" + std::string(p.id() == kSipMoving ? "33" : "32") +
+                    ") dropped: " + err;
+    if (++stats_.bad_sips == 1) note(link_->describe() + ": " + last_problem_);
     return;
   }
   ++stats_.sips;
   const SubtypeParams& k = params(subtype_);
   const double t = now();
+  const double cycle = config_.sip_cycle > 0 ? config_.sip_cycle / 1000.0 : 0.1;
+  if (have_base_ && t - last_sip_s_ > 1.5 * cycle) ++stats_.late_sips;
   last_sip_s_ = t;
   const double x = static_cast<double>(ux_.update(sip->x)) * k.dist_conv / 1000.0;
   const double y = static_cast<double>(uy_.update(sip->y)) * k.dist_conv / 1000.0;
@@ -224,6 +324,7 @@ void ArcosRobot::on_packet(const Packet& p) {
     base_ = raw;
     have_base_ = true;
   }
+  previous_ = latest_;
   odom_ = compose(origin_, between(base_, raw));
   latest_.t_s = t;
   latest_.pose = odom_;
@@ -231,14 +332,30 @@ void ArcosRobot::on_packet(const Packet& p) {
   latest_.right_mps = sip->right_vel * k.vel_conv / 1000.0;
   latest_.left_stall = sip->left_stall();
   latest_.right_stall = sip->right_stall();
+  flags_ = sip->flags;
+  // A SIP carries the readings fired since the previous one: each gets the
+  // pose halfway between the two SIPs, and the turn between them as the
+  // uncertainty of its bearing.
+  Pose2 at = odom_;
+  double t_fired = t, span = 0.0;
+  if (have_previous_sip_) {
+    const Pose2& a = previous_.pose;
+    const double dth = wrap_angle(odom_.heading_rad - a.heading_rad);
+    at = {0.5 * (a.x_m + odom_.x_m), 0.5 * (a.y_m + odom_.y_m),
+          wrap_angle(a.heading_rad + 0.5 * dth)};
+    t_fired = 0.5 * (previous_.t_s + t);
+    span = std::abs(dth);
+  }
+  have_previous_sip_ = true;
   for (const auto& [index, counts] : sip->sonars) {
     if (index >= desc_.sonars.size() && !desc_.sonars.empty()) continue;
     SonarReading r;
     r.sonar = index;
     const double mm = counts * k.range_conv;
     if (counts < kNoEchoMm) r.range_m = mm / 1000.0;
-    r.t_s = t;
-    r.odometry = odom_;
+    r.t_s = t_fired;
+    r.odometry = at;
+    r.heading_uncertainty_rad = span;
     pending_.push_back(r);
   }
 }
@@ -255,11 +372,36 @@ void ArcosRobot::service(double until_s) {
     }
     reader_.feed(std::span<const std::uint8_t>(buf, n));
     while (auto p = reader_.next()) on_packet(*p);
-    if (open_ && now() - last_sip_s_ > def_.link_timeout_s)
-      recover(link_->describe() + ": no SIP for " + std::to_string(def_.link_timeout_s) +
-              " s (lost link)");
+    if (open_ && now() - last_sip_s_ > def_.link_timeout_s) {
+      const ArcosStats st = stats();
+      std::string why = link_->describe() + ": no SIP for " + fixed1(def_.link_timeout_s) +
+                        " s (lost link; " + std::to_string(st.sips) + " SIPs, " +
+                        std::to_string(st.reader.bad_checksum) + " bad checksums, " +
+                        std::to_string(st.reader.bad_length) + " bad lengths, " +
+                        std::to_string(st.reader.skipped_bytes) + " stray bytes before it";
+      if (!last_problem_.empty()) why += "; last bad packet: " + last_problem_;
+      recover(why + ")");
+    }
     if (open_ && now() - last_sent_s_ >= def_.keepalive_s) send_motion();
+    if (open_) repair();
   } while (now() < until_s);
+}
+
+void ArcosRobot::repair() {
+  // Commands whose effect the SIPs show, sent again if they were lost: the
+  // motors and sonar on, the SIMSTAT stream.
+  const double t = now();
+  if (have_base_ && t - enabled_sent_s_ > feedback_delay_s() + 0.2 &&
+      ((flags_ & 0x1) == 0 || (flags_ & 0x1E) == 0)) {
+    if ((flags_ & 0x1) == 0) send(command(Command::Enable, 1));
+    if ((flags_ & 0x1E) == 0) send(command(Command::Sonar, 1));
+    enabled_sent_s_ = t;
+  }
+  if (simulator_ && def_.ground_truth && t - simstat_asked_s_ > 1.0 &&
+      t - last_simstat_s_ > 1.0) {
+    send(command(Command::SimStat, 2));
+    simstat_asked_s_ = t;
+  }
 }
 
 void ArcosRobot::check() {
@@ -280,13 +422,56 @@ void ArcosRobot::send_motion() {
     case Motion::Wheels:
       send(vel2(cmd_a_ * 1000.0, cmd_b_ * 1000.0, params(subtype_).vel2_div));
       break;
+    case Motion::Position:
+      // DHEAD and MOVE are relative: sending one again would add to it.
+      send(command(Command::Pulse));
+      break;
   }
+}
+
+void ArcosRobot::set_limit(Command which, int value, int& sent) {
+  if (value == sent) return;
+  send(command(which, value));
+  sent = value;
+}
+
+void ArcosRobot::command_turn(double delta_rad, double max_rot_speed_radps) {
+  check();
+  const double w = std::clamp(max_rot_speed_radps, 0.0, desc_.max_rot_speed_radps);
+  set_limit(Command::SetRV, std::max(1, static_cast<int>(std::lround(w * kRadToDeg))), setrv_sent_);
+  motion_ = Motion::Position;
+  send(command(Command::DHead,
+               static_cast<int>(std::clamp(std::lround(delta_rad * kRadToDeg), -32767L, 32767L))));
+}
+
+void ArcosRobot::command_move(double distance_m, double max_speed_mps) {
+  check();
+  const double v = std::clamp(max_speed_mps, 0.0, desc_.max_speed_mps);
+  set_limit(Command::SetV, std::max(1, static_cast<int>(std::lround(v * 1000.0))), setv_sent_);
+  motion_ = Motion::Position;
+  send(command(Command::Move,
+               static_cast<int>(std::clamp(std::lround(distance_m * 1000.0), -32767L, 32767L))));
+}
+
+double ArcosRobot::feedback_delay_s() const {
+  const double cycle = config_.sip_cycle > 0 ? config_.sip_cycle / 1000.0 : 0.1;
+  return cycle + def_.latency_allowance_s;
+}
+
+std::optional<Pose2> ArcosRobot::ground_truth() {
+  if (!simulator_) return std::nullopt;
+  service(now());
+  return truth_;
 }
 
 void ArcosRobot::command_velocity(double v, double w) {
   check();
   v = std::clamp(v, -desc_.max_speed_mps, desc_.max_speed_mps);
   w = std::clamp(w, -desc_.max_rot_speed_radps, desc_.max_rot_speed_radps);
+  // Position control may have lowered the firmware's limits, which also
+  // cap VEL and RVEL: restore them.
+  set_limit(Command::SetRV, setrv_default_, setrv_sent_);
+  set_limit(Command::SetV, setv_default_, setv_sent_);
   // Sent once when it changes; send_motion() repeats it as the keep-alive.
   const bool changed = motion_ != Motion::Velocity || v != cmd_a_ || w != cmd_b_;
   motion_ = Motion::Velocity;
@@ -299,6 +484,7 @@ void ArcosRobot::command_wheels(double l, double r) {
   check();
   l = std::clamp(l, -desc_.max_speed_mps, desc_.max_speed_mps);
   r = std::clamp(r, -desc_.max_speed_mps, desc_.max_speed_mps);
+  set_limit(Command::SetV, setv_default_, setv_sent_);
   const bool changed = motion_ != Motion::Wheels || l != cmd_a_ || r != cmd_b_;
   motion_ = Motion::Wheels;
   cmd_a_ = l;

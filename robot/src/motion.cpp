@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace sectornav::robot {
 
@@ -26,6 +27,51 @@ MotionResult finish(Robot& robot, MotionResult::Status status, double period_s) 
   MotionResult r;
   r.status = status;
   r.end = stop_and_settle(robot, 2.0, period_s);
+  return r;
+}
+
+// A motion under the robot's own position control (DHEAD, MOVE): command
+// it, then watch odometry until the robot stands still at the goal, in
+// odometry newer than the command's effect can be. If it stands still short
+// of it for two updates (the firmware's resolution is a whole degree or
+// millimetre, or the command was lost), command what remains. `progress` is how far the robot
+// has come along the motion since the start.
+template <class Progress, class Command>
+MotionResult firmware_motion(Robot& robot, double goal, double tolerance, double resolution,
+                             double deadline, double period_s, Progress&& progress,
+                             Command&& command) {
+  const double delay = robot.feedback_delay_s();
+  command(goal);
+  double sent_at = robot.now();
+  double rest_t = -1e300;
+  int rest_updates = 0;
+  Odometry o;
+  while (true) {
+    robot.wait_until(robot.now() + period_s);
+    o = robot.odometry();
+    const double done = progress(o);
+    if (o.stalled()) return finish(robot, MotionResult::Status::Stalled, period_s);
+    if (robot.now() > deadline) return finish(robot, MotionResult::Status::TimedOut, period_s);
+    // Only odometry newer than the command's effect can say it has ended.
+    if (!at_rest(o) || o.t_s < sent_at + delay) {
+      rest_updates = 0;
+      continue;
+    }
+    if (o.t_s != rest_t) {
+      rest_t = o.t_s;
+      ++rest_updates;
+    }
+    // At rest at the goal: done. At rest elsewhere for a second update (not
+    // just a standstill between two directions): command what remains.
+    const double remaining = goal - done;
+    if (std::abs(remaining) <= tolerance || std::abs(remaining) < 0.5 * resolution) break;
+    if (rest_updates < 2) continue;
+    command(remaining);
+    sent_at = robot.now();
+    rest_updates = 0;
+  }
+  MotionResult r;
+  r.end = o;
   return r;
 }
 
@@ -59,10 +105,22 @@ MotionResult turn_by(Robot& robot, double angle_rad, const MotionDef& def) {
   const double w_max = std::min(def.max_rot_speed_radps, d.max_rot_speed_radps);
   const double alpha = d.max_rot_accel_radps2;
   const double nominal = std::abs(angle_rad) / w_max + 2.0 * w_max / alpha;
-  const double deadline = robot.now() + def.timeout_factor * nominal + 2.0;
+  const double deadline =
+      robot.now() + def.timeout_factor * nominal + 2.0 + 4.0 * robot.feedback_delay_s();
   Odometry o = robot.odometry();
   double previous = o.pose.heading_rad;
   double turned = 0.0;
+  if (robot.has_position_control()) {
+    constexpr double kDegree = std::numbers::pi / 180.0;  // DHEAD's resolution
+    auto progress = [&](const Odometry& now) {
+      turned += wrap_angle(now.pose.heading_rad - previous);
+      previous = now.pose.heading_rad;
+      return turned;
+    };
+    return firmware_motion(
+        robot, angle_rad, std::max(def.angle_tolerance_rad, 0.6 * kDegree), kDegree, deadline,
+        def.control_period_s, progress, [&](double rest) { robot.command_turn(rest, w_max); });
+  }
   while (true) {
     o = robot.odometry();
     turned += wrap_angle(o.pose.heading_rad - previous);
@@ -97,9 +155,18 @@ MotionResult drive_straight(Robot& robot, double distance_m, const MotionDef& de
   const double v_max = std::min(def.max_speed_mps, d.max_speed_mps);
   const double a = d.max_accel_mps2;
   const double nominal = std::abs(distance_m) / v_max + 2.0 * v_max / a;
-  const double deadline = robot.now() + def.timeout_factor * nominal + 2.0;
+  const double deadline =
+      robot.now() + def.timeout_factor * nominal + 2.0 + 4.0 * robot.feedback_delay_s();
   const Pose2 start = robot.odometry().pose;
   const Vec2 dir{std::cos(start.heading_rad), std::sin(start.heading_rad)};
+  if (robot.has_position_control()) {
+    auto progress = [&](const Odometry& now) {
+      return dot(now.pose.position() - start.position(), dir);
+    };
+    return firmware_motion(
+        robot, distance_m, std::max(def.distance_tolerance_m, 0.002), 0.001, deadline,
+        def.control_period_s, progress, [&](double rest) { robot.command_move(rest, v_max); });
+  }
   Odometry o;
   while (true) {
     o = robot.odometry();

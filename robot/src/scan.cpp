@@ -1,5 +1,6 @@
 #include "sectornav/robot/scan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -16,10 +17,16 @@ ScanReading locate_reading(const RobotDescription& d, const SonarReading& r) {
 
 namespace {
 
-void collect(Robot& robot, std::vector<ScanReading>& out, double since_s) {
+void collect(Robot& robot, Scan& out, double since_s, double max_uncertainty_rad) {
   const RobotDescription& d = robot.description();
-  for (const SonarReading& r : robot.take_sonar())
-    if (r.t_s >= since_s) out.push_back(locate_reading(d, r));
+  for (const SonarReading& r : robot.take_sonar()) {
+    if (r.t_s < since_s) continue;
+    if (r.heading_uncertainty_rad > max_uncertainty_rad) {
+      ++out.dropped_moving;
+      continue;
+    }
+    out.readings.push_back(locate_reading(d, r));
+  }
 }
 
 }  // namespace
@@ -48,10 +55,10 @@ Scan scan(Robot& robot, const ScanDef& def) {
       }
       robot.command_velocity(0.0, w);
       robot.wait_until(robot.now() + def.motion.control_period_s);
-      collect(robot, result.readings, -1e300);
+      collect(robot, result, -1e300, 1e300);
     }
     result.end = stop_and_settle(robot, 2.0, def.motion.control_period_s).pose;
-    collect(robot, result.readings, -1e300);
+    collect(robot, result, -1e300, 1e300);
     return result;
   }
 
@@ -65,8 +72,30 @@ Scan scan(Robot& robot, const ScanDef& def) {
     robot.take_sonar();
     const double listen_from = robot.now();
     robot.wait_until(listen_from + dwell);
-    collect(robot, result.readings, listen_from);
+    // A reading that arrives now may have been fired up to the feedback
+    // delay earlier; the robot stood still then if its bearing is certain
+    // (readings from before this stop were taken away above).
+    const double since = listen_from - robot.feedback_delay_s();
+    const std::size_t first = result.readings.size();
+    collect(robot, result, since, def.max_heading_uncertainty_rad);
+    if (robot.feedback_delay_s() > 0.0) {
+      // Readings that arrive late come in batches (a SIP each on ARCOS): one
+      // batch lost would leave the stop unheard. Listen on until every
+      // transducer has been heard here, for at most two more dwell times.
+      const double until = listen_from + 3.0 * dwell;
+      auto all_heard = [&] {
+        std::vector<bool> heard(d.sonars.size(), false);
+        for (std::size_t i = first; i < result.readings.size(); ++i)
+          heard[static_cast<std::size_t>(result.readings[i].reading.sonar)] = true;
+        return std::all_of(heard.begin(), heard.end(), [](bool h) { return h; });
+      };
+      while (!all_heard() && robot.now() < until) {
+        robot.wait_until(std::min(until, robot.now() + def.motion.control_period_s));
+        collect(robot, result, since, def.max_heading_uncertainty_rad);
+      }
+    }
     const MotionResult turn = turn_by(robot, step, def.motion);
+    if (def.progress) def.progress(k + 1, def.steps);
     if (!turn.ok()) {
       result.complete = false;
       result.problem = "turn " + std::to_string(k + 1) + " of " + std::to_string(def.steps) + " " +

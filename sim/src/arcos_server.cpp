@@ -27,14 +27,71 @@ std::int16_t clamp16(double counts) {
   return static_cast<std::int16_t>(std::clamp(std::lround(counts), -32768L, 32767L));
 }
 
+std::uint16_t u16(double v) {
+  return static_cast<std::uint16_t>(std::clamp(std::lround(v), 0L, 65535L));
+}
+
+std::int32_t s32_at(const Bytes& b, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(b[at + k]) << (8 * k);
+  return static_cast<std::int32_t>(v);
+}
+
+// The speed of a position controller `remaining` from its goal that can still
+// stop there at `decel`, at most `cruise` and at least `creep`.
+double profile(double remaining, double cruise, double decel, double creep) {
+  const double s = std::min(cruise, std::sqrt(2.0 * decel * std::abs(remaining)));
+  return std::copysign(std::max(s, creep), remaining);
+}
+
 }  // namespace
 
 ArcosServer::ArcosServer(SimRobot& robot, ArcosServerDef def)
     : robot_(robot),
       def_(std::move(def)),
+      home_(robot.true_pose()),
+      faults_(def_.faults.seed),
       max_trans_mms_(robot.description().max_speed_mps * 1000.0),
-      max_rot_dps_(robot.description().max_rot_speed_radps / kDeg) {
+      max_rot_dps_(robot.description().max_rot_speed_radps / kDeg),
+      trans_accel_(robot.description().max_accel_mps2 * 1000.0),
+      trans_decel_(trans_accel_),
+      rot_accel_(robot.description().max_rot_accel_radps2 / kDeg),
+      rot_decel_(rot_accel_) {
   origin_ = robot_.odometry().pose;
+}
+
+ConfigPacket ArcosServer::config() const {
+  const robot::RobotDescription& d = robot_.description();
+  ConfigPacket c;
+  c.robot_type = "Pioneer";
+  c.subtype = params(def_.subtype).name;
+  c.serial = def_.serial;
+  c.rot_vel_top = u16(d.max_rot_speed_radps / kDeg);
+  c.trans_vel_top = u16(d.max_speed_mps * 1000.0);
+  c.rot_acc_top = u16(std::max(rot_accel_, rot_decel_));
+  c.trans_acc_top = u16(std::max(trans_accel_, trans_decel_));
+  c.pwm_max = 1000;
+  c.name = def_.name;
+  c.sip_cycle = static_cast<std::uint8_t>(std::clamp(std::lround(def_.sip_period_s * 1000), 1L, 255L));
+  c.front_sonar = 1;
+  c.rear_sonar = 1;
+  c.watchdog_ms = u16(def_.watchdog_s * 1000.0);
+  c.normal_mpacs = 0;
+  c.rot_vel_max = u16(max_rot_dps_);
+  c.trans_vel_max = u16(max_trans_mms_);
+  c.rot_accel = u16(rot_accel_);
+  c.rot_decel = u16(rot_decel_);
+  c.trans_accel = u16(trans_accel_);
+  c.trans_decel = u16(trans_decel_);
+  const double cycle = d.sonar_cycle_s / std::max<std::size_t>(1, d.sonars.size());
+  c.sonar_cycle = static_cast<std::uint8_t>(std::clamp(std::lround(cycle * 1000), 0L, 255L));
+  c.firmware = "sectornav-sim";
+  return c;
+}
+
+void ArcosServer::halt() {
+  mode_ = Mode::Velocity;
+  trans_mms_ = rot_dps_ = 0;
 }
 
 void ArcosServer::apply_motion() {
@@ -45,6 +102,7 @@ void ArcosServer::apply_motion() {
   switch (mode_) {
     case Mode::Velocity:
     case Mode::Heading:
+    case Mode::Turn:
     case Mode::Move:
       robot_.command_velocity(trans_mms_ / 1000.0, rot_dps_ * kDeg);
       break;
@@ -56,46 +114,95 @@ void ArcosServer::apply_motion() {
 
 void ArcosServer::control() {
   const Pose2 p = robot_.odometry().pose;
-  if (mode_ == Mode::Heading) {
-    const double e = wrap_angle(target_heading_rad_ - p.heading_rad);
-    rot_dps_ = std::clamp(3.0 * e / kDeg, -max_rot_dps_, max_rot_dps_);
-    if (std::abs(e) < 0.2 * kDeg) rot_dps_ = 0;
+  if (mode_ == Mode::Heading || mode_ == Mode::Turn) {
+    // The firmware's heading control: the fastest profile that stops at the
+    // target with the rotational deceleration, within SETRV. HEAD takes the
+    // shorter way to its heading; DHEAD turns by its signed angle, however
+    // large.
+    if (mode_ == Mode::Turn) {
+      turn_left_rad_ -= wrap_angle(p.heading_rad - turn_last_rad_);
+      turn_last_rad_ = p.heading_rad;
+    }
+    const double e =
+        mode_ == Mode::Turn ? turn_left_rad_ : wrap_angle(target_heading_rad_ - p.heading_rad);
+    if (std::abs(e) < def_.heading_tolerance_rad) {
+      halt();
+    } else {
+      rot_dps_ = profile(e / kDeg, max_rot_dps_, 0.8 * rot_decel_, 2.0);
+    }
   } else if (mode_ == Mode::Move) {
     const Vec2 d = p.position() - move_start_.position();
     const Vec2 dir{std::cos(move_start_.heading_rad), std::sin(move_start_.heading_rad)};
     const double e = move_left_m_ - dot(d, dir);
-    trans_mms_ = std::clamp(2000.0 * e, -max_trans_mms_, max_trans_mms_);
-    if (std::abs(e) < 0.002) trans_mms_ = 0;
-    rot_dps_ = 0;
+    if (std::abs(e) < def_.move_tolerance_m) {
+      halt();
+    } else {
+      trans_mms_ = profile(e * 1000.0, max_trans_mms_, 0.8 * trans_decel_, 10.0);
+      rot_dps_ = 0;
+    }
   }
 }
 
-void ArcosServer::handle(robot::Transport& link, const Packet& p, double wall_s,
-                         const std::function<void(const std::string&)>& log) {
+void ArcosServer::emit(robot::Transport& link, Bytes packet, long& sent) {
+  const LinkFaults& f = def_.faults;
+  if (f.drop > 0 && faults_.bernoulli(f.drop)) {
+    ++stats_.dropped_out;
+    return;
+  }
+  if (f.corrupt > 0 && faults_.bernoulli(f.corrupt)) {
+    ++stats_.corrupted_out;
+    const std::size_t at = static_cast<std::size_t>(faults_.uniform() * packet.size());
+    packet[at] ^= static_cast<std::uint8_t>(1u << (faults_.next() % 8));
+  }
+  link.write(packet, 1.0);
+  ++sent;
+}
+
+void ArcosServer::handshake(robot::Transport& link, const Packet& p) {
   const std::uint8_t id = p.id();
-  // The handshake. SYNC0 and PULSE are both command 0: while the robot is
-  // open it is a PULSE, and a client that finds the robot left open must
-  // CLOSE it first, as with a real ARCOS robot.
-  if (id == 0 && state_ != State::Sync1 && state_ != State::Open && p.body.size() == 1) {
+  if (id == 0 && state_ != State::Sync1) {
     state_ = State::Sync1;
     link.write(sync(0), 1.0);
-    return;
+  } else if (state_ == State::Sync1 && id == 1) {
+    state_ = State::Sync2;
+    link.write(sync(1), 1.0);
+  } else if (state_ == State::Sync2 && id == 2) {
+    state_ = State::Ready;
+    link.write(encode_sync2_reply({def_.name, "Pioneer", params(def_.subtype).name}), 1.0);
+  } else if (id == 0) {
+    link.write(sync(0), 1.0);  // SYNC0 again: stay at the second step
+  } else if (state_ != State::Sync0) {
+    state_ = State::Sync0;  // out of order: start over
   }
-  if (state_ == State::Sync1 || state_ == State::Sync2) {
-    if (state_ == State::Sync1 && id == 1) {
-      state_ = State::Sync2;
-      link.write(sync(1), 1.0);
-    } else if (state_ == State::Sync2 && id == 2) {
-      state_ = State::Ready;
-      link.write(encode_sync2_reply({def_.name, "Pioneer", params(def_.subtype).name}), 1.0);
-    } else if (id == 0) {
-      link.write(sync(0), 1.0);  // SYNC0 again: stay at the second step
-    } else {
-      state_ = State::Sync0;  // out of order: start over
+}
+
+void ArcosServer::obey(robot::Transport& link, const Packet& p, double wall_s, const Log& log) {
+  const std::uint8_t id = p.id();
+  last_command_s_ = wall_s;
+  watchdog_tripped_ = false;
+  if (id == static_cast<std::uint8_t>(Command::SimSetPose)) {
+    // An argument-type byte, then three 4-byte integers.
+    if (p.body.size() < 14) {
+      ++stats_.bad_commands;
+      if (log)
+        log("bad command: SIM_SET_POSE of " + std::to_string(p.body.size()) +
+            " bytes, expected an argument-type byte and three 4-byte integers (14 bytes)");
+      return;
     }
+    ++stats_.commands;
+    const Pose2 to{s32_at(p.body, 2) / 1000.0, s32_at(p.body, 6) / 1000.0,
+                   wrap_angle(s32_at(p.body, 10) * kDeg)};
+    if (robot_.world().collides(to)) {
+      if (log) log("SIM_SET_POSE to a pose that overlaps a wall or an obstacle: placed anyway");
+    }
+    halt();
+    robot_.teleport(to);
+    if (log)
+      log("SIM_SET_POSE: robot moved to " + std::to_string(to.x_m) + ", " + std::to_string(to.y_m) +
+          " m, " + std::to_string(to.heading_rad / kDeg) + " deg; odometry unchanged");
+    apply_motion();
     return;
   }
-  if (state_ == State::Sync0) return;  // not synchronised: ignore
   std::string err;
   const auto c = decode_command(p, &err);
   if (!c) {
@@ -103,43 +210,41 @@ void ArcosServer::handle(robot::Transport& link, const Packet& p, double wall_s,
     if (log) log("bad command: " + err);
     return;
   }
-  last_command_s_ = wall_s;
-  watchdog_tripped_ = false;
-  if (state_ == State::Ready) {
-    if (id == static_cast<std::uint8_t>(Command::Open)) {
-      state_ = State::Open;
-      if (log) log("client opened the robot");
-    } else if (id == static_cast<std::uint8_t>(Command::Close)) {
-      state_ = State::Sync0;
-    }
-    return;
-  }
-  ++stats_.commands;
   const int v = c->arg.value;
+  const bool has_arg = c->arg.kind == Argument::Kind::Int;
   const SubtypeParams& k = params(def_.subtype);
   switch (static_cast<Command>(id)) {
     case Command::Pulse:
-      break;
     case Command::Open:
       break;
     case Command::Close:
       // Back to waiting for a handshake on the same link.
+      ++stats_.commands;
       robot_.stop();
       motors_ = false;
       state_ = State::Sync0;
       closed_ = true;
+      simstat_mode_ = 0;
+      queue_.clear();
       if (log) log("client closed the robot");
       return;
     case Command::Enable:
       motors_ = v != 0;
+      if (!motors_) halt();
       break;
     case Command::SetA:
-      robot_.set_accelerations(std::max(1, std::abs(v)) / 1000.0,
-                               robot_.description().max_rot_accel_radps2);
+      // A positive argument sets the acceleration, a negative one the
+      // deceleration (ARIA sends both).
+      if (v > 0) trans_accel_ = v;
+      if (v < 0) trans_decel_ = -v;
+      robot_.set_accelerations(trans_accel_ / 1000.0, rot_accel_ * kDeg);
+      robot_.set_decelerations(trans_decel_ / 1000.0, rot_decel_ * kDeg);
       break;
     case Command::SetRA:
-      robot_.set_accelerations(robot_.description().max_accel_mps2,
-                               std::max(1, std::abs(v)) * kDeg);
+      if (v > 0) rot_accel_ = v;
+      if (v < 0) rot_decel_ = -v;
+      robot_.set_accelerations(trans_accel_ / 1000.0, rot_accel_ * kDeg);
+      robot_.set_decelerations(trans_decel_ / 1000.0, rot_decel_ * kDeg);
       break;
     case Command::SetV:
       max_trans_mms_ = std::clamp(std::abs(v), 1, 1000);
@@ -168,40 +273,35 @@ void ArcosServer::handle(robot::Transport& link, const Packet& p, double wall_s,
       break;
     case Command::Head:
       mode_ = Mode::Heading;
+      trans_mms_ = 0;
       target_heading_rad_ = wrap_angle(origin_.heading_rad + v * kDeg);
       break;
     case Command::DHead:
-      mode_ = Mode::Heading;
-      target_heading_rad_ = wrap_angle(robot_.odometry().pose.heading_rad + v * kDeg);
+      mode_ = Mode::Turn;
+      trans_mms_ = 0;
+      turn_left_rad_ = v * kDeg;
+      turn_last_rad_ = robot_.odometry().pose.heading_rad;
       break;
     case Command::Config: {
-      ConfigPacket cfg;
-      cfg.subtype = k.name;
-      cfg.name = def_.name;
-      cfg.rot_vel_top = static_cast<std::uint16_t>(std::lround(max_rot_dps_));
-      cfg.trans_vel_top = static_cast<std::uint16_t>(std::lround(max_trans_mms_));
-      cfg.sip_cycle = static_cast<std::uint8_t>(std::lround(def_.sip_period_s * 1000.0));
-      cfg.watchdog_ms = static_cast<std::uint16_t>(std::lround(def_.watchdog_s * 1000.0));
-      link.write(encode_config(cfg), 1.0);
+      long sent = 0;
+      emit(link, encode_config(config()), sent);
       break;
     }
     case Command::Sonar:
       robot_.set_sonar_enabled(v != 0);
       break;
     case Command::Stop:
-      mode_ = Mode::Velocity;
-      trans_mms_ = rot_dps_ = 0;
+      halt();
       break;
     case Command::EStop:
-      mode_ = Mode::Velocity;
-      trans_mms_ = rot_dps_ = 0;
+      halt();
       robot_.emergency_stop();
       break;
     case Command::Vel2: {
       mode_ = Mode::Wheels;
-      const auto raw = static_cast<std::uint16_t>(std::abs(v));
-      left_mms_ = static_cast<std::int8_t>(raw >> 8) * k.vel2_div;
-      right_mms_ = static_cast<std::int8_t>(raw & 0xFF) * k.vel2_div;
+      const auto [l, r] = vel2_speeds(v, k.vel2_div);
+      left_mms_ = std::clamp(l, -max_trans_mms_, max_trans_mms_);
+      right_mms_ = std::clamp(r, -max_trans_mms_, max_trans_mms_);
       break;
     }
     case Command::BumpStall:
@@ -211,17 +311,42 @@ void ArcosServer::handle(robot::Transport& link, const Packet& p, double wall_s,
       if (v >= 0 && v <= 4) link.set_baud(rates[v]);
       break;
     }
-    case Command::SimSetPose:
+    case Command::SimStat:
+      // None or 1: one SIMSTAT now; 2: one before each SIP; 0: no more.
+      if (!has_arg || v == 1) {
+        send_simstat(link);
+      } else if (v == 2 || v == 0) {
+        simstat_mode_ = v;
+      } else if (log) {
+        log("SIM_STAT " + std::to_string(v) + " ignored (expected 0, 1 or 2)");
+      }
+      break;
     case Command::SimReset:
-      ++stats_.unsupported;
-      if (log) log("ignored " + command_name(id) + " (not simulated)");
+      // Back to the start, odometry reset to 0, 0, 0.
+      halt();
+      robot_.place(home_);
+      origin_ = robot_.odometry().pose;
+      if (log) log("SIM_RESET: robot back at its start, odometry 0, 0, 0");
       break;
     default:
       ++stats_.unsupported;
-      if (log) log("ignored unknown command " + command_name(id));
-      break;
+      if (log) log("ignored unsupported command " + command_name(id));
+      return;
   }
+  ++stats_.commands;
   apply_motion();
+}
+
+void ArcosServer::send_simstat(robot::Transport& link) {
+  const Pose2 t = robot_.true_pose();
+  SimStat s;
+  s.flags = 0x1;  // a map is loaded (the scenario's)
+  const auto ms = static_cast<std::uint16_t>(std::lround(robot_.world().time_step_s() * 1000));
+  s.sim_interval_ms = s.real_interval_ms = s.last_interval_ms = ms;
+  s.x_mm = static_cast<std::int32_t>(std::lround(t.x_m * 1000.0));
+  s.y_mm = static_cast<std::int32_t>(std::lround(t.y_m * 1000.0));
+  s.heading_deg = static_cast<std::int32_t>(std::lround(t.heading_rad / kDeg));
+  emit(link, encode_simstat(s), stats_.simstats);
 }
 
 void ArcosServer::send_sip(robot::Transport& link) {
@@ -253,19 +378,21 @@ void ArcosServer::send_sip(robot::Transport& link) {
   std::reverse(latest.begin(), latest.end());
   s.sonars = std::move(latest);
   sonar_.clear();
-  link.write(encode_sip(s), 1.0);
-  ++stats_.sips;
+  if (simstat_mode_ == 2) send_simstat(link);
+  emit(link, encode_sip(s), stats_.sips);
 }
 
 std::string ArcosServer::serve(robot::Transport& link, const std::atomic<bool>* stop,
-                               const std::function<void(const std::string&)>& log) {
+                               const Log& log) {
   PacketReader reader;
   state_ = State::Sync0;
   closed_ = false;
   motors_ = false;
-  mode_ = Mode::Velocity;
-  trans_mms_ = rot_dps_ = 0;
+  simstat_mode_ = 0;
+  queue_.clear();
+  halt();
   robot_.stop();
+  const LinkFaults& f = def_.faults;
   const double wall0 = steady_s(), sim0 = robot_.time_s();
   double next_sip = sim0;
   last_command_s_ = wall0;
@@ -278,10 +405,17 @@ std::string ArcosServer::serve(robot::Transport& link, const std::atomic<bool>* 
         break;
       }
       const double wall = steady_s();
-      // Real time: simulate up to the wall clock.
+      // Real time: simulate up to the wall clock, obeying each command when
+      // its latency has passed.
       const double target = sim0 + (wall - wall0);
       while (robot_.time_s() + 1e-9 < target) {
-        if (mode_ == Mode::Heading || mode_ == Mode::Move) {
+        const double step_wall = wall0 + (robot_.time_s() - sim0);
+        while (!queue_.empty() && queue_.front().first <= step_wall) {
+          const Packet p = std::move(queue_.front().second);
+          queue_.pop_front();
+          if (state_ == State::Open) obey(link, p, step_wall, log);
+        }
+        if (mode_ == Mode::Heading || mode_ == Mode::Turn || mode_ == Mode::Move) {
           control();
           apply_motion();
         }
@@ -295,20 +429,54 @@ std::string ArcosServer::serve(robot::Transport& link, const std::atomic<bool>* 
       if (state_ == State::Open && !watchdog_tripped_ && wall - last_command_s_ > def_.watchdog_s) {
         watchdog_tripped_ = true;
         ++stats_.watchdog_stops;
-        mode_ = Mode::Velocity;
-        trans_mms_ = rot_dps_ = 0;
+        halt();
         robot_.stop();
         if (log) log("watchdog: no command for " + std::to_string(def_.watchdog_s) + " s, stopped");
       }
       const double dt = robot_.world().time_step_s();
       const std::size_t n = link.read(buf, std::max(0.0, dt - (steady_s() - wall)));
       reader.feed(std::span<const std::uint8_t>(buf, n));
-      while (auto p = reader.next()) handle(link, *p, steady_s(), log);
+      while (auto p = reader.next()) {
+        const double now = steady_s();
+        if (state_ != State::Open) {
+          // The handshake and OPEN are answered at once (no motion to delay).
+          if (state_ == State::Ready && p->id() != 0) {
+            if (p->id() == static_cast<std::uint8_t>(Command::Open)) {
+              state_ = State::Open;
+              last_command_s_ = now;
+              if (log) log("client opened the robot");
+            } else if (p->id() == static_cast<std::uint8_t>(Command::Close)) {
+              state_ = State::Sync0;
+            }
+          } else {
+            handshake(link, *p);
+          }
+          continue;
+        }
+        if (f.drop > 0 && faults_.bernoulli(f.drop)) {
+          ++stats_.dropped_in;
+          continue;
+        }
+        if (f.corrupt > 0 && faults_.bernoulli(f.corrupt)) {
+          ++stats_.corrupted_in;  // a flipped bit fails the checksum: the packet is lost
+          continue;
+        }
+        // Commands reach the firmware in order, each after the latency.
+        double due = now + f.latency_s + (f.jitter_s > 0 ? (2 * faults_.uniform() - 1) * f.jitter_s : 0);
+        if (!queue_.empty()) due = std::max(due, queue_.back().first);
+        if (f.latency_s <= 0 && f.jitter_s <= 0) {
+          obey(link, *p, now, log);
+        } else {
+          queue_.emplace_back(due, std::move(*p));
+        }
+      }
     }
   } catch (const TransportError& e) {
     reason = closed_ ? "client closed the robot" : e.what();
   }
   // Whatever ended the session, the robot comes to rest (in simulated time).
+  halt();
+  queue_.clear();
   robot_.stop();
   for (int k = 0; k < 500; ++k) {
     const robot::Odometry o = robot_.odometry();

@@ -11,6 +11,12 @@ double ramp(double current, double goal, double max_step) {
   return current + std::clamp(goal - current, -max_step, max_step);
 }
 
+// As ramp, with a different limit when the speed falls in magnitude.
+double ramp(double current, double goal, double accel_step, double decel_step) {
+  const bool slowing = std::abs(goal) < std::abs(current) || goal * current < 0.0;
+  return ramp(current, goal, slowing ? decel_step : accel_step);
+}
+
 robot::RobotDescription with_cycle(robot::RobotDescription d, const SonarDef& sonar) {
   d.sonar_cycle_s = 1.0 / sonar.firing_rate_hz;
   return d;
@@ -27,6 +33,7 @@ SimRobot::SimRobot(const Scenario& sc, robot::RobotDescription description)
     : desc_(with_cycle(std::move(description), sc.sonar)),
       world_(sc, desc_, Rng(sc.sim.seed)),
       odom_(sc.robot.start) {
+  decel_ = {desc_.max_accel_mps2, desc_.max_rot_accel_radps2};
   order_ = sc.sonar.firing_order;
   if (order_.empty())
     for (int i = 0; i < static_cast<int>(desc_.sonars.size()); ++i) order_.push_back(i);
@@ -90,15 +97,25 @@ void SimRobot::place(const Pose2& pose) {
   wheel_speed_ = {0.0, 0.0};
 }
 
+void SimRobot::teleport(const Pose2& pose) {
+  world_.place(pose);
+  ramped_ = {0.0, 0.0};
+  goal_ = {0.0, 0.0};
+  const auto& w = world_.drive().wheels();
+  last_encoder_ = {w[0].encoder_rad, w[1].encoder_rad};
+  wheel_speed_ = {0.0, 0.0};
+}
+
 void SimRobot::step() {
   const double dt = world_.time_step_s();
   std::array<double, 2> target;
   if (wheel_mode_) {
-    for (int i = 0; i < 2; ++i) ramped_[i] = ramp(ramped_[i], goal_[i], desc_.max_accel_mps2 * dt);
+    for (int i = 0; i < 2; ++i)
+      ramped_[i] = ramp(ramped_[i], goal_[i], desc_.max_accel_mps2 * dt, decel_[0] * dt);
     target = ramped_;
   } else {
-    ramped_[0] = ramp(ramped_[0], goal_[0], desc_.max_accel_mps2 * dt);
-    ramped_[1] = ramp(ramped_[1], goal_[1], desc_.max_rot_accel_radps2 * dt);
+    ramped_[0] = ramp(ramped_[0], goal_[0], desc_.max_accel_mps2 * dt, decel_[0] * dt);
+    ramped_[1] = ramp(ramped_[1], goal_[1], desc_.max_rot_accel_radps2 * dt, decel_[1] * dt);
     robot::body_to_wheels(ramped_[0], ramped_[1], desc_.wheel_base_m, target[0], target[1]);
   }
   world_.step(target);

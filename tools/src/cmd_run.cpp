@@ -140,18 +140,24 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
   int contacts = 0;
   const Ring footprint = robot->description().footprint;
   nav::NavigatorHooks hooks;
-  if (sim_robot)
+  if (sim_robot) {
     hooks.true_pose = [&]() -> std::optional<Pose2> {
       const Pose2 p = sim_robot->true_pose();
       if (touches_known_map(sc.map, footprint, p)) ++contacts;
       return p;
     };
+  } else {
+    // An ARCOS simulator's SIMSTAT true pose; nothing on a real robot.
+    hooks.true_pose = [&]() { return robot->ground_truth(); };
+    if (log) hooks.scan_progress = scan_progress(*robot);
+  }
   if (log) {
     *log << "run of " << sc.name << ", " << strategy_name(sc.navigator.strategy) << " strategy, "
          << (sim_robot ? "seed " + std::to_string(sc.sim.seed) : "ARCOS robot " + backend.connect)
          << "; roadmap " << rm.nodes().size() << " nodes in " << fixed(rm.stats().build_s * 1e3, 1)
          << " ms\n";
     hooks.on_iteration = [&](const nav::IterationRecord& it) {
+      end_progress();
       const Vec2 believed{it.belief_after.mean.x(), it.belief_after.mean.y()};
       *log << "iter " << it.index << ": subgoal " << point_in_unit(it.subgoal.point, sc) << " ("
            << nav::reason_name(it.subgoal.reason) << "), drive " << it.drive << ", "

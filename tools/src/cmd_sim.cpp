@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 #include <thread>
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "sectornav/core/scenario.hpp"
@@ -106,6 +107,8 @@ std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOption
   def.initial_pose = start;
   def.interrupt = &interrupted();
   def.baud = e.baud;
+  if (b.place_robot) def.place_at = start;
+  def.log = [](const std::string& line) { std::cerr << "arcos: " << line << std::endl; };
   // --subtype, else the scenario's robot.subtype, else what the robot reports.
   const std::string subtype = !b.subtype.empty() ? b.subtype : sc.robot.subtype;
   if (!subtype.empty()) {
@@ -113,6 +116,39 @@ std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOption
     if (!def.subtype) throw UsageError("--subtype must be amigo or amigo-sh");
   }
   return std::make_unique<robot::ArcosRobot>(e, def);
+}
+
+namespace {
+bool progress_open = false;  // a progress line is on the terminal
+}  // namespace
+
+std::function<void(int, int)> scan_progress(robot::Robot& robot) {
+  // On a terminal one line redrawn in place; otherwise a line every ten stops.
+  const bool tty = isatty(fileno(stderr)) != 0;
+  auto* arcos = dynamic_cast<robot::ArcosRobot*>(&robot);
+  const double t0 = robot.now();
+  return [tty, arcos, t0, &robot](int k, int n) {
+    if (!tty && k % 10 != 0 && k != n) return;
+    std::ostringstream line;
+    line << "scan: stop " << k << " of " << n << ", " << fixed(robot.now() - t0, 1) << " s";
+    if (arcos) {
+      const robot::ArcosStats st = arcos->stats();
+      line << "; link: " << st.sips << " SIPs (" << st.late_sips << " late), "
+           << st.reader.bad_checksum + st.reader.bad_length << " corrupted, " << st.bad_sips
+           << " undecodable";
+    }
+    if (tty) {
+      std::cerr << "\r" << line.str() << "\033[K" << std::flush;
+      progress_open = true;
+    } else {
+      std::cerr << line.str() << std::endl;
+    }
+  };
+}
+
+void end_progress() {
+  if (progress_open) std::cerr << std::endl;
+  progress_open = false;
 }
 
 std::atomic<bool>& interrupted() {
@@ -138,8 +174,9 @@ int run_scan(const ScanOptions& o) {
   const auto robot = make_robot(sc, o.backend, pose);
   robot::ScanDef def;
   def.steps = o.steps;
-  if (hardware) def.settle_s = 0.15;  // a SIP period: readings fired while turning arrive late
+  if (hardware) def.progress = scan_progress(*robot);
   const robot::Scan scan = robot::scan(*robot, def);
+  if (hardware) end_progress();
 
   json readings = json::array();
   std::ostringstream text;
@@ -300,6 +337,14 @@ int run_serve_arcos(const ServeArcosOptions& o) {
   sim::ArcosServerDef def;
   def.subtype = *subtype;
   def.watchdog_s = o.watchdog_s;
+  def.sip_period_s = o.sip_ms / 1000.0;
+  def.faults.latency_s = o.latency_ms / 1000.0;
+  def.faults.jitter_s = o.jitter_ms / 1000.0;
+  def.faults.drop = o.drop;
+  def.faults.corrupt = o.corrupt;
+  def.faults.seed = sc.sim.seed ^ 0xA5C05ULL;
+  if (def.faults.jitter_s > def.faults.latency_s)
+    throw UsageError("--jitter-ms must not exceed --latency-ms");
   sim::ArcosServer server(robot, def);
   auto log = [](const std::string& line) { std::cerr << "serve-arcos: " << line << std::endl; };
   std::atomic<bool>& stop = interrupted();

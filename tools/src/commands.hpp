@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -39,6 +40,7 @@ struct BackendOptions {
   std::string backend = "sim";  // sim or arcos
   std::string connect;          // tcp:HOST:PORT or serial:DEVICE[:BAUD]
   std::string subtype;          // amigo or amigo-sh; empty: what the robot reports
+  bool place_robot = false;     // ARCOS simulator: SIM_SET_POSE to the start first
 };
 
 struct ScanOptions {
@@ -51,6 +53,10 @@ struct ScanOptions {
   std::string json;
 };
 int run_scan(const ScanOptions& o);
+/// Progress of a scan in real time on standard error (hardware backends).
+std::function<void(int, int)> scan_progress(robot::Robot& robot);
+/// Ends the progress line, if one is open.
+void end_progress();
 
 struct DriveOptions {
   BackendOptions backend;
@@ -69,6 +75,9 @@ struct ServeArcosOptions {
   std::string tcp;  // HOST:PORT; default 127.0.0.1:8101
   bool pty = false;
   double watchdog_s = 2.0;
+  double sip_ms = 100.0;                     // SIP cycle
+  double latency_ms = 0.0, jitter_ms = 0.0;  // command latency and its jitter
+  double drop = 0.0, corrupt = 0.0;          // packet fault probabilities
   std::string subtype;  // empty: the scenario's robot.subtype, else amigo
   bool no_noise = false;
   std::optional<std::uint64_t> seed;

@@ -89,6 +89,24 @@ int main(int argc, char** argv) {
       ->add_option("--watchdog", serve_opt.watchdog_s,
                    "Stop the robot after this many seconds without a command")
       ->capture_default_str();
+  serve->add_option("--sip-ms", serve_opt.sip_ms, "SIP cycle, ms")
+      ->capture_default_str()
+      ->check(CLI::Range(10.0, 255.0));
+  serve->add_option("--latency-ms", serve_opt.latency_ms,
+                    "Delay between a command's arrival and its effect, ms")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 5000.0));
+  serve->add_option("--jitter-ms", serve_opt.jitter_ms,
+                    "Uniform jitter of the latency, +- ms (commands stay in order)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 5000.0));
+  serve->add_option("--drop", serve_opt.drop, "Probability that a packet is lost (each way)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.5));
+  serve->add_option("--corrupt", serve_opt.corrupt,
+                    "Probability that a packet has a flipped bit (each way)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.5));
   serve->add_option("--subtype", serve_opt.subtype,
                     "amigo or amigo-sh (default: robot.subtype of the scenario, else amigo)");
   serve->add_flag("--no-noise", serve_opt.no_noise, "No sonar noise or dropouts, no random slip");
@@ -207,6 +225,8 @@ int main(int argc, char** argv) {
     sub->add_option("--connect", b->connect, "ARCOS robot: tcp:HOST:PORT or serial:DEVICE[:BAUD]");
     sub->add_option("--subtype", b->subtype,
                     "ARCOS robot subtype, amigo or amigo-sh (default: as the robot reports)");
+    sub->add_flag("--place-robot", b->place_robot,
+                  "ARCOS simulator: move the simulated robot to the start (SIM_SET_POSE) first");
   }
 
   try {

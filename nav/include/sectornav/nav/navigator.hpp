@@ -76,6 +76,7 @@ struct RunRecord {
 /// What a backend may add: the true pose, an interrupt flag.
 struct NavigatorHooks {
   std::function<std::optional<Pose2>()> true_pose;  ///< Empty or returns nullopt on hardware.
+  std::function<void(int, int)> scan_progress;      ///< After each stop of a scan (k, n).
   std::function<bool()> interrupted;                ///< When it returns true, the run stops.
   /// Called after every iteration (progress output).
   std::function<void(const IterationRecord&)> on_iteration;

@@ -39,16 +39,23 @@ enum class Command : std::uint8_t {
   Head = 12,
   DHead = 13,
   Config = 18,
+  Encoder = 19,
+  SetRVDir = 20,
   RVel = 21,
   SetRA = 23,
   Sonar = 28,
   Stop = 29,
   Vel2 = 32,
+  IoRequest = 40,
   BumpStall = 44,
   HostBaud = 50,
   EStop = 55,
+  SoundTog = 92,
   SimSetPose = 224,
   SimReset = 225,
+  SimCtrl = 236,
+  SimStat = 237,
+  SimMessage = 238,
 };
 /// The name of a command ("VEL"), or "#n" for a number not in the table.
 std::string command_name(std::uint8_t id);
@@ -56,6 +63,7 @@ std::string command_name(std::uint8_t id);
 constexpr std::uint8_t kHeader0 = 0xFA, kHeader1 = 0xFB;
 constexpr std::uint8_t kArgPositive = 0x3B, kArgNegative = 0x1B, kArgString = 0x2B;
 constexpr std::uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPacket = 0x20;
+constexpr std::uint8_t kSimStatPacket = 0x62;
 constexpr std::size_t kMaxPacket = 200;  ///< Whole packets stay below this many bytes.
 /// A range this large (mm) means that the transducer heard nothing.
 constexpr std::uint16_t kNoEchoMm = 5000;
@@ -76,6 +84,13 @@ Bytes command(Command c, std::string_view text);
 /// VEL2 from wheel speeds in mm/s with the subtype's divisor (each side a
 /// signed byte, clipped).
 Bytes vel2(double left_mms, double right_mms, double divisor);
+/// The wheel speeds (mm/s) of a VEL2 argument as it was decoded: clients send
+/// the two signed bytes as one integer, positive (0x3B) or, as ARIA does when
+/// the left byte is negative, negative (0x1B); both are the same 16 bits.
+std::pair<double, double> vel2_speeds(int value, double divisor);
+/// SIM_SET_POSE (224): an argument-type byte, then x, y (mm) and heading (deg)
+/// as 4-byte signed little-endian integers (MobileSim, AMRISim).
+Bytes sim_set_pose(std::int32_t x_mm, std::int32_t y_mm, std::int32_t heading_deg);
 
 /// One packet as read from the wire: its body without header, length or
 /// checksum. body[0] is the packet id.
@@ -160,8 +175,12 @@ std::optional<Sip> decode_sip(const Packet& p, std::string* error = nullptr);
 /// Encodes a standard SIP with the five trailing I/O bytes.
 Bytes encode_sip(const Sip& sip);
 
-/// The configuration packet (id 0x20) as far as the watchdog field, in the
-/// ARCOS field order; clients ignore what follows.
+/// The configuration packet (id 0x20), every field in the order in which
+/// ARCOS sends it and ARIA's config-packet reader takes it (fact sheet, "The
+/// config packet"). ARIA adopts the current maxima (rot_vel_max,
+/// trans_vel_max, the accelerations) as its own limits at connection, so a
+/// server must fill them. A reader takes what is there: older firmware ends
+/// the packet earlier.
 struct ConfigPacket {
   std::string robot_type = "Pioneer", subtype = "amigo", serial = "SN0";
   std::uint8_t four_mot = 0;
@@ -180,9 +199,46 @@ struct ConfigPacket {
   std::uint16_t low_battery = 110;  ///< 0.1 V.
   std::uint16_t rev_count = 0;
   std::uint16_t watchdog_ms = 2000;
+  // Fields after the watchdog (absent from old firmware; 0 when absent).
+  std::uint8_t normal_mpacs = 0;
+  std::uint16_t stall_val = 0, stall_count = 0, joy_vel = 0, joy_rot_vel = 0;
+  std::uint16_t rot_vel_max = 0;    ///< Current maximum, deg/s (SETRV).
+  std::uint16_t trans_vel_max = 0;  ///< Current maximum, mm/s (SETV).
+  std::uint16_t rot_accel = 0, rot_decel = 0;  ///< deg/s^2 (SETRA).
+  std::uint16_t rot_kp = 0, rot_kv = 0, rot_ki = 0;
+  std::uint16_t trans_accel = 0, trans_decel = 0;  ///< mm/s^2 (SETA).
+  std::uint16_t trans_kp = 0, trans_kv = 0, trans_ki = 0;
+  std::uint8_t front_bumps = 0, rear_bumps = 0, has_charger = 0;
+  std::uint8_t sonar_cycle = 0;  ///< ms between two transducers' firings.
+  std::uint8_t reset_baud = 0, gyro_type = 0;
+  std::int16_t drift_factor = 0;
+  std::uint8_t aux2_baud = 0, aux3_baud = 0;
+  std::uint16_t ticks_mm = 0, shutdown_voltage = 0;
+  std::string firmware = "";
+  std::uint16_t gyro_cw = 0, gyro_ccw = 0;
+  std::uint8_t kinematics_delay = 0;
+  std::uint16_t lat_vel_top = 0, lat_acc_top = 0, lat_vel_max = 0, lat_accel = 0, lat_decel = 0;
+  std::uint16_t charge_threshold = 0;
+  /// How many fields the decoded packet carried (encode: all of them).
+  int fields = 0;
 };
 Bytes encode_config(const ConfigPacket& c);
 std::optional<ConfigPacket> decode_config(const Packet& p, std::string* error = nullptr);
+
+/// The SIMSTAT packet (id 0x62) of MobileSim and AMRISim, the reply to
+/// SIM_STAT: the simulator's true pose in the map's frame.
+struct SimStat {
+  std::uint32_t flags = 0;  ///< Bit 0 map loaded, bit 1 georeferenced, bit 2 odometry error.
+  std::uint16_t sim_interval_ms = 0, real_interval_ms = 0, last_interval_ms = 0;
+  std::int32_t x_mm = 0, y_mm = 0, z_mm = 0;
+  std::int32_t heading_deg = 0;  ///< Whole degrees, rounded.
+  std::int32_t latitude = 0, longitude = 0, altitude_cm = 0;  ///< Degrees x 1e6; cm.
+  std::int32_t gps_quality = -1;
+  std::int32_t odom_error_x = 0, odom_error_y = 0, odom_error_heading = 0;  ///< x 1e6.
+};
+Bytes encode_simstat(const SimStat& s);
+/// Needs the fields up to the true heading; what follows is optional.
+std::optional<SimStat> decode_simstat(const Packet& p, std::string* error = nullptr);
 
 /// The three NUL-terminated strings of the SYNC2 reply.
 struct Identity {

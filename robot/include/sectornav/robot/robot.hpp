@@ -30,6 +30,10 @@ struct SonarReading {
   double t_s = 0.0;                ///< Time of firing on the backend's clock.
   Pose2 odometry;                  ///< Odometry pose of the robot at firing.
   std::optional<EchoTruth> truth;  ///< What produced it, when the backend knows.
+  /// How far the robot turned in the interval within which the reading was
+  /// fired: 0 when the firing time is known (the simulator); on ARCOS the
+  /// turn between the two SIPs around it (`odometry` is their midpoint).
+  double heading_uncertainty_rad = 0.0;
 };
 
 /// The odometry estimate and the robot's status at one instant.
@@ -81,6 +85,26 @@ class Robot {
   /// Returns once now() >= t_s (the simulator steps; hardware sleeps while it
   /// keeps the link alive).
   virtual void wait_until(double t_s) = 0;
+
+  /// Whether the robot has position control of its own (the ARCOS firmware's
+  /// DHEAD and MOVE). Without it the motion primitives close the loop over
+  /// odometry themselves.
+  virtual bool has_position_control() const { return false; }
+  /// Starts turning by `delta_rad` (at most `max_rot_speed_radps`) or driving
+  /// `distance_m` along the heading (at most `max_speed_mps`) under the
+  /// robot's position control; completion is for the caller to watch in
+  /// odometry(). Any later command replaces the motion. Only where
+  /// has_position_control().
+  virtual void command_turn(double /*delta_rad*/, double /*max_rot_speed_radps*/) {}
+  virtual void command_move(double /*distance_m*/, double /*max_speed_mps*/) {}
+  /// How long after a command its effect shows in odometry(): 0 for the
+  /// in-process simulator; a SIP cycle and the link's latency on hardware.
+  virtual double feedback_delay_s() const { return 0.0; }
+
+  /// The true pose in the map's frame when the backend knows it (a
+  /// simulator, also one behind ARCOS that reports SIMSTAT); never used to
+  /// navigate, only to record how well a run went.
+  virtual std::optional<Pose2> ground_truth() { return std::nullopt; }
 };
 
 /// Left and right wheel rim speeds of body velocities for a wheel base.

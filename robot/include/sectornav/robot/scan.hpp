@@ -5,6 +5,8 @@
 /// continuously, and collect every reading with the odometry bearing of its
 /// beam. Written against the Robot interface, so it runs on hardware too.
 
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "sectornav/robot/motion.hpp"
@@ -20,7 +22,14 @@ struct ScanDef {
   /// Listening time at each stop; 0 means one full sonar cycle of the robot
   /// (RobotDescription::sonar_cycle_s), or 0.35 s if the backend gives none.
   double dwell_s = 0.0;
+  /// A stepped scan keeps only readings whose bearing is known this well
+  /// (SonarReading::heading_uncertainty_rad): on ARCOS a reading fired while
+  /// the robot still turned is dropped instead of taking the stop's bearing.
+  double max_heading_uncertainty_rad = 0.25 * 3.14159265358979323846 / 180.0;
   MotionDef motion;  ///< Controller of the turns between stops.
+  /// Called after each stop with (stops done, stops in all), e.g. to show
+  /// progress of a scan in real time.
+  std::function<void(int, int)> progress;
 };
 
 /// One reading of a scan.
@@ -37,6 +46,7 @@ struct Scan {
   std::vector<ScanReading> readings;  ///< In firing order.
   bool complete = true;               ///< False when a turn stalled or timed out.
   std::string problem;                ///< Why it is incomplete.
+  int dropped_moving = 0;  ///< Readings dropped because the robot turned while they were fired.
 };
 
 /// Performs one scan. Readings that were waiting before it began are dropped.

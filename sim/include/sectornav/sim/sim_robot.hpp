@@ -34,6 +34,7 @@ class SimRobot final : public robot::Robot {
   std::vector<robot::SonarReading> take_sonar() override;
   double now() override { return time_s(); }
   void wait_until(double t_s) override;
+  std::optional<Pose2> ground_truth() override { return true_pose(); }
 
   // Simulator only.
   /// Advances one physics step (firmware ramp, physics, odometry, sonar).
@@ -43,11 +44,20 @@ class SimRobot final : public robot::Robot {
   Pose2 true_pose() const { return world_.pose(); }
   /// Moves the robot to `pose` at rest and sets odometry to it.
   void place(const Pose2& pose);
-  /// Changes the firmware's acceleration limits (ARCOS SETA, SETRA).
+  /// Changes the firmware's acceleration limits (ARCOS SETA, SETRA); the
+  /// decelerations follow unless set apart.
   void set_accelerations(double accel_mps2, double rot_accel_radps2) {
     desc_.max_accel_mps2 = accel_mps2;
     desc_.max_rot_accel_radps2 = rot_accel_radps2;
+    decel_ = {accel_mps2, rot_accel_radps2};
   }
+  /// Changes the deceleration limits alone (ARCOS SETA, SETRA with a negative argument).
+  void set_decelerations(double decel_mps2, double rot_decel_radps2) {
+    decel_ = {decel_mps2, rot_decel_radps2};
+  }
+  /// Moves the robot to `pose` in the world at rest, odometry unchanged
+  /// (MobileSim's SIM_SET_POSE).
+  void teleport(const Pose2& pose);
   /// Stops at once, without the deceleration ramp (ARCOS ESTOP).
   void emergency_stop() {
     goal_ = {0.0, 0.0};
@@ -68,6 +78,7 @@ class SimRobot final : public robot::Robot {
   bool wheel_mode_ = false;
   std::array<double, 2> goal_{};  // (v, w) or (left, right)
   std::array<double, 2> ramped_{};
+  std::array<double, 2> decel_{};  // (m/s^2, rad/s^2) when slowing down
   // Odometry.
   Pose2 odom_;
   std::array<double, 2> last_encoder_{};
