@@ -14,3 +14,6 @@ target_compile_definitions(bench_nav PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_navigation bench_navigation.cpp)
 target_link_libraries(bench_navigation PRIVATE sectornav::nav sectornav::sim benchmark::benchmark sectornav_warnings)
 target_compile_definitions(bench_navigation PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_arcos bench_arcos.cpp)
+target_link_libraries(bench_arcos PRIVATE sectornav::sim benchmark::benchmark sectornav_warnings)

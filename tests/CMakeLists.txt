@@ -181,6 +181,6 @@ add_test(NAME cli.batch_and_report
 # The navigator over ARCOS against the served simulator (real time, about 30 s).
 add_test(NAME cli.run_over_arcos
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_arcos.py $<TARGET_FILE:sectornav>
-                 tests/data/small_room_nav.yaml
+                 tests/data/arcos_trip.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.run_over_arcos PROPERTIES TIMEOUT 400)

@@ -379,6 +379,9 @@ TEST(ArcosRealTiming, ThreeStepScansCompleteWithTheTrueBearings) {
     // one turn to the start of the next, so SIMSTAT then is its pose there.
     std::vector<std::pair<double, double>> stops;  // (odometry, true heading)
     auto record = [&] {
+      // A SIMSTAT newer than the stop (the one before may have been lost).
+      const long n = r.stats().simstats;
+      for (int i = 0; i < 50 && r.stats().simstats <= n; ++i) r.wait_until(r.now() + 0.02);
       const auto t = r.ground_truth();
       ASSERT_TRUE(t);
       stops.emplace_back(r.odometry().pose.heading_rad, t->heading_rad);

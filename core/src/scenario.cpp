@@ -221,8 +221,18 @@ SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
   r.expect_map(n, "sonar",
                {"min_range", "max_range", "max_incidence", "beam_half_angle", "fan_rays",
                 "firing_rate", "firing_order", "range_noise", "range_noise_fraction", "dropout",
-                "max_bounces", "echo_resolution"});
+                "max_bounces", "echo_resolution", "model"});
   SonarDef s;
+  if (const YAML::Node m = n["model"]) {
+    const std::string t = r.text(m, "sonar.model");
+    if (t == "acoustic") {
+      s.model = SonarDef::Model::Acoustic;
+    } else if (t == "ray") {
+      s.model = SonarDef::Model::Ray;
+    } else {
+      r.fail(m, "unknown sonar.model '" + t + "' (expected acoustic or ray)");
+    }
+  }
   const YAML::Node lo = r.require(n, "min_range", "sonar");
   const YAML::Node hi = r.require(n, "max_range", "sonar");
   const YAML::Node inc = r.require(n, "max_incidence", "sonar");

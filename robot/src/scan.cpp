@@ -66,33 +66,39 @@ Scan scan(Robot& robot, const ScanDef& def) {
                        : d.sonar_cycle_s > 0.0 ? d.sonar_cycle_s
                                                : 0.35;
   const double step = kTurn / def.steps;
+  // A backend whose readings arrive late (ARCOS: with the next SIP) marks
+  // those fired while the robot turned as uncertain; every other reading has
+  // the bearing of the stop where it was fired, whenever it arrives. There a
+  // stop listens until each transducer has been heard at it (a lost SIP
+  // costs a little more listening, not the stop), for at most three dwell
+  // times. The in-process simulator listens for one dwell time after
+  // settling, as the paper's robot did.
+  const bool late = robot.feedback_delay_s() > 0.0;
+  if (late) robot.take_sonar();
   for (int k = 0; k < def.steps; ++k) {
-    // Listen: readings fired after the robot has settled at this stop.
-    robot.wait_until(robot.now() + def.settle_s);
-    robot.take_sonar();
-    const double listen_from = robot.now();
-    robot.wait_until(listen_from + dwell);
-    // A reading that arrives now may have been fired up to the feedback
-    // delay earlier; the robot stood still then if its bearing is certain
-    // (readings from before this stop were taken away above).
-    const double since = listen_from - robot.feedback_delay_s();
-    const std::size_t first = result.readings.size();
-    collect(robot, result, since, def.max_heading_uncertainty_rad);
-    if (robot.feedback_delay_s() > 0.0) {
-      // Readings that arrive late come in batches (a SIP each on ARCOS): one
-      // batch lost would leave the stop unheard. Listen on until every
-      // transducer has been heard here, for at most two more dwell times.
-      const double until = listen_from + 3.0 * dwell;
-      auto all_heard = [&] {
-        std::vector<bool> heard(d.sonars.size(), false);
-        for (std::size_t i = first; i < result.readings.size(); ++i)
-          heard[static_cast<std::size_t>(result.readings[i].reading.sonar)] = true;
-        return std::all_of(heard.begin(), heard.end(), [](bool h) { return h; });
-      };
-      while (!all_heard() && robot.now() < until) {
+    if (late) {
+      const double here = robot.odometry().pose.heading_rad;
+      const double until = robot.now() + 3.0 * dwell;
+      std::vector<bool> heard(d.sonars.size(), false);
+      while (true) {
+        const std::size_t first = result.readings.size();
+        collect(robot, result, -1e300, def.max_heading_uncertainty_rad);
+        for (std::size_t i = first; i < result.readings.size(); ++i) {
+          const SonarReading& r = result.readings[i].reading;
+          if (std::abs(wrap_angle(r.odometry.heading_rad - here)) < 0.25 * step)
+            heard[static_cast<std::size_t>(r.sonar)] = true;
+        }
+        if (std::all_of(heard.begin(), heard.end(), [](bool h) { return h; })) break;
+        if (robot.now() >= until) break;
         robot.wait_until(std::min(until, robot.now() + def.motion.control_period_s));
-        collect(robot, result, since, def.max_heading_uncertainty_rad);
       }
+    } else {
+      // Listen: readings fired after the robot has settled at this stop.
+      robot.wait_until(robot.now() + def.settle_s);
+      robot.take_sonar();
+      const double listen_from = robot.now();
+      robot.wait_until(listen_from + dwell);
+      collect(robot, result, listen_from, def.max_heading_uncertainty_rad);
     }
     const MotionResult turn = turn_by(robot, step, def.motion);
     if (def.progress) def.progress(k + 1, def.steps);
@@ -102,6 +108,11 @@ Scan scan(Robot& robot, const ScanDef& def) {
                        turn.describe();
       break;
     }
+  }
+  if (late) {
+    // Readings still on their way from the last stop.
+    robot.wait_until(robot.now() + robot.feedback_delay_s());
+    collect(robot, result, -1e300, def.max_heading_uncertainty_rad);
   }
   result.end = robot.odometry().pose;
   return result;

@@ -221,6 +221,18 @@ bool SonarScene::clear(Vec2 from, Vec2 to, int skip_a, int skip_b) const {
 
 Echo AcousticSonar::ideal(const SonarScene& scene, Vec2 origin, double axis_rad) const {
   ++counters_.firings;
+  if (def_.model == SonarDef::Model::Ray) {
+    // One ray along the axis; the nearest surface echoes whatever the angle.
+    ++counters_.rays;
+    ++counters_.casts;
+    Echo e;
+    const auto hit = scene.cast(origin, {std::cos(axis_rad), std::sin(axis_rad)}, def_.max_range_m);
+    if (hit && hit->distance_m >= def_.min_range_m) {
+      e.range_m = hit->distance_m;
+      e.truth = {hit->source, hit->feature_id};
+    }
+    return e;
+  }
   Echo best;
   double best_range = 1e300;
   const int n = std::max(1, def_.fan_rays);

@@ -30,6 +30,7 @@
 /// | `sonar.dropout`              | 0.01           | probability that a firing hears nothing |
 /// | `sonar.max_bounces`          | 2              | specular reflections a ray may take before it is lost |
 /// | `sonar.echo_resolution`      | 0.05 m         | echoes this close to the first merge with it; a corner among them names the reading |
+/// | `sonar.model`                | acoustic       | acoustic (fan, incidence limit, bounces, corners) or ray (one axial ray, nearest hit) |
 /// | `slip.friction`              | 0.7            | floor friction coefficient mu of the wheels |
 /// | `slip.floor_patches`         | none           | list of `{polygon: [...], friction: mu}`; first match wins |
 /// | `slip.wheel_diameter_ratio`  | 1              | UMBmark Ed = right / left wheel diameter |
@@ -93,6 +94,13 @@ const char* unit_name(LengthUnit unit);
 /// The sonar: its physical limits (DESIGN.md, "Sonar limits") and the
 /// acoustic model of the simulator.
 struct SonarDef {
+  /// How the simulator makes a reading. Acoustic: the fan of rays with the
+  /// incidence limit, specular bounces and retroreflecting corners. Ray: one
+  /// ray along the beam's axis, the nearest surface at any incidence, no
+  /// corners or ghosts (the model of MobileSim, AMRISim and Stage). Both keep
+  /// the range limits, the noise and the dropouts.
+  enum class Model { Acoustic, Ray };
+  Model model = Model::Acoustic;
   double min_range_m = 0.0;        ///< Echoes nearer than this are lost (blanking).
   double max_range_m = 0.0;        ///< No echo from farther than this.
   double max_incidence_rad = 0.0;  ///< Largest angle between beam and wall normal that echoes.

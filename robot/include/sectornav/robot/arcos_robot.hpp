@@ -36,10 +36,14 @@ struct ArcosDef {
   /// 0: from the config packet's SonarCycle (ms per transducer), else 0.35 s.
   /// Never less than one SIP cycle, which carries the readings.
   double sonar_cycle_s = 0.0;
-  Pose2 initial_pose;                ///< Odometry pose reported for the first SIP.
+  Pose2 initial_pose;  ///< Odometry pose reported for the first SIP.
   /// How long a command may take to show in the SIPs beyond one SIP cycle
   /// (serial transmission, the firmware's cycle, a simulator's step).
   double latency_allowance_s = 0.3;
+  /// Turn and drive with the firmware's position control (DHEAD, MOVE), which
+  /// runs on the robot at its own cycle; false: our controller over the SIPs
+  /// (kept to measure the difference).
+  bool position_control = true;
   /// Ask an ARCOS simulator (MobileSim, AMRISim, serve-arcos) for its true
   /// pose (SIM_STAT 2: a SIMSTAT before each SIP); ignored by real robots.
   bool ground_truth = true;
@@ -85,7 +89,7 @@ class ArcosRobot final : public Robot {
   std::vector<SonarReading> take_sonar() override;
   double now() override;
   void wait_until(double t_s) override;
-  bool has_position_control() const override { return true; }
+  bool has_position_control() const override { return def_.position_control; }
   void command_turn(double delta_rad, double max_rot_speed_radps) override;
   void command_move(double distance_m, double max_speed_mps) override;
   double feedback_delay_s() const override;
@@ -147,7 +151,7 @@ class ArcosRobot final : public Robot {
   bool placed_ = false;
   std::optional<Pose2> truth_;
   double last_simstat_s_ = -1e300, simstat_asked_s_ = -1e300, enabled_sent_s_ = 0.0;
-  std::uint16_t flags_ = 0;  // of the newest SIP
+  std::uint16_t flags_ = 0;   // of the newest SIP
   std::string last_problem_;  // the newest packet that did not decode, with its byte
 };
 

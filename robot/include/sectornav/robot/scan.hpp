@@ -18,7 +18,8 @@ namespace sectornav::robot {
 struct ScanDef {
   int steps = 60;                       ///< Stops per turn; 0 turns continuously.
   double continuous_speed_radps = 0.5;  ///< Rotation speed of a continuous scan.
-  double settle_s = 0.05;               ///< Wait after each stop before readings count.
+  double settle_s =
+      0.05;  ///< Wait after each stop before readings count (backends without feedback delay).
   /// Listening time at each stop; 0 means one full sonar cycle of the robot
   /// (RobotDescription::sonar_cycle_s), or 0.35 s if the backend gives none.
   double dwell_s = 0.0;
