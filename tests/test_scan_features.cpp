@@ -55,6 +55,38 @@ TEST(ScanFeatures, GroupsConstantDepthAndRejectsShortGroups) {
   EXPECT_NEAR(f[1].width_rad(), 20 * kDeg, 1e-9);
 }
 
+// A wall 1 m away seen with a narrow beam at every bearing from -60 to +60
+// degrees about its normal (the ray model): the range d / cos(theta) creeps
+// by under 7 % between neighbours, so a region grown by neighbours alone
+// chains over most of the wall. With constant depth every region's ranges
+// stay within the tolerance of its nearest: the region at the normal holds
+// the wall's distance and is at most as wide as cos(theta) >= 1 / 1.07
+// allows on both sides (it starts where the previous region had to end, so
+// it is not centred on the normal to better than a few readings).
+TEST(ScanFeatures, AnObliqueWallDoesNotChainIntoOneRegion) {
+  std::vector<std::pair<double, double>> wall;
+  for (int b = -60; b <= 60; b += 3) wall.emplace_back(90 + b, 1.0 / std::cos(b * kDeg));
+  const auto f = extract_features(hand_scan(wall));
+  ASSERT_GE(f.size(), 2u);
+  const auto nearest = std::min_element(
+      f.begin(), f.end(), [](const auto& a, const auto& b) { return a.range_m < b.range_m; });
+  EXPECT_LE(nearest->bearing_from_rad, 90 * kDeg);
+  EXPECT_GE(nearest->bearing_to_rad, 90 * kDeg);
+  EXPECT_NEAR(nearest->bearing_rad, 90 * kDeg, 6 * kDeg);
+  EXPECT_NEAR(nearest->range_m, 1.0, 0.02);
+  const double half = std::acos(1.0 / 1.07);  // 20.9 deg
+  EXPECT_LE(nearest->width_rad(), 2 * half + 1e-9);
+  for (const auto& x : f) {  // no region spans more than the tolerance
+    const double lo = x.range_m;
+    EXPECT_LE(x.width_rad(), 2 * std::acos(lo / (1.07 * lo + 0.03)) + 3 * kDeg);
+  }
+  RcdDef chained;
+  chained.constant_depth = false;
+  const auto c = extract_features(hand_scan(wall), chained);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_GT(c[0].width_rad(), 90 * kDeg);
+}
+
 TEST(ScanFeatures, NoEchoAndRangeJumpsSplitRegions) {
   const auto f = extract_features(hand_scan({{0, 1.0},
                                              {5, 1.0},

@@ -70,6 +70,16 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
     }
     return best;
   };
+  // Whether a group with `range` added still has all its ranges within the
+  // tolerance of its nearest.
+  auto spans_within = [&](const Group& g, double range) {
+    double lo = range, hi = range;
+    for (const std::size_t k : g) {
+      lo = std::min(lo, items[k].range);
+      hi = std::max(hi, items[k].range);
+    }
+    return hi - lo <= tolerance(lo);
+  };
   // Tracks in bearing order: each reading continues the open group whose
   // last reading is within max_gap in bearing and nearest in range (within
   // the tolerance), else opens a group. Several groups may be open at the
@@ -84,7 +94,10 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
                                 return b - items[groups[g].back()].bearing > def.max_gap_rad;
                               }),
                open.end());
-    std::size_t best = nearest_linking(groups, open, items[i].range, true);
+    std::vector<std::size_t> fits;
+    for (const std::size_t g : open)
+      if (!def.constant_depth || spans_within(groups[g], items[i].range)) fits.push_back(g);
+    std::size_t best = nearest_linking(groups, fits, items[i].range, true);
     if (best == kNone) {
       best = groups.size();
       open.push_back(best);

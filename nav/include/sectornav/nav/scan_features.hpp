@@ -20,6 +20,10 @@ struct RcdDef {
   double max_gap_rad = 0.15;               ///< A bearing gap wider than this splits a region.
   int min_readings = 3;                    ///< Fewer readings are no feature.
   double min_width_rad = 0.08;             ///< A narrower region is no feature.
+  /// A region's ranges all lie within the tolerance of its nearest one, so a
+  /// wall seen obliquely (its range creeping from reading to reading, as a
+  /// narrow beam or a ray model gives it) does not chain into one region.
+  bool constant_depth = true;
 };
 
 /// One region of constant depth.
