@@ -67,6 +67,12 @@ add_test(NAME cli.serve_arcos
 set_tests_properties(cli.serve_arcos PROPERTIES TIMEOUT 300)
 sectornav_cli_test(arcos_bad_endpoint 2 "expected tcp:HOST:PORT or serial"
   "scan;scenarios/paper_lab.yaml;--backend;arcos;--connect;udp:somewhere")
+sectornav_cli_test(serve_arcos_bad_jitter 2 "--jitter-ms must not exceed --latency-ms"
+  "serve-arcos;scenarios/paper_lab.yaml;--latency-ms;50;--jitter-ms;80")
+sectornav_cli_test(serve_arcos_bad_drop 2 "--drop.*not in range"
+  "serve-arcos;scenarios/paper_lab.yaml;--drop;0.9")
+sectornav_cli_test(sonar_bad_model 2 "bad_sonar_model.yaml:[0-9]+:[0-9]+: unknown sonar.model 'laser' \\(expected acoustic or ray\\)"
+  "sectors;tests/data/bad_sonar_model.yaml")
 sectornav_cli_test(arcos_needs_connect 2 "needs --connect"
   "scan;scenarios/paper_lab.yaml;--backend;arcos")
 sectornav_cli_test(arcos_nobody_there 1 "cannot connect"

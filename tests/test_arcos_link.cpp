@@ -423,4 +423,112 @@ TEST(ArcosRealTiming, ThreeStepScansCompleteWithTheTrueBearings) {
 
 }  // namespace
 
+namespace {
+
+// A bare ARCOS client written against the fact sheet, packet by packet, as an
+// ARIA program talks to the robot: what serve-arcos answers.
+class RawClient {
+ public:
+  explicit RawClient(const std::string& endpoint) {
+    const robot::Endpoint e = robot::parse_endpoint(endpoint);
+    link_ = robot::connect_tcp(e.host, e.port, 1.0);
+  }
+  void send(const robot::arcos::Bytes& b) { link_->write(b, 1.0); }
+  // Reads for `wait_s`; returns the first packet with `id`, if one came.
+  std::optional<robot::arcos::Packet> await(std::uint8_t id, double wait_s = 2.0) {
+    const double until = wall_s() + wait_s;
+    std::uint8_t buf[512];
+    while (true) {
+      while (auto p = reader_.next()) {
+        note(*p);
+        if (p->id() == id) return p;
+      }
+      if (wall_s() >= until) return std::nullopt;
+      reader_.feed(std::span<const std::uint8_t>(buf, link_->read(buf, 0.02)));
+    }
+  }
+  // Reads for `wait_s`, keeping the newest SIP and SIMSTAT.
+  void pump(double wait_s) { await(0xFF, wait_s); }
+  std::optional<robot::arcos::Sip> sip;
+  std::optional<robot::arcos::SimStat> simstat;
+
+ private:
+  void note(const robot::arcos::Packet& p) {
+    if (auto s = robot::arcos::decode_sip(p)) sip = s;
+    if (auto s = robot::arcos::decode_simstat(p)) simstat = s;
+  }
+  std::unique_ptr<robot::FdTransport> link_;
+  robot::arcos::PacketReader reader_;
+};
+
+// The server side for an ARIA program: the whole config packet with the
+// current maxima, VEL2 with negative wheel speeds as ARIA encodes them, the
+// simulator commands, commands it does not support (logged, not fatal), and
+// a second client after the first vanished.
+TEST(ServeArcos, AnswersWhatAriaProgramsSend) {
+  using namespace robot::arcos;
+  ServedSim sim;
+  for (int session = 0; session < 2; ++session) {
+    RawClient c(sim.endpoint());
+    for (int k = 0; k < 3; ++k) {
+      c.send(sync(k));
+      ASSERT_TRUE(c.await(static_cast<std::uint8_t>(k))) << "SYNC" << k;
+    }
+    c.send(command(Command::Open, 1));  // ARIA sends OPEN with an argument
+    c.send(command(Command::Config, 1));
+    const auto cfg = c.await(kConfigPacket);
+    ASSERT_TRUE(cfg);
+    const auto k = decode_config(*cfg);
+    ASSERT_TRUE(k);
+    EXPECT_EQ(k->fields, 57);  // every field ARIA's reader takes, to the last
+    EXPECT_EQ(k->serial, "SIM");
+    EXPECT_GT(k->trans_vel_max, 0);  // ARIA adopts these: 0 would stop it driving
+    EXPECT_GT(k->rot_vel_max, 0);
+    EXPECT_GT(k->trans_accel, 0);
+    EXPECT_GT(k->trans_decel, 0);
+    EXPECT_GT(k->rot_accel, 0);
+    EXPECT_GT(k->rot_decel, 0);
+    EXPECT_EQ(k->sip_cycle, 100);
+    c.send(command(Command::Enable, 1));
+    c.send(command(Command::IoRequest, 2));     // not simulated: logged
+    c.send(command(static_cast<Command>(62)));  // ARIA's BATT_REQUEST
+    c.send(command(Command::SimStat, 2));
+    // Both wheels backwards at 5 x 20 mm/s, sent as ARIA does: one negative
+    // argument, (short)(0xFB << 8) + 0xFB.
+    c.send(frame(Bytes{32, kArgNegative, 0x05, 0x04}));  // -(0x0405) = 0xFBFB
+    c.pump(1.0);
+    ASSERT_TRUE(c.sip);
+    EXPECT_LT(c.sip->left_vel, -100);  // counts of 0.6154 mm/s: about -100 mm/s
+    EXPECT_LT(c.sip->right_vel, -100);
+    EXPECT_NEAR(c.sip->left_vel, c.sip->right_vel, 10);
+    ASSERT_TRUE(c.simstat);
+    c.send(command(Command::Stop));
+    c.pump(0.5);
+    // SIM_SET_POSE moves the robot in the world, odometry unchanged.
+    const std::uint16_t x_before = c.sip->x;
+    c.send(sim_set_pose(4000, 5000, 90));
+    c.pump(0.5);
+    EXPECT_EQ(c.simstat->x_mm, 4000);
+    EXPECT_EQ(c.simstat->y_mm, 5000);
+    EXPECT_EQ(c.simstat->heading_deg, 90);
+    EXPECT_NEAR(c.sip->x, x_before, 2);
+    // SIM_RESET: back to the start, odometry 0, 0, 0.
+    c.send(command(Command::SimReset));
+    c.pump(0.5);
+    const Pose2 home = testing::open_room().robot.start;
+    EXPECT_NEAR(c.simstat->x_mm, home.x_m * 1000, 2);
+    EXPECT_NEAR(c.simstat->y_mm, home.y_m * 1000, 2);
+    EXPECT_EQ(c.sip->x, 0);
+    EXPECT_EQ(c.sip->y, 0);
+    // The client vanishes without closing: the next one is served.
+  }
+  for (int i = 0; i < 100 && sim.sessions() < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(sim.sessions(), 2);
+  EXPECT_GE(sim.stats().unsupported, 2);
+  EXPECT_EQ(sim.stats().bad_commands, 0);
+}
+
+}  // namespace
+
 }  // namespace sectornav
