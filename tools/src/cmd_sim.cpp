@@ -1,6 +1,7 @@
 // `sectornav scan` and `sectornav drive`: the simulated AmigoBot from the
 // command line.
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,7 +10,6 @@
 #include <numbers>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 #include "commands.hpp"
 #include "sectornav/core/scenario.hpp"
@@ -126,11 +126,10 @@ std::function<void(int, int)> scan_progress(robot::Robot& robot) {
   // On a terminal one line redrawn in place; otherwise a line every ten stops.
   const bool tty = isatty(fileno(stderr)) != 0;
   auto* arcos = dynamic_cast<robot::ArcosRobot*>(&robot);
-  const double t0 = robot.now();
-  return [tty, arcos, t0, &robot](int k, int n) {
+  return [tty, arcos, &robot](int k, int n) {
     if (!tty && k % 10 != 0 && k != n) return;
     std::ostringstream line;
-    line << "scan: stop " << k << " of " << n << ", " << fixed(robot.now() - t0, 1) << " s";
+    line << "scan: stop " << k << " of " << n << " at " << fixed(robot.now(), 1) << " s";
     if (arcos) {
       const robot::ArcosStats st = arcos->stats();
       line << "; link: " << st.sips << " SIPs (" << st.late_sips << " late), "
