@@ -381,8 +381,8 @@ bool config_fields(ConfigPacket& c, F&& f) {
          f.s16(c.drift_factor) && f.u8(c.aux2_baud) && f.u8(c.aux3_baud) && f.u16(c.ticks_mm) &&
          f.u16(c.shutdown_voltage) && f.str(c.firmware, "firmware version") && f.u16(c.gyro_cw) &&
          f.u16(c.gyro_ccw) && f.u8(c.kinematics_delay) && f.u16(c.lat_vel_top) &&
-         f.u16(c.lat_acc_top) && f.u16(c.lat_vel_max) && f.u16(c.lat_accel) &&
-         f.u16(c.lat_decel) && f.u16(c.charge_threshold);
+         f.u16(c.lat_acc_top) && f.u16(c.lat_vel_max) && f.u16(c.lat_accel) && f.u16(c.lat_decel) &&
+         f.u16(c.charge_threshold);
 }
 
 struct ConfigWriter {
@@ -462,9 +462,9 @@ Bytes encode_simstat(const SimStat& s) {
   put_u16(b, s.sim_interval_ms);
   put_u16(b, s.real_interval_ms);
   put_u16(b, s.last_interval_ms);
-  for (std::int32_t v : {s.x_mm, s.y_mm, s.z_mm, s.heading_deg, s.latitude, s.longitude,
-                         s.altitude_cm, s.gps_quality, s.odom_error_x, s.odom_error_y,
-                         s.odom_error_heading})
+  for (std::int32_t v :
+       {s.x_mm, s.y_mm, s.z_mm, s.heading_deg, s.latitude, s.longitude, s.altitude_cm,
+        s.gps_quality, s.odom_error_x, s.odom_error_y, s.odom_error_heading})
     put_u32(b, static_cast<std::uint32_t>(v));
   return frame(b);
 }

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <thread>
 
@@ -172,9 +172,10 @@ void ArcosRobot::connect() {
     desc_ = amigobot(subtype_);
     const double sip_cycle = config_.sip_cycle > 0 ? config_.sip_cycle / 1000.0 : 0.1;
     const double sonar_cycle =
-        def_.sonar_cycle_s > 0     ? def_.sonar_cycle_s
-        : config_.sonar_cycle > 0 ? config_.sonar_cycle / 1000.0 * static_cast<double>(desc_.sonars.size())
-                                  : 0.35;
+        def_.sonar_cycle_s > 0 ? def_.sonar_cycle_s
+        : config_.sonar_cycle > 0
+            ? config_.sonar_cycle / 1000.0 * static_cast<double>(desc_.sonars.size())
+            : 0.35;
     desc_.sonar_cycle_s = std::max(sonar_cycle, sip_cycle);
     if (config_.trans_vel_top > 0)
       desc_.max_speed_mps = std::min(desc_.max_speed_mps, config_.trans_vel_top / 1000.0);
@@ -190,7 +191,8 @@ void ArcosRobot::connect() {
       desc_.max_rot_speed_radps =
           std::min(desc_.max_rot_speed_radps, config_.rot_vel_max / kRadToDeg);
     setv_default_ = setv_sent_ = static_cast<int>(std::lround(desc_.max_speed_mps * 1000.0));
-    setrv_default_ = setrv_sent_ = static_cast<int>(std::lround(desc_.max_rot_speed_radps * kRadToDeg));
+    setrv_default_ = setrv_sent_ =
+        static_cast<int>(std::lround(desc_.max_rot_speed_radps * kRadToDeg));
     have_base_ = false;
     have_previous_sip_ = false;
     last_sip_s_ = now();
@@ -274,7 +276,8 @@ void ArcosRobot::place() {
     const double until = now() + 1.0;
     while (now() < until) {
       service(std::min(until, now() + 0.1));
-      if (stats_.simstats > before + 1 && truth_ && norm(truth_->position() - p.position()) < 0.01 &&
+      if (stats_.simstats > before + 1 && truth_ &&
+          norm(truth_->position() - p.position()) < 0.01 &&
           std::abs(wrap_angle(truth_->heading_rad - p.heading_rad)) < 1.0 / kRadToDeg)
         return;
     }
@@ -292,8 +295,7 @@ void ArcosRobot::on_packet(const Packet& p) {
     if (const auto st = decode_simstat(p, &err)) {
       ++stats_.simstats;
       last_simstat_s_ = now();
-      truth_ = Pose2{st->x_mm / 1000.0, st->y_mm / 1000.0,
-                     wrap_angle(st->heading_deg / kRadToDeg)};
+      truth_ = Pose2{st->x_mm / 1000.0, st->y_mm / 1000.0, wrap_angle(st->heading_deg / kRadToDeg)};
     } else if (++stats_.bad_simstats == 1) {
       note(link_->describe() + ": SIMSTAT packet dropped: " + err);
     }
@@ -306,8 +308,8 @@ void ArcosRobot::on_packet(const Packet& p) {
   std::string err;
   const auto sip = decode_sip(p, &err);
   if (!sip) {
-    last_problem_ = "SIP (id 0x" + std::string(p.id() == kSipMoving ? "33" : "32") +
-                    ") dropped: " + err;
+    last_problem_ =
+        "SIP (id 0x" + std::string(p.id() == kSipMoving ? "33" : "32") + ") dropped: " + err;
     if (++stats_.bad_sips == 1) note(link_->describe() + ": " + last_problem_);
     return;
   }
@@ -397,8 +399,7 @@ void ArcosRobot::repair() {
     if ((flags_ & 0x1E) == 0) send(command(Command::Sonar, 1));
     enabled_sent_s_ = t;
   }
-  if (simulator_ && def_.ground_truth && t - simstat_asked_s_ > 1.0 &&
-      t - last_simstat_s_ > 1.0) {
+  if (simulator_ && def_.ground_truth && t - simstat_asked_s_ > 1.0 && t - last_simstat_s_ > 1.0) {
     send(command(Command::SimStat, 2));
     simstat_asked_s_ = t;
   }

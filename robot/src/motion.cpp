@@ -117,9 +117,9 @@ MotionResult turn_by(Robot& robot, double angle_rad, const MotionDef& def) {
       previous = now.pose.heading_rad;
       return turned;
     };
-    return firmware_motion(
-        robot, angle_rad, std::max(def.angle_tolerance_rad, 0.6 * kDegree), kDegree, deadline,
-        def.control_period_s, progress, [&](double rest) { robot.command_turn(rest, w_max); });
+    return firmware_motion(robot, angle_rad, std::max(def.angle_tolerance_rad, 0.6 * kDegree),
+                           kDegree, deadline, def.control_period_s, progress,
+                           [&](double rest) { robot.command_turn(rest, w_max); });
   }
   while (true) {
     o = robot.odometry();
@@ -163,9 +163,9 @@ MotionResult drive_straight(Robot& robot, double distance_m, const MotionDef& de
     auto progress = [&](const Odometry& now) {
       return dot(now.pose.position() - start.position(), dir);
     };
-    return firmware_motion(
-        robot, distance_m, std::max(def.distance_tolerance_m, 0.002), 0.001, deadline,
-        def.control_period_s, progress, [&](double rest) { robot.command_move(rest, v_max); });
+    return firmware_motion(robot, distance_m, std::max(def.distance_tolerance_m, 0.002), 0.001,
+                           deadline, def.control_period_s, progress,
+                           [&](double rest) { robot.command_move(rest, v_max); });
   }
   Odometry o;
   while (true) {

@@ -72,7 +72,8 @@ ConfigPacket ArcosServer::config() const {
   c.trans_acc_top = u16(std::max(trans_accel_, trans_decel_));
   c.pwm_max = 1000;
   c.name = def_.name;
-  c.sip_cycle = static_cast<std::uint8_t>(std::clamp(std::lround(def_.sip_period_s * 1000), 1L, 255L));
+  c.sip_cycle =
+      static_cast<std::uint8_t>(std::clamp(std::lround(def_.sip_period_s * 1000), 1L, 255L));
   c.front_sonar = 1;
   c.rear_sonar = 1;
   c.watchdog_ms = u16(def_.watchdog_s * 1000.0);
@@ -462,7 +463,8 @@ std::string ArcosServer::serve(robot::Transport& link, const std::atomic<bool>* 
           continue;
         }
         // Commands reach the firmware in order, each after the latency.
-        double due = now + f.latency_s + (f.jitter_s > 0 ? (2 * faults_.uniform() - 1) * f.jitter_s : 0);
+        double due =
+            now + f.latency_s + (f.jitter_s > 0 ? (2 * faults_.uniform() - 1) * f.jitter_s : 0);
         if (!queue_.empty()) due = std::max(due, queue_.back().first);
         if (f.latency_s <= 0 && f.jitter_s <= 0) {
           obey(link, *p, now, log);

@@ -78,7 +78,7 @@ struct ServeArcosOptions {
   double sip_ms = 100.0;                     // SIP cycle
   double latency_ms = 0.0, jitter_ms = 0.0;  // command latency and its jitter
   double drop = 0.0, corrupt = 0.0;          // packet fault probabilities
-  std::string subtype;  // empty: the scenario's robot.subtype, else amigo
+  std::string subtype;                       // empty: the scenario's robot.subtype, else amigo
   bool no_noise = false;
   std::optional<std::uint64_t> seed;
 };

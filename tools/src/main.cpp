@@ -92,19 +92,22 @@ int main(int argc, char** argv) {
   serve->add_option("--sip-ms", serve_opt.sip_ms, "SIP cycle, ms")
       ->capture_default_str()
       ->check(CLI::Range(10.0, 255.0));
-  serve->add_option("--latency-ms", serve_opt.latency_ms,
-                    "Delay between a command's arrival and its effect, ms")
+  serve
+      ->add_option("--latency-ms", serve_opt.latency_ms,
+                   "Delay between a command's arrival and its effect, ms")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5000.0));
-  serve->add_option("--jitter-ms", serve_opt.jitter_ms,
-                    "Uniform jitter of the latency, +- ms (commands stay in order)")
+  serve
+      ->add_option("--jitter-ms", serve_opt.jitter_ms,
+                   "Uniform jitter of the latency, +- ms (commands stay in order)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5000.0));
   serve->add_option("--drop", serve_opt.drop, "Probability that a packet is lost (each way)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));
-  serve->add_option("--corrupt", serve_opt.corrupt,
-                    "Probability that a packet has a flipped bit (each way)")
+  serve
+      ->add_option("--corrupt", serve_opt.corrupt,
+                   "Probability that a packet has a flipped bit (each way)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));
   serve->add_option("--subtype", serve_opt.subtype,

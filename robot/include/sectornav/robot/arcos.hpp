@@ -202,8 +202,8 @@ struct ConfigPacket {
   // Fields after the watchdog (absent from old firmware; 0 when absent).
   std::uint8_t normal_mpacs = 0;
   std::uint16_t stall_val = 0, stall_count = 0, joy_vel = 0, joy_rot_vel = 0;
-  std::uint16_t rot_vel_max = 0;    ///< Current maximum, deg/s (SETRV).
-  std::uint16_t trans_vel_max = 0;  ///< Current maximum, mm/s (SETV).
+  std::uint16_t rot_vel_max = 0;               ///< Current maximum, deg/s (SETRV).
+  std::uint16_t trans_vel_max = 0;             ///< Current maximum, mm/s (SETV).
   std::uint16_t rot_accel = 0, rot_decel = 0;  ///< deg/s^2 (SETRA).
   std::uint16_t rot_kp = 0, rot_kv = 0, rot_ki = 0;
   std::uint16_t trans_accel = 0, trans_decel = 0;  ///< mm/s^2 (SETA).
@@ -231,7 +231,7 @@ struct SimStat {
   std::uint32_t flags = 0;  ///< Bit 0 map loaded, bit 1 georeferenced, bit 2 odometry error.
   std::uint16_t sim_interval_ms = 0, real_interval_ms = 0, last_interval_ms = 0;
   std::int32_t x_mm = 0, y_mm = 0, z_mm = 0;
-  std::int32_t heading_deg = 0;  ///< Whole degrees, rounded.
+  std::int32_t heading_deg = 0;                               ///< Whole degrees, rounded.
   std::int32_t latitude = 0, longitude = 0, altitude_cm = 0;  ///< Degrees x 1e6; cm.
   std::int32_t gps_quality = -1;
   std::int32_t odom_error_x = 0, odom_error_y = 0, odom_error_heading = 0;  ///< x 1e6.

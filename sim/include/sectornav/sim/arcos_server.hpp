@@ -86,7 +86,7 @@ class ArcosServer {
   void send_simstat(robot::Transport& link);
   void control();  // the position modes (HEAD, DHEAD, MOVE)
   void apply_motion();
-  void halt();     // velocity mode, zero speeds
+  void halt();  // velocity mode, zero speeds
 
   SimRobot& robot_;
   ArcosServerDef def_;
@@ -107,10 +107,10 @@ class ArcosServer {
   double target_heading_rad_ = 0, move_left_m_ = 0;
   double turn_left_rad_ = 0, turn_last_rad_ = 0;  // DHEAD: angle still to turn
   Pose2 move_start_;
-  double max_trans_mms_, max_rot_dps_;        // SETV, SETRV
-  double trans_accel_, trans_decel_;          // SETA (mm/s^2; negative sets the deceleration)
-  double rot_accel_, rot_decel_;              // SETRA (deg/s^2)
-  Pose2 origin_;  // odometry pose at which ARCOS counts from zero
+  double max_trans_mms_, max_rot_dps_;  // SETV, SETRV
+  double trans_accel_, trans_decel_;    // SETA (mm/s^2; negative sets the deceleration)
+  double rot_accel_, rot_decel_;        // SETRA (deg/s^2)
+  Pose2 origin_;                        // odometry pose at which ARCOS counts from zero
   std::vector<std::pair<std::uint8_t, std::uint16_t>> sonar_;
 };
 
