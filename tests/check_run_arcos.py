@@ -6,6 +6,7 @@ asks for SIMSTAT, so the record carries the true pose, and --place-robot puts
 the robot at the start first. The run reaches the goal within 3 in of the
 truth, and the same server then serves a second client (a scan)."""
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -20,9 +21,10 @@ line = server.stdout.readline().strip()
 assert line.startswith("listening on 127.0.0.1:"), line
 endpoint = "tcp:" + line.split()[-1]
 out = tempfile.mktemp(suffix=".json")
+video = tempfile.mktemp(suffix=".mp4")
 try:
     r = subprocess.run([exe, "run", scenario, "--backend", "arcos", "--connect", endpoint,
-                        "--place-robot", "--json", out],
+                        "--place-robot", "--json", out, "--video", video],
                        capture_output=True, text=True, timeout=400)
     assert r.returncode == 0, (r.returncode, r.stdout, r.stderr)
     assert "reached: goal reached" in r.stdout, r.stdout
@@ -35,6 +37,7 @@ try:
     assert err <= 0.0762, f"true final error {err:.4f} m > 3 in"
     assert rec["localizations"]["precise"] + rec["localizations"]["relaxed"] >= 2, rec["localizations"]
     assert any(t["true"] is not None for t in rec["trail"])
+    assert os.path.getsize(video) > 10000, "a video of the run"
     # The same server serves the next client.
     s = subprocess.run([exe, "scan", scenario, "--backend", "arcos", "--connect", endpoint,
                         "--steps", "12"], capture_output=True, text=True, timeout=120)

@@ -346,7 +346,13 @@ void ArcosRobot::on_packet(const Packet& p) {
     at = {0.5 * (a.x_m + odom_.x_m), 0.5 * (a.y_m + odom_.y_m),
           wrap_angle(a.heading_rad + 0.5 * dth)};
     t_fired = 0.5 * (previous_.t_s + t);
-    span = std::abs(dth);
+    // A simulator may send two SIPs from one simulation step (the same pose
+    // while the robot turns): the wheel speeds at either end count too.
+    const double dt = t - previous_.t_s;
+    auto turn_rate = [&](const Odometry& o) {
+      return std::abs(o.right_mps - o.left_mps) / desc_.wheel_base_m;
+    };
+    span = std::max({std::abs(dth), turn_rate(previous_) * dt, turn_rate(latest_) * dt});
   }
   have_previous_sip_ = true;
   for (const auto& [index, counts] : sip->sonars) {

@@ -173,7 +173,7 @@ void draw_run_legend(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm
     c.screen_text(x0 + 24, y, s, {0, 0, 0}, 12);
     y += 17;
   };
-  if (!o.hardware) {
+  if (o.truth) {
     item(kTruth, "true footprint and trail");
     item(kOdometry, "odometry pose and trail");
   }
@@ -232,7 +232,7 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
     odo.push_back(s->odometry.position());
     believed.push_back(s->believed.position());
   }
-  if (!o.hardware) {
+  if (o.truth) {
     truth.push_back(now.truth ? now.truth->position() : now.believed.position());
     c.line(odo, false, kOdometry, 1);
     c.line(truth, false, kTruth, 2);
@@ -296,7 +296,7 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
 
   // Robot: true footprint, odometry arrow, belief and its ellipse.
   const double arrow_m = 12.0 / c.scale_px_per_m();
-  if (!o.hardware && now.truth) {
+  if (o.truth && now.truth) {
     c.fill({placed(footprint, *now.truth)}, {170, 215, 170}, 1.0);
     c.line(placed(footprint, *now.truth), true, kTruth, 2);
     c.fill({arrow(*now.truth, arrow_m)}, kTruth, 1.0);

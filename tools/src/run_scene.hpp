@@ -48,7 +48,9 @@ constexpr double kRunLegendPx = 330;
 struct SceneOptions {
   bool sectors = true;    ///< Tint the sectors by visibility number.
   bool roadmap = true;    ///< Draw the roadmap's edges.
-  bool hardware = false;  ///< No true pose: draw belief, readings and map only.
+  bool hardware = false;  ///< A robot outside our simulator: no echo labels, no unknown obstacles.
+  bool truth = true;      ///< Draw the true footprint and trail (hardware: only from an ARCOS
+                          ///< simulator's SIMSTAT).
   const sectors::SectorMap* sectors_map = nullptr;  ///< For the legend's visibility swatches.
 };
 

@@ -21,6 +21,8 @@ VideoStats write_run_video(const Scenario& sc, const sectors::SectorMap& sm, con
   SceneOptions so;
   so.sectors = d.sectors;
   so.hardware = out.hardware;
+  // An ARCOS simulator reports the true pose (SIMSTAT); a real robot does not.
+  so.truth = !out.hardware || rec.final_true.has_value();
   so.sectors_map = &sm;
   OpenCvCanvas canvas(w, h, sc.map.bounds(), static_cast<int>(kRunLegendPx));
   draw_run_background(canvas, sc, sm, rm, so);
