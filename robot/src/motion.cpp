@@ -34,8 +34,8 @@ MotionResult finish(Robot& robot, MotionResult::Status status, double period_s) 
 // it, then watch odometry until the robot stands still at the goal, in
 // odometry newer than the command's effect can be. If it stands still short
 // of it for two updates (the firmware's resolution is a whole degree or
-// millimetre, or the command was lost), command what remains. `progress` is how far the robot
-// has come along the motion since the start.
+// millimetre, or the command was lost), command what remains. `progress` is
+// how far the robot has come along the motion since the start.
 template <class Progress, class Command>
 MotionResult firmware_motion(Robot& robot, double goal, double tolerance, double resolution,
                              double deadline, double period_s, Progress&& progress,
