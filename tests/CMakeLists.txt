@@ -189,4 +189,6 @@ add_test(NAME cli.run_over_arcos
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_arcos.py $<TARGET_FILE:sectornav>
                  tests/data/arcos_trip.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.run_over_arcos PROPERTIES TIMEOUT 400)
+# The longest test (real time, about 100 s): started first so that it runs
+# beside the others instead of after them.
+set_tests_properties(cli.run_over_arcos PROPERTIES TIMEOUT 400 COST 10000)

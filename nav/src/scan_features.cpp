@@ -70,14 +70,11 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
     }
     return best;
   };
-  // Whether a group with `range` added still has all its ranges within the
-  // tolerance of its nearest.
-  auto spans_within = [&](const Group& g, double range) {
-    double lo = range, hi = range;
-    for (const std::size_t k : g) {
-      lo = std::min(lo, items[k].range);
-      hi = std::max(hi, items[k].range);
-    }
+  // Each group's nearest and farthest range while tracking, and whether
+  // `range` added to group g keeps them within the tolerance of the nearest.
+  std::vector<std::pair<double, double>> span;
+  auto spans_within = [&](std::size_t g, double range) {
+    const double lo = std::min(span[g].first, range), hi = std::max(span[g].second, range);
     return hi - lo <= tolerance(lo);
   };
   // Tracks in bearing order: each reading continues the open group whose
@@ -96,14 +93,17 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
                open.end());
     std::vector<std::size_t> fits;
     for (const std::size_t g : open)
-      if (!def.constant_depth || spans_within(groups[g], items[i].range)) fits.push_back(g);
+      if (!def.constant_depth || spans_within(g, items[i].range)) fits.push_back(g);
     std::size_t best = nearest_linking(groups, fits, items[i].range, true);
     if (best == kNone) {
       best = groups.size();
       open.push_back(best);
       groups.emplace_back();
+      span.emplace_back(items[i].range, items[i].range);
     }
     groups[best].push_back(i);
+    span[best] = {std::min(span[best].first, items[i].range),
+                  std::max(span[best].second, items[i].range)};
   }
   // Across the seam at bearing 0: a group ending just before 2 pi continues
   // the nearest-in-range group that starts just after 0.
