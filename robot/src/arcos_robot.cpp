@@ -152,7 +152,7 @@ void ArcosRobot::connect() {
     // AMRISim give "SIM" as the serial number.
     std::string lower = identity_.name;
     for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    simulator_ = lower.find("sim") != std::string::npos || config_.serial == "SIM";
+    simulator_ = lower == "mobilesim" || lower == "amrisim" || config_.serial == "SIM";
     if (simulator_) {
       note(where + ": '" + identity_.name + "' is a simulator");
       if (def_.place_at && !placed_) {

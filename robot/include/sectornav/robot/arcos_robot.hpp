@@ -95,7 +95,7 @@ class ArcosRobot final : public Robot {
   double feedback_delay_s() const override;
   /// The newest SIMSTAT true pose, when the robot is a simulator that sends them.
   std::optional<Pose2> ground_truth() override;
-  /// Whether the robot said it is a simulator (SYNC2 name or config serial).
+  /// Whether the robot said it is a simulator (SYNC2 name MobileSim or AMRISim, or serial SIM).
   bool is_simulator() const { return simulator_; }
 
   /// Stops and closes the robot. Idempotent; never throws.
