@@ -155,12 +155,6 @@ void ArcosRobot::connect() {
     simulator_ = lower == "mobilesim" || lower == "amrisim" || config_.serial == "SIM";
     if (simulator_) {
       note(where + ": '" + identity_.name + "' is a simulator");
-      if (def_.place_at && !placed_) {
-        const Pose2& p = *def_.place_at;
-        send(sim_set_pose(static_cast<std::int32_t>(std::lround(p.x_m * 1000.0)),
-                          static_cast<std::int32_t>(std::lround(p.y_m * 1000.0)),
-                          static_cast<std::int32_t>(std::lround(p.heading_rad * kRadToDeg))));
-      }
       if (def_.ground_truth) {
         send(command(Command::SimStat, 2));
         simstat_asked_s_ = now();
@@ -170,7 +164,7 @@ void ArcosRobot::connect() {
     }
     open_ = true;
     desc_ = amigobot(subtype_);
-    const double sip_cycle = config_.sip_cycle > 0 ? config_.sip_cycle / 1000.0 : 0.1;
+    const double sip_cycle = sip_cycle_s();
     const double sonar_cycle =
         def_.sonar_cycle_s > 0 ? def_.sonar_cycle_s
         : config_.sonar_cycle > 0
@@ -268,10 +262,9 @@ void ArcosRobot::place() {
   // reply may be lost).
   const Pose2& p = *def_.place_at;
   for (int attempt = 0; attempt < 5; ++attempt) {
-    if (attempt > 0)
-      send(sim_set_pose(static_cast<std::int32_t>(std::lround(p.x_m * 1000.0)),
-                        static_cast<std::int32_t>(std::lround(p.y_m * 1000.0)),
-                        static_cast<std::int32_t>(std::lround(p.heading_rad * kRadToDeg))));
+    send(sim_set_pose(static_cast<std::int32_t>(std::lround(p.x_m * 1000.0)),
+                      static_cast<std::int32_t>(std::lround(p.y_m * 1000.0)),
+                      static_cast<std::int32_t>(std::lround(p.heading_rad * kRadToDeg))));
     const long before = stats_.simstats;
     const double until = now() + 1.0;
     while (now() < until) {
@@ -316,8 +309,7 @@ void ArcosRobot::on_packet(const Packet& p) {
   ++stats_.sips;
   const SubtypeParams& k = params(subtype_);
   const double t = now();
-  const double cycle = config_.sip_cycle > 0 ? config_.sip_cycle / 1000.0 : 0.1;
-  if (have_base_ && t - last_sip_s_ > 1.5 * cycle) ++stats_.late_sips;
+  if (have_base_ && t - last_sip_s_ > 1.5 * sip_cycle_s()) ++stats_.late_sips;
   last_sip_s_ = t;
   const double x = static_cast<double>(ux_.update(sip->x)) * k.dist_conv / 1000.0;
   const double y = static_cast<double>(uy_.update(sip->y)) * k.dist_conv / 1000.0;
@@ -460,9 +452,12 @@ void ArcosRobot::command_move(double distance_m, double max_speed_mps) {
                static_cast<int>(std::clamp(std::lround(distance_m * 1000.0), -32767L, 32767L))));
 }
 
+double ArcosRobot::sip_cycle_s() const {
+  return config_.sip_cycle > 0 ? config_.sip_cycle / 1000.0 : 0.1;  // ARCOS's default
+}
+
 double ArcosRobot::feedback_delay_s() const {
-  const double cycle = config_.sip_cycle > 0 ? config_.sip_cycle / 1000.0 : 0.1;
-  return cycle + def_.latency_allowance_s;
+  return sip_cycle_s() + def_.latency_allowance_s;
 }
 
 std::optional<Pose2> ArcosRobot::ground_truth() {

@@ -115,6 +115,7 @@ class ArcosRobot final : public Robot {
   void send_motion();
   void set_limit(arcos::Command which, int value, int& sent);
   void note(const std::string& line);
+  double sip_cycle_s() const;  // from the config packet
   void place();
   void repair();
   void check();
