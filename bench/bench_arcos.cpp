@@ -92,12 +92,14 @@ void scans(benchmark::State& state, bool position_control) {
   int complete = 0;
   double total = 0.0;
   std::size_t readings = 0;
+  int unheard = 0;
   for (auto _ : state) {
     for (int k = 0; k < n; ++k) {
       const double t0 = r.now();
       const robot::Scan s = robot::scan(r, sd);
       total += r.now() - t0;
       readings += s.readings.size();
+      unheard += s.stops_unheard;
       complete += s.complete ? 1 : 0;
     }
   }
@@ -108,6 +110,7 @@ void scans(benchmark::State& state, bool position_control) {
   state.counters["ideal_s"] = ideal;
   state.counters["ratio"] = total / n / ideal;
   state.counters["readings_per_scan"] = static_cast<double>(readings) / n;
+  state.counters["unheard_stops_per_scan"] = static_cast<double>(unheard) / n;
   state.counters["corrupted"] = static_cast<double>(st.reader.bad_checksum + st.reader.bad_length);
   state.counters["late_sips"] = static_cast<double>(st.late_sips);
 }

@@ -114,6 +114,8 @@ class ServedArcosRobot final : public robot::Robot {
   void command_turn(double a, double w) override { arcos_.command_turn(a, w); }
   void command_move(double d, double v) override { arcos_.command_move(d, v); }
   double feedback_delay_s() const override { return arcos_.feedback_delay_s(); }
+  double update_period_s() const override { return arcos_.update_period_s(); }
+  void wait_for_update(double t) override { arcos_.wait_for_update(t); }
   std::optional<Pose2> ground_truth() override { return arcos_.ground_truth(); }
 
  private:

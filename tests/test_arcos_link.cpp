@@ -364,6 +364,9 @@ sim::ArcosServerDef realistic_timing() {
 // that the server reports in SIMSTAT. SIMSTAT gives whole degrees, so a
 // bearing can be up to 0.5 deg from it when exact; the bound is 0.5 deg of
 // our own error on top of that, and the median must stay below 0.5 deg.
+// The first two scans overlap each turn's latency with the listening (a
+// lost SIP costs its stop's readings: a few stops of 60 at 3 % loss), the
+// third hears every stop.
 TEST(ArcosRealTiming, ThreeStepScansCompleteWithTheTrueBearings) {
   ServedSim sim(ServedSim::Link::Tcp, realistic_timing());
   ArcosDef def;
@@ -389,6 +392,7 @@ TEST(ArcosRealTiming, ThreeStepScansCompleteWithTheTrueBearings) {
     record();
     robot::ScanDef sd;
     sd.steps = 60;
+    sd.hear_every_stop = k == 2;
     sd.progress = [&](int, int) { record(); };
     const robot::Scan s = robot::scan(r, sd);
     ASSERT_TRUE(s.complete) << "scan " << k + 1 << ": " << s.problem;
@@ -406,7 +410,12 @@ TEST(ArcosRealTiming, ThreeStepScansCompleteWithTheTrueBearings) {
       errors.push_back(std::abs(e));
       EXPECT_LE(std::abs(e), 1.0 * kDeg) << "scan " << k + 1 << ", stop " << j;
     }
-    EXPECT_EQ(heard.size(), 60u) << "scan " << k + 1 << ": every stop heard something";
+    if (sd.hear_every_stop) {
+      EXPECT_EQ(heard.size(), 60u) << "scan " << k + 1 << ": every stop heard something";
+    } else {
+      EXPECT_LE(s.stops_unheard, 8) << "scan " << k + 1;
+      EXPECT_GE(heard.size() + static_cast<std::size_t>(s.stops_unheard), 60u) << "scan " << k + 1;
+    }
   }
   ASSERT_FALSE(errors.empty());
   std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
@@ -419,6 +428,27 @@ TEST(ArcosRealTiming, ThreeStepScansCompleteWithTheTrueBearings) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const sim::ArcosSessionStats ss = sim.stats();
   EXPECT_GT(ss.dropped_in + ss.dropped_out, 0);  // and lost packets
+}
+
+// With latency and jitter but no lost packets, overlapping the turns'
+// latency with the listening costs at most one stop's readings: no turn
+// starts before its stop's listening SIP, except once if a command acts
+// sooner than any before it, after which the learnt latency is no longer
+// trusted (the time it saves is measured by bench_arcos).
+TEST(ArcosRealTiming, OverlappedStopsLoseNoReadingOnALosslessLink) {
+  sim::ArcosServerDef timing = realistic_timing();
+  timing.faults.drop = 0.0;
+  timing.faults.corrupt = 0.0;
+  ServedSim sim(ServedSim::Link::Tcp, timing);
+  ArcosDef def;
+  def.initial_pose = testing::open_room().robot.start;
+  ArcosRobot r(robot::parse_endpoint(sim.endpoint()), def);
+  robot::ScanDef sd;
+  sd.steps = 60;
+  const robot::Scan s = robot::scan(r, sd);
+  ASSERT_TRUE(s.complete) << s.problem;
+  EXPECT_LE(s.stops_unheard, 1);
+  EXPECT_GE(s.readings.size(), 59u * 8u);
 }
 
 }  // namespace

@@ -338,13 +338,18 @@ void ArcosRobot::on_packet(const Packet& p) {
     at = {0.5 * (a.x_m + odom_.x_m), 0.5 * (a.y_m + odom_.y_m),
           wrap_angle(a.heading_rad + 0.5 * dth)};
     t_fired = 0.5 * (previous_.t_s + t);
-    // A simulator may send two SIPs from one simulation step (the same pose
-    // while the robot turns): the wheel speeds at either end count too.
+    // The same pose at both ends while the wheels turn: a simulator sent two
+    // SIPs from one simulation step (AMRISim does), or the turn was less
+    // than the SIP's heading resolution. The wheel speeds at either end,
+    // averaged over the interval, say how far it may have turned (a start or
+    // a stop at the AmigoBot's acceleration changes the speed about evenly
+    // within a SIP cycle); a pose that moved says it exactly.
     const double dt = t - previous_.t_s;
     auto turn_rate = [&](const Odometry& o) {
       return std::abs(o.right_mps - o.left_mps) / desc_.wheel_base_m;
     };
-    span = std::max({std::abs(dth), turn_rate(previous_) * dt, turn_rate(latest_) * dt});
+    const bool repeated = dth == 0.0 && odom_.x_m == a.x_m && odom_.y_m == a.y_m;
+    span = repeated ? 0.5 * (turn_rate(previous_) + turn_rate(latest_)) * dt : std::abs(dth);
   }
   have_previous_sip_ = true;
   for (const auto& [index, counts] : sip->sonars) {
@@ -360,8 +365,9 @@ void ArcosRobot::on_packet(const Packet& p) {
   }
 }
 
-void ArcosRobot::service(double until_s) {
+void ArcosRobot::service(double until_s, bool until_sip) {
   std::uint8_t buf[512];
+  const long sips = stats_.sips;
   do {
     std::size_t n = 0;
     try {
@@ -384,7 +390,7 @@ void ArcosRobot::service(double until_s) {
     }
     if (open_ && now() - last_sent_s_ >= def_.keepalive_s) send_motion();
     if (open_) repair();
-  } while (now() < until_s);
+  } while (now() < until_s && !(until_sip && stats_.sips != sips));
 }
 
 void ArcosRobot::repair() {
@@ -515,6 +521,12 @@ std::vector<SonarReading> ArcosRobot::take_sonar() {
 void ArcosRobot::wait_until(double t_s) {
   check();
   service(t_s);
+  check();
+}
+
+void ArcosRobot::wait_for_update(double t_s) {
+  check();
+  service(t_s, true);
   check();
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace sectornav::robot {
@@ -35,23 +36,41 @@ MotionResult finish(Robot& robot, MotionResult::Status status, double period_s) 
 // odometry newer than the command's effect can be. If it stands still short
 // of it for two updates (the firmware's resolution is a whole degree or
 // millimetre, or the command was lost), command what remains. `progress` is
-// how far the robot has come along the motion since the start.
-template <class Progress, class Command>
+// how far the robot has come along the motion since the start, `rate` how
+// fast it goes, `accel` the robot's limit of that rate's change.
+template <class Progress, class Rate, class Command>
 MotionResult firmware_motion(Robot& robot, double goal, double tolerance, double resolution,
-                             double deadline, double period_s, Progress&& progress,
-                             Command&& command) {
+                             double accel, double deadline, double period_s, Progress&& progress,
+                             Rate&& rate, Command&& command) {
   const double delay = robot.feedback_delay_s();
+  double still_t = robot.odometry().t_s;  // the latest odometry before any motion
   command(goal);
   double sent_at = robot.now();
+  const double commanded = sent_at;
+  double started = std::numeric_limits<double>::quiet_NaN();
   double rest_t = -1e300;
   int rest_updates = 0;
+  // Woken by each odometry update (a SIP), not a fixed period later.
+  const double wait_s = std::max(period_s, robot.update_period_s());
   Odometry o;
   while (true) {
-    robot.wait_until(robot.now() + period_s);
+    robot.wait_for_update(robot.now() + wait_s);
     o = robot.odometry();
     const double done = progress(o);
     if (o.stalled()) return finish(robot, MotionResult::Status::Stalled, period_s);
     if (robot.now() > deadline) return finish(robot, MotionResult::Status::TimedOut, period_s);
+    if (done == 0.0) {
+      still_t = o.t_s;
+    } else if (std::isnan(started) && still_t > -1e300) {
+      // Dated only from the update right after the last one without motion:
+      // moving since then for at least what the distance needs at the
+      // limit, and for twice distance over speed if it accelerated evenly.
+      const double s = std::abs(done), v = std::abs(rate(o));
+      const double tau = std::max(std::sqrt(2.0 * s / accel), v > 0.0 ? 2.0 * s / v : 0.0);
+      if (o.t_s - still_t <= 1.5 * std::max(period_s, robot.update_period_s()))
+        started = std::max(still_t, o.t_s - tau);
+      still_t = -1e300;  // one chance: a lost update leaves the start unknown
+    }
     // Only odometry newer than the command's effect can say it has ended.
     if (!at_rest(o) || o.t_s < sent_at + delay) {
       rest_updates = 0;
@@ -72,6 +91,8 @@ MotionResult firmware_motion(Robot& robot, double goal, double tolerance, double
   }
   MotionResult r;
   r.end = o;
+  r.commanded_s = commanded;
+  r.started_s = started;
   return r;
 }
 
@@ -117,8 +138,11 @@ MotionResult turn_by(Robot& robot, double angle_rad, const MotionDef& def) {
       previous = now.pose.heading_rad;
       return turned;
     };
+    auto rate = [&](const Odometry& now) {
+      return (now.right_mps - now.left_mps) / d.wheel_base_m;
+    };
     return firmware_motion(robot, angle_rad, std::max(def.angle_tolerance_rad, 0.6 * kDegree),
-                           kDegree, deadline, def.control_period_s, progress,
+                           kDegree, alpha, deadline, def.control_period_s, progress, rate,
                            [&](double rest) { robot.command_turn(rest, w_max); });
   }
   while (true) {
@@ -163,8 +187,9 @@ MotionResult drive_straight(Robot& robot, double distance_m, const MotionDef& de
     auto progress = [&](const Odometry& now) {
       return dot(now.pose.position() - start.position(), dir);
     };
-    return firmware_motion(robot, distance_m, std::max(def.distance_tolerance_m, 0.002), 0.001,
-                           deadline, def.control_period_s, progress,
+    auto rate = [](const Odometry& now) { return 0.5 * (now.left_mps + now.right_mps); };
+    return firmware_motion(robot, distance_m, std::max(def.distance_tolerance_m, 0.002), 0.001, a,
+                           deadline, def.control_period_s, progress, rate,
                            [&](double rest) { robot.command_move(rest, v_max); });
   }
   Odometry o;

@@ -93,6 +93,8 @@ class ArcosRobot final : public Robot {
   void command_turn(double delta_rad, double max_rot_speed_radps) override;
   void command_move(double distance_m, double max_speed_mps) override;
   double feedback_delay_s() const override;
+  double update_period_s() const override { return sip_cycle_s(); }
+  void wait_for_update(double t_s) override;
   /// The newest SIMSTAT true pose, when the robot is a simulator that sends them.
   std::optional<Pose2> ground_truth() override;
   /// Whether the robot said it is a simulator (SYNC2 name MobileSim or AMRISim, or serial SIM).
@@ -109,7 +111,8 @@ class ArcosRobot final : public Robot {
   void connect();
   void handshake();
   std::optional<arcos::Packet> await(double timeout_s, std::uint8_t id);
-  void service(double until_s);
+  /// Reads and handles packets until `until_s`, or until the first SIP when `until_sip`.
+  void service(double until_s, bool until_sip = false);
   void on_packet(const arcos::Packet& p);
   void send(const arcos::Bytes& packet);
   void send_motion();

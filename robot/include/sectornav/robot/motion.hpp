@@ -5,6 +5,7 @@
 /// angle, drive straight for a distance. Each ends stopped and says why it
 /// ended; none can run forever.
 
+#include <limits>
 #include <string>
 
 #include "sectornav/robot/robot.hpp"
@@ -28,6 +29,13 @@ struct MotionResult {
   enum class Status { Done, Stalled, TimedOut };
   Status status = Status::Done;
   Odometry end;  ///< Odometry when the robot had stopped.
+  /// Under the robot's position control: when the motion was commanded, and
+  /// when the robot began to move, both on the robot's clock. The start is
+  /// dated back from the first odometry that shows motion (it accelerated at
+  /// most at its limit, from rest), so `started_s - commanded_s` is the
+  /// command's latency plus the age of odometry. NaN where unknown.
+  double commanded_s = std::numeric_limits<double>::quiet_NaN();
+  double started_s = std::numeric_limits<double>::quiet_NaN();
   bool ok() const { return status == Status::Done; }
   std::string describe() const;
 };

@@ -100,6 +100,12 @@ class Robot {
   /// How long after a command its effect shows in odometry(): 0 for the
   /// in-process simulator; a SIP cycle and the link's latency on hardware.
   virtual double feedback_delay_s() const { return 0.0; }
+  /// How often odometry() and take_sonar() get news: 0 when every wait
+  /// brings them (the in-process simulator); the SIP cycle on ARCOS.
+  virtual double update_period_s() const { return 0.0; }
+  /// Returns once now() >= t_s or as soon as new odometry has arrived,
+  /// whichever comes first (backends without updates of their own: at t_s).
+  virtual void wait_for_update(double t_s) { wait_until(t_s); }
 
   /// The true pose in the map's frame when the backend knows it (a
   /// simulator, also one behind ARCOS that reports SIMSTAT); never used to
