@@ -10,6 +10,7 @@ endfunction()
 
 set(SECTORNAV_TEST_LIBS sectornav::core)
 sectornav_test(test_loader test_loader.cpp)
+sectornav_test(test_stats test_stats.cpp)
 
 set(SECTORNAV_TEST_LIBS sectornav::sectors)
 sectornav_test(test_features test_features.cpp)
@@ -177,6 +178,36 @@ sectornav_cli_test(run_video 0 "video .*lab_run.mp4: [0-9]+ frames"
   "run;scenarios/paper_lab.yaml;--video;${CMAKE_CURRENT_BINARY_DIR}/lab_run.mp4;--size;640x360;--png;${CMAKE_CURRENT_BINARY_DIR}/lab_run.png")
 sectornav_cli_test(run_bad_size 2 "--size must be WIDTHxHEIGHT"
   "run;scenarios/paper_lab.yaml;--video;x.mp4;--size;big")
+
+# Bad input found before any work: each a clear message and status 2.
+sectornav_cli_test(mistyped_subcommand 2 "unknown subcommand 'secotrs'; did you mean 'sectors'\\?"
+  "secotrs;scenarios/paper_lab.yaml")
+sectornav_cli_test(scenario_missing 2 "no/such.yaml: cannot open the scenario file: No such file or directory"
+  "sectors;no/such.yaml")
+sectornav_cli_test(scenario_is_directory 2 "scenarios: is a directory, not a scenario file"
+  "sectors;scenarios")
+sectornav_cli_test(scenario_infinite_range 2 "bad_inf_range.yaml:5:36: sonar.max_range must be a finite number, got '.inf'"
+  "sectors;tests/data/bad_inf_range.yaml")
+sectornav_cli_test(png_in_missing_folder 2 "cannot write 'nodir/x.png': the folder 'nodir' does not exist"
+  "sectors;scenarios/paper_lab.yaml;--png;nodir/x.png")
+sectornav_cli_test(json_in_missing_folder 2 "the folder 'nodir' does not exist"
+  "run;scenarios/paper_lab.yaml;--json;nodir/r.json")
+sectornav_cli_test(video_bad_extension 2 "cannot write 'x.svg': the extension must be .mp4"
+  "run;scenarios/paper_lab.yaml;--video;x.svg")
+sectornav_cli_test(png_bad_extension 2 "the extension must be .png"
+  "plan;scenarios/paper_lab.yaml;--png;x.svg")
+sectornav_cli_test(scan_pose_two_numbers 2 "--pose: At least 3 required but received 2"
+  "scan;scenarios/paper_lab.yaml;--pose;1,2")
+sectornav_cli_test(run_size_no_height 2 "--size must be WIDTHxHEIGHT in pixels \\(64 to 7680\\), got '10x'"
+  "run;scenarios/paper_lab.yaml;--video;x.mp4;--size;10x")
+sectornav_cli_test(batch_negative_seeds 2 "--seeds must be at least 1"
+  "batch;scenarios/paper_lab.yaml;--seeds;-3;--out;${CMAKE_CURRENT_BINARY_DIR}/never")
+sectornav_cli_test(batch_no_jobs 2 "--jobs must be at least 1"
+  "batch;scenarios/paper_lab.yaml;--seeds;2;--jobs;0;--out;${CMAKE_CURRENT_BINARY_DIR}/never")
+sectornav_cli_test(batch_shard_past_count 2 "--shard must be K/M with 1 <= K <= M, got '3/2'"
+  "batch;scenarios/paper_lab.yaml;--seeds;2;--shard;3/2;--out;${CMAKE_CURRENT_BINARY_DIR}/never")
+sectornav_cli_test(eval_zero_sigma 2 "--sigma: every standard deviation must be positive"
+  "eval-localize;scenarios/paper_lab.yaml;--sigma;0,0,0;--trials;2")
 
 # Batches: the same records with 1 or 2 workers and as shards, the CSV, the report.
 add_test(NAME cli.batch_and_report

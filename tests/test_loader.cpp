@@ -178,7 +178,40 @@ TEST(LoaderErrors, UnknownObstacleShapes) {
   expect_error(with("center: [300, 200]", "center: [900, 200]"), 9, 15, "inside the boundary");
 }
 TEST(LoaderErrors, MissingFile) {
-  EXPECT_THROW(load_scenario("no/such/file.yaml"), ScenarioError);
+  try {
+    load_scenario("no/such/file.yaml");
+    FAIL() << "a missing file was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(),
+                 "no/such/file.yaml: cannot open the scenario file: No such file or directory");
+  }
+}
+TEST(LoaderErrors, DirectoryIsNoScenario) {
+  try {
+    load_scenario(".");
+    FAIL() << "a directory was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(), ".: is a directory, not a scenario file");
+  }
+}
+// Every number is finite and within its key's range, wherever it is read:
+// YAML's .inf and .nan parse as doubles, and 1e308 is finite but no length.
+TEST(LoaderErrors, NonFiniteAndHugeNumbers) {
+  for (const char* v : {".inf", "-.inf", ".nan", ".NaN"}) {
+    const std::string value = v;
+    expect_error(with("max_range: 250", "max_range: " + value), 16, 14,
+                 "sonar.max_range must be a finite number, got '" + value + "'");
+    expect_error(with("[400,0]", "[400," + value + "]"), 4, 25, "must be a finite number");
+    expect_error(with("goal: [350, 250]", "goal: [350, " + value + "]"), 13, 15,
+                 "robot.goal [x, y (, heading)] must be a finite number");
+    expect_error(with("radius: 10", "radius: " + value), 9, 44, "must be a finite number");
+  }
+  expect_error(with("[400,0]", "[400,1e308]"), 4, 25, "beyond the 10 km a scenario may span");
+  expect_error(with("[400,0]", "[2e6,0]"), 4, 21, "beyond the 10 km");
+  expect_error(with("max_range: 250", "max_range: 1e9"), 16, 14, "beyond the 10 km");
+  expect_error(std::string(kValid) + "sim: {seed: .inf}\n", 18, 13, "must be a finite number");
+  expect_error(std::string(kValid) + "localizer: {alpha1: 1e300}\n", 18, 21,
+               "must be zero or positive (at most 1e6), got 1e300");
 }
 
 // The simulator's sections: units, degrees and defaults.

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -84,8 +86,9 @@ std::optional<NavigatorDef::Strategy> parse_strategy(std::string_view t) {
 }
 
 ScenarioError::ScenarioError(std::string file, int line, int column, std::string message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
-                         message),
+    : std::runtime_error(line > 0 ? file + ":" + std::to_string(line) + ":" +
+                                        std::to_string(column) + ": " + message
+                                  : file + ": " + message),
       file_(std::move(file)),
       line_(line),
       column_(column),
@@ -94,6 +97,12 @@ ScenarioError::ScenarioError(std::string file, int line, int column, std::string
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+// Coordinates and lengths beyond this are rejected: the exact kernel's
+// predicates stay fast and the simulator's single-precision physics keeps
+// millimetres up to here (Box2D's float has 24 bits: 10 km at 1 mm).
+constexpr double kMaxSpanM = 10000.0;
+// The largest value of a key whose documented range is open above.
+constexpr double kLarge = 1e6;
 
 // Reads YAML nodes into definition structs, raising ScenarioError located at
 // the node at fault.
@@ -128,13 +137,25 @@ class Reader {
     return n;
   }
 
+  // A finite number: YAML's .inf and .nan are numbers to yaml-cpp, not to us.
   double number(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar()) fail(n, what + " must be a number");
+    double v = 0.0;
     try {
-      return n.as<double>();
+      v = n.as<double>();
     } catch (const YAML::Exception&) {
       fail(n, what + " must be a number, got '" + n.Scalar() + "'");
     }
+    if (!std::isfinite(v)) fail(n, what + " must be a finite number, got '" + n.Scalar() + "'");
+    return v;
+  }
+
+  // A length in metres (already scaled) within the span a map may have.
+  double length(const YAML::Node& n, const std::string& what, double metres) const {
+    if (std::abs(metres) > kMaxSpanM)
+      fail(n, what + " is " + n.Scalar() + ", beyond the " + std::to_string(int(kMaxSpanM / 1000)) +
+                  " km a scenario may span");
+    return metres;
   }
 
   std::string text(const YAML::Node& n, const std::string& what) const {
@@ -158,7 +179,7 @@ class Reader {
 
   Vec2 point(const YAML::Node& n, const std::string& what, double scale) const {
     const auto v = numbers(n, what, 2, 2);
-    return {v[0] * scale, v[1] * scale};
+    return {length(n[0], what, v[0] * scale), length(n[1], what, v[1] * scale)};
   }
 
   Ring ring(const YAML::Node& n, const std::string& what, double scale) const {
@@ -202,7 +223,7 @@ double optional_number(const Reader& r, const YAML::Node& map, const char* key,
   if (!n) return fallback;
   const double v = r.number(n, what);
   const bool ok = (b.lo_open ? v > b.lo : v >= b.lo) && (b.hi_open ? v < b.hi : v <= b.hi);
-  if (!ok) r.fail(n, what + " must be " + b.expected);
+  if (!ok) r.fail(n, what + " must be " + b.expected + ", got " + n.Scalar());
   return v;
 }
 
@@ -213,7 +234,7 @@ int optional_int(const Reader& r, const YAML::Node& map, const char* key, const 
   const double v = r.number(n, what);
   if (v != std::floor(v) || v < lo || v > hi)
     r.fail(n, what + " must be a whole number from " + std::to_string(lo) + " to " +
-                  std::to_string(hi));
+                  std::to_string(hi) + ", got " + n.Scalar());
   return static_cast<int>(v);
 }
 
@@ -236,8 +257,8 @@ SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
   const YAML::Node lo = r.require(n, "min_range", "sonar");
   const YAML::Node hi = r.require(n, "max_range", "sonar");
   const YAML::Node inc = r.require(n, "max_incidence", "sonar");
-  s.min_range_m = r.number(lo, "sonar.min_range") * scale;
-  s.max_range_m = r.number(hi, "sonar.max_range") * scale;
+  s.min_range_m = r.length(lo, "sonar.min_range", r.number(lo, "sonar.min_range") * scale);
+  s.max_range_m = r.length(hi, "sonar.max_range", r.number(hi, "sonar.max_range") * scale);
   const double inc_deg = r.number(inc, "sonar.max_incidence");
   if (!(s.min_range_m > 0.0)) r.fail(lo, "sonar.min_range must be positive");
   if (!(s.max_range_m > 0.0)) r.fail(hi, "sonar.max_range must be positive");
@@ -248,8 +269,8 @@ SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
   s.max_incidence_rad = inc_deg * kDeg;
 
   const Bounds angle{0, 90, true, true, "an angle strictly between 0 and 90 degrees"};
-  const Bounds positive{0, 1e300, true, false, "positive"};
-  const Bounds non_negative{0, 1e300, false, false, "zero or positive"};
+  const Bounds positive{0, kLarge, true, false, "positive (at most 1e6)"};
+  const Bounds non_negative{0, kLarge, false, false, "zero or positive (at most 1e6)"};
   const Bounds probability{0, 1, false, false, "a probability in [0, 1]"};
   s.beam_half_angle_rad = optional_number(r, n, "beam_half_angle", "sonar.beam_half_angle",
                                           s.beam_half_angle_rad / kDeg, angle) *
@@ -329,7 +350,7 @@ SlipDef read_slip(const Reader& r, const YAML::Node& n, double scale) {
 LocalizerDef read_localizer(const Reader& r, const YAML::Node& n, double scale) {
   r.expect_map(n, "localizer", {"alpha1", "alpha2", "alpha3", "alpha4", "sigma_k"});
   LocalizerDef d;
-  const Bounds nn{0, 1e300, false, false, "zero or positive"};
+  const Bounds nn{0, kLarge, false, false, "zero or positive (at most 1e6)"};
   d.alpha1 = optional_number(r, n, "alpha1", "localizer.alpha1", d.alpha1, nn);
   // alpha2 is per squared length, alpha4 a squared length: convert from the file's unit.
   d.alpha2 = optional_number(r, n, "alpha2", "localizer.alpha2", d.alpha2 * scale * scale, nn) /
@@ -362,7 +383,7 @@ PlannerDef read_planner(const Reader& r, const YAML::Node& n, double scale) {
   d.sector_weight = optional_number(r, n, "sector_weight", "planner.sector_weight", d.sector_weight,
                                     Bounds{0, 1e6, false, false, "zero or positive"});
   d.margin_m = optional_number(r, n, "margin", "planner.margin", d.margin_m / scale,
-                               Bounds{0, 1e300, false, false, "zero or positive"}) *
+                               Bounds{0, kLarge, false, false, "zero or positive (at most 1e6)"}) *
                scale;
   if (const YAML::Node seed = n["seed"]) d.seed = r.seed(seed, "planner.seed");
   return d;
@@ -381,7 +402,7 @@ NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) 
                     "' (expected sectors, fixed-interval or dead-reckoning)");
     d.strategy = *st;
   }
-  const Bounds positive{0, 1e300, true, false, "positive"};
+  const Bounds positive{0, kLarge, true, false, "positive (at most 1e6)"};
   const auto length = [&](const char* key, double fallback) {
     return optional_number(r, n, key, std::string("navigator.") + key, fallback / scale, positive) *
            scale;
@@ -557,8 +578,16 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
 }
 
 Scenario load_scenario(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ScenarioError(path, 0, 0, "is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path, 0, 0, "cannot open the scenario file");
+  if (!in) {
+    const int err = errno;
+    throw ScenarioError(
+        path, 0, 0,
+        std::string("cannot open the scenario file: ") + (err ? std::strerror(err) : "unreadable"));
+  }
   std::ostringstream text;
   text << in.rdbuf();
   return parse_scenario(text.str(), path);

@@ -5,6 +5,8 @@
 #include <map>
 #include <numbers>
 
+#include "sectornav/core/stats.hpp"
+
 namespace sectornav::nav {
 
 using sectors::FeatureKind;
@@ -21,17 +23,6 @@ Vec2 echo_point(const sectors::Feature& f, Vec2 p, bool* on_line) {
 }
 
 namespace {
-
-// Chi-square quantile by the Wilson-Hilferty approximation.
-double chi2_quantile(int dof, double p) {
-  if (dof <= 0) return 0.0;
-  // Normal quantile (Acklam's rational approximation is overkill here: the
-  // quantiles used are 0.99 .. 0.9999).
-  const double z = p >= 0.9999 ? 3.719 : p >= 0.999 ? 3.090 : p >= 0.995 ? 2.576 : 2.326;
-  const double k = dof;
-  const double t = 1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k));
-  return k * t * t * t;
-}
 
 double angle_gap(const sectors::AngleInterval& iv, double a) {
   // 0 inside the interval, else the angular distance to its nearer end.

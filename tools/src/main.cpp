@@ -3,8 +3,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -17,6 +20,53 @@
 extern "C" void on_signal(int) {
   sectornav::tools::interrupted().store(true);
 }
+
+namespace {
+
+// An output file checked when the command line is read, before any work:
+// its folder exists, and its extension is one the writer supports (any, if
+// `extensions` is empty); '-' is standard output where `stdout_ok`.
+CLI::Validator output_file(std::vector<std::string> extensions, bool stdout_ok = false) {
+  std::string desc = "FILE";
+  return CLI::Validator(
+      [extensions, stdout_ok](std::string& value) -> std::string {
+        if (stdout_ok && value == "-") return {};
+        const std::filesystem::path p(value);
+        if (p.filename().empty()) return "'" + value + "' names a folder, not a file";
+        std::error_code ec;
+        if (std::filesystem::is_directory(p, ec)) return "'" + value + "' is a folder, not a file";
+        const std::filesystem::path dir = p.parent_path();
+        if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+          return "cannot write '" + value + "': the folder '" + dir.string() + "' does not exist";
+        if (extensions.empty()) return {};
+        std::string ext = p.extension().string();
+        for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        for (const std::string& e : extensions)
+          if (ext == e) return {};
+        std::string list;
+        for (const std::string& e : extensions) list += (list.empty() ? "" : ", ") + e;
+        return "cannot write '" + value + "': the extension must be " + list;
+      },
+      desc);
+}
+
+// Levenshtein distance, for the nearest subcommand to a mistyped one.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace sectornav::tools;
@@ -33,11 +83,15 @@ int main(int argc, char** argv) {
   sectors->add_option("scenario", sectors_opt.scenario, "Scenario file (YAML)")->required();
   sectors->add_option("--max-range", sectors_opt.max_range,
                       "Override sonar.max_range (in the scenario's unit)");
-  sectors->add_option("--png", sectors_opt.png, "Write a picture of the sectors");
-  sectors->add_option("--geojson", sectors_opt.geojson,
-                      "Write features, visibility regions and sectors (metres)");
-  sectors->add_option("--json", sectors_opt.json,
-                      "Write the summary as JSON ('-': standard output)");
+  sectors->add_option("--png", sectors_opt.png, "Write a picture of the sectors")
+      ->check(output_file({".png"}));
+  sectors
+      ->add_option("--geojson", sectors_opt.geojson,
+                   "Write features, visibility regions and sectors (metres)")
+      ->check(output_file({".geojson", ".json"}));
+  sectors
+      ->add_option("--json", sectors_opt.json, "Write the summary as JSON ('-': standard output)")
+      ->check(output_file({}, true));
   sectors->add_flag("--reference", sectors_opt.reference,
                     "Use the paper's Fig. 4 Boolean-operation overlay instead of the sweep");
 
@@ -48,9 +102,10 @@ int main(int argc, char** argv) {
   sweep->add_option("--max-range", sweep_opt.ranges, "Comma-separated max ranges (scenario unit)")
       ->delimiter(',')
       ->required();
-  sweep->add_option("--csv", sweep_opt.csv, "Write the table as CSV");
-  sweep->add_option("--png", sweep_opt.png, "Write the figure");
-  sweep->add_option("--json", sweep_opt.json, "Write the table as JSON ('-': standard output)");
+  sweep->add_option("--csv", sweep_opt.csv, "Write the table as CSV")->check(output_file({}));
+  sweep->add_option("--png", sweep_opt.png, "Write the figure")->check(output_file({".png"}));
+  sweep->add_option("--json", sweep_opt.json, "Write the table as JSON ('-': standard output)")
+      ->check(output_file({}, true));
 
   ScanOptions scan_opt;
   CLI::App* scan = app.add_subcommand(
@@ -66,7 +121,8 @@ int main(int argc, char** argv) {
   scan->add_flag("--no-noise", scan_opt.no_noise,
                  "No sonar noise or dropouts, no random wheel slip");
   scan->add_option("--seed", scan_opt.seed, "Override sim.seed");
-  scan->add_option("--json", scan_opt.json, "Write the readings as JSON ('-': standard output)");
+  scan->add_option("--json", scan_opt.json, "Write the readings as JSON ('-': standard output)")
+      ->check(output_file({}, true));
 
   DriveOptions drive_opt;
   CLI::App* drive = app.add_subcommand(
@@ -77,7 +133,8 @@ int main(int argc, char** argv) {
   drive->add_option("--direction", drive_opt.direction, "cw, ccw or both")->capture_default_str();
   drive->add_flag("--no-noise", drive_opt.no_noise, "No random wheel slip or sonar noise");
   drive->add_option("--seed", drive_opt.seed, "Override sim.seed");
-  drive->add_option("--json", drive_opt.json, "Write the result as JSON ('-': standard output)");
+  drive->add_option("--json", drive_opt.json, "Write the result as JSON ('-': standard output)")
+      ->check(output_file({}, true));
 
   ServeArcosOptions serve_opt;
   CLI::App* serve = app.add_subcommand(
@@ -137,7 +194,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sectors", "mcl", "mcl-raycast", "ekf"}))
       ->capture_default_str();
   loc->add_option("--seed", loc_opt.seed, "Override sim.seed");
-  loc->add_option("--json", loc_opt.json, "Write the result as JSON ('-': standard output)");
+  loc->add_option("--json", loc_opt.json, "Write the result as JSON ('-': standard output)")
+      ->check(output_file({}, true));
 
   EvalLocalizeOptions eval_opt;
   CLI::App* eval = app.add_subcommand(
@@ -160,18 +218,21 @@ int main(int argc, char** argv) {
   eval->add_flag("--unknown-in-view", eval_opt.unknown_in_view,
                  "Only true poses that see an unknown obstacle within sonar range");
   eval->add_option("--seed", eval_opt.seed, "Override sim.seed (poses, beliefs, noise)");
-  eval->add_option("--csv", eval_opt.csv, "Write the table as CSV");
+  eval->add_option("--csv", eval_opt.csv, "Write the table as CSV")->check(output_file({}));
   eval->add_option("--trials-csv", eval_opt.trials_csv,
                    "Write one row per trial and method (poses, sector, kind, errors, matches)");
-  eval->add_option("--json", eval_opt.json, "Write the table as JSON ('-': standard output)");
+  eval->add_option("--json", eval_opt.json, "Write the table as JSON ('-': standard output)")
+      ->check(output_file({}, true));
 
   PlanOptions plan_opt;
   CLI::App* plan = app.add_subcommand(
       "plan", "The roadmap, its sector weighting and the path from start to goal, without driving");
   plan->add_option("scenario", plan_opt.scenario, "Scenario file (YAML)")->required();
   plan->add_option("--seed", plan_opt.seed, "Override sim.seed (and the roadmap's seed)");
-  plan->add_option("--png", plan_opt.png, "Draw the sectors, roadmap and path to a PNG");
-  plan->add_option("--json", plan_opt.json, "Write the roadmap and path as JSON ('-': stdout)");
+  plan->add_option("--png", plan_opt.png, "Draw the sectors, roadmap and path to a PNG")
+      ->check(output_file({".png"}));
+  plan->add_option("--json", plan_opt.json, "Write the roadmap and path as JSON ('-': stdout)")
+      ->check(output_file({}, true));
 
   RunOptions run_opt;
   CLI::App* run = app.add_subcommand(
@@ -181,15 +242,18 @@ int main(int argc, char** argv) {
   run->add_option("--strategy", run_opt.strategy,
                   "sectors, fixed-interval or dead-reckoning (default: navigator.strategy)");
   run->add_flag("--no-noise", run_opt.no_noise, "No sonar noise or dropouts, no random slip");
-  run->add_option("--json", run_opt.json, "Write the run record as JSON ('-': standard output)");
+  run->add_option("--json", run_opt.json, "Write the run record as JSON ('-': standard output)")
+      ->check(output_file({}, true));
   run->add_option("--video", run_opt.video,
-                  "Write an MP4 video (H.264) of the run in simulated time");
+                  "Write an MP4 video (H.264) of the run in simulated time")
+      ->check(output_file({".mp4"}));
   run->add_option("--fps", run_opt.fps, "Frames per second of the video (default video.fps, 30)");
   run->add_option("--speed", run_opt.speed,
                   "Simulated seconds per second of video (default video.speed, 10)");
   run->add_option("--size", run_opt.size,
                   "WIDTHxHEIGHT of the video (default video.size, 1280x720)");
-  run->add_option("--png", run_opt.png, "Write the final frame as PNG");
+  run->add_option("--png", run_opt.png, "Write the final frame as PNG")
+      ->check(output_file({".png"}));
   run->add_flag("--no-sectors", run_opt.no_sectors, "Do not tint the sectors in the video");
   BatchOptions batch_opt;
   CLI::App* batch = app.add_subcommand(
@@ -217,7 +281,9 @@ int main(int argc, char** argv) {
   CLI::App* report = app.add_subcommand(
       "report", "A self-contained HTML page of a batch: summary, success, errors, videos");
   report->add_option("dir", report_opt.dir, "Batch output directory (with runs.jsonl)")->required();
-  report->add_option("--out", report_opt.out, "HTML file to write")->capture_default_str();
+  report->add_option("--out", report_opt.out, "HTML file to write")
+      ->check(output_file({".html", ".htm"}))
+      ->capture_default_str();
   report->add_option("--success-error", report_opt.success_error_m,
                      "A run succeeds within this true final error, metres (default 3 in)");
 
@@ -232,6 +298,27 @@ int main(int argc, char** argv) {
                   "ARCOS simulator: move the simulated robot to the start (SIM_SET_POSE) first");
   }
 
+  // A mistyped subcommand is told the nearest one, not "a subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string given = argv[1];
+    std::string nearest;
+    std::size_t best = std::string::npos;
+    for (const CLI::App* s : app.get_subcommands([](CLI::App*) { return true; })) {
+      if (s->get_name() == given) {
+        best = 0;
+        nearest.clear();
+        break;
+      }
+      const std::size_t d = edit_distance(given, s->get_name());
+      if (d < best) best = d, nearest = s->get_name();
+    }
+    if (!nearest.empty()) {
+      std::cerr << "sectornav: unknown subcommand '" << given << "'";
+      if (best <= 3) std::cerr << "; did you mean '" << nearest << "'?";
+      std::cerr << " ('sectornav --help' lists them)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

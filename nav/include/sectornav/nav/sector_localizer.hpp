@@ -99,7 +99,8 @@ class SectorLocalizer {
   /// association — the matches proposed by the sector that holds the prior
   /// mean (else by the candidate sector with the most) — then one extended
   /// Kalman update per matched feature, linearised about that feature, with
-  /// a 99.9 % innovation gate. Precise when two updates in independent
+  /// an innovation gate at SectorLocalizerDef::chi2_quantile (99 %, two
+  /// degrees of freedom). Precise when two updates in independent
   /// directions pass the gate, relaxed with one.
   Localization localize_ekf(const Belief& prior, const robot::Scan& scan) const;
 

@@ -1,0 +1,5 @@
+# A sonar range that YAML reads as infinity: rejected with its place, not a crash.
+units: m
+map: {boundary: [[0,0],[4,0],[4,3],[0,3]]}
+robot: {start: [1, 1, 0], goal: [3, 2]}
+sonar: {min_range: 0.1, max_range: .inf, max_incidence: 15}

@@ -1,0 +1,48 @@
+// Normal and chi-square quantiles against tabulated values (Abramowitz and
+// Stegun, tables 26.1 and 26.8), at the probabilities gates use and between.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sectornav/core/stats.hpp"
+
+namespace sectornav {
+namespace {
+
+TEST(Stats, NormalQuantileMatchesTheTable) {
+  const struct {
+    double p, z;
+  } table[] = {{0.5, 0.0},
+               {0.8413447461, 1.0},
+               {0.9, 1.2815515655},
+               {0.95, 1.6448536270},
+               {0.975, 1.9599639845},
+               {0.99, 2.3263478740},
+               {0.995, 2.5758293035},
+               {0.999, 3.0902323062},
+               {0.9999, 3.7190164855},
+               {0.01, -2.3263478740},
+               {1e-6, -4.7534243088}};
+  for (const auto& t : table) EXPECT_NEAR(normal_quantile(t.p), t.z, 1e-8) << "p = " << t.p;
+}
+
+TEST(Stats, ChiSquareQuantileMatchesTheTable) {
+  const struct {
+    int dof;
+    double p, x;
+  } table[] = {{1, 0.95, 3.841459}, {1, 0.99, 6.634897},   {1, 0.999, 10.827566},
+               {2, 0.95, 5.991465}, {2, 0.99, 9.210340},   {2, 0.999, 13.815511},
+               {3, 0.95, 7.814728}, {3, 0.99, 11.344867},  {3, 0.999, 16.266236},
+               {5, 0.9, 9.236357},  {10, 0.95, 18.307038}, {20, 0.99, 37.566235}};
+  for (const auto& t : table) {
+    EXPECT_NEAR(chi2_quantile(t.dof, t.p) / t.x, 1.0, 1e-6) << t.dof << " dof, p = " << t.p;
+  }
+  // 0.95 is its own gate, not 0.99's (the old tabulated z gave both 2.326).
+  EXPECT_LT(chi2_quantile(2, 0.95), chi2_quantile(2, 0.99) - 3.0);
+  EXPECT_EQ(chi2_quantile(0, 0.99), 0.0);
+  EXPECT_THROW(chi2_quantile(2, 1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sectornav
