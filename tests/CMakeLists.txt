@@ -134,7 +134,11 @@ sectornav_test(test_arcos_link test_arcos_link.cpp)
 # libFuzzer on the ARCOS packet reader: a short, fixed number of iterations.
 add_test(NAME fuzz.arcos_reader
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBINARY=${CMAKE_CURRENT_BINARY_DIR}
-                 -DRUNS=200000 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)
+                 -DFUZZ=arcos -DRUNS=200000 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)
+# And on the scenario loader, seeded with every scenario of the repository.
+add_test(NAME fuzz.scenario_loader
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBINARY=${CMAKE_CURRENT_BINARY_DIR}
+                 -DFUZZ=scenario -DRUNS=20000 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)
 set(SECTORNAV_TEST_LIBS sectornav::nav sectornav::sim)
 sectornav_test(test_belief test_belief.cpp)
 sectornav_test(test_scan_features test_scan_features.cpp)

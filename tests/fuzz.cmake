@@ -1,19 +1,40 @@
-# Builds the ARCOS packet-reader fuzzer with clang and runs it for a fixed
-# number of iterations on the seed corpus (a copy, so the tree stays clean).
-# -DSOURCE=<project root> -DBINARY=<work dir> -DRUNS=<n>
+# Builds a libFuzzer target with clang and runs it for a fixed number of
+# iterations on its seed corpus (a copy, so the tree stays clean).
+# -DSOURCE=<project root> -DBINARY=<work dir> -DRUNS=<n> -DFUZZ=arcos|scenario
 find_program(CLANGXX NAMES clang++ clang++-14 REQUIRED)
-set(exe ${BINARY}/fuzz_arcos)
-execute_process(
-  COMMAND ${CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
-          -fno-sanitize-recover=undefined -I${SOURCE}/robot/include -I${SOURCE}/core/include
-          ${SOURCE}/tests/fuzz/fuzz_arcos.cpp ${SOURCE}/robot/src/arcos.cpp -o ${exe}
-  RESULT_VARIABLE built)
+set(exe ${BINARY}/fuzz_${FUZZ})
+set(flags -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+          -I${SOURCE}/robot/include -I${SOURCE}/core/include -isystem /usr/include/eigen3)
+if(FUZZ STREQUAL "arcos")
+  set(sources ${SOURCE}/tests/fuzz/fuzz_arcos.cpp ${SOURCE}/robot/src/arcos.cpp)
+  set(libs)
+  set(corpus ${SOURCE}/tests/fuzz/corpus)
+  set(max_len 512)
+elseif(FUZZ STREQUAL "scenario")
+  file(GLOB core_sources ${SOURCE}/core/src/*.cpp)
+  set(sources ${SOURCE}/tests/fuzz/fuzz_scenario.cpp ${core_sources})
+  set(libs -lyaml-cpp)
+  set(corpus ${SOURCE}/scenarios ${SOURCE}/tests/data ${SOURCE}/tests/fuzz/scenario_corpus)
+  set(max_len 4096)
+else()
+  message(FATAL_ERROR "unknown fuzz target '${FUZZ}'")
+endif()
+execute_process(COMMAND ${CLANGXX} ${flags} ${sources} ${libs} -o ${exe} RESULT_VARIABLE built)
 if(NOT built EQUAL 0)
   message(FATAL_ERROR "building the fuzzer failed")
 endif()
-file(REMOVE_RECURSE ${BINARY}/fuzz_corpus)
-file(COPY ${SOURCE}/tests/fuzz/corpus/ DESTINATION ${BINARY}/fuzz_corpus)
-execute_process(COMMAND ${exe} -runs=${RUNS} -seed=1 -max_len=512 ${BINARY}/fuzz_corpus
+set(work ${BINARY}/fuzz_corpus_${FUZZ})
+file(REMOVE_RECURSE ${work})
+file(MAKE_DIRECTORY ${work})
+foreach(dir ${corpus})
+  file(GLOB seeds ${dir}/*)
+  foreach(seed ${seeds})
+    if(NOT IS_DIRECTORY ${seed})
+      file(COPY ${seed} DESTINATION ${work})
+    endif()
+  endforeach()
+endforeach()
+execute_process(COMMAND ${exe} -runs=${RUNS} -seed=1 -max_len=${max_len} -timeout=10 ${work}
                 RESULT_VARIABLE ran)
 if(NOT ran EQUAL 0)
   message(FATAL_ERROR "the fuzzer found a failure (exit ${ran})")

@@ -332,5 +332,33 @@ TEST(PacketReader, RandomNoiseNeverYieldsABadPacketAndMemoryStaysBounded) {
   EXPECT_GT(found, 1900);
 }
 
+// One limit from the protocol, at its edges: whole packets under 200 bytes.
+// The longest string fits a 199-byte packet; one character more is cut; the
+// reader takes a length byte of 196 and refuses 197 (a 200-byte packet).
+TEST(ArcosCodec, PacketLimitAtItsEdges) {
+  const std::string longest(kMaxString, 'x');
+  const Bytes at = command(Command::SimMessage, longest);
+  EXPECT_EQ(at.size(), kMaxPacket - 1);
+  EXPECT_EQ(command(Command::SimMessage, longest + "y"), at);
+  PacketReader r;
+  r.feed(at);
+  const auto p = r.next();
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->body.size(), kMaxLengthByte - 2);
+  EXPECT_EQ(r.stats().bad_length, 0);
+  // A 197-byte body: a 200-byte packet, checksum right, refused for its length.
+  Bytes body(kMaxLengthByte - 1, 0x41);
+  body[0] = 0x30;
+  Bytes too_long{kHeader0, kHeader1, static_cast<std::uint8_t>(body.size() + 2)};
+  too_long.insert(too_long.end(), body.begin(), body.end());
+  const std::uint16_t sum = checksum(body);
+  too_long.push_back(static_cast<std::uint8_t>(sum >> 8));
+  too_long.push_back(static_cast<std::uint8_t>(sum & 0xFF));
+  ASSERT_EQ(too_long.size(), kMaxPacket);
+  r.feed(too_long);
+  EXPECT_FALSE(r.next());
+  EXPECT_EQ(r.stats().bad_length, 1);
+}
+
 }  // namespace
 }  // namespace sectornav::robot::arcos

@@ -23,7 +23,7 @@ std::string point_text(Vec2 p) {
 // shorter than it has ever been.
 constexpr double kMinProgress_m = 0.25;
 // Drive-scan-localize cycles at the goal before a run gives up on the goal criteria.
-constexpr int kGoalAttempts = 8;
+constexpr int kGoalAttempts = 5;
 
 // Distance from p along the direction to the first wall of the map.
 double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
@@ -428,10 +428,10 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         rec.reached = true;
         rec.reason = "goal reached";
         done = true;
-      } else if (at_final && drive.status == DriveOutcome::Status::Done && ++goal_attempts >= 5) {
-        rec.reason =
-            "at the goal, but the belief did not meet the goal tolerance and ellipse in 5 "
-            "attempts";
+      } else if (at_final && drive.status == DriveOutcome::Status::Done &&
+                 ++goal_attempts >= kGoalAttempts) {
+        rec.reason = "at the goal, but the belief did not meet the goal tolerance and ellipse in " +
+                     std::to_string(kGoalAttempts) + " attempts";
         done = true;
       }
     }

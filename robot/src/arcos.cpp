@@ -166,7 +166,7 @@ Bytes command(Command c, int value) {
 }
 
 Bytes command(Command c, std::string_view text) {
-  const std::size_t n = std::min<std::size_t>(text.size(), 199);
+  const std::size_t n = std::min(text.size(), kMaxString);
   Bytes b{static_cast<std::uint8_t>(c), kArgString, static_cast<std::uint8_t>(n)};
   b.insert(b.end(), text.begin(), text.begin() + static_cast<long>(n));
   return frame(b);
@@ -225,7 +225,7 @@ std::optional<Packet> PacketReader::next() {
     start_ = i;
     if (start_ + 3 > buffer_.size()) return std::nullopt;  // length byte not here yet
     const std::size_t n = buffer_[start_ + 2];
-    if (n < 3 || n + 3 > kMaxPacket + 3) {
+    if (n < 3 || n > kMaxLengthByte) {
       ++stats_.bad_length;
       start_ += 1;  // resynchronise after this header byte
       continue;

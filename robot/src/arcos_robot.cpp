@@ -194,8 +194,7 @@ void ArcosRobot::connect() {
     const double deadline = now() + def_.link_timeout_s;
     while (!have_base_ && now() < deadline) service(std::min(deadline, now() + 0.1));
     if (!have_base_)
-      throw RobotError(where + ": no SIP within " + std::to_string(def_.link_timeout_s) +
-                       " s after OPEN");
+      throw RobotError(where + ": no SIP within " + fixed1(def_.link_timeout_s) + " s after OPEN");
     if (simulator_ && def_.place_at && !placed_) {
       placed_ = true;  // once: a reconnection does not move the robot again
       place();

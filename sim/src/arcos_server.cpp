@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace sectornav::sim {
@@ -432,7 +433,11 @@ std::string ArcosServer::serve(robot::Transport& link, const std::atomic<bool>* 
         ++stats_.watchdog_stops;
         halt();
         robot_.stop();
-        if (log) log("watchdog: no command for " + std::to_string(def_.watchdog_s) + " s, stopped");
+        if (log) {
+          char s[32];
+          std::snprintf(s, sizeof s, "%.1f", def_.watchdog_s);
+          log(std::string("watchdog: no command for ") + s + " s, stopped");
+        }
       }
       const double dt = robot_.world().time_step_s();
       const std::size_t n = link.read(buf, std::max(0.0, dt - (steady_s() - wall)));

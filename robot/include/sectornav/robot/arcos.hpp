@@ -64,7 +64,12 @@ constexpr std::uint8_t kHeader0 = 0xFA, kHeader1 = 0xFB;
 constexpr std::uint8_t kArgPositive = 0x3B, kArgNegative = 0x1B, kArgString = 0x2B;
 constexpr std::uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPacket = 0x20;
 constexpr std::uint8_t kSimStatPacket = 0x62;
-constexpr std::size_t kMaxPacket = 200;  ///< Whole packets stay below this many bytes.
+/// Whole packets stay below this many bytes (the protocol's one limit): a
+/// length byte of at most kMaxPacket - 4, and a string argument of at most
+/// kMaxString characters (id, type, length and checksum take the rest).
+constexpr std::size_t kMaxPacket = 200;
+constexpr std::size_t kMaxLengthByte = kMaxPacket - 4;
+constexpr std::size_t kMaxString = kMaxLengthByte - 5;
 /// A range this large (mm) means that the transducer heard nothing.
 constexpr std::uint16_t kNoEchoMm = 5000;
 
@@ -79,7 +84,8 @@ Bytes sync(int k);
 Bytes command(Command c);
 /// A command with an integer argument, |value| <= 65535.
 Bytes command(Command c, int value);
-/// A command with a string argument (at most 199 characters).
+/// A command with a string argument; longer than kMaxString (191)
+/// characters it is cut there, as the packet could not hold it.
 Bytes command(Command c, std::string_view text);
 /// VEL2 from wheel speeds in mm/s with the subtype's divisor (each side a
 /// signed byte, clipped).
