@@ -34,7 +34,9 @@ sectornav_cli_test(missing_file 2 "cannot open"
   "sectors;tests/data/does_not_exist.yaml")
 sectornav_cli_test(bad_usage 2 "max-range" "sweep;scenarios/paper_lab.yaml")
 sectornav_cli_test(range_below_min 2 "must exceed" "sectors;scenarios/paper_lab.yaml;--max-range;3")
-sectornav_cli_test(sweep 0 "250"
+# The sweep's table, row by row (a regression pin: the counts come from the
+# exact overlay, whose sector counts test_sectors checks against brute force).
+sectornav_cli_test(sweep 0 "150 +974 +12 +4 .*200 +1078 +13 +2 .*250 +1104 +14 +1 "
   "sweep;scenarios/sweep_room.yaml;--max-range;50,100,150,200,250;--csv;${CMAKE_CURRENT_BINARY_DIR}/sweep.csv;--png;${CMAKE_CURRENT_BINARY_DIR}/sweep.png")
 
 # The GeoJSON written above parses and holds the documented feature kinds.

@@ -143,8 +143,9 @@ sonar: {min_range: 0.1, max_range: 3, max_incidence: 15}
       "Mahalanobis distance %.2f (2 if the model were exact)\n",
       100 * rate, steps, mahalanobis2 / steps);
   EXPECT_GE(rate, 0.97);
-  // Not absurdly conservative either: the ellipse is not ten times too big.
-  EXPECT_GT(mahalanobis2 / steps, 0.02);
+  // Not conservative by much either: a sigma twice too big would give 0.5
+  // (measured: 1.03).
+  EXPECT_GT(mahalanobis2 / steps, 0.5);
 }
 
 }  // namespace

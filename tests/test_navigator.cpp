@@ -147,9 +147,13 @@ TEST(Navigator, DeadReckoningNeverScans) {
   const Outcome o = navigate(sc, 1);
   for (const auto& it : o.rec.iterations) EXPECT_FALSE(it.scanned);
   EXPECT_EQ(o.rec.precise + o.rec.relaxed + o.rec.failed, 0);
-  // It believes it arrived; the truth is off by the accumulated odometry error.
+  // It believes it arrived; the truth is off by the accumulated odometry
+  // error, which the belief does not know of (seed 1: 7.9 in off, believing
+  // 0.35 in).
   EXPECT_TRUE(o.rec.reached) << o.rec.reason;
-  EXPECT_GT(norm(o.truth.position() - sc.robot.goal), 0.0);
+  const double truly = norm(o.truth.position() - sc.robot.goal);
+  EXPECT_GT(truly, 0.05);
+  EXPECT_GT(truly, 5.0 * norm(o.rec.final_belief.pose().position() - sc.robot.goal));
 }
 
 }  // namespace
