@@ -4,6 +4,8 @@
 // and a Robot that bundles a served ArcosRobot with its server so that the
 // conformance suite can run against it.
 
+#include <termios.h>
+
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -74,6 +76,12 @@ class ServedSim {
     return reason_;
   }
   int sessions() const { return sessions_; }
+  // The line speed the server side of a pseudo-terminal is set to (termios).
+  speed_t pty_speed() const {
+    termios t{};
+    if (!pty_.master || tcgetattr(pty_.master->fd(), &t) != 0) return B0;
+    return cfgetospeed(&t);
+  }
 
  private:
   void run(robot::Transport& t) {

@@ -314,11 +314,15 @@ TEST(ArcosFaults, KeepAliveHoldsOffTheWatchdog) {
 
 // Over a serial line (here a pseudo-terminal) the backend switches to a
 // faster rate with HOSTBAUD after CONFIG and keeps talking.
+// A pseudo-terminal ignores the rate, so the test reads what the server set
+// its side of the line to after HOSTBAUD: 9600 at the handshake, then 115200.
 TEST(ArcosLink, SwitchesTheSerialRateWithHostBaud) {
   ServedSim sim(ServedSim::Link::Pty);
-  ArcosRobot r(robot::parse_endpoint(sim.endpoint() + ":38400"), quick_def());
+  EXPECT_EQ(sim.pty_speed(), static_cast<speed_t>(B9600));
+  ArcosRobot r(robot::parse_endpoint(sim.endpoint() + ":115200"), quick_def());
   EXPECT_TRUE(robot::drive_straight(r, 0.2).ok());
   EXPECT_GT(r.stats().sips, 5);
+  EXPECT_EQ(sim.pty_speed(), static_cast<speed_t>(B115200));
 }
 
 TEST(ArcosFaults, InterruptStopsAndClosesTheRobot) {

@@ -34,6 +34,8 @@ std::string fixed1(double v) {
 
 ArcosRobot::ArcosRobot(const Endpoint& endpoint, ArcosDef def)
     : endpoint_(endpoint), def_(std::move(def)), t0_(steady_s()) {
+  // A rate in the endpoint (serial:DEVICE:BAUD) is the one to switch to.
+  if (endpoint.kind == Endpoint::Kind::Serial && endpoint.baud != 9600) def_.baud = endpoint.baud;
   try {
     link_ = open_endpoint(endpoint, def_.io_timeout_s);
   } catch (const TransportError& e) {

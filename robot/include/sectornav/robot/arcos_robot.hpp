@@ -31,7 +31,8 @@ struct ArcosDef {
   int sync_tries = 10;          ///< Handshake attempts before giving up.
   int reconnect_attempts = 0;   ///< After a lost link; 0 fails at once.
   double reconnect_backoff_s = 0.5;  ///< First back-off; doubles with each attempt.
-  int baud = 9600;                   ///< Serial: switch to this rate with HOSTBAUD after CONFIG.
+  int baud = 9600;  ///< Serial: switch to this rate with HOSTBAUD after CONFIG (serial:DEVICE:BAUD
+                    ///< sets it).
   /// Time for every transducer to fire once (a scan's dwell at each stop);
   /// 0: from the config packet's SonarCycle (ms per transducer), else 0.35 s.
   /// Never less than one SIP cycle, which carries the readings.
