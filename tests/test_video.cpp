@@ -6,9 +6,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
+#include "opencv_canvas.hpp"
 #include "run_exec.hpp"
+#include "run_scene.hpp"
 #include "run_video.hpp"
 
 namespace sectornav::tools {
@@ -57,6 +60,33 @@ TEST(Video, TheMp4DecodesWithTheFramesAndSizeWritten) {
   EXPECT_EQ(png.cols, 480);
   EXPECT_EQ(png.rows, 320);
   std::filesystem::remove_all(dir);
+}
+
+// The heads-up column: a long outcome ("no path from (x, y) to the goal
+// (x, y)") and a word longer than the column are wrapped so that every line,
+// as OpenCV draws it, fits; nothing is lost but the spaces broken at.
+TEST(Video, HeadsUpLinesAreWrappedInsideTheColumn) {
+  const OpenCvCanvas c(1280, 720, Box2{{0, 0}, {5, 5}}, 330);
+  const double column = 330 - 18;
+  const std::string outcome =
+      "not reached: no path from (3.694, 0.718) m to the goal (11.200, 0.900) m after 2 bumps";
+  const std::string word(120, 'x');
+  for (const std::string& text : {outcome, word, std::string("short")}) {
+    const auto lines = wrap_text(c, text, column, 12);
+    ASSERT_FALSE(lines.empty());
+    std::string joined;
+    for (const std::string& l : lines) {
+      EXPECT_LE(c.screen_text_width_px(l, 12), column) << l;
+      EXPECT_FALSE(l.empty());
+      joined += l;
+    }
+    std::string squeezed = text;
+    squeezed.erase(std::remove(squeezed.begin(), squeezed.end(), ' '), squeezed.end());
+    joined.erase(std::remove(joined.begin(), joined.end(), ' '), joined.end());
+    EXPECT_EQ(joined, squeezed);
+  }
+  EXPECT_GT(wrap_text(c, outcome, column, 12).size(), 1u);
+  EXPECT_EQ(wrap_text(c, "short", column, 12).size(), 1u);
 }
 
 TEST(Video, AnUnwritableFileIsAClearError) {

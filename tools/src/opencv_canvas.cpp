@@ -91,6 +91,11 @@ void OpenCvCanvas::screen_text(double x, double y, const std::string& s, Rgb col
               font_scale, bgr(color), 1, cv::LINE_AA);
 }
 
+double OpenCvCanvas::screen_text_width_px(const std::string& s, double height_px) const {
+  int base = 0;
+  return cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, height_px / 22.0, 1, &base).width;
+}
+
 void OpenCvCanvas::write_png(const std::string& path) const {
   bool ok = false;
   try {

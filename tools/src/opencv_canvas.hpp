@@ -20,6 +20,7 @@ class OpenCvCanvas final : public Canvas {
   void text(Vec2 at, const std::string& s, Rgb color, double height_px) override;
   void screen_rect(double x, double y, double w, double h, Rgb color) override;
   void screen_text(double x, double y, const std::string& s, Rgb color, double height_px) override;
+  double screen_text_width_px(const std::string& s, double height_px) const override;
   double width_px() const override { return image_.cols; }
   double height_px() const override { return image_.rows; }
   double scale_px_per_m() const override { return scale_; }

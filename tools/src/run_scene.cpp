@@ -319,22 +319,45 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
     lines.emplace_back("true error of the belief " +
                            in_unit(norm(now.believed.position() - now.truth->position()), sc, 2),
                        Rgb{0, 0, 0});
-  if (t >= tl.end_s() - 1e-9) {
-    // The outcome, wrapped to the column.
-    std::string text = std::string(rec.reached ? "reached: " : "not reached: ") + rec.reason;
-    const std::size_t per_line = static_cast<std::size_t>((legend_px(c, sc) - 20) / 8.2);
-    const Rgb col = rec.reached ? Rgb{0, 120, 0} : Rgb{190, 0, 0};
-    while (!text.empty() && lines.size() < 7) {
-      std::size_t cut = text.size() <= per_line ? text.size() : text.rfind(' ', per_line);
-      if (cut == std::string::npos || cut == 0) cut = std::min(per_line, text.size());
-      lines.emplace_back(text.substr(0, cut), col);
-      text = text.substr(std::min(text.size(), cut + 1));
+  if (t >= tl.end_s() - 1e-9)
+    lines.emplace_back(std::string(rec.reached ? "reached: " : "not reached: ") + rec.reason,
+                       rec.reached ? Rgb{0, 120, 0} : Rgb{190, 0, 0});
+  // Each line wrapped to the column, as measured by the canvas; seven at most.
+  constexpr std::size_t kLines = 7;
+  const double x0 = c.width_px() - legend_px(c, sc) + 12;
+  const double column = c.width_px() - 6 - x0;
+  c.screen_rect(x0 - 6, 4, legend_px(c, sc) - 8, 16.0 * kLines + 4, {255, 255, 255});
+  std::size_t row = 0;
+  for (const auto& [text, colour] : lines) {
+    for (const std::string& part : wrap_text(c, text, column, 12)) {
+      if (row == kLines) return;
+      c.screen_text(x0, 6 + 16.0 * static_cast<double>(row++), part, colour, 12);
     }
   }
-  const double x0 = c.width_px() - legend_px(c, sc) + 12;
-  c.screen_rect(x0 - 6, 4, legend_px(c, sc) - 8, 16.0 * 7 + 4, {255, 255, 255});
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    c.screen_text(x0, 6 + 16.0 * static_cast<double>(i), lines[i].first, lines[i].second, 12);
+}
+
+std::vector<std::string> wrap_text(const Canvas& c, const std::string& text, double width_px,
+                                   double height_px) {
+  std::vector<std::string> out;
+  std::string rest = text;
+  auto fits = [&](const std::string& s) {
+    return c.screen_text_width_px(s, height_px) <= width_px;
+  };
+  while (!rest.empty()) {
+    if (fits(rest)) {
+      out.push_back(rest);
+      break;
+    }
+    // The longest prefix that fits, ended at a space when there is one.
+    std::size_t n = 1;
+    while (n < rest.size() && fits(rest.substr(0, n + 1))) ++n;
+    const std::size_t space = rest.rfind(' ', n);
+    const std::size_t cut = space != std::string::npos && space > 0 ? space : n;
+    out.push_back(rest.substr(0, cut));
+    rest = rest.substr(cut);
+    if (!rest.empty() && rest.front() == ' ') rest.erase(0, 1);
+  }
+  return out;
 }
 
 }  // namespace sectornav::tools

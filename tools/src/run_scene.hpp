@@ -69,6 +69,11 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
                     const RunTimeline& timeline, double t_s, const Ring& footprint,
                     const SceneOptions& o);
 
+/// `text` in lines no wider than `width_px` as the canvas draws them at
+/// `height_px`: broken at spaces, or inside a word longer than the width.
+std::vector<std::string> wrap_text(const Canvas& c, const std::string& text, double width_px,
+                                   double height_px);
+
 /// A round scale bar at screen position (x, y) in the scenario's unit.
 void draw_scale_bar(Canvas& c, const Scenario& sc, double x_px, double y_px);
 

@@ -34,6 +34,8 @@ class Canvas {
   /// Screen-space text with its top-left corner at (x, y).
   virtual void screen_text(double x_px, double y_px, const std::string& s, Rgb color,
                            double height_px) = 0;
+  /// How wide screen_text draws `s` at that height, in pixels.
+  virtual double screen_text_width_px(const std::string& s, double height_px) const = 0;
   virtual double width_px() const = 0;
   virtual double height_px() const = 0;
   /// Pixels per metre of the world transform.
