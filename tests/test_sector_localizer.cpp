@@ -256,8 +256,10 @@ TEST(SectorLocalizer, MclBaselinesOnTheLab) {
       "MCL sectors %.2f in\n",
       ours.median(ours.all_pos_err) / kInch, ray.median(ray.all_pos_err) / kInch,
       sec.median(sec.all_pos_err) / kInch);
-  EXPECT_LE(ray.median(ray.pos_err), 2.0 * kInch);
-  EXPECT_LE(sec.median(sec.pos_err), 2.0 * kInch);
+  // Measured: 0.19 in (ray cast) and 0.35 in (sectors); twice that is a
+  // regression, not noise (the trials are seeded).
+  EXPECT_LE(ray.median(ray.pos_err), 0.4 * kInch);
+  EXPECT_LE(sec.median(sec.pos_err), 0.7 * kInch);
   EXPECT_LE(ours.median(ours.all_pos_err), 1.25 * ray.median(ray.all_pos_err));
 }
 
