@@ -207,13 +207,19 @@ int run_scan(const ScanOptions& o) {
     text << "\n";
   }
   text << echoes << " echoes; " << (hardware ? "time " : "simulated time ")
-       << fixed(robot->now(), 2) << " s\n";
+       << fixed(robot->now(), 2) << " s";
+  if (hardware)
+    text << "; " << scan.dropped_moving << " readings fired while turning dropped, "
+         << scan.stops_unheard << " stops with a transducer unheard";
+  text << "\n";
   if (!scan.complete) text << "scan incomplete: " << scan.problem << "\n";
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.json.empty()) {
     const json out = {{"pose", {pose.x_m, pose.y_m, pose.heading_rad}},
                       {"seed", sc.sim.seed},
                       {"complete", scan.complete},
+                      {"dropped_moving", scan.dropped_moving},
+                      {"stops_unheard", scan.stops_unheard},
                       {"readings", readings}};
     write_text(o.json, out.dump(1) + "\n");
   }
