@@ -49,8 +49,17 @@ int count_unheard(const RobotDescription& d, const Scan& s, const std::vector<do
   }));
 }
 
-std::string turn_problem(int k, int steps, const MotionResult& turn) {
-  return "turn " + std::to_string(k + 1) + " of " + std::to_string(steps) + " " + turn.describe();
+// Turns from stop k to the next and reports progress; a failed turn marks
+// the scan incomplete.
+MotionResult turn_to_next(Robot& robot, const ScanDef& def, int k, Scan& out) {
+  const MotionResult turn = turn_by(robot, 2.0 * std::numbers::pi / def.steps, def.motion);
+  if (def.progress) def.progress(k + 1, def.steps);
+  if (!turn.ok()) {
+    out.complete = false;
+    out.problem = "turn " + std::to_string(k + 1) + " of " + std::to_string(def.steps) + " " +
+                  turn.describe();
+  }
+  return turn;
 }
 
 // The stops of a stepped scan on a backend whose news comes in update
@@ -126,13 +135,8 @@ class PacedStops {
           ++updates;
         }
       }
-      const MotionResult turn = turn_by(robot_, step, def_.motion);
-      if (def_.progress) def_.progress(k + 1, def_.steps);
-      if (!turn.ok()) {
-        out.complete = false;
-        out.problem = turn_problem(k, def_.steps, turn);
-        return;
-      }
+      const MotionResult turn = turn_to_next(robot_, def_, k, out);
+      if (!turn.ok()) return;
       if (!std::isnan(turn.started_s)) {
         latency_ = std::min(latency_, turn.started_s - turn.commanded_s);
         ++samples_;
@@ -188,20 +192,13 @@ void paced_stops(Robot& robot, const ScanDef& def, double dwell, Scan& out) {
 // simulator): settle, listen for one dwell time, turn, as the paper's robot
 // did.
 void timed_stops(Robot& robot, const ScanDef& def, double dwell, Scan& out) {
-  const double step = 2.0 * std::numbers::pi / def.steps;
   for (int k = 0; k < def.steps; ++k) {
     robot.wait_until(robot.now() + def.settle_s);
     robot.take_sonar();
     const double listen_from = robot.now();
     robot.wait_until(listen_from + dwell);
     collect(robot, out, listen_from, def.max_heading_uncertainty_rad);
-    const MotionResult turn = turn_by(robot, step, def.motion);
-    if (def.progress) def.progress(k + 1, def.steps);
-    if (!turn.ok()) {
-      out.complete = false;
-      out.problem = turn_problem(k, def.steps, turn);
-      return;
-    }
+    if (!turn_to_next(robot, def, k, out).ok()) return;
   }
 }
 
