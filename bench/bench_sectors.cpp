@@ -68,8 +68,10 @@ void BM_FloorFig4(benchmark::State& state) {
   build(state, generate_floor(static_cast<int>(state.range(0))), kSonar,
         SectorMapDef::Overlay::BooleanFig4);
 }
-// The baseline is quadratic; sizes beyond a minute are left out (see docs/benchmarks.md).
-BENCHMARK(BM_FloorFig4)->DenseRange(1, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+// The baseline is quadratic: the 5 x 5 floor (460 features, past the 400 of
+// the target) takes over a minute; larger sizes are left out (see
+// docs/benchmarks.md).
+BENCHMARK(BM_FloorFig4)->DenseRange(1, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_Locate(benchmark::State& state, int rooms) {
   const Map map = rooms == 0 ? load_scenario(SECTORNAV_SOURCE_DIR "/scenarios/paper_lab.yaml").map

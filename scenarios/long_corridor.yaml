@@ -2,7 +2,7 @@
 # ends the sonar (2 m) hears only the two parallel side walls, so a scan can
 # localize across the corridor but not along it (relaxed); precise
 # localization is possible only near the alcoves and the ends. It exercises
-# the choice of localizable subgoals when most of the path is not.
+# the choice of localizable subgoals when about half the path is not.
 name: long-corridor
 units: m
 map:

@@ -1,6 +1,6 @@
-# A multi-room office floor, 10 x 6 m: four rooms on either side of a
-# corridor, 0.9 m doorways, 10 cm walls, a desk, a cabinet and a plant the
-# robot does not know. It exercises planning through doorways, the corridor
+# A multi-room office floor, 10 x 6 m: four rooms, two on either side of a
+# corridor, 0.9 m doorways, 10 cm walls, a desk and a cabinet the robot knows
+# and a plant it does not. It exercises planning through doorways, the corridor
 # where the two long walls are parallel (relaxed localization only, except
 # near doorways and ends) and subgoals that must keep the uncertainty ellipse
 # inside a doorway.

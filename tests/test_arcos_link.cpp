@@ -12,6 +12,7 @@
 
 #include "arcos_harness.hpp"
 #include "robot_conformance.hpp"
+#include "sectornav/core/stats.hpp"
 
 namespace sectornav {
 namespace {
@@ -422,8 +423,7 @@ TEST(ArcosRealTiming, ThreeStepScansCompleteWithTheTrueBearings) {
     }
   }
   ASSERT_FALSE(errors.empty());
-  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-  EXPECT_LE(errors[errors.size() / 2], 0.5 * kDeg);
+  EXPECT_LE(median(errors), 0.5 * kDeg);
   const robot::ArcosStats st = r.stats();
   EXPECT_GT(st.simstats, 100);
   EXPECT_GT(st.reader.bad_checksum + st.reader.bad_length, 0);  // corruption was met

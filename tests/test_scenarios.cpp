@@ -1,14 +1,18 @@
-// Every scenario file shipped in scenarios/ loads and gives a short run: the
-// sectors, the roadmap, a path from start to goal and two navigator cycles
-// on the simulated robot.
+// Every scenario file shipped in scenarios/ loads and gives a short run (the
+// sectors, the roadmap, a path from start to goal and two navigator cycles on
+// the simulated robot), and each one shows what its header comment says it
+// exists to show.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/robot/description.hpp"
+#include "sectornav/robot/motion.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
@@ -48,6 +52,226 @@ TEST(Scenarios, EveryFileLoadsPlansAndRunsTwoCycles) {
     EXPECT_FALSE(rec.reason.empty());
     EXPECT_GT(rec.travelled_m, 0.0);
   }
+}
+
+constexpr double kInch = 0.0254;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Scenario scenario(const std::string& name) {
+  return load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/" + name);
+}
+
+nav::Roadmap roadmap_of(const Scenario& sc, const sectors::SectorMap& sm) {
+  return nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, sc.sim.seed);
+}
+
+// Distance from p to a polyline.
+double distance_to_path(Vec2 p, const nav::Path& path) {
+  double d = 1e300;
+  for (std::size_t i = 0; i + 1 < path.points.size(); ++i)
+    d = std::min(d, distance_to_segment(p, path.points[i], path.points[i + 1]));
+  return d;
+}
+
+// True when a sector's features fix the position in both directions: two of
+// them are a corner, or walls that are not parallel.
+bool fixes_position(const sectors::SectorMap& sm, std::uint32_t sector) {
+  const auto& ids = sm.features_of(sector);
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    for (std::size_t j = i + 1; j < ids.size(); ++j) {
+      const Feature& a = sm.features()[ids[i]];
+      const Feature& b = sm.features()[ids[j]];
+      if (a.kind == FeatureKind::Corner || b.kind == FeatureKind::Corner) return true;
+      if (std::abs(cross(a.normal, b.normal)) > std::sin(10 * kDeg)) return true;
+    }
+  return false;
+}
+
+std::size_t count_features(const sectors::SectorMap& sm, FeatureKind kind, bool boundary) {
+  return static_cast<std::size_t>(
+      std::count_if(sm.features().begin(), sm.features().end(), [&](const Feature& f) {
+        return f.kind == kind && (f.ring == 0) == boundary;
+      }));
+}
+
+// The lab has every feature kind: walls of the boundary and of obstacles,
+// concave corners of the room (4), of its two wall alcoves (2 each) and of the
+// L-shaped workbench; and a trash can only the world has.
+TEST(Scenarios, PaperLabHasEveryFeatureKindAndAnUnknownObstacle) {
+  const Scenario sc = scenario("paper_lab.yaml");
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  EXPECT_GE(count_features(sm, FeatureKind::Wall, true), 12u);
+  EXPECT_GE(count_features(sm, FeatureKind::Wall, false), 4u);
+  EXPECT_EQ(count_features(sm, FeatureKind::Corner, true), 8u);
+  EXPECT_GE(count_features(sm, FeatureKind::Corner, false), 1u);
+  ASSERT_EQ(sc.world.unknown_obstacles.size(), 1u);
+  EXPECT_TRUE(sc.map.in_free_space(sc.world.unknown_obstacles[0].center));
+}
+
+// Six objects the map lacks, in its free space, two of them near the path the
+// planner takes on the known map (within the robot's radius and 0.3 m).
+TEST(Scenarios, ClutteredRoomHasUnknownObjectsBesideThePlannedPath) {
+  const Scenario sc = scenario("cluttered_room.yaml");
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const nav::Roadmap rm = roadmap_of(sc, sm);
+  const auto path = rm.plan(sc.robot.start.position(), sc.robot.goal);
+  ASSERT_TRUE(path.has_value());
+  ASSERT_EQ(sc.world.unknown_obstacles.size(), 6u);
+  int near = 0;
+  for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
+    Vec2 c = u.center;
+    double r = u.radius_m;
+    if (u.shape == UnknownObstacle::Shape::Polygon) {
+      c = {0, 0};
+      for (const Vec2& v : u.polygon) c = c + v * (1.0 / static_cast<double>(u.polygon.size()));
+      r = 0;
+      for (const Vec2& v : u.polygon) r = std::max(r, norm(v - c));
+    }
+    EXPECT_TRUE(sc.map.in_free_space(c));
+    if (distance_to_path(c, *path) - r < robot::amigobot().radius_m + 0.3) ++near;
+  }
+  EXPECT_GE(near, 2);
+}
+
+// The uncalibrated robot drives 130 in on odometry alone: the belief is
+// inches off at the first scan (the paper: 8.5 in) and the first
+// localization brings it within a fraction of that.
+TEST(Scenarios, LabUncalibratedIsInchesOffAtTheFirstScanAndLocalizesThere) {
+  Scenario sc = scenario("lab_uncalibrated.yaml");
+  EXPECT_EQ(sc.navigator.strategy, NavigatorDef::Strategy::FixedInterval);
+  EXPECT_GT(sc.slip.wheel_diameter_ratio, 1.01);
+  sc.navigator.max_iterations = 1;
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  nav::Roadmap rm = roadmap_of(sc, sm);
+  sim::SimRobot robot(sc);
+  nav::NavigatorHooks hooks;
+  hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
+  nav::Navigator navigator(robot, sc, sm, rm, hooks);
+  const nav::RunRecord rec = navigator.run();
+  ASSERT_EQ(rec.iterations.size(), 1u);
+  const nav::IterationRecord& it = rec.iterations[0];
+  ASSERT_TRUE(it.scanned);
+  ASSERT_TRUE(it.true_at_scan.has_value());
+  const Vec2 truth = it.true_at_scan->position();
+  const double before = norm(it.belief_at_scan.pose().position() - truth);
+  const double after = norm(it.localization.belief.pose().position() - truth);
+  EXPECT_GT(before, 4 * kInch);
+  EXPECT_NE(it.localization.kind, nav::LocalizationKind::Failed);
+  EXPECT_LT(after, before / 3);
+}
+
+// Between the alcoves and the ends the sectors hold only the two parallel
+// side walls (relaxed localization at best), about half of the corridor's
+// length (measured: 75 of 155 points along its axis); near the alcoves and
+// the ends position can be fixed.
+TEST(Scenarios, LongCorridorIsMostlyParallelWalls) {
+  const Scenario sc = scenario("long_corridor.yaml");
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  int parallel_only = 0, samples = 0;
+  for (double x = 0.3; x < 15.75; x += 0.1) {
+    const auto s = sm.locate({x, 0.7});
+    ASSERT_TRUE(s.has_value()) << x;
+    ++samples;
+    parallel_only += !fixes_position(sm, *s);
+  }
+  EXPECT_GT(parallel_only, samples * 2 / 5);
+  const auto middle = sm.locate({8.0, 0.7});
+  EXPECT_EQ(sm.features_of(*middle).size(), 2u);
+  EXPECT_FALSE(fixes_position(sm, *middle));
+  EXPECT_TRUE(fixes_position(sm, *sm.locate({15.2, 0.7})));
+  EXPECT_TRUE(fixes_position(sm, *sm.locate({5.2, 1.7})));  // in an alcove
+}
+
+// Start and goal are in different rooms (the straight line between them
+// crosses walls), so the plan goes through doorways; the corridor's middle
+// holds only its two parallel walls; a plant the map lacks.
+TEST(Scenarios, OfficeFloorPlansThroughDoorways) {
+  const Scenario sc = scenario("office_floor.yaml");
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const nav::Roadmap rm = roadmap_of(sc, sm);
+  const Vec2 start = sc.robot.start.position();
+  bool crosses_wall = false;
+  for (const Ring& ring : sc.map.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      crosses_wall |= segments_intersect(start, sc.robot.goal, ring[i], ring[(i + 1) % ring.size()]);
+  EXPECT_TRUE(crosses_wall);
+  const auto path = rm.plan(start, sc.robot.goal);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_GT(path->length_m(), 1.2 * norm(sc.robot.goal - start));
+  EXPECT_FALSE(fixes_position(sm, *sm.locate({5.0, 2.9})));  // the corridor's middle
+  EXPECT_EQ(sc.world.unknown_obstacles.size(), 1u);
+}
+
+// The polished strip (friction 0.08) lies across the way from start to goal:
+// the plan crosses it.
+TEST(Scenarios, SlipperyFloorHasItsStripAcrossThePath) {
+  const Scenario sc = scenario("slippery_floor.yaml");
+  ASSERT_FALSE(sc.slip.floor_patches.empty());
+  const FloorPatch& strip = sc.slip.floor_patches[0];
+  EXPECT_LT(strip.friction, 0.1);
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const auto path = roadmap_of(sc, sm).plan(sc.robot.start.position(), sc.robot.goal);
+  ASSERT_TRUE(path.has_value());
+  bool crosses = false;
+  for (std::size_t i = 0; i + 1 < path->points.size(); ++i)
+    for (std::size_t k = 0; k < strip.polygon.size(); ++k)
+      crosses |= segments_intersect(path->points[i], path->points[i + 1], strip.polygon[k],
+                                    strip.polygon[(k + 1) % strip.polygon.size()]);
+  EXPECT_TRUE(crosses);
+}
+
+// The room of the paper's Fig. 11: 220 x 170.5 in, 24.2 square metres, a wall
+// alcove (two more concave corners than a rectangle has) and obstacles.
+TEST(Scenarios, SweepRoomIsThePapersFigure11Room) {
+  const Scenario sc = scenario("sweep_room.yaml");
+  const Box2 b = sc.map.bounds();
+  EXPECT_NEAR((b.max.x - b.min.x) / kInch, 220.0, 1e-9);
+  EXPECT_NEAR((b.max.y - b.min.y) / kInch, 170.5, 1e-9);
+  EXPECT_NEAR((b.max.x - b.min.x) * (b.max.y - b.min.y), 24.2, 0.05);
+  EXPECT_GE(sc.map.obstacle_count(), 2u);
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  EXPECT_EQ(count_features(sm, FeatureKind::Corner, true), 6u);
+}
+
+// UMBmark (Borenstein and Feng 1996) on the hall's robot: a 4 m square driven
+// counter-clockwise and clockwise on odometry. The wheelbase error Eb turns
+// each true 90 degree turn into 90 / Eb, which shows with opposite signs in
+// the two directions; the wheel-diameter error Ed curves every leg the same
+// way in both. The mean and half-difference of the two heading residuals
+// separate them (UMBmark's principle), against the analytic values.
+TEST(Scenarios, UmbmarkHallSeparatesTheWheelbaseAndDiameterErrors) {
+  Scenario sc = scenario("umbmark_hall.yaml");
+  sc.slip.slip_noise = 0.0;
+  sc.slip.floor_patches.clear();  // the polished patch is for the drive command's own tests
+  double residual[2] = {0, 0};
+  for (int dir = 0; dir < 2; ++dir) {
+    sim::SimRobot robot(sc);
+    const double turn = (dir == 0 ? 1 : -1) * 90 * kDeg;
+    double odometry_turned = 0, true_turned = 0;
+    double last_true = robot.true_pose().heading_rad, last_odo = robot.odometry().pose.heading_rad;
+    auto accumulate = [&] {
+      true_turned += wrap_angle(robot.true_pose().heading_rad - last_true);
+      odometry_turned += wrap_angle(robot.odometry().pose.heading_rad - last_odo);
+      last_true = robot.true_pose().heading_rad;
+      last_odo = robot.odometry().pose.heading_rad;
+    };
+    for (int leg = 0; leg < 4; ++leg) {
+      ASSERT_TRUE(robot::drive_straight(robot, 2.0).ok());
+      accumulate();
+      ASSERT_TRUE(robot::turn_by(robot, turn).ok());
+      accumulate();
+    }
+    residual[dir] = true_turned - odometry_turned;
+  }
+  const double eb = sc.slip.wheelbase_ratio, ed = sc.slip.wheel_diameter_ratio;
+  const double b = robot::amigobot().wheel_base_m;
+  // Per 90 degree turn: 90 (1/Eb - 1); per 2 m leg: 2 (Ed - 1) / (Ed + 1) * 2 / b.
+  const double turn_part = 4 * 90 * kDeg * (1 / eb - 1);
+  const double leg_part = 4 * 2 * (ed - 1) / (ed + 1) * 2.0 / b;
+  const double diameter = 0.5 * (residual[0] + residual[1]);
+  const double wheelbase = 0.5 * (residual[0] - residual[1]);
+  EXPECT_NEAR(wheelbase, turn_part, 0.2 * std::abs(turn_part));
+  EXPECT_NEAR(diameter, leg_part, 0.2 * std::abs(leg_part));
 }
 
 }  // namespace

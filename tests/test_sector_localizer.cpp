@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "sectornav/core/stats.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
@@ -147,11 +148,7 @@ struct TrialStats {
   int trials = 0, precise = 0, relaxed = 0, failed = 0, inside = 0;
   std::vector<double> pos_err, head_err;  // of precise results (of every result for MCL)
   std::vector<double> all_pos_err;        // of every trial
-  double median(std::vector<double> v) const {
-    if (v.empty()) return 0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  }
+  static double median(std::vector<double> v) { return sectornav::median(std::move(v)); }
 };
 
 // Random true poses of the lab in sectors of visibility >= 2, beliefs drawn
@@ -227,7 +224,7 @@ TEST(SectorLocalizer, LabTrials) {
 
 // With the lab's trash can (an unknown obstacle) in the world: its echoes
 // match no feature, or fail the residual test, and do not pull the estimate
-// (recorded: 99% precise, 0.18 in, 100% inside).
+// (recorded: 98.5% precise, 0.22 in, 99.5% inside).
 TEST(SectorLocalizer, LabTrialsWithTheTrashCan) {
   const TrialStats st = lab_trials(200, 12, true);
   EXPECT_GE(st.precise, 190);
@@ -236,7 +233,7 @@ TEST(SectorLocalizer, LabTrialsWithTheTrashCan) {
 }
 
 // The EKF baseline with the same data association, on the same trials
-// (recorded: 90.5% precise, 0.32 in, 98.5% inside).
+// (recorded: 90% precise, 0.32 in, 97% inside).
 TEST(SectorLocalizer, EkfBaselineOnTheLab) {
   const TrialStats st = lab_trials(200, 11, false, true);
   EXPECT_GE(st.precise, 170);
@@ -261,6 +258,56 @@ TEST(SectorLocalizer, MclBaselinesOnTheLab) {
   EXPECT_LE(ray.median(ray.pos_err), 0.4 * kInch);
   EXPECT_LE(sec.median(sec.pos_err), 0.7 * kInch);
   EXPECT_LE(ours.median(ours.all_pos_err), 1.25 * ray.median(ray.all_pos_err));
+}
+
+// The kind of a particle filter's result against hand-made covariances: the
+// position fixed in both directions, in one (along a rotated axis too), in
+// none.
+TEST(Mcl, KindSaysInHowManyDirectionsTheScanFixedThePosition) {
+  const Eigen::Matrix3d prior = Eigen::Vector3d(0.04, 0.01, 0.01).asDiagonal();
+  auto post = [](double a, double b, double angle) {
+    Eigen::Matrix3d c = Eigen::Matrix3d::Identity() * 1e-4;
+    const Eigen::Rotation2Dd r(angle);
+    c.topLeftCorner<2, 2>() = r.matrix() * Eigen::Vector2d(a, b).asDiagonal() * r.matrix().transpose();
+    return c;
+  };
+  EXPECT_EQ(mcl_kind(prior, post(1e-4, 1e-4, 0.0)), LocalizationKind::Precise);
+  // Halved sigma in x (0.2 -> 0.1 m) and in y (0.1 -> 0.05 m): just fixed.
+  EXPECT_EQ(mcl_kind(prior, post(0.0099, 0.0024, 0.0)), LocalizationKind::Precise);
+  EXPECT_EQ(mcl_kind(prior, post(1e-4, 0.012, 0.0)), LocalizationKind::Relaxed);
+  EXPECT_EQ(mcl_kind(prior, post(1e-4, 0.05, 0.0)), LocalizationKind::Relaxed);
+  // Tight along the diagonal, spread across it (a wall at 45 degrees).
+  EXPECT_EQ(mcl_kind(prior, post(1e-4, 0.03, 0.7854)), LocalizationKind::Relaxed);
+  EXPECT_EQ(mcl_kind(prior, prior), LocalizationKind::Failed);
+  EXPECT_EQ(mcl_kind(prior, post(0.03, 0.008, 0.0)), LocalizationKind::Failed);
+}
+
+// Between the corridor's alcoves the sonar hears only the two parallel side
+// walls: the particle filter fixes the position across the corridor, not
+// along it, as the sector localizer does (relaxed); near the end wall both.
+TEST(Mcl, TwoParallelWallsGiveARelaxedResultAndAnAlcoveAPreciseOne) {
+  Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/long_corridor.yaml");
+  sc.sim.seed = 5;
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  sim::SimRobot robot(sc);
+  SectorLocalizer loc(sm);
+  for (const auto& [truth, expected] :
+       {std::pair{Pose2{8.0, 0.7, 0.3}, LocalizationKind::Relaxed},
+        std::pair{Pose2{15.1, 0.5, 0.3}, LocalizationKind::Precise}}) {
+    robot.place(truth);
+    const robot::Scan scan = robot::scan(robot);
+    const Belief prior = Belief::at({truth.x_m + 0.08, truth.y_m - 0.06, truth.heading_rad}, 0.15,
+                                    5 * kDeg);
+    for (const auto model : {MclDef::Model::RayCast, MclDef::Model::Sectors}) {
+      MclDef md;
+      md.model = model;
+      Mcl filter(sm, md);
+      const Localization r = filter.localize(prior, scan);
+      EXPECT_EQ(r.kind, expected) << "MCL model " << static_cast<int>(model) << " at x " << truth.x_m;
+      EXPECT_LT(std::abs(r.belief.mean.y() - truth.y_m), 0.05);  // across the corridor
+    }
+    EXPECT_EQ(loc.localize(prior, scan).kind, expected) << "sector localizer at x " << truth.x_m;
+  }
 }
 
 }  // namespace

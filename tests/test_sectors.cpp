@@ -284,8 +284,13 @@ TEST(Determinism, TheSameMapGivesTheSameSectorsBitForBit) {
   const SectorMap again = SectorMap::build(sc.map, sc.sonar);
   EXPECT_NE(fingerprint(first.sectors()), fingerprint(other.sectors()));
   EXPECT_EQ(fingerprint(first.sectors()), fingerprint(again.sectors()));
-  // The lab's recorded shape: 403 sectors with this histogram. A change here
-  // is a change of results and must be explained where it is made.
+  // A regression pin, not a proof: the lab's recorded shape, 403 sectors with
+  // this histogram. A change here is a change of results and must be
+  // explained where it is made. That the sectors are right is tested
+  // independently: Overlay.SweepEqualsTheFigure4ReferenceOnThePaperLab (the
+  // paper's own overlay procedure on this map), the brute-force point checks
+  // of test_visibility.cpp, and SimAgainstSectors.Lab (what the simulated
+  // sonar hears lies in the sector's features).
   EXPECT_EQ(first.sectors().size(), 403u);
   EXPECT_EQ(first.visibility_histogram(),
             (std::vector<std::size_t>{11, 37, 54, 79, 83, 75, 43, 19, 2}));

@@ -74,9 +74,13 @@ TEST(SimDeterminism, SameSeedSameRunBitForBit) {
   EXPECT_NE(run(7), run(8));
 }
 
-// Recorded after the robot's shell was inset by Box2D's contact skins (the
-// robot used to stop 2 cm short of walls). A change of this value means the
-// simulation changed: say why in the commit that updates it.
+// A regression pin, not a proof of correctness: recorded after the robot's
+// shell was inset by Box2D's contact skins (the robot used to stop 2 cm short
+// of walls). A change of this value means the simulation changed: say why in
+// the commit that updates it. SameSeedSameRunBitForBit tests determinism
+// itself; that the simulation is right is tested against analytic values in
+// test_drive.cpp (odometry, UMBmark errors, slip) and test_sonar.cpp (echo
+// ranges and incidence), and against the sectors in test_sim_sectors.cpp.
 TEST(SimDeterminism, GoldenHash) {
   EXPECT_EQ(run(1), 0x3733f9373f50c2a7ULL) << std::hex << "hash 0x" << run(1);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "sectornav/core/stats.hpp"
 
@@ -42,6 +43,22 @@ TEST(Stats, ChiSquareQuantileMatchesTheTable) {
   EXPECT_LT(chi2_quantile(2, 0.95), chi2_quantile(2, 0.99) - 3.0);
   EXPECT_EQ(chi2_quantile(0, 0.99), 0.0);
   EXPECT_THROW(chi2_quantile(2, 1.0), std::invalid_argument);
+}
+
+// Sample quantiles against values NumPy's default (linear, Hyndman and Fan's
+// definition 7) gives for the same samples, worked by hand here.
+TEST(Stats, SampleQuantileInterpolatesBetweenOrderStatistics) {
+  EXPECT_DOUBLE_EQ(median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_DOUBLE_EQ(median({4.0, 1.0, 3.0, 2.0}), 2.5);  // the mean of the middle two
+  std::vector<double> one_to_twenty;
+  for (int i = 1; i <= 20; ++i) one_to_twenty.push_back(i);
+  // Position 0.95 * 19 = 18.05: 19 + 0.05 * (20 - 19).
+  EXPECT_DOUBLE_EQ(sample_quantile(one_to_twenty, 0.95), 19.05);
+  EXPECT_DOUBLE_EQ(sample_quantile(one_to_twenty, 0.25), 5.75);
+  EXPECT_DOUBLE_EQ(sample_quantile(one_to_twenty, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(sample_quantile(one_to_twenty, 1.0), 20.0);
+  EXPECT_DOUBLE_EQ(sample_quantile({7.0}, 0.95), 7.0);
+  EXPECT_TRUE(std::isnan(sample_quantile({}, 0.5)));
 }
 
 }  // namespace

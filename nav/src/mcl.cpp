@@ -104,6 +104,19 @@ double Mcl::weight_sectors(const Eigen::Vector3d& x, const std::vector<MeasuredF
   return log_w;
 }
 
+LocalizationKind mcl_kind(const Eigen::Matrix3d& prior, const Eigen::Matrix3d& posterior) {
+  // The generalized eigenvalues of (posterior, prior) over the position are
+  // the posterior's variance over the prior's along the directions where
+  // that ratio is least and greatest.
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> ratio(
+      posterior.topLeftCorner<2, 2>(), prior.topLeftCorner<2, 2>(), Eigen::EigenvaluesOnly);
+  if (ratio.info() != Eigen::Success) return LocalizationKind::Failed;
+  const double fixed = kMclFixedVarianceRatio;
+  if (ratio.eigenvalues().maxCoeff() <= fixed) return LocalizationKind::Precise;
+  if (ratio.eigenvalues().minCoeff() <= fixed) return LocalizationKind::Relaxed;
+  return LocalizationKind::Failed;
+}
+
 Localization Mcl::localize(const Belief& prior, const robot::Scan& scan) {
   const int n = std::max(10, def_.particles);
   const Eigen::LLT<Eigen::Matrix3d> llt(prior.cov);
@@ -168,12 +181,7 @@ Localization Mcl::localize(const Belief& prior, const robot::Scan& scan) {
   out.measured = measured;
   out.belief.mean = mean;
   out.belief.cov = cov + 1e-8 * Eigen::Matrix3d::Identity();
-  double ess = 0;
-  for (double v : w) ess += v * v;
-  ess = 1.0 / ess;
-  // A particle filter has no "precise" in the paper's sense: report precise
-  // when the weights concentrate, relaxed when they stay spread.
-  out.kind = ess < 0.5 * n ? LocalizationKind::Precise : LocalizationKind::Relaxed;
+  out.kind = mcl_kind(prior.cov, out.belief.cov);
   return out;
 }
 

@@ -264,10 +264,10 @@ int run_batch(const BatchOptions& o) {
         g.error_m.empty() ? std::nan("") : *std::max_element(g.error_m.begin(), g.error_m.end());
     std::printf("%-16s %-15s %5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
                 key.first.c_str(), key.second.c_str(), g.runs, 100.0 * g.reached / g.runs,
-                100.0 * g.succeeded / g.runs, g.collided, quantile(g.error_m, 0.5),
-                quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
+                100.0 * g.succeeded / g.runs, g.collided, sample_quantile(g.error_m, 0.5),
+                sample_quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
     agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.succeeded
-        << "," << g.collided << "," << quantile(g.error_m, 0.5) << "," << quantile(g.error_m, 0.95)
+        << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << "," << sample_quantile(g.error_m, 0.95)
         << "," << max_err << "," << mean(g.localizations) << "," << mean(g.sim_s) << "\n";
   }
   std::printf(

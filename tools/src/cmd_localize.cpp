@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/core/scenario.hpp"
+#include "sectornav/core/stats.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/robot/scan.hpp"
@@ -149,13 +150,6 @@ struct MethodStats {
   double time_s = 0.0;
 };
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-  return v[i];
-}
-
 }  // namespace
 
 int run_eval_localize(const EvalLocalizeOptions& o) {
@@ -290,24 +284,24 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     std::snprintf(line, sizeof line,
                   "%-12s  %6.1f%%  %7d  %7d  %6d  %7.2f  %7.2f  %8.2f  %8.2f  %5.1f%%  %9.3f\n",
                   st.method.c_str(), 100 * st.success / n, st.precise, st.relaxed, st.failed,
-                  quantile(st.pos_err, 0.5) / u, quantile(st.pos_err, 0.95) / u,
-                  quantile(st.head_err, 0.5) / kDeg, quantile(st.head_err, 0.95) / kDeg,
+                  sample_quantile(st.pos_err, 0.5) / u, sample_quantile(st.pos_err, 0.95) / u,
+                  sample_quantile(st.head_err, 0.5) / kDeg, sample_quantile(st.head_err, 0.95) / kDeg,
                   100 * st.inside / n, 1e3 * st.time_s / n);
     table << line;
     csv << st.method << "," << o.trials << "," << st.success / n << "," << st.precise << ","
-        << st.relaxed << "," << st.failed << "," << quantile(st.pos_err, 0.5) << ","
-        << quantile(st.pos_err, 0.95) << "," << quantile(st.head_err, 0.5) << ","
-        << quantile(st.head_err, 0.95) << "," << st.inside / n << "," << st.time_s / n << "\n";
+        << st.relaxed << "," << st.failed << "," << sample_quantile(st.pos_err, 0.5) << ","
+        << sample_quantile(st.pos_err, 0.95) << "," << sample_quantile(st.head_err, 0.5) << ","
+        << sample_quantile(st.head_err, 0.95) << "," << st.inside / n << "," << st.time_s / n << "\n";
     rows.push_back({{"method", st.method},
                     {"trials", o.trials},
                     {"success_rate", st.success / n},
                     {"precise", st.precise},
                     {"relaxed", st.relaxed},
                     {"failed", st.failed},
-                    {"median_position_error_m", quantile(st.pos_err, 0.5)},
-                    {"p95_position_error_m", quantile(st.pos_err, 0.95)},
-                    {"median_heading_error_rad", quantile(st.head_err, 0.5)},
-                    {"p95_heading_error_rad", quantile(st.head_err, 0.95)},
+                    {"median_position_error_m", sample_quantile(st.pos_err, 0.5)},
+                    {"p95_position_error_m", sample_quantile(st.pos_err, 0.95)},
+                    {"median_heading_error_rad", sample_quantile(st.head_err, 0.5)},
+                    {"p95_heading_error_rad", sample_quantile(st.head_err, 0.95)},
                     {"inside_rate", st.inside / n},
                     {"mean_time_s", st.time_s / n}});
   }

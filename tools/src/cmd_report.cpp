@@ -192,8 +192,8 @@ int run_report(const ReportOptions& o) {
       << html_escape(key.second) << "</td><td>" << g.runs << "</td><td>"
       << num(100.0 * g.reached / g.runs, 1) << " %</td><td><b>"
       << num(100.0 * g.succeeded / g.runs, 1) << " %</b></td><td>" << g.collided << "</td><td>"
-      << num(100 * quantile(g.error_m, 0.5), 2) << "</td><td>"
-      << num(100 * quantile(g.error_m, 0.95), 2) << "</td><td>"
+      << num(100 * sample_quantile(g.error_m, 0.5), 2) << "</td><td>"
+      << num(100 * sample_quantile(g.error_m, 0.95), 2) << "</td><td>"
       << num(g.error_m.empty() ? std::nan("")
                                : 100 * *std::max_element(g.error_m.begin(), g.error_m.end()),
              2)

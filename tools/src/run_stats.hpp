@@ -5,10 +5,10 @@
 
 #include <vector>
 
+#include "sectornav/core/stats.hpp"
+
 namespace sectornav::tools {
 
-/// The q-quantile (0..1) by linear interpolation; NaN for no values.
-double quantile(std::vector<double> v, double q);
 /// The mean; NaN for no values.
 double mean(const std::vector<double>& v);
 

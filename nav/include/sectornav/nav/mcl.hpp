@@ -35,13 +35,26 @@ struct MclDef {
   std::uint64_t seed = 1;
 };
 
+/// The variance ratio below which a direction counts as fixed by the scan:
+/// the standard deviation halved.
+inline constexpr double kMclFixedVarianceRatio = 0.25;
+
+/// The kind of a particle filter's result, defined to mean what it means for
+/// the sector localizer: precise when the scan fixed the position in every
+/// direction (as two independent matches do), relaxed when in one direction
+/// only (as one wall, or two parallel walls, do), failed when in none. A
+/// direction is fixed when the posterior's position standard deviation along
+/// it is at most half the prior's (`kMclFixedVarianceRatio` of the variance).
+LocalizationKind mcl_kind(const Eigen::Matrix3d& prior, const Eigen::Matrix3d& posterior);
+
 class Mcl {
  public:
   /// `map` (and its features) must outlive the filter.
   Mcl(const sectors::SectorMap& map, MclDef def = {});
 
   /// Draws particles from the prior, weighs them by the scan and returns the
-  /// particles' mean and covariance. Deterministic for a seed.
+  /// particles' mean and covariance, of the kind `mcl_kind` gives.
+  /// Deterministic for a seed.
   Localization localize(const Belief& prior, const robot::Scan& scan);
 
   /// Expected first-echo range of a beam (ray-cast model), or a negative
