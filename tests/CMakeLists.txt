@@ -123,6 +123,7 @@ add_test(NAME cli.json_stdout
 set(SECTORNAV_TEST_LIBS sectornav::sim)
 sectornav_test(test_sonar test_sonar.cpp)
 sectornav_test(test_drive test_drive.cpp)
+sectornav_test(test_world_contacts test_world_contacts.cpp)
 set(SECTORNAV_TEST_LIBS sectornav::sim sectornav::sectors)
 sectornav_test(test_sim_sectors test_sim_sectors.cpp)
 set(SECTORNAV_TEST_LIBS sectornav::sim)

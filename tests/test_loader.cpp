@@ -308,5 +308,55 @@ TEST(LoaderErrors, SimulatorSections) {
   expect_error(v + "sim: {seed: -1}\n", 18, 13, "sim.seed must be a whole number");
 }
 
+// Movers in the scenario's units (cm here): shape, path, speed and loop.
+TEST(Loader, Movers) {
+  const Scenario sc = parse_scenario(
+      with("    - polygon: [[50,200],[70,200],[70,220]]\n",
+           "    - polygon: [[50,200],[70,200],[70,220]]\n"
+           "  movers:\n"
+           "    - circle: {radius: 25}\n"
+           "      path: [[200, 100], [300, 100]]\n"
+           "      speed: 50\n"
+           "      loop: true\n"
+           "    - polygon: [[-20,-20],[20,-20],[20,20],[-20,20]]\n"
+           "      path: [[100, 250]]\n"
+           "      speed: 0\n"),
+      "t.yaml");
+  ASSERT_EQ(sc.world.movers.size(), 2u);
+  const Mover& m = sc.world.movers[0];
+  EXPECT_EQ(m.shape, UnknownObstacle::Shape::Circle);
+  EXPECT_DOUBLE_EQ(m.radius_m, 0.25);
+  EXPECT_DOUBLE_EQ(m.speed_mps, 0.5);
+  EXPECT_TRUE(m.loop);
+  EXPECT_DOUBLE_EQ(m.path[1].x, 3.0);
+  EXPECT_DOUBLE_EQ(m.position_at(1.0).x, 2.5);
+  EXPECT_FALSE(sc.world.movers[1].loop);
+  EXPECT_DOUBLE_EQ(sc.world.movers[1].polygon[2].y, 0.2);
+}
+
+TEST(LoaderErrors, Movers) {
+  const std::string at = "    - polygon: [[50,200],[70,200],[70,220]]\n";
+  auto mover = [&](const std::string& body) { return with(at, at + "  movers:\n" + body); };
+  expect_error(mover("    - circle: {radius: 25}\n      speed: 1\n"), 12, 7,
+               "missing required key 'path' in world.movers[0]");
+  expect_error(mover("    - circle: {radius: 25}\n      path: [[200, 100]]\n      speed: -1\n"), 14,
+               14, "world.movers[0].speed must be from 0 to 10");
+  expect_error(
+      mover("    - circle: {radius: 25}\n      path: [[200, 100]]\n      speed: 1\n      loop: "
+            "yes\n"),
+      15, 13, "loop must be true or false");
+  expect_error(mover("    - polygon: [[10,10],[30,10],[30,30]]\n      path: [[200, 100]]\n      "
+                     "speed: 1\n"),
+               12, 16, "must contain [0, 0]");
+  expect_error(mover("    - circle: {radius: 25}\n      path: [[200, 100], [900, 100]]\n      "
+                     "speed: 1\n"),
+               13, 26, "world.movers[0].path[1] must lie inside the boundary");
+  expect_error(mover("    - circle: {radius: 25}\n      polygon: [[-1,-1],[1,-1],[0,1]]\n      "
+                     "path: [[200, 100]]\n      speed: 1\n"),
+               12, 7, "exactly one of 'circle' or 'polygon'");
+  expect_error(mover("    - circle: {radius: .nan}\n      path: [[200, 100]]\n      speed: 1\n"),
+               12, 24, "finite number");
+}
+
 }  // namespace
 }  // namespace sectornav

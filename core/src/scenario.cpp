@@ -238,6 +238,49 @@ int optional_int(const Reader& r, const YAML::Node& map, const char* key, const 
   return static_cast<int>(v);
 }
 
+Mover read_mover(const Reader& r, const YAML::Node& item, std::size_t k, const Map& map,
+                 double scale) {
+  const std::string what = "world.movers[" + std::to_string(k) + "]";
+  r.expect_map(item, what, {"circle", "polygon", "path", "speed", "loop"});
+  Mover m;
+  if (static_cast<bool>(item["circle"]) == static_cast<bool>(item["polygon"]))
+    r.fail(item, what + " must have exactly one of 'circle' or 'polygon'");
+  if (const YAML::Node c = item["circle"]) {
+    r.expect_map(c, what + ".circle", {"radius"});
+    m.shape = UnknownObstacle::Shape::Circle;
+    const YAML::Node rad = r.require(c, "radius", what + ".circle");
+    m.radius_m = r.length(rad, what + ".circle.radius", r.number(rad, what + ".circle.radius") * scale);
+    if (!(m.radius_m > 0.0)) r.fail(rad, what + ".circle.radius must be positive");
+  } else {
+    const YAML::Node pn = item["polygon"];
+    m.shape = UnknownObstacle::Shape::Polygon;
+    m.polygon = r.ring(pn, what + ".polygon", scale);
+    if (auto p = check_ring(m.polygon, 1e-9)) r.fail(problem_node(pn, *p), what + ": " + p->message);
+    if (!inside_ring(m.polygon, {0, 0}))
+      r.fail(pn, what + ".polygon is about the mover's centre and must contain [0, 0]");
+  }
+  const YAML::Node path = r.require(item, "path", what);
+  if (!path.IsSequence() || path.size() == 0)
+    r.fail(path, what + ".path must be a list of [x, y] waypoints");
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::string wp = what + ".path[" + std::to_string(i) + "]";
+    m.path.push_back(r.point(path[i], wp, scale));
+    if (!inside_ring(map.boundary(), m.path.back()))
+      r.fail(path[i], wp + " must lie inside the boundary");
+  }
+  const YAML::Node speed = r.require(item, "speed", what);
+  m.speed_mps = r.length(speed, what + ".speed", r.number(speed, what + ".speed") * scale);
+  if (!(m.speed_mps >= 0.0 && m.speed_mps <= 10.0))
+    r.fail(speed, what + ".speed must be from 0 to 10 m/s, got " + speed.Scalar() +
+                      " (scenario units per second)");
+  if (const YAML::Node loop = item["loop"]) {
+    if (!loop.IsScalar() || (loop.Scalar() != "true" && loop.Scalar() != "false"))
+      r.fail(loop, what + ".loop must be true or false, got '" + loop.Scalar() + "'");
+    m.loop = loop.Scalar() == "true";
+  }
+  return m;
+}
+
 SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
   r.expect_map(n, "sonar",
                {"min_range", "max_range", "max_incidence", "beam_half_angle", "fan_rays",
@@ -503,7 +546,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   sc.map = Map(std::move(boundary), std::move(obstacles));
 
   if (const YAML::Node world = root["world"]; world && !world.IsNull()) {
-    r.expect_map(world, "world", {"unknown_obstacles"});
+    r.expect_map(world, "world", {"unknown_obstacles", "movers"});
     if (const YAML::Node list = world["unknown_obstacles"]; list && !list.IsNull()) {
       if (!list.IsSequence()) r.fail(list, "world.unknown_obstacles must be a list");
       for (std::size_t k = 0; k < list.size(); ++k) {
@@ -536,6 +579,11 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
         }
         sc.world.unknown_obstacles.push_back(std::move(u));
       }
+    }
+    if (const YAML::Node list = world["movers"]; list && !list.IsNull()) {
+      if (!list.IsSequence()) r.fail(list, "world.movers must be a list");
+      for (std::size_t k = 0; k < list.size(); ++k)
+        sc.world.movers.push_back(read_mover(r, list[k], k, sc.map, scale));
     }
   }
 
@@ -591,6 +639,33 @@ Scenario load_scenario(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_scenario(text.str(), path);
+}
+
+Vec2 Mover::position_at(double t_s) const {
+  if (path.size() < 2 || speed_mps <= 0.0 || t_s <= 0.0) return path.empty() ? Vec2{} : path.front();
+  double total = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) total += norm(path[i + 1] - path[i]);
+  if (total <= 0.0) return path.front();
+  double s = speed_mps * t_s;
+  if (loop) {
+    s = std::fmod(s, 2.0 * total);
+    if (s > total) s = 2.0 * total - s;  // on the way back
+  } else if (s >= total) {
+    return path.back();
+  }
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const double len = norm(path[i + 1] - path[i]);
+    if (s <= len && len > 0.0) return path[i] + (path[i + 1] - path[i]) * (s / len);
+    s -= len;
+  }
+  return path.back();
+}
+
+Ring Mover::polygon_at(double t_s) const {
+  const Vec2 c = position_at(t_s);
+  Ring out;
+  for (const Vec2 v : polygon) out.push_back(c + v);
+  return out;
 }
 
 }  // namespace sectornav

@@ -77,6 +77,36 @@ SonarScene::SonarScene(const Map& map, const WorldDef& world) {
     add_ring(ring, EchoSource::UnknownObstacle, EchoSource::UnknownObstacle, reflectors_, corners_);
   }
   build_grid();
+  for (const Mover& m : world.movers) {
+    MoverOutline o;
+    if (m.shape == UnknownObstacle::Shape::Circle) {
+      o.round = static_cast<int>(rounds_.size());
+      rounds_.push_back({m.position_at(0.0), m.radius_m});
+    } else {
+      Ring ring = m.polygon;
+      if (signed_area(ring) > 0.0) std::reverse(ring.begin(), ring.end());
+      std::vector<CornerReflector> no_corners;  // a mover's corners are not simulated
+      o.first = moving_local_.size();
+      add_ring(ring, EchoSource::UnknownObstacle, EchoSource::UnknownObstacle, moving_local_,
+               no_corners);
+      o.count = moving_local_.size() - o.first;
+    }
+    movers_.push_back(o);
+  }
+  moving_ = moving_local_;
+  for (std::size_t i = 0; i < movers_.size(); ++i) place_mover(i, world.movers[i].position_at(0.0));
+}
+
+void SonarScene::place_mover(std::size_t i, Vec2 center) {
+  const MoverOutline& o = movers_.at(i);
+  if (o.round >= 0) {
+    rounds_[static_cast<std::size_t>(o.round)].center = center;
+    return;
+  }
+  for (std::size_t k = o.first; k < o.first + o.count; ++k) {
+    moving_[k].a = moving_local_[k].a + center;
+    moving_[k].b = moving_local_[k].b + center;
+  }
 }
 
 void SonarScene::build_grid() {
@@ -155,32 +185,40 @@ std::optional<RayHit> SonarScene::cast(Vec2 o, Vec2 d, double max_distance, int 
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     query_ = 1;
   }
+  // Reflector k against the ray: kept when it is the nearest hit so far.
+  auto test = [&](const Reflector& r, int k) {
+    const Vec2 e = r.b - r.a;
+    const double denom = cross(d, e);
+    if (denom == 0.0) return;
+    const Vec2 ao = r.a - o;
+    const double t = cross(ao, e) / denom;
+    if (t <= kEps || t > best_t) return;
+    const double s = cross(ao, d) / denom;
+    if (s < 0.0 || s > 1.0) return;
+    best_t = t;
+    RayHit h;
+    h.distance_m = t;
+    h.point = o + d * t;
+    h.normal = dot(r.normal, d) > 0.0 ? -r.normal : r.normal;
+    h.reflector = k;
+    h.source = r.source;
+    h.feature_id = r.feature_id;
+    best = h;
+  };
   walk(o, d, max_distance, [&](int cell, double exit) {
     for (int i = cell_start_[cell]; i < cell_start_[cell + 1]; ++i) {
       const int k = cell_items_[i];
       if (k == skip || stamp_[k] == query_) continue;
       stamp_[k] = query_;
-      const Reflector& r = reflectors_[k];
-      const Vec2 e = r.b - r.a;
-      const double denom = cross(d, e);
-      if (denom == 0.0) continue;
-      const Vec2 ao = r.a - o;
-      const double t = cross(ao, e) / denom;
-      if (t <= kEps || t > best_t) continue;
-      const double s = cross(ao, d) / denom;
-      if (s < 0.0 || s > 1.0) continue;
-      best_t = t;
-      RayHit h;
-      h.distance_m = t;
-      h.point = o + d * t;
-      h.normal = dot(r.normal, d) > 0.0 ? -r.normal : r.normal;
-      h.reflector = k;
-      h.source = r.source;
-      h.feature_id = r.feature_id;
-      best = h;
+      test(reflectors_[k], k);
     }
     return best && best_t <= exit;  // nothing in a later cell can be nearer
   });
+  const int moving_base = static_cast<int>(reflectors_.size());
+  for (int j = 0; j < static_cast<int>(moving_.size()); ++j) {
+    const int k = moving_base + j;
+    if (k != skip) test(moving_[static_cast<std::size_t>(j)], k);
+  }
   for (const RoundReflector& c : rounds_) {
     const Vec2 oc = o - c.center;
     const double b = dot(oc, d), cc = dot(oc, oc) - c.radius_m * c.radius_m;

@@ -2,7 +2,9 @@
 
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 
 namespace sectornav::sim {
@@ -17,7 +19,10 @@ Vec2 from_b2(b2Vec2 p) {
   return {p.x, p.y};
 }
 
-void add_edges(b2Body* body, const Ring& ring, float friction) {
+// What a fixture other than the robot's shell is, in its user data.
+enum BodyKind : std::uintptr_t { kKnownWall = 1, kUnknownObstacle = 2, kMover = 3 };
+
+void add_edges(b2Body* body, const Ring& ring, float friction, BodyKind kind) {
   const std::size_t n = ring.size();
   for (std::size_t i = 0; i < n; ++i) {
     b2EdgeShape edge;
@@ -25,8 +30,22 @@ void add_edges(b2Body* body, const Ring& ring, float friction) {
     b2FixtureDef fd;
     fd.shape = &edge;
     fd.friction = friction;
+    fd.userData.pointer = kind;
     body->CreateFixture(&fd);
   }
+}
+
+void add_circle(b2Body* body, Vec2 center, double radius_m, float friction, BodyKind kind) {
+  b2CircleShape circle;
+  circle.m_p = to_b2(center);
+  // A circle has no skin of its own: it grows by the second skin of the
+  // shell's inset below.
+  circle.m_radius = static_cast<float>(radius_m) + b2_polygonRadius;
+  b2FixtureDef fd;
+  fd.shape = &circle;
+  fd.friction = friction;
+  fd.userData.pointer = kind;
+  body->CreateFixture(&fd);
 }
 
 // A convex counter-clockwise polygon with every edge moved inwards by d.
@@ -66,6 +85,7 @@ class Stopwatch {
 struct World::Physics {
   b2World world{b2Vec2(0.0f, 0.0f)};
   b2Body* robot = nullptr;
+  std::vector<b2Body*> movers;
 };
 
 World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng& rng,
@@ -76,27 +96,32 @@ World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng
       dt_(sc.sim.time_step_s),
       drive_(robot, sc.slip, motor),
       scene_(sc.map, sc.world),
+      movers_(sc.world.movers),
       sonar_(sc.sonar),
       slip_rng_(rng.stream(1)),
       sonar_rng_(rng.stream(2)) {
   b2World& w = physics_->world;
   b2BodyDef ground_def;
   b2Body* ground = w.CreateBody(&ground_def);
-  for (const Ring& ring : sc.map.rings()) add_edges(ground, ring, kWallFriction);
+  for (const Ring& ring : sc.map.rings()) add_edges(ground, ring, kWallFriction, kKnownWall);
   for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
-    if (u.shape == UnknownObstacle::Shape::Circle) {
-      b2CircleShape circle;
-      circle.m_p = to_b2(u.center);
-      // A circle has no skin of its own: it grows by the second skin of the
-      // shell's inset below.
-      circle.m_radius = static_cast<float>(u.radius_m) + b2_polygonRadius;
-      b2FixtureDef fd;
-      fd.shape = &circle;
-      fd.friction = kWallFriction;
-      ground->CreateFixture(&fd);
-    } else {
-      add_edges(ground, u.polygon, kWallFriction);
-    }
+    if (u.shape == UnknownObstacle::Shape::Circle)
+      add_circle(ground, u.center, u.radius_m, kWallFriction, kUnknownObstacle);
+    else
+      add_edges(ground, u.polygon, kWallFriction, kUnknownObstacle);
+  }
+  // Movers: kinematic bodies (they push the robot, nothing pushes them),
+  // shaped about their centre.
+  for (const Mover& m : movers_) {
+    b2BodyDef md;
+    md.type = b2_kinematicBody;
+    md.position = to_b2(m.position_at(0.0));
+    b2Body* body = w.CreateBody(&md);
+    if (m.shape == UnknownObstacle::Shape::Circle)
+      add_circle(body, {0, 0}, m.radius_m, kWallFriction, kMover);
+    else
+      add_edges(body, m.polygon, kWallFriction, kMover);
+    physics_->movers.push_back(body);
   }
 
   b2BodyDef def;
@@ -172,8 +197,93 @@ double World::friction_at(Vec2 p) const {
   return slip_.friction;
 }
 
+std::vector<Ring> World::mover_polygons() const {
+  std::vector<Ring> out;
+  for (const Mover& m : movers_)
+    if (m.shape == UnknownObstacle::Shape::Polygon) out.push_back(m.polygon_at(time_s()));
+  return out;
+}
+
+std::vector<std::pair<Vec2, double>> World::mover_circles() const {
+  std::vector<std::pair<Vec2, double>> out;
+  for (const Mover& m : movers_)
+    if (m.shape == UnknownObstacle::Shape::Circle) out.emplace_back(m.position_at(time_s()), m.radius_m);
+  return out;
+}
+
+void World::move_movers() {
+  // Each mover is given the velocity that brings it to where its path puts it
+  // at the end of the step; its sonar outline follows the physics' position.
+  const double t1 = time_s() + dt_;
+  for (std::size_t i = 0; i < movers_.size(); ++i) {
+    b2Body* body = physics_->movers[i];
+    const Vec2 now = from_b2(body->GetPosition());
+    const Vec2 next = movers_[i].position_at(t1);
+    body->SetLinearVelocity(to_b2((next - now) * (1.0 / dt_)));
+  }
+}
+
+void World::tally_contacts(Vec2 robot_velocity) {
+  bool known = false, unknown = false, mover = false;
+  double pen_known = 0.0, pen_unknown = 0.0, pen_mover = 0.0;
+  bool mover_fault = false;
+  b2Body* body = physics_->robot;
+  for (b2ContactEdge* e = body->GetContactList(); e; e = e->next) {
+    b2Contact* c = e->contact;
+    if (!c->IsTouching()) continue;
+    b2Fixture* other = c->GetFixtureA()->GetBody() == body ? c->GetFixtureB() : c->GetFixtureA();
+    b2WorldManifold wm;
+    c->GetWorldManifold(&wm);
+    double pen = 0.0;
+    for (int i = 0; i < c->GetManifold()->pointCount; ++i)
+      pen = std::max(pen, -static_cast<double>(wm.separations[i]));
+    switch (other->GetUserData().pointer) {
+      case kKnownWall:
+        known = true;
+        pen_known = std::max(pen_known, pen);
+        break;
+      case kMover: {
+        mover = true;
+        pen_mover = std::max(pen_mover, pen);
+        // Who closed the gap: the approach speeds of each along the normal
+        // (which points from fixture A to fixture B).
+        Vec2 n = from_b2(wm.normal);
+        if (c->GetFixtureA()->GetBody() == body) n = n * -1.0;  // now from the mover to the robot
+        // The robot's velocity is the one it had before the step's contact
+        // solution took the approach out of it.
+        const double robot_in = -dot(robot_velocity, n);
+        const double mover_in = dot(from_b2(other->GetBody()->GetLinearVelocity()), n);
+        mover_fault = mover_fault || mover_in > robot_in;
+        break;
+      }
+      default:
+        unknown = true;
+        pen_unknown = std::max(pen_unknown, pen);
+    }
+  }
+  auto tally = [&](ContactTally& t, bool now, bool& before, double pen) {
+    if (now && !before) ++t.count;
+    if (now) t.duration_s += dt_;
+    t.max_penetration_m = std::max(t.max_penetration_m, pen);
+    before = now;
+  };
+  tally(contacts_.known, known, touching_known_, pen_known);
+  tally(contacts_.unknown, unknown, touching_unknown_, pen_unknown);
+  // A contact with a mover is the mover's when, as it began, the mover
+  // approached faster than the robot did; it stays whose it was.
+  if (mover && !touching_mover_) mover_at_fault_ = mover_fault;
+  bool was = touching_mover_;
+  ContactTally& t = mover_at_fault_ ? contacts_.mover : contacts_.unknown;
+  if (mover && !was) ++t.count;
+  if (mover) t.duration_s += dt_;
+  t.max_penetration_m = std::max(t.max_penetration_m, pen_mover);
+  touching_mover_ = mover;
+  touching_ = known || unknown || mover;
+}
+
 void World::step(const std::array<double, 2>& target_mps) {
   const Stopwatch watch(timing_);
+  move_movers();
   b2Body* body = physics_->robot;
   BodyState s;
   s.com = from_b2(body->GetWorldCenter());
@@ -185,6 +295,7 @@ void World::step(const std::array<double, 2>& target_mps) {
   for (int i = 0; i < 2; ++i)
     mu[i] = friction_at(p.position() + rotated(drive_.wheel_points()[i], p.heading_rad));
   drive_.step(s, target_mps, mu, dt_, slip_rng_);
+  const Vec2 driven = s.velocity;
   body->SetLinearVelocity(to_b2(s.velocity));
   body->SetAngularVelocity(static_cast<float>(s.angular_velocity));
   physics_->world.Step(static_cast<float>(dt_), 8, 3);
@@ -193,10 +304,11 @@ void World::step(const std::array<double, 2>& target_mps) {
   s.velocity = from_b2(body->GetLinearVelocity());
   s.angular_velocity = body->GetAngularVelocity();
   drive_.settle(s, dt_);
+  ++steps_;
+  for (std::size_t i = 0; i < movers_.size(); ++i)
+    scene_.place_mover(i, from_b2(physics_->movers[i]->GetPosition()));
 
-  touching_ = false;
-  for (b2ContactEdge* e = body->GetContactList(); e; e = e->next)
-    if (e->contact->IsTouching()) touching_ = true;
+  tally_contacts(driven);
   for (int i = 0; i < 2; ++i) {
     const WheelState& w = drive_.wheels()[i];
     const double rim = w.omega_radps * robot_.wheel_radius_m;

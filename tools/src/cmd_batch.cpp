@@ -228,7 +228,13 @@ int run_batch(const BatchOptions& o) {
                                       "collisions_known",
                                       "sim_time_s",
                                       "wall_time_s",
-                                      "video"};
+                                      "video",
+                                      "collisions_unknown",
+                                      "collisions_mover",
+                                      "contact_known_s",
+                                      "contact_unknown_s",
+                                      "max_penetration_known_m",
+                                      "max_penetration_unknown_m"};
   if (shard_k == 1) {
     for (std::size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
     csv << "\n";
@@ -256,7 +262,8 @@ int run_batch(const BatchOptions& o) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ofstream agg(dir / "aggregate.csv");
   agg << "scenario,strategy,runs,reached,success,collided,median_error_m,p95_error_m,max_error_m,"
-         "mean_localizations,mean_sim_time_s\n";
+         "mean_localizations,mean_sim_time_s,collided_unknown,mean_contact_known_s,"
+         "mean_contact_unknown_s\n";
   std::printf("%-16s %-15s %5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy", "runs",
               "reached", "success", "collided", "median_err", "p95_err", "locs", "sim_s");
   for (const auto& [key, g] : groups) {
@@ -268,12 +275,15 @@ int run_batch(const BatchOptions& o) {
                 sample_quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
     agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.succeeded
         << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << "," << sample_quantile(g.error_m, 0.95)
-        << "," << max_err << "," << mean(g.localizations) << "," << mean(g.sim_s) << "\n";
+        << "," << max_err << "," << mean(g.localizations) << "," << mean(g.sim_s) << ","
+        << g.collided_unknown << "," << mean(g.contact_known_s) << ","
+        << mean(g.contact_unknown_s) << "\n";
   }
   std::printf(
-      "success: reached, no contact with a known wall, true final error <= %.4f m; "
+      "success: reached, no contact with a known wall, at most one contact with an unknown "
+      "obstacle of at most %.1f s, true final error <= %.4f m; "
       "%zu runs in %.1f s with %d worker(s)%s\n",
-      o.success_error_m, mine.size(), wall, jobs,
+      kBriefContactS, o.success_error_m, mine.size(), wall, jobs,
       o.shard.empty() ? "" : (", shard " + o.shard).c_str());
   if (missing || worker_failed) {
     std::fprintf(stderr, "batch: %zu run(s) left no record%s\n", missing,

@@ -179,12 +179,14 @@ int run_report(const ReportOptions& o) {
     << "img{max-width:100%}</style></head><body>\n";
   h << "<h1>sectornav batch report</h1>\n<p>" << runs.size() << " runs from <code>"
     << html_escape(runs_path.string()) << "</code>. A run <b>succeeds</b> when it reached the goal "
-    << "without touching a known wall and ends within " << num(o.success_error_m * 100, 1)
-    << " cm of the goal (true position).</p>\n";
+    << "without touching a known wall, with at most one contact with an unknown obstacle of at "
+    << "most " << num(kBriefContactS, 1) << " s, and ends within " << num(o.success_error_m * 100, 1)
+    << " cm of the goal (true position). Contacts are counted from the physics at every step.</p>\n";
   h << "<h2>Summary</h2>\n<table><tr><th class=l>scenario</th><th "
        "class=l>strategy</th><th>runs</th>"
-    << "<th>reached</th><th>success</th><th>contact with a known wall</th><th>median error "
-       "(cm)</th>"
+    << "<th>reached</th><th>success</th><th>runs touching a known wall</th>"
+    << "<th>runs touching an unknown obstacle</th><th>time touching (s per run: known, "
+       "unknown)</th><th>median error (cm)</th>"
     << "<th>95th percentile (cm)</th><th>max (cm)</th><th>localizations per run</th>"
     << "<th>simulated time per run (s)</th></tr>\n";
   for (const auto& [key, g] : groups) {
@@ -192,6 +194,8 @@ int run_report(const ReportOptions& o) {
       << html_escape(key.second) << "</td><td>" << g.runs << "</td><td>"
       << num(100.0 * g.reached / g.runs, 1) << " %</td><td><b>"
       << num(100.0 * g.succeeded / g.runs, 1) << " %</b></td><td>" << g.collided << "</td><td>"
+      << g.collided_unknown << "</td><td>" << num(mean(g.contact_known_s), 2) << ", "
+      << num(mean(g.contact_unknown_s), 2) << "</td><td>"
       << num(100 * sample_quantile(g.error_m, 0.5), 2) << "</td><td>"
       << num(100 * sample_quantile(g.error_m, 0.95), 2) << "</td><td>"
       << num(g.error_m.empty() ? std::nan("")

@@ -27,23 +27,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// True when the body outline at `pose` touches (within 5 mm) or crosses a
-// wall of the known map: a collision with a known obstacle. Box2D keeps the
-// bodies from overlapping, so a collision shows as contact.
-bool touches_known_map(const Map& map, const Ring& footprint, const Pose2& pose) {
-  Ring body;
-  for (const Vec2 v : footprint) body.push_back(robot::compose(pose, {v.x, v.y, 0.0}).position());
-  for (const Vec2 v : body)
-    if (!map.in_closed_free_space(v)) return true;
-  for (const Ring& ring : map.rings())
-    for (std::size_t i = 0; i < ring.size(); ++i)
-      for (std::size_t j = 0; j < body.size(); ++j)
-        if (nav::segment_distance(ring[i], ring[(i + 1) % ring.size()], body[j],
-                                  body[(j + 1) % body.size()]) < 0.005)
-          return true;
-  return false;
-}
-
 std::string in_unit(double metres, const Scenario& sc, int precision = 2) {
   return fixed(metres / sc.unit_m(), precision) + " " + unit_name(sc.units);
 }
@@ -137,15 +120,9 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
   const auto robot = make_robot(sc, backend, sc.robot.start);
   auto* sim_robot = dynamic_cast<sim::SimRobot*>(robot.get());
 
-  int contacts = 0;
-  const Ring footprint = robot->description().footprint;
   nav::NavigatorHooks hooks;
   if (sim_robot) {
-    hooks.true_pose = [&]() -> std::optional<Pose2> {
-      const Pose2 p = sim_robot->true_pose();
-      if (touches_known_map(sc.map, footprint, p)) ++contacts;
-      return p;
-    };
+    hooks.true_pose = [&]() -> std::optional<Pose2> { return sim_robot->true_pose(); };
   } else {
     // An ARCOS simulator's SIMSTAT true pose; nothing on a real robot.
     hooks.true_pose = [&]() { return robot->ground_truth(); };
@@ -180,14 +157,27 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
     v.hardware = sim_robot == nullptr;
     r.video = write_run_video(sc, sm, rm, r.rec, v);
   }
-  if (sim_robot) r.known_contacts = contacts;
+  if (sim_robot) r.contacts = sim_robot->world().contacts();
   r.hardware = sim_robot == nullptr;
   if (want_record) {
     r.record = run_json(sc, r.rec, rm);
-    r.record["collisions_known"] = r.known_contacts ? json(*r.known_contacts) : json(nullptr);
+    r.record.update(contact_fields(r.contacts));
     r.record["wall_time_s"] = r.wall_s;
   }
   return r;
+}
+
+json contact_fields(const std::optional<sim::Contacts>& c) {
+  json j;
+  auto put = [&](const char* kind, const sim::ContactTally* t) {
+    j[std::string("collisions_") + kind] = t ? json(t->count) : json(nullptr);
+    j[std::string("contact_") + kind + "_s"] = t ? json(t->duration_s) : json(nullptr);
+    j[std::string("max_penetration_") + kind + "_m"] = t ? json(t->max_penetration_m) : json(nullptr);
+  };
+  put("known", c ? &c->known : nullptr);
+  put("unknown", c ? &c->unknown : nullptr);
+  put("mover", c ? &c->mover : nullptr);
+  return j;
 }
 
 json run_summary(const Scenario& sc, const RunOutcome& r) {
@@ -205,7 +195,7 @@ json run_summary(const Scenario& sc, const RunOutcome& r) {
                {"error_after_m", norm(Vec2{after.mean.x(), after.mean.y()} - t)}};
       break;
     }
-  return {{"first_localization", first},
+  json summary = {{"first_localization", first},
           {"scenario", sc.name},
           {"file", sc.source},
           {"seed", sc.sim.seed},
@@ -220,9 +210,10 @@ json run_summary(const Scenario& sc, const RunOutcome& r) {
           {"iterations", rec.iterations.size()},
           {"localizations",
            {{"precise", rec.precise}, {"relaxed", rec.relaxed}, {"failed", rec.failed}}},
-          {"collisions_known", r.known_contacts ? json(*r.known_contacts) : json(nullptr)},
           {"sim_time_s", rec.robot_time_s},
           {"wall_time_s", r.wall_s}};
+  summary.update(contact_fields(r.contacts));
+  return summary;
 }
 
 void apply_strategy(Scenario& sc, const std::string& strategy) {
@@ -274,7 +265,13 @@ int run_run(const RunOptions& o) {
       << " relaxed, " << rec.failed << " failed\n";
   out << (r.hardware ? "robot time " : "simulated time ") << fixed(rec.robot_time_s, 1)
       << " s, wall time " << fixed(r.wall_s, 2) << " s";
-  if (r.known_contacts) out << ", contacts with known walls: " << *r.known_contacts;
+  if (r.contacts) {
+    const sim::Contacts& c = *r.contacts;
+    out << "\ncontacts: known walls " << c.known.count << " (" << fixed(c.known.duration_s, 2)
+        << " s), unknown obstacles " << c.unknown.count << " (" << fixed(c.unknown.duration_s, 2)
+        << " s)";
+    if (c.mover.count) out << ", movers that ran into the robot " << c.mover.count;
+  }
   out << "\n";
   if (!video.mp4.empty())
     out << "video " << video.mp4 << ": " << r.video.frames << " frames, "

@@ -10,12 +10,14 @@
 #include "run_video.hpp"
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
+#include "sectornav/sim/world.hpp"
 
 namespace sectornav::tools {
 
 struct RunOutcome {
   nav::RunRecord rec;
-  std::optional<int> known_contacts;  ///< Trail samples touching a known wall (simulator only).
+  /// Contacts from the physics at every step (simulator only).
+  std::optional<sim::Contacts> contacts;
   bool hardware = false;
   double wall_s = 0.0;    ///< Sectors, roadmap and navigation.
   nlohmann::json record;  ///< The full run record (when asked for).
@@ -27,6 +29,11 @@ struct RunOutcome {
 /// asks for a video and/or a final frame of the run.
 RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::ostream* log,
                        bool want_record, const VideoOutput* video = nullptr);
+/// The contact fields of a run record: `collisions_known`,
+/// `collisions_unknown`, `collisions_mover` (contacts begun), `contact_*_s`
+/// (time touching) and `max_penetration_*_m`; null where the backend cannot
+/// tell (hardware).
+nlohmann::json contact_fields(const std::optional<sim::Contacts>& contacts);
 /// The one-line record of a run (batch JSON Lines).
 nlohmann::json run_summary(const Scenario& sc, const RunOutcome& r);
 /// Applies --strategy (empty: keep the scenario's). Throws UsageError.

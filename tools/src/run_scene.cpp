@@ -31,6 +31,7 @@ constexpr Rgb kUnknown{220, 40, 40};
 constexpr Rgb kGhost{200, 0, 200};
 constexpr Rgb kNoEcho{200, 200, 200};
 constexpr Rgb kEcho{20, 20, 20};
+constexpr Rgb kMover{250, 190, 120};  // a moving obstacle, filled (outlined like the unknown ones)
 
 Pose2 lerp(const Pose2& a, const Pose2& b, double f) {
   return {a.x_m + (b.x_m - a.x_m) * f, a.y_m + (b.y_m - a.y_m) * f,
@@ -190,6 +191,7 @@ void draw_run_legend(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm
   }
   item(kNoEcho, "no echo");
   if (!o.hardware) item({235, 160, 160}, "unknown obstacle", true);
+  if (!o.hardware && !sc.world.movers.empty()) item(kMover, "moving obstacle", true);
   item({200, 40, 40}, "blocked spot");
   if (o.sectors) {
     y += 6;
@@ -219,6 +221,19 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
 
   for (const nav::BlockedSpot& s : rec.blocked)
     if (s.t_s <= t && t < s.forgotten_s) c.circle(s.center, s.radius_m, {200, 40, 40}, 2);
+
+  // Movers where their paths put them at t (their motion is a function of
+  // time: kinematic bodies that nothing pushes).
+  if (!o.hardware)
+    for (const Mover& m : sc.world.movers) {
+      if (m.shape == UnknownObstacle::Shape::Circle) {
+        c.circle(m.position_at(t), m.radius_m, kMover, 0);
+        c.circle(m.position_at(t), m.radius_m, {200, 40, 40}, 2);
+      } else {
+        c.fill({m.polygon_at(t)}, kMover, 1.0);
+        c.line(m.polygon_at(t), true, {200, 40, 40}, 2);
+      }
+    }
 
   if (it && !it->path.points.empty()) {
     c.line(it->path.points, false, kPath, 2);

@@ -14,6 +14,7 @@
 /// | `map.boundary`               | required       | outer polygon, >= 3 vertices |
 /// | `map.obstacles`              | none           | known obstacle polygons |
 /// | `world.unknown_obstacles`    | none           | `circle: {center, radius}` or `polygon: [...]`; simulator only |
+/// | `world.movers`               | none           | `circle: {radius}` or `polygon: [...]` about its centre, `path: [[x, y], ...]`, `speed` (units/s), `loop`; simulator only |
 /// | `robot.model`                | amigobot       | built-in robot description |
 /// | `robot.subtype`              | as reported    | amigo or amigo-sh: ARCOS subtype (else the robot's SYNC2 subclass; the simulator: amigo) |
 /// | `robot.start`                | required       | [x, y, heading_deg] |
@@ -212,9 +213,28 @@ struct UnknownObstacle {
   Ring polygon;         ///< Polygon vertices, metres.
 };
 
+/// An obstacle that moves and that the robot's map does not have (a person, a
+/// cart): a circle or a polygon about its centre that follows `path` at
+/// `speed_mps`, starting at the first waypoint at time 0, back and forth when
+/// `loop`, else stopping at the last waypoint.
+struct Mover {
+  UnknownObstacle::Shape shape = UnknownObstacle::Shape::Circle;
+  double radius_m = 0;     ///< Circle radius, metres.
+  Ring polygon;            ///< Polygon vertices about the centre, metres.
+  std::vector<Vec2> path;  ///< Waypoints of the centre, metres (at least one).
+  double speed_mps = 0;
+  bool loop = false;
+  /// Where the centre is at time t (seconds from the start of the run).
+  Vec2 position_at(double t_s) const;
+  /// The outline at time t: the circle's centre and radius, or the polygon
+  /// moved to the centre.
+  Ring polygon_at(double t_s) const;
+};
+
 /// What only the simulated world has.
 struct WorldDef {
   std::vector<UnknownObstacle> unknown_obstacles;
+  std::vector<Mover> movers;
 };
 
 /// The robot and its task.

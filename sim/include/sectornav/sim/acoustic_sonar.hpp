@@ -55,7 +55,8 @@ struct RayHit {
 };
 
 /// The world's reflecting surfaces: the map's walls and corners (with their
-/// feature ids) and the unknown obstacles, with a uniform grid for ray casts.
+/// feature ids), the unknown obstacles, with a uniform grid for ray casts, and
+/// the movers (their edges and circles; no corner echoes), placed as they move.
 class SonarScene {
  public:
   SonarScene(const Map& map, const WorldDef& world);
@@ -68,7 +69,11 @@ class SonarScene {
   /// reflectors `skip_a` and `skip_b`.
   bool clear(Vec2 from, Vec2 to, int skip_a = -1, int skip_b = -1) const;
 
+  /// The static reflectors (map walls and unknown obstacles); the movers'
+  /// edges follow them in RayHit::reflector numbering.
   const std::vector<Reflector>& reflectors() const { return reflectors_; }
+  /// Moves mover `i` (in WorldDef::movers order) to have its centre at `center`.
+  void place_mover(std::size_t i, Vec2 center);
   const std::vector<RoundReflector>& rounds() const { return rounds_; }
   const std::vector<CornerReflector>& corners() const { return corners_; }
 
@@ -79,6 +84,14 @@ class SonarScene {
 
   std::vector<Reflector> reflectors_;
   std::vector<RoundReflector> rounds_;
+  // Movers, tested without the grid: a circle is one of `rounds_`, a polygon
+  // a run of `moving_` (its edges about the centre in `moving_local_`).
+  struct MoverOutline {
+    int round = -1;
+    std::size_t first = 0, count = 0;
+  };
+  std::vector<MoverOutline> movers_;
+  std::vector<Reflector> moving_, moving_local_;
   std::vector<CornerReflector> corners_;
   // Uniform grid over the scene: cell -> reflectors overlapping it.
   Vec2 grid_origin_;

@@ -2,7 +2,7 @@
 /// \file
 /// The simulated world: a Box2D world seen from above (no gravity, metres,
 /// fixed time step) with the map's walls and the unknown obstacles as static
-/// bodies, one AmigoBot as a dynamic body driven by the DriveModel, and the
+/// bodies, the movers as kinematic bodies that follow their paths, one AmigoBot as a dynamic body driven by the DriveModel, and the
 /// acoustic sonar over the same geometry. Knows the truth; a navigator only
 /// ever sees it through SimRobot's Robot interface.
 ///
@@ -10,6 +10,8 @@
 
 #include <array>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "sectornav/core/rng.hpp"
 #include "sectornav/core/scenario.hpp"
@@ -23,6 +25,20 @@ namespace sectornav::sim {
 struct WorldTimings {
   double physics_s = 0.0;  ///< Drive model and Box2D step.
   double sonar_s = 0.0;    ///< Acoustic ray casts.
+};
+
+/// Contacts with one kind of body over a run, from the physics at every step.
+struct ContactTally {
+  int count = 0;                   ///< Contacts begun: steps touching after one that did not.
+  double duration_s = 0.0;         ///< Simulated time spent touching.
+  double max_penetration_m = 0.0;  ///< Deepest overlap of the true footprint (Box2D's slop).
+};
+
+/// What the robot touched.
+struct Contacts {
+  ContactTally known;    ///< The map's walls and known obstacles.
+  ContactTally unknown;  ///< Unknown obstacles, and movers the robot ran into.
+  ContactTally mover;    ///< Movers that ran into the robot: not the navigator's doing.
 };
 
 class World {
@@ -48,6 +64,15 @@ class World {
   double time_step_s() const { return dt_; }
   /// True when the body touches a wall or an obstacle.
   bool touching() const { return touching_; }
+  /// Every contact since the world was built (or since reset_contacts()).
+  const Contacts& contacts() const { return contacts_; }
+  void reset_contacts() { contacts_ = {}; }
+  /// Simulated time since the world was built: the movers' clock.
+  double time_s() const { return static_cast<double>(steps_) * dt_; }
+  /// The movers' outlines now (circles as their centre and radius in
+  /// `mover_circles`, polygons as rings), for drawing.
+  std::vector<Ring> mover_polygons() const;
+  std::vector<std::pair<Vec2, double>> mover_circles() const;
   /// Per wheel: pushing against something with the motor at its torque limit.
   const std::array<bool, 2>& stalled() const { return stalled_; }
   const DriveModel& drive() const { return drive_; }
@@ -76,7 +101,15 @@ class World {
   SonarScene scene_;
   AcousticSonar sonar_;
   Rng slip_rng_, sonar_rng_;
+  void move_movers();
+  void tally_contacts(Vec2 robot_velocity);
+
+  std::vector<Mover> movers_;
+  long steps_ = 0;
   bool touching_ = false;
+  bool touching_known_ = false, touching_unknown_ = false, touching_mover_ = false;
+  bool mover_at_fault_ = false;  ///< Of the current contact with a mover.
+  Contacts contacts_;
   std::array<bool, 2> stalled_{};
   bool timing_ = false;
   WorldTimings timings_;
