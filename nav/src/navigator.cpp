@@ -24,6 +24,15 @@ std::string point_text(Vec2 p) {
 constexpr double kMinProgress_m = 0.25;
 // Drive-scan-localize cycles at the goal before a run gives up on the goal criteria.
 constexpr int kGoalAttempts = 5;
+// The path follower stops when a confirmed obstacle lies on the path this far
+// ahead, and slows down within this distance of one, to a crawl.
+constexpr double kStopAhead_m = 0.45;
+constexpr double kSlowWithin_m = 0.6;
+constexpr double kCrawl_mps = 0.08;
+// With no way to the goal, the robot waits this long at a time (its sonar
+// firing, so that the layer forgets what left), at most kWaits times.
+constexpr double kWait_s = 5.0;
+constexpr int kWaits = 6;
 
 // Distance from p along the direction to the first wall of the map.
 double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
@@ -48,7 +57,7 @@ Belief with_mean(Belief b, const Pose2& p) {
 }  // namespace
 
 struct Navigator::DriveOutcome {
-  enum class Status { Done, Stalled, TimedOut, Interrupted };
+  enum class Status { Done, Stalled, Blocked, TimedOut, Interrupted };
   Status status = Status::Done;
   const char* name() const {
     switch (status) {
@@ -56,6 +65,8 @@ struct Navigator::DriveOutcome {
         return "done";
       case Status::Stalled:
         return "stalled";
+      case Status::Blocked:
+        return "blocked";
       case Status::TimedOut:
         return "timed-out";
       case Status::Interrupted:
@@ -78,7 +89,13 @@ Navigator::Navigator(robot::Robot& robot, const Scenario& scenario,
                    d.k = scenario.localizer.sigma_k;
                    return d;
                  }()),
-      def_(scenario.navigator) {
+      def_(scenario.navigator),
+      layer_(scenario.map, [&] {
+        ObstacleLayerDef d;
+        d.beam_half_angle_rad = scenario.sonar.beam_half_angle_rad;
+        d.max_range_m = std::min(d.max_range_m, scenario.sonar.max_range_m);
+        return d;
+      }()) {
   subgoal_def_.k = scenario.localizer.sigma_k;
   subgoal_def_.max_distance_m = def_.max_subgoal_distance_m;
 }
@@ -102,7 +119,65 @@ void Navigator::sample_trail(RunRecord& rec, const robot::Odometry& o) {
   rec.trail.push_back(tp);
 }
 
-Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunRecord& rec) {
+void Navigator::observe(const std::vector<robot::SonarReading>& readings) {
+  const auto& mounts = robot_.description().sonars;
+  // The margin covers the belief's error: twice its position sigma.
+  const double slack =
+      2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m / std::max(1.0, sc_.localizer.sigma_k);
+  for (const robot::SonarReading& r : readings) {
+    if (r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= mounts.size()) continue;
+    const Pose2 mount = robot::compose(estimate(r.odometry), mounts[static_cast<std::size_t>(r.sonar)]);
+    layer_.add_reading(mount, r.range_m, r.t_s, slack);
+  }
+}
+
+void Navigator::observe(const robot::Scan& scan) {
+  std::vector<robot::SonarReading> readings;
+  readings.reserve(scan.readings.size());
+  for (const robot::ScanReading& r : scan.readings) readings.push_back(r.reading);
+  observe(readings);
+}
+
+void Navigator::update_blocked(IterationRecord& it) {
+  const std::vector<ObstacleCell> cells = layer_.confirmed(robot_.now());
+  // A disc that covers the cell (its half-diagonal is 0.71 of the side).
+  const double radius = 0.75 * layer_.cell_m();
+  std::vector<BlockedSpot> spots;
+  spots.reserve(cells.size());
+  it.obstacles.clear();
+  for (const ObstacleCell& c : cells) {
+    spots.push_back({c.center, radius, robot_.now()});
+    it.obstacles.push_back(c.center);
+  }
+  it.obstacle_radius_m = radius;
+  roadmap_.set_blocked(std::move(spots));
+}
+
+bool Navigator::blocked_ahead(const std::vector<Vec2>& path, const std::vector<double>& cum,
+                              double from_s, double ahead_m,
+                              const std::vector<Vec2>& known) const {
+  // The clearance the planner keeps from a confirmed cell: a path that the
+  // evidence has made invalid since it was planned.
+  const double need = roadmap_.free_space().radius_m() + 0.75 * layer_.cell_m() - 0.01;
+  const double t = robot_.now();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (cum[i + 1] < from_s) continue;
+    if (cum[i] > from_s + ahead_m) break;
+    // The part of the segment within the window, sampled at a third of a cell.
+    const double len = cum[i + 1] - cum[i];
+    const double s0 = std::max(from_s, cum[i]), s1 = std::min(from_s + ahead_m, cum[i + 1]);
+    const int n = std::max(1, static_cast<int>((s1 - s0) / (layer_.cell_m() / 3.0)));
+    for (int k = 0; k <= n; ++k) {
+      const double s = s0 + (s1 - s0) * k / n;
+      const Vec2 p = path[i] + (path[i + 1] - path[i]) * (len > 0.0 ? (s - cum[i]) / len : 0.0);
+      if (layer_.new_confirmed_within(p, t, need, known)) return true;
+    }
+  }
+  return false;
+}
+
+Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunRecord& rec,
+                                          const std::vector<Vec2>& known) {
   DriveOutcome out;
   const robot::RobotDescription& d = robot_.description();
   const double vmax = std::min(def_.max_speed_mps, 0.9 * d.max_speed_mps);
@@ -124,6 +199,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunReco
     const robot::Odometry o = robot_.odometry();
     tracker_->update(belief_, o.pose);
     sample_trail(rec, o);
+    observe(robot_.take_sonar());
     if (o.stalled()) {
       out.status = DriveOutcome::Status::Stalled;
       break;
@@ -147,6 +223,12 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunReco
         if (i > seg && t > 0.0) seg = i;
       }
     }
+    // An obstacle the layer has confirmed on the way ahead: stop short of it
+    // and let the navigator plan around it, rather than bump.
+    if (blocked_ahead(path, cum, s_proj, kStopAhead_m, known)) {
+      out.status = DriveOutcome::Status::Blocked;
+      break;
+    }
     const double to_end = norm(end - pos);
     const double alpha_end = wrap_angle(bearing(end - pos) - pose.heading_rad);
     if (to_end < kDone || total - s_proj < kDone ||
@@ -168,6 +250,11 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunReco
       w = std::clamp(2.0 * alpha, -wmax, wmax);
     } else {
       v = std::min(vmax, std::max(0.03, std::sqrt(2.0 * accel * std::max(0.0, to_end - 0.01))));
+      // Slower near obstacles the layer has confirmed.
+      const double near = layer_.nearest_confirmed(pos, o.t_s, kSlowWithin_m);
+      if (std::isfinite(near))
+        v = std::min(v, std::max(kCrawl_mps, vmax * (near - robot_.description().radius_m) /
+                                                 (kSlowWithin_m - robot_.description().radius_m)));
       v *= std::max(0.2, std::cos(alpha));
       w = std::clamp(2.0 * v * std::sin(alpha) / dist_look, -wmax, wmax);
     }
@@ -200,6 +287,9 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
       belief_ = it.localization.belief;
       ref_belief_ = belief_.pose();
       ref_odometry_ = it.scan.start;
+      // Localized: the scan's readings are placed well enough to tell what
+      // the map lacks.
+      observe(it.scan);
     } else {
       ++rec.failed;
     }
@@ -243,14 +333,12 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   if (ahead <= slack && !again) {
     it.note += "bumped into a known wall; ";
   } else {
-    BlockedSpot spot{contact + heading * (0.5 * def_.blocked_radius_m), def_.blocked_radius_m,
-                     robot_.now()};
-    for (const BlockedSpot& s : blocked_history_)
-      if (std::isfinite(s.forgotten_s) && norm(s.center - spot.center) < def_.blocked_radius_m)
-        spot.confirmed = true;
-    roadmap_.add_blocked(spot);
-    blocked_history_.push_back(spot);
-    it.note += "marked " + point_text(spot.center) + " blocked; ";
+    // The contact is evidence of an obstacle: the cells just ahead of the
+    // robot's front, confirmed at once.
+    const Vec2 at = contact + heading * (0.5 * def_.blocked_radius_m);
+    layer_.add_contact(at, 0.5 * def_.blocked_radius_m, robot_.now());
+    blocked_history_.push_back({at, 0.5 * def_.blocked_radius_m, robot_.now()});
+    it.note += "marked " + point_text(at) + " blocked; ";
   }
   robot::MotionDef md;
   md.max_speed_mps = std::min(0.15, def_.max_speed_mps);
@@ -302,29 +390,29 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       it.index = i;
       it.t_start_s = robot_.now();
       it.belief_before = belief_;
-      const Vec2 from{belief_.mean.x(), belief_.mean.y()};
+      Vec2 from{belief_.mean.x(), belief_.mean.y()};
       const Vec2 target = recovery.value_or(goal);
-      auto path = roadmap_.plan(from, target);
+      update_blocked(it);
+      auto path = roadmap_.plan_or_grow(from, target);
       if (!path && recovery) {
         it.note += "no path to the recovery point; ";
         recovery.reset();
-        path = roadmap_.plan(from, goal);
+        path = roadmap_.plan_or_grow(from, goal);
       }
-      // Spots marked blocked may close every way (several bumps into one
-      // unknown object, or marked where the belief was off): forget them,
-      // oldest first, until a path opens, as a costmap is cleared. A spot
-      // marked again where a forgotten one was is confirmed and kept.
-      while (!path) {
-        const auto& active = roadmap_.free_space().blocked();
-        const auto oldest = std::find_if(active.begin(), active.end(),
-                                         [](const BlockedSpot& s) { return !s.confirmed; });
-        if (oldest == active.end()) break;
-        const BlockedSpot spot = *oldest;
-        roadmap_.forget_blocked(static_cast<std::size_t>(oldest - active.begin()));
-        for (BlockedSpot& s : blocked_history_)
-          if (s.t_s == spot.t_s && s.center == spot.center) s.forgotten_s = robot_.now();
-        it.note += "forgot the blocked spot at " + point_text(spot.center) + "; ";
-        path = roadmap_.plan(from, goal);
+      // No way around what the layer has confirmed (a person in a doorway, or
+      // evidence from a belief that was off): wait with the sonar firing, so
+      // that what moved away is cleared and the rest decays, and try again.
+      for (int w = 0; !path && w < kWaits; ++w) {
+        const double until = robot_.now() + kWait_s;
+        while (robot_.now() < until) {
+          robot_.wait_until(std::min(until, robot_.now() + 0.1));
+          observe(robot_.take_sonar());
+        }
+        sample_trail(rec, robot_.odometry());
+        update_blocked(it);
+        from = {belief_.mean.x(), belief_.mean.y()};
+        path = roadmap_.plan_or_grow(from, goal);
+        it.note += path ? "waited for the way to clear; " : "";
       }
       if (!path) {
         rec.reason = "no path from " + point_text(from) + " to the goal " + point_text(goal);
@@ -379,7 +467,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       }
       const bool at_final = !recovery && it.subgoal.reason == SubgoalReason::Goal;
 
-      const DriveOutcome drive = follow(it.subgoal.path, rec);
+      const DriveOutcome drive = follow(it.subgoal.path, rec, it.obstacles);
       it.drive = drive.name();
       if (drive.status == DriveOutcome::Status::Interrupted) {
         rec.reason = "interrupted";
@@ -389,6 +477,10 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       if (drive.status == DriveOutcome::Status::Stalled) {
         back_off(it, rec);
         best_remaining = std::numeric_limits<double>::infinity();  // the way may have changed
+      }
+      if (drive.status == DriveOutcome::Status::Blocked) {
+        it.note += "stopped short of an obstacle; ";
+        best_remaining = std::numeric_limits<double>::infinity();
       }
       if (drive.status == DriveOutcome::Status::TimedOut) it.note += "drive timed out; ";
       if (recovery && drive.status == DriveOutcome::Status::Done) recovery.reset();
@@ -443,6 +535,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   rec.final_belief = belief_;
   if (hooks_.true_pose) rec.final_true = hooks_.true_pose();
   rec.blocked = blocked_history_;
+  rec.readings_unexplained = layer_.unexplained();
   try {
     rec.robot_time_s = robot_.now() - t0;
   } catch (const robot::RobotError&) {

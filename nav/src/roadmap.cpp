@@ -83,6 +83,12 @@ double FreeSpace::clearance(Vec2 p) const {
   return c;
 }
 
+double FreeSpace::blocked_clearance(Vec2 p) const {
+  double c = std::numeric_limits<double>::infinity();
+  for (const BlockedSpot& s : blocked_) c = std::min(c, norm(p - s.center) - s.radius_m);
+  return c;
+}
+
 double FreeSpace::segment_wall_distance(Vec2 a, Vec2 b) const {
   double best = std::numeric_limits<double>::infinity();
   for (const Ring& ring : map_.rings())
@@ -417,6 +423,7 @@ Roadmap Roadmap::build(const Map& map, const sectors::SectorMap& sectors, double
     target += std::max(1u, static_cast<unsigned>(def.nodes) / 4);
   }
   rm.index_edges();
+  rm.sectors_ = &sectors;
   rm.stats_.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rm;
 }
@@ -606,6 +613,135 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
     path.points.push_back(raw[j]);
     i = j;
   }
+  return path;
+}
+
+std::optional<Path> Roadmap::grid_plan(Vec2 from, Vec2 to, double res) const {
+  const Box2 box = space_.map().bounds();
+  const int nx = static_cast<int>(std::ceil((box.max.x - box.min.x) / res));
+  const int ny = static_cast<int>(std::ceil((box.max.y - box.min.y) / res));
+  if (nx <= 0 || ny <= 0) return std::nullopt;
+  const auto cell_of = [&](Vec2 p) {
+    const int ix = std::clamp(static_cast<int>(std::floor((p.x - box.min.x) / res)), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor((p.y - box.min.y) / res)), 0, ny - 1);
+    return iy * nx + ix;
+  };
+  const auto center = [&](int c) {
+    return Vec2{box.min.x + (c % nx + 0.5) * res, box.min.y + (c / nx + 0.5) * res};
+  };
+  const double r = space_.radius_m();
+  std::vector<float> clear(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny),
+                           std::numeric_limits<float>::quiet_NaN());
+  const auto clearance = [&](int c) {
+    float& v = clear[static_cast<std::size_t>(c)];
+    if (std::isnan(v)) v = static_cast<float>(space_.clearance(center(c)));
+    return static_cast<double>(v);
+  };
+  const int start = cell_of(from), goal = cell_of(to);
+  if (!space_.valid(to)) return std::nullopt;
+  std::vector<double> cost(clear.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> prev(clear.size(), -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  cost[static_cast<std::size_t>(start)] = 0.0;
+  open.emplace(norm(center(start) - to), start);
+  const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  bool found = false;
+  while (!open.empty()) {
+    const auto [f, u] = open.top();
+    open.pop();
+    if (u == goal) {
+      found = true;
+      break;
+    }
+    const double cu = cost[static_cast<std::size_t>(u)];
+    if (f > cu + norm(center(u) - to) + 1e-9) continue;
+    const double clear_u = u == start ? space_.clearance(from) : clearance(u);
+    for (int k = 0; k < 8; ++k) {
+      const int x = u % nx + dx[k], y = u / nx + dy[k];
+      if (x < 0 || y < 0 || x >= nx || y >= ny) continue;
+      const int v = y * nx + x;
+      const double cv = clearance(v);
+      // Valid cells; from an invalid one (the start after a stop near an
+      // obstacle) only a climb in clearance, never into a wall.
+      if (!(cv >= r || (clear_u < r && cv > clear_u && cv > 0.0))) continue;
+      const double w = (k < 4 ? 1.0 : std::sqrt(2.0)) * res;
+      if (cu + w < cost[static_cast<std::size_t>(v)]) {
+        cost[static_cast<std::size_t>(v)] = cu + w;
+        prev[static_cast<std::size_t>(v)] = u;
+        open.emplace(cu + w + norm(center(v) - to), v);
+      }
+    }
+  }
+  if (!found) return std::nullopt;
+  std::vector<Vec2> raw{to};
+  for (int c = prev[static_cast<std::size_t>(goal)]; c >= 0 && c != start;
+       c = prev[static_cast<std::size_t>(c)])
+    raw.push_back(center(c));
+  raw.push_back(from);
+  std::reverse(raw.begin(), raw.end());
+  // Shortcuts where a straight segment is valid; the first steps of an
+  // escape are kept as they are.
+  Path path{{raw.front()}};
+  for (std::size_t i = 0; i + 1 < raw.size();) {
+    std::size_t j = raw.size() - 1;
+    while (j > i + 1 && !space_.segment_valid(raw[i], raw[j])) --j;
+    path.points.push_back(raw[j]);
+    i = j;
+  }
+  return path;
+}
+
+void Roadmap::grow_along(const std::vector<Vec2>& path) {
+  const double r = space_.radius_m();
+  const auto map_valid = [&](Vec2 a, Vec2 b) {
+    return space_.wall_distance(a) >= r && space_.wall_distance(b) >= r &&
+           space_.map().in_free_space(a) && space_.map().in_free_space(b) &&
+           space_.segment_wall_distance(a, b) >= r;
+  };
+  std::int64_t last = -1;
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const Vec2 p = path[i];
+    if (!space_.map().in_free_space(p) || space_.wall_distance(p) < r) {
+      last = -1;
+      continue;
+    }
+    RoadmapNode node;
+    node.position = p;
+    node.clearance_m = space_.wall_distance(p);
+    if (sectors_)
+      if (const auto s = sectors_->locate(p)) {
+        node.sector = static_cast<int>(*s);
+        node.visibility = static_cast<int>(sectors_->sectors()[*s].visibility_number());
+      }
+    const auto id = static_cast<std::uint32_t>(nodes_.size());
+    // Joined to the nearest existing nodes that a valid segment reaches.
+    std::vector<std::uint32_t> order(nodes_.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return norm(nodes_[a].position - p) < norm(nodes_[b].position - p);
+    });
+    nodes_.push_back(node);
+    ++grown_;
+    if (last >= 0) edges_.emplace_back(static_cast<std::uint32_t>(last), id);
+    int joined = 0;
+    for (const std::uint32_t j : order) {
+      if (joined >= def_.neighbours) break;
+      if (static_cast<std::int64_t>(j) == last) continue;
+      if (map_valid(nodes_[j].position, p)) {
+        edges_.emplace_back(j, id);
+        ++joined;
+      }
+    }
+    last = id;
+  }
+  index_edges();
+}
+
+std::optional<Path> Roadmap::plan_or_grow(Vec2 from, Vec2 to, double resolution_m) {
+  if (auto path = plan(from, to)) return path;
+  auto path = grid_plan(from, to, resolution_m);
+  if (path) grow_along(path->points);
   return path;
 }
 

@@ -54,7 +54,12 @@ std::vector<PathPrediction> predict_along(const Path& path, const Belief& start,
     pp.along_m = along;
     pp.belief = b;
     const Ellipse e = b.ellipse(def.k);
-    pp.fits = space.clearance(p) - space.radius_m() >= e.semi_major_m;
+    // The ellipse must keep the robot off the map's walls. Spots blocked by
+    // the sonar's evidence were seen from the believed pose and share its
+    // error: the robot only has to keep its radius from them.
+    const double walls = space.map().in_free_space(p) ? space.wall_distance(p) : -1.0;
+    pp.fits = walls - space.radius_m() >= e.semi_major_m &&
+              space.blocked_clearance(p) >= space.radius_m();
     if (const auto s = sectors.locate(p))
       pp.expected = localizability(sectors, *s, def.min_independence);
     out.push_back(pp);

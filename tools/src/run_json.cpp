@@ -109,7 +109,9 @@ json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap&
               {"belief_after", belief_json(it.belief_after, k)},
               {"true_at_scan", optional_pose(it.true_at_scan)},
               {"true_after", optional_pose(it.true_after)},
-              {"note", it.note}};
+              {"note", it.note},
+              {"obstacles", points_json(it.obstacles)},
+              {"obstacle_radius_m", it.obstacle_radius_m}};
     if (it.scanned) {
       j["belief_at_scan"] = belief_json(it.belief_at_scan, k);
       j["scan_start_odometry"] = pose_json(it.scan.start);

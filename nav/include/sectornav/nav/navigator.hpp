@@ -22,6 +22,7 @@
 
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/belief.hpp"
+#include "sectornav/nav/obstacle_layer.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/nav/subgoal.hpp"
@@ -46,7 +47,11 @@ struct IterationRecord {
   Belief belief_before;  ///< At the start of the cycle.
   Path path;             ///< Planned from the belief to the goal.
   Subgoal subgoal;
-  std::string drive;  ///< How the drive ended: done, stalled, timed-out.
+  std::string drive;  ///< How the drive ended: done, stalled, blocked, timed-out.
+  /// The obstacle layer's confirmed cells when the cycle planned (belief
+  /// frame), each a disc of `obstacle_radius_m`.
+  std::vector<Vec2> obstacles;
+  double obstacle_radius_m = 0.0;
   bool scanned = false;
   robot::Scan scan;                   ///< The scan at the subgoal (when scanned).
   Belief belief_at_scan;              ///< Prior of the localization (at the scan's start).
@@ -69,6 +74,7 @@ struct RunRecord {
   std::optional<Pose2> final_true;
   double travelled_m = 0.0;                  ///< Path length driven, by odometry.
   int precise = 0, relaxed = 0, failed = 0;  ///< Localizations by kind.
+  long readings_unexplained = 0;             ///< Echoes the map could not explain.
   double robot_time_s = 0.0;                 ///< Robot-clock time of the run.
   double wall_time_s = 0.0;
 };
@@ -96,11 +102,23 @@ class Navigator {
  private:
   struct DriveOutcome;
   Pose2 estimate(const Pose2& odometry) const;
-  DriveOutcome follow(const std::vector<Vec2>& path, RunRecord& rec);
+  /// Drives along `path`; `known` are the obstacle cells the plan knew of.
+  DriveOutcome follow(const std::vector<Vec2>& path, RunRecord& rec,
+                      const std::vector<Vec2>& known);
   void sample_trail(RunRecord& rec, const robot::Odometry& o);
   bool localize_here(IterationRecord& it, RunRecord& rec);
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
+  /// Readings into the obstacle layer, in the belief frame.
+  void observe(const std::vector<robot::SonarReading>& readings);
+  void observe(const robot::Scan& scan);
+  /// The layer's confirmed cells as the roadmap's blocked spots.
+  void update_blocked(IterationRecord& it);
+  /// True when an obstacle confirmed since the plan (not in `known`, sorted)
+  /// lies on `path` within `ahead_m` of the arc length `from_s`, nearer than
+  /// the planner keeps: the evidence has made the path invalid.
+  bool blocked_ahead(const std::vector<Vec2>& path, const std::vector<double>& cum,
+                     double from_s, double ahead_m, const std::vector<Vec2>& known) const;
 
   robot::Robot& robot_;
   const Scenario& sc_;
@@ -118,7 +136,8 @@ class Navigator {
   Pose2 last_odometry_;
   double last_trail_t_ = -1e300;
   std::optional<Vec2> last_bump_;             ///< Estimated contact point of the last stall.
-  std::vector<BlockedSpot> blocked_history_;  ///< Every spot marked, for the record.
+  std::vector<BlockedSpot> blocked_history_;  ///< Every bump's spot, for the record.
+  ObstacleLayer layer_;                       ///< What the sonar says the map lacks.
 };
 
 }  // namespace sectornav::nav

@@ -63,6 +63,8 @@ class FreeSpace {
   /// Distance from p to the nearest wall or blocked spot, negative outside
   /// free space or inside a blocked spot.
   double clearance(Vec2 p) const;
+  /// Distance from p to the nearest blocked spot's edge (infinity: none).
+  double blocked_clearance(Vec2 p) const;
   /// p in free space with clearance >= radius.
   bool valid(Vec2 p) const { return clearance(p) >= radius_m_; }
   /// Both ends valid and every point of [a, b] at least `radius` from every
@@ -72,6 +74,8 @@ class FreeSpace {
   double segment_wall_distance(Vec2 a, Vec2 b) const;
 
   void add_blocked(const BlockedSpot& s) { blocked_.push_back(s); }
+  /// Replaces every blocked spot (the obstacle layer's confirmed cells).
+  void set_blocked(std::vector<BlockedSpot> spots) { blocked_ = std::move(spots); }
   /// Drops the i-th spot of blocked().
   void forget_blocked(std::size_t i) { blocked_.erase(blocked_.begin() + static_cast<long>(i)); }
   const std::vector<BlockedSpot>& blocked() const { return blocked_; }
@@ -145,8 +149,24 @@ class Roadmap {
   /// stay out of the walls.
   std::optional<Path> plan(Vec2 from, Vec2 to, double smoothing_clearance_m = 0.2) const;
 
+  /// plan(), and where the roadmap has no way around the blocked spots, a
+  /// search of the free space itself: A* over a grid of `resolution_m` whose
+  /// cells are valid by the exact clearance (a start too near a wall or spot
+  /// may only climb the clearance until valid), shortened where straight
+  /// segments are valid. Empty only when that grid finds no way: resolution
+  /// complete. A way found so becomes part of the roadmap (its waypoints
+  /// nodes, joined to each other and to their nearest nodes by segments
+  /// valid in the map), so that later queries know it.
+  std::optional<Path> plan_or_grow(Vec2 from, Vec2 to, double resolution_m = 0.05);
+  /// The grid search of plan_or_grow alone (no roadmap, nothing added).
+  std::optional<Path> grid_plan(Vec2 from, Vec2 to, double resolution_m = 0.05) const;
+  /// Nodes added by plan_or_grow since the build.
+  std::size_t grown_nodes() const { return grown_; }
+
   /// Marks a spot blocked for every later query.
   void add_blocked(const BlockedSpot& s) { space_.add_blocked(s); }
+  /// Replaces every blocked spot.
+  void set_blocked(std::vector<BlockedSpot> spots) { space_.set_blocked(std::move(spots)); }
   /// Forgets the i-th spot of free_space().blocked().
   void forget_blocked(std::size_t i) { space_.forget_blocked(i); }
   const FreeSpace& free_space() const { return space_; }
@@ -165,7 +185,13 @@ class Roadmap {
   /// Builds the adjacency lists of the edges (in their order).
   void index_edges();
 
+  /// Adds `path`'s interior waypoints as nodes joined along the path and to
+  /// their nearest nodes.
+  void grow_along(const std::vector<Vec2>& path);
+
   FreeSpace space_;
+  const sectors::SectorMap* sectors_ = nullptr;
+  std::size_t grown_ = 0;
   PlannerDef def_;
   std::vector<RoadmapNode> nodes_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edges_;

@@ -1,0 +1,109 @@
+#pragma once
+/// \file
+/// The sonar obstacle layer: what the readings say about objects the map
+/// does not have, in the belief frame, as an occupancy grid in the manner of
+/// Elfes and Moravec's sonar grids and of Nav2's obstacle layer.
+///
+/// A reading is *unexplained* when its echo is nearer than any wall of the
+/// map inside the beam's cone, by more than a margin that grows with the
+/// belief's uncertainty: nothing the map has can have made it (a ghost is
+/// longer than the true range, never shorter). Its arc — the cells at the
+/// echo's range across the beam — gains evidence; every echo, explained or
+/// not, clears the cells inside its cone nearer than the echo, since a
+/// surface there would have answered first. Arcs from several places
+/// intersect on the object and are carved away elsewhere; a cell whose
+/// evidence reaches `confirm` is an obstacle. Evidence halves every
+/// `half_life_s`, so that a person who walked away stops blocking.
+///
+/// The layer sees only the map and the readings (range, transducer pose):
+/// never the simulator's echo labels. Deterministic: a flat grid over the
+/// map's bounds, updated in the order of the readings.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "sectornav/core/geometry.hpp"
+#include "sectornav/core/map.hpp"
+
+namespace sectornav::nav {
+
+struct ObstacleLayerDef {
+  double cell_m = 0.08;          ///< Grid resolution.
+  double hit = 1.0;              ///< Evidence an unexplained echo gives its arc's cells.
+  double clear = 0.6;            ///< Evidence an echo takes from the cells nearer than it.
+  double confirm = 2.5;          ///< Evidence at which a cell is an obstacle.
+  double max_evidence = 8.0;     ///< Ceiling, so that clearing and decay catch up.
+  double half_life_s = 20.0;     ///< Evidence halves in this time.
+  double margin_m = 0.08;        ///< Unexplained: nearer than the map in the cone by this...
+  double max_range_m = 2.0;      ///< Echoes farther than this are not used.
+  double beam_half_angle_rad = 0.26;  ///< The cone (the sonar's beam).
+};
+
+/// One obstacle cell: its centre and evidence.
+struct ObstacleCell {
+  Vec2 center;
+  double evidence = 0.0;
+};
+
+class ObstacleLayer {
+ public:
+  /// `map` must outlive the layer; the grid covers its bounds.
+  ObstacleLayer(const Map& map, ObstacleLayerDef def = {});
+
+  /// One reading of a transducer at `mount` (belief frame: position and beam
+  /// axis) fired at `t_s`; `slack_m` widens the margin (the belief's
+  /// position uncertainty). Returns true when the echo was unexplained.
+  bool add_reading(const Pose2& mount, std::optional<double> range_m, double t_s, double slack_m);
+  /// A contact: the cells of a disc of `radius_m` at `p` confirmed at once.
+  void add_contact(Vec2 p, double radius_m, double t_s);
+
+  /// The cells whose evidence at `t_s` is at least `confirm`, in grid order.
+  std::vector<ObstacleCell> confirmed(double t_s) const;
+  /// Distance from p to the nearest confirmed cell's centre (infinity: none
+  /// within `within_m`).
+  double nearest_confirmed(Vec2 p, double t_s, double within_m) const;
+  /// True when a confirmed cell not in `known` (centres in the order
+  /// confirmed() gives them: by y, then x) lies within `within_m` of p.
+  bool new_confirmed_within(Vec2 p, double t_s, double within_m,
+                            const std::vector<Vec2>& known) const;
+  /// The map distance to the nearest wall inside the cone of half-angle
+  /// `half_angle_rad` about `axis_rad` from `origin`, up to `max_m`
+  /// (infinity: none).
+  double map_range_in_cone(Vec2 origin, double axis_rad, double half_angle_rad,
+                           double max_m) const;
+
+  const ObstacleLayerDef& def() const { return def_; }
+  double cell_m() const { return def_.cell_m; }
+  /// Readings seen and unexplained, for records and benchmarks.
+  long readings() const { return readings_; }
+  long unexplained() const { return unexplained_; }
+
+ private:
+  struct Cell {
+    float evidence = 0.0f;
+    double t_s = 0.0;  ///< When `evidence` was last brought up to date.
+  };
+  double evidence_at(const Cell& c, double t_s) const;
+  void update(int index, double t_s, double delta);
+  Vec2 center_of(int ix, int iy) const;
+  /// The cells (inclusive index ranges, clamped to the grid) of a box.
+  struct Span {
+    int x0, x1, y0, y1;
+  };
+  Span span(Vec2 lo, Vec2 hi) const;
+  /// Visits the cells whose centres lie in the cone from `origin` out to
+  /// `range_m`: f(index, distance of the centre).
+  template <class F>
+  void for_cells_in_cone(Vec2 origin, double axis, double half_angle, double range_m, F&& f) const;
+
+  const Map& map_;
+  ObstacleLayerDef def_;
+  std::vector<std::pair<Vec2, Vec2>> walls_;
+  Vec2 origin_;
+  int nx_ = 1, ny_ = 1;
+  std::vector<Cell> cells_;
+  long active_ = 0;  ///< Cells with evidence (bounded above by the grid's size).
+  long readings_ = 0, unexplained_ = 0;
+};
+
+}  // namespace sectornav::nav
