@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 
 #include "sectornav/robot/description.hpp"
 #include "sectornav/robot/motion.hpp"
@@ -29,6 +30,9 @@ constexpr int kGoalAttempts = 5;
 constexpr double kStopAhead_m = 0.45;
 constexpr double kSlowWithin_m = 0.6;
 constexpr double kCrawl_mps = 0.08;
+// Kept clear around every confirmed cell beyond the cell itself (6 cm cost
+// the cluttered room a sixth of its runs to the time limit: gaps closed).
+constexpr double kObstacleSkirt_m = 0.0;
 // With no way to the goal, the robot waits this long at a time (its sonar
 // firing, so that the layer forgets what left), at most kWaits times.
 constexpr double kWait_s = 5.0;
@@ -138,10 +142,15 @@ void Navigator::observe(const robot::Scan& scan) {
   observe(readings);
 }
 
+double Navigator::obstacle_radius() const {
+  // A disc that covers the cell (its half-diagonal is 0.71 of the side), and
+  // a skirt for what the sonar may not hear of an object it has heard.
+  return 0.75 * layer_.cell_m() + kObstacleSkirt_m;
+}
+
 void Navigator::update_blocked(IterationRecord& it) {
   const std::vector<ObstacleCell> cells = layer_.confirmed(robot_.now());
-  // A disc that covers the cell (its half-diagonal is 0.71 of the side).
-  const double radius = 0.75 * layer_.cell_m();
+  const double radius = obstacle_radius();
   std::vector<BlockedSpot> spots;
   spots.reserve(cells.size());
   it.obstacles.clear();
@@ -158,7 +167,7 @@ bool Navigator::blocked_ahead(const std::vector<Vec2>& path, const std::vector<d
                               const std::vector<Vec2>& known) const {
   // The clearance the planner keeps from a confirmed cell: a path that the
   // evidence has made invalid since it was planned.
-  const double need = roadmap_.free_space().radius_m() + 0.75 * layer_.cell_m() - 0.01;
+  const double need = roadmap_.free_space().radius_m() + obstacle_radius() - 0.01;
   const double t = robot_.now();
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     if (cum[i + 1] < from_s) continue;
@@ -333,12 +342,19 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   if (ahead <= slack && !again) {
     it.note += "bumped into a known wall; ";
   } else {
-    // The contact is evidence of an obstacle: the cells just ahead of the
-    // robot's front, confirmed at once.
-    const Vec2 at = contact + heading * (0.5 * def_.blocked_radius_m);
-    layer_.add_contact(at, 0.5 * def_.blocked_radius_m, robot_.now());
+    // The contact is evidence of an obstacle somewhere along the robot's
+    // front (a stall does not say where: a box's corner met at a slant is
+    // silent to the sonar and may touch the front's side): the cells of an
+    // arc of +-60 degrees just outside the body, confirmed at once.
+    const double reach = radius + 0.5 * layer_.cell_m();
+    for (int k = -3; k <= 3; ++k) {
+      const double a = est.heading_rad + k * (std::numbers::pi / 9.0);
+      layer_.add_contact(est.position() + Vec2{std::cos(a), std::sin(a)} * reach,
+                         0.5 * layer_.cell_m(), robot_.now());
+    }
+    const Vec2 at = contact + heading * (0.5 * layer_.cell_m());
     blocked_history_.push_back({at, 0.5 * def_.blocked_radius_m, robot_.now()});
-    it.note += "marked " + point_text(at) + " blocked; ";
+    it.note += "marked the front of " + point_text(est.position()) + " blocked; ";
   }
   robot::MotionDef md;
   md.max_speed_mps = std::min(0.15, def_.max_speed_mps);

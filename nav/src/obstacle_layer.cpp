@@ -38,18 +38,25 @@ Vec2 ObstacleLayer::center_of(int ix, int iy) const {
 }
 
 double ObstacleLayer::evidence_at(const Cell& c, double t_s) const {
-  if (c.evidence <= 0.0f) return 0.0;
-  return c.evidence * std::exp2(-std::max(0.0, t_s - c.t_s) / def_.half_life_s);
+  if (c.evidence <= 0.0f && c.contact <= 0.0f) return 0.0;
+  const double dt = std::max(0.0, t_s - c.t_s);
+  return std::max(c.evidence * std::exp2(-dt / def_.half_life_s),
+                  c.contact * std::exp2(-dt / def_.contact_half_life_s));
 }
 
-void ObstacleLayer::update(int index, double t_s, double delta) {
+void ObstacleLayer::update(int index, double t_s, double delta, bool contact) {
   Cell& c = cells_[static_cast<std::size_t>(index)];
-  const bool was = c.evidence > 0.0f;
-  double e = std::clamp(evidence_at(c, t_s) + delta, 0.0, def_.max_evidence);
-  if (e < 0.05) e = 0.0;
-  c.evidence = static_cast<float>(e);
+  const bool was = c.evidence > 0.0f || c.contact > 0.0f;
+  const double dt = std::max(0.0, t_s - c.t_s);
+  double e = c.evidence * std::exp2(-dt / def_.half_life_s);
+  double k = c.contact * std::exp2(-dt / def_.contact_half_life_s);
+  (contact ? k : e) += delta;
+  e = std::clamp(e, 0.0, def_.max_evidence);
+  k = std::clamp(k, 0.0, def_.max_evidence);
+  c.evidence = static_cast<float>(e < 0.05 ? 0.0 : e);
+  c.contact = static_cast<float>(k < 0.05 ? 0.0 : k);
   c.t_s = t_s;
-  active_ += static_cast<long>(e > 0.0) - static_cast<long>(was);
+  active_ += static_cast<long>(c.evidence > 0.0f || c.contact > 0.0f) - static_cast<long>(was);
 }
 
 ObstacleLayer::Span ObstacleLayer::span(Vec2 lo, Vec2 hi) const {
@@ -134,7 +141,7 @@ void ObstacleLayer::add_contact(Vec2 p, double radius_m, double t_s) {
     for (int ix = x0; ix <= x1; ++ix)
       if (norm(center_of(ix, iy) - p) <= radius_m) {
         const int i = iy * nx_ + ix;
-        update(i, t_s, def_.max_evidence);
+        update(i, t_s, def_.max_evidence, true);
       }
 }
 

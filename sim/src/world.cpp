@@ -225,6 +225,7 @@ void World::move_movers() {
 
 void World::tally_contacts(Vec2 robot_velocity) {
   bool known = false, unknown = false, mover = false;
+  Vec2 at_known, at_unknown, at_mover;
   double pen_known = 0.0, pen_unknown = 0.0, pen_mover = 0.0;
   bool mover_fault = false;
   b2Body* body = physics_->robot;
@@ -237,13 +238,16 @@ void World::tally_contacts(Vec2 robot_velocity) {
     double pen = 0.0;
     for (int i = 0; i < c->GetManifold()->pointCount; ++i)
       pen = std::max(pen, -static_cast<double>(wm.separations[i]));
+    const Vec2 at = from_b2(wm.points[0]);
     switch (other->GetUserData().pointer) {
       case kKnownWall:
         known = true;
+        at_known = at;
         pen_known = std::max(pen_known, pen);
         break;
       case kMover: {
         mover = true;
+        at_mover = at;
         pen_mover = std::max(pen_mover, pen);
         // Who closed the gap: the approach speeds of each along the normal
         // (which points from fixture A to fixture B).
@@ -258,25 +262,28 @@ void World::tally_contacts(Vec2 robot_velocity) {
       }
       default:
         unknown = true;
+        at_unknown = at;
         pen_unknown = std::max(pen_unknown, pen);
     }
   }
-  auto tally = [&](ContactTally& t, bool now, bool& before, double pen) {
-    if (now && !before) ++t.count;
+  using With = ContactEvent::With;
+  auto tally = [&](ContactTally& t, bool now, bool& before, double pen, With with, Vec2 at) {
+    if (now && !before) {
+      ++t.count;
+      contacts_.events.push_back({with, time_s(), at});
+    }
     if (now) t.duration_s += dt_;
     t.max_penetration_m = std::max(t.max_penetration_m, pen);
     before = now;
   };
-  tally(contacts_.known, known, touching_known_, pen_known);
-  tally(contacts_.unknown, unknown, touching_unknown_, pen_unknown);
+  tally(contacts_.known, known, touching_known_, pen_known, With::Known, at_known);
+  tally(contacts_.unknown, unknown, touching_unknown_, pen_unknown, With::Unknown, at_unknown);
   // A contact with a mover is the mover's when, as it began, the mover
   // approached faster than the robot did; it stays whose it was.
   if (mover && !touching_mover_) mover_at_fault_ = mover_fault;
   bool was = touching_mover_;
-  ContactTally& t = mover_at_fault_ ? contacts_.mover : contacts_.unknown;
-  if (mover && !was) ++t.count;
-  if (mover) t.duration_s += dt_;
-  t.max_penetration_m = std::max(t.max_penetration_m, pen_mover);
+  tally(mover_at_fault_ ? contacts_.mover : contacts_.unknown, mover, was, pen_mover,
+        mover_at_fault_ ? With::Mover : With::Unknown, at_mover);
   touching_mover_ = mover;
   touching_ = known || unknown || mover;
 }

@@ -162,6 +162,7 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
   if (want_record) {
     r.record = run_json(sc, r.rec, rm);
     r.record.update(contact_fields(r.contacts));
+    if (r.contacts) r.record["contacts"] = contact_events_json(*r.contacts);
     r.record["wall_time_s"] = r.wall_s;
   }
   return r;
@@ -178,6 +179,17 @@ json contact_fields(const std::optional<sim::Contacts>& c) {
   put("unknown", c ? &c->unknown : nullptr);
   put("mover", c ? &c->mover : nullptr);
   return j;
+}
+
+json contact_events_json(const sim::Contacts& c) {
+  json events = json::array();
+  for (const sim::ContactEvent& e : c.events)
+    events.push_back({{"with", e.with == sim::ContactEvent::With::Known     ? "known"
+                               : e.with == sim::ContactEvent::With::Unknown ? "unknown"
+                                                                            : "mover"},
+                      {"t_s", e.t_s},
+                      {"point", {e.point.x, e.point.y}}});
+  return events;
 }
 
 json run_summary(const Scenario& sc, const RunOutcome& r) {

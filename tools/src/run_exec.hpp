@@ -34,6 +34,8 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
 /// (time touching) and `max_penetration_*_m`; null where the backend cannot
 /// tell (hardware).
 nlohmann::json contact_fields(const std::optional<sim::Contacts>& contacts);
+/// Every contact's start: `with` (known, unknown, mover), `t_s`, `point`.
+nlohmann::json contact_events_json(const sim::Contacts& contacts);
 /// The one-line record of a run (batch JSON Lines).
 nlohmann::json run_summary(const Scenario& sc, const RunOutcome& r);
 /// Applies --strategy (empty: keep the scenario's). Throws UsageError.

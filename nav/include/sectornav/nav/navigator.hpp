@@ -112,6 +112,8 @@ class Navigator {
   /// Readings into the obstacle layer, in the belief frame.
   void observe(const std::vector<robot::SonarReading>& readings);
   void observe(const robot::Scan& scan);
+  /// The radius of the disc blocked about each confirmed cell.
+  double obstacle_radius() const;
   /// The layer's confirmed cells as the roadmap's blocked spots.
   void update_blocked(IterationRecord& it);
   /// True when an obstacle confirmed since the plan (not in `known`, sorted)

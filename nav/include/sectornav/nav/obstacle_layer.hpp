@@ -33,7 +33,8 @@ struct ObstacleLayerDef {
   double clear = 0.6;            ///< Evidence an echo takes from the cells nearer than it.
   double confirm = 2.5;          ///< Evidence at which a cell is an obstacle.
   double max_evidence = 8.0;     ///< Ceiling, so that clearing and decay catch up.
-  double half_life_s = 20.0;     ///< Evidence halves in this time.
+  double half_life_s = 20.0;     ///< Evidence halves in this time...
+  double contact_half_life_s = 120.0;  ///< ...and that of a contact in this.
   double margin_m = 0.08;        ///< Unexplained: nearer than the map in the cone by this...
   double max_range_m = 2.0;      ///< Echoes farther than this are not used.
   double beam_half_angle_rad = 0.26;  ///< The cone (the sonar's beam).
@@ -81,10 +82,16 @@ class ObstacleLayer {
  private:
   struct Cell {
     float evidence = 0.0f;
-    double t_s = 0.0;  ///< When `evidence` was last brought up to date.
+    /// Evidence of contacts: decays like the rest but echoes do not clear
+    /// it (what the robot touched may be silent to the sonar: a box's corner
+    /// met at a slant).
+    float contact = 0.0f;
+    double t_s = 0.0;  ///< When both were last brought up to date.
   };
   double evidence_at(const Cell& c, double t_s) const;
-  void update(int index, double t_s, double delta);
+  /// Adds `delta` to a cell's sonar evidence (or, with `contact`, to its
+  /// contact evidence), after bringing both up to date.
+  void update(int index, double t_s, double delta, bool contact = false);
   Vec2 center_of(int ix, int iy) const;
   /// The cells (inclusive index ranges, clamped to the grid) of a box.
   struct Span {

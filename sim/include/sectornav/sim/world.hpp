@@ -34,11 +34,20 @@ struct ContactTally {
   double max_penetration_m = 0.0;  ///< Deepest overlap of the true footprint (Box2D's slop).
 };
 
+/// The start of one contact.
+struct ContactEvent {
+  enum class With { Known, Unknown, Mover };
+  With with = With::Known;
+  double t_s = 0.0;  ///< Simulated time.
+  Vec2 point;        ///< Where the bodies touch (world frame).
+};
+
 /// What the robot touched.
 struct Contacts {
   ContactTally known;    ///< The map's walls and known obstacles.
   ContactTally unknown;  ///< Unknown obstacles, and movers the robot ran into.
   ContactTally mover;    ///< Movers that ran into the robot: not the navigator's doing.
+  std::vector<ContactEvent> events;  ///< Every contact's start, in time order.
 };
 
 class World {
