@@ -30,6 +30,13 @@ constexpr int kGoalAttempts = 5;
 constexpr double kStopAhead_m = 0.45;
 constexpr double kSlowWithin_m = 0.6;
 constexpr double kCrawl_mps = 0.08;
+// On the way, a path that new obstacles block is planned anew up to this many
+// times, if the new way is at most this much longer than the rest of the old.
+constexpr int kDriveReplans = 8;
+constexpr double kDetour_m = 3.0;
+// After a stop short of an obstacle, a scan only when the belief's k-sigma
+// ellipse has grown past this.
+constexpr double kRescanEllipse_m = 0.1;
 // Kept clear around every confirmed cell beyond the cell itself (6 cm cost
 // the cluttered room a sixth of its runs to the time limit: gaps closed).
 constexpr double kObstacleSkirt_m = 0.0;
@@ -63,6 +70,7 @@ Belief with_mean(Belief b, const Pose2& p) {
 struct Navigator::DriveOutcome {
   enum class Status { Done, Stalled, Blocked, TimedOut, Interrupted };
   Status status = Status::Done;
+  int replans = 0;  ///< Paths planned anew on the way, around new obstacles.
   const char* name() const {
     switch (status) {
       case Status::Done:
@@ -123,7 +131,7 @@ void Navigator::sample_trail(RunRecord& rec, const robot::Odometry& o) {
   rec.trail.push_back(tp);
 }
 
-void Navigator::observe(const std::vector<robot::SonarReading>& readings) {
+void Navigator::observe(const std::vector<robot::SonarReading>& readings, bool arcs) {
   const auto& mounts = robot_.description().sonars;
   // The margin covers the belief's error: twice its position sigma.
   const double slack =
@@ -131,15 +139,23 @@ void Navigator::observe(const std::vector<robot::SonarReading>& readings) {
   for (const robot::SonarReading& r : readings) {
     if (r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= mounts.size()) continue;
     const Pose2 mount = robot::compose(estimate(r.odometry), mounts[static_cast<std::size_t>(r.sonar)]);
-    layer_.add_reading(mount, r.range_m, r.t_s, slack);
+    layer_.add_reading(mount, r.range_m, r.t_s, slack, arcs);
   }
 }
 
 void Navigator::observe(const robot::Scan& scan) {
+  // The readings clear; the regions of constant depth give the evidence.
   std::vector<robot::SonarReading> readings;
   readings.reserve(scan.readings.size());
   for (const robot::ScanReading& r : scan.readings) readings.push_back(r.reading);
-  observe(readings);
+  observe(readings, false);
+  const Pose2 centre = estimate(scan.start);
+  const double slack =
+      2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m / std::max(1.0, sc_.localizer.sigma_k);
+  const double t = scan.readings.empty() ? robot_.now() : scan.readings.back().reading.t_s;
+  for (const MeasuredFeature& f : extract_features(scan))
+    layer_.add_region(centre.position(), f.bearing_rad + (centre.heading_rad - scan.start.heading_rad),
+                      f.range_m, t, slack);
 }
 
 double Navigator::obstacle_radius() const {
@@ -148,18 +164,24 @@ double Navigator::obstacle_radius() const {
   return 0.75 * layer_.cell_m() + kObstacleSkirt_m;
 }
 
-void Navigator::update_blocked(IterationRecord& it) {
+std::vector<Vec2> Navigator::refresh_blocked() {
   const std::vector<ObstacleCell> cells = layer_.confirmed(robot_.now());
   const double radius = obstacle_radius();
   std::vector<BlockedSpot> spots;
+  std::vector<Vec2> centres;
   spots.reserve(cells.size());
-  it.obstacles.clear();
+  centres.reserve(cells.size());
   for (const ObstacleCell& c : cells) {
     spots.push_back({c.center, radius, robot_.now()});
-    it.obstacles.push_back(c.center);
+    centres.push_back(c.center);
   }
-  it.obstacle_radius_m = radius;
   roadmap_.set_blocked(std::move(spots));
+  return centres;
+}
+
+void Navigator::update_blocked(IterationRecord& it) {
+  it.obstacles = refresh_blocked();
+  it.obstacle_radius_m = obstacle_radius();
 }
 
 bool Navigator::blocked_ahead(const std::vector<Vec2>& path, const std::vector<double>& cum,
@@ -185,20 +207,28 @@ bool Navigator::blocked_ahead(const std::vector<Vec2>& path, const std::vector<d
   return false;
 }
 
-Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunRecord& rec,
-                                          const std::vector<Vec2>& known) {
+Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunRecord& rec,
+                                          const std::vector<Vec2>& planned_known) {
   DriveOutcome out;
+  std::vector<Vec2> path = planned;
+  std::vector<Vec2> known = planned_known;
+  int replans = 0;
   const robot::RobotDescription& d = robot_.description();
   const double vmax = std::min(def_.max_speed_mps, 0.9 * d.max_speed_mps);
   const double wmax = std::min(1.5, 0.9 * d.max_rot_speed_radps);
   const double accel = d.max_accel_mps2 > 0.0 ? 0.5 * d.max_accel_mps2 : 0.3;
   constexpr double kPeriod = 0.02, kDone = 0.01;
-  std::vector<double> cum{0.0};
-  for (std::size_t i = 1; i < path.size(); ++i)
-    cum.push_back(cum.back() + norm(path[i] - path[i - 1]));
-  const double total = cum.back();
+  std::vector<double> cum;
+  double total = 0.0;
+  const auto measure = [&] {
+    cum.assign(1, 0.0);
+    for (std::size_t i = 1; i < path.size(); ++i)
+      cum.push_back(cum.back() + norm(path[i] - path[i - 1]));
+    total = cum.back();
+  };
+  measure();
   const Vec2 end = path.back();
-  const double deadline = robot_.now() + 3.0 * total / vmax + 15.0;
+  double deadline = robot_.now() + 3.0 * total / vmax + 15.0;
   std::size_t seg = 0;
   while (true) {
     if (hooks_.interrupted && hooks_.interrupted()) {
@@ -235,8 +265,23 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& path, RunReco
     // An obstacle the layer has confirmed on the way ahead: stop short of it
     // and let the navigator plan around it, rather than bump.
     if (blocked_ahead(path, cum, s_proj, kStopAhead_m, known)) {
-      out.status = DriveOutcome::Status::Blocked;
-      break;
+      // Plan again from here to the same end, around what the layer now
+      // holds, and drive on without stopping; give up (and let the cycle
+      // choose anew) when no way is found, it is much longer than the rest
+      // of this one, or this has happened too often.
+      std::vector<Vec2> now_known = refresh_blocked();
+      const auto around = ++replans <= kDriveReplans ? roadmap_.plan_or_grow(pos, end) : std::nullopt;
+      if (!around || around->length_m() > (total - s_proj) + kDetour_m) {
+        out.status = DriveOutcome::Status::Blocked;
+        break;
+      }
+      path = around->points;
+      known = std::move(now_known);
+      measure();
+      seg = 0;
+      deadline = std::max(deadline, o.t_s + 3.0 * total / vmax + 15.0);
+      ++out.replans;
+      continue;
     }
     const double to_end = norm(end - pos);
     const double alpha_end = wrap_angle(bearing(end - pos) - pose.heading_rad);
@@ -485,6 +530,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
 
       const DriveOutcome drive = follow(it.subgoal.path, rec, it.obstacles);
       it.drive = drive.name();
+      if (drive.replans > 0)
+        it.note += "planned around new obstacles " + std::to_string(drive.replans) + " time(s); ";
       if (drive.status == DriveOutcome::Status::Interrupted) {
         rec.reason = "interrupted";
         rec.iterations.push_back(std::move(it));
@@ -501,7 +548,13 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       if (drive.status == DriveOutcome::Status::TimedOut) it.note += "drive timed out; ";
       if (recovery && drive.status == DriveOutcome::Status::Done) recovery.reset();
 
-      if (def_.strategy != NavigatorDef::Strategy::DeadReckoning) {
+      // Stopped short of an obstacle with the belief still tight: plan again
+      // at once; a scan here would cost its half minute for little.
+      const bool skip_scan =
+          drive.status == DriveOutcome::Status::Blocked &&
+          belief_.ellipse(sc_.localizer.sigma_k).semi_major_m <= kRescanEllipse_m;
+      if (skip_scan) it.note += "no scan (belief still tight); ";
+      if (def_.strategy != NavigatorDef::Strategy::DeadReckoning && !skip_scan) {
         if (!localize_here(it, rec)) {
           // Move to the nearest roadmap node where precise localization is
           // expected, at least 0.3 m away, and retry there.

@@ -104,7 +104,7 @@ double ObstacleLayer::map_range_in_cone(Vec2 o, double axis, double half, double
 }
 
 bool ObstacleLayer::add_reading(const Pose2& mount, std::optional<double> range_m, double t_s,
-                                double slack_m) {
+                                double slack_m, bool arcs) {
   ++readings_;
   if (!range_m || *range_m > def_.max_range_m) return false;  // silence proves nothing here
   const double r = *range_m;
@@ -117,7 +117,7 @@ bool ObstacleLayer::add_reading(const Pose2& mount, std::optional<double> range_
     for_cells_in_cone(o, mount.heading_rad, half, r - 1.5 * def_.cell_m, [&](int i, double) {
       if (cells_[static_cast<std::size_t>(i)].evidence > 0.0f) update(i, t_s, -def_.clear);
     });
-  if (!unexplained) return false;
+  if (!unexplained || !arcs) return unexplained;
   ++unexplained_;
   // The arc, weighted by where in the beam a cell lies: the echo most likely
   // came from near the axis (a Gaussian of a quarter of the beam's width), so
@@ -132,6 +132,23 @@ bool ObstacleLayer::add_reading(const Pose2& mount, std::optional<double> range_
     const double off = std::atan2(cross(ax, c), dot(ax, c)) / sigma;
     update(i, t_s, def_.hit * std::exp(-0.5 * off * off));
   });
+  return true;
+}
+
+bool ObstacleLayer::add_region(Vec2 center, double bearing, double range_m, double t_s,
+                               double slack_m) {
+  if (range_m > def_.max_range_m) return false;
+  const double map_r = map_range_in_cone(center, bearing, def_.beam_half_angle_rad,
+                                         range_m + def_.margin_m + slack_m);
+  if (!(range_m + def_.margin_m + slack_m < map_r)) return false;
+  ++unexplained_;
+  const Vec2 p = center + Vec2{std::cos(bearing), std::sin(bearing)} * range_m;
+  const Vec2 d{def_.cell_m, def_.cell_m};
+  const auto [x0, x1, y0, y1] = span(p - d, p + d);
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix)
+      if (norm(center_of(ix, iy) - p) <= def_.cell_m)
+        update(iy * nx_ + ix, t_s, def_.confirm + def_.hit);
   return true;
 }
 

@@ -110,11 +110,14 @@ class Navigator {
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
   /// Readings into the obstacle layer, in the belief frame.
-  void observe(const std::vector<robot::SonarReading>& readings);
+  void observe(const std::vector<robot::SonarReading>& readings, bool arcs = true);
   void observe(const robot::Scan& scan);
   /// The radius of the disc blocked about each confirmed cell.
   double obstacle_radius() const;
-  /// The layer's confirmed cells as the roadmap's blocked spots.
+  /// The layer's confirmed cells as the roadmap's blocked spots; returns
+  /// their centres (in the layer's order).
+  std::vector<Vec2> refresh_blocked();
+  /// refresh_blocked(), recorded in the iteration.
   void update_blocked(IterationRecord& it);
   /// True when an obstacle confirmed since the plan (not in `known`, sorted)
   /// lies on `path` within `ahead_m` of the arc length `from_s`, nearer than

@@ -15,6 +15,11 @@
 /// evidence reaches `confirm` is an obstacle. Evidence halves every
 /// `half_life_s`, so that a person who walked away stops blocking.
 ///
+/// A scan, whose readings all come from one place, is used differently: its
+/// readings only clear, and its regions of constant depth that the map
+/// cannot explain give evidence where each region's centre bearing points
+/// (add_region), so that a rotation does not smear an object into an arc.
+///
 /// The layer sees only the map and the readings (range, transducer pose):
 /// never the simulator's echo labels. Deterministic: a flat grid over the
 /// map's bounds, updated in the order of the readings.
@@ -54,7 +59,15 @@ class ObstacleLayer {
   /// One reading of a transducer at `mount` (belief frame: position and beam
   /// axis) fired at `t_s`; `slack_m` widens the margin (the belief's
   /// position uncertainty). Returns true when the echo was unexplained.
-  bool add_reading(const Pose2& mount, std::optional<double> range_m, double t_s, double slack_m);
+  bool add_reading(const Pose2& mount, std::optional<double> range_m, double t_s, double slack_m,
+                   bool arcs = true);
+  /// A region of constant depth of a scan from `center` (belief frame):
+  /// `range_m` along `bearing_rad`. A region the map cannot explain is an
+  /// object at that one place (a scan fixes the bearing of what it hears to
+  /// the region's centre, far better than a single beam does): the cells of
+  /// a disc of a cell's radius there are confirmed. Returns true when it
+  /// was unexplained.
+  bool add_region(Vec2 center, double bearing_rad, double range_m, double t_s, double slack_m);
   /// A contact: the cells of a disc of `radius_m` at `p` confirmed at once.
   void add_contact(Vec2 p, double radius_m, double t_s);
 
