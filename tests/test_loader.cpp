@@ -310,18 +310,17 @@ TEST(LoaderErrors, SimulatorSections) {
 
 // Movers in the scenario's units (cm here): shape, path, speed and loop.
 TEST(Loader, Movers) {
-  const Scenario sc = parse_scenario(
-      with("    - polygon: [[50,200],[70,200],[70,220]]\n",
-           "    - polygon: [[50,200],[70,200],[70,220]]\n"
-           "  movers:\n"
-           "    - circle: {radius: 25}\n"
-           "      path: [[200, 100], [300, 100]]\n"
-           "      speed: 50\n"
-           "      loop: true\n"
-           "    - polygon: [[-20,-20],[20,-20],[20,20],[-20,20]]\n"
-           "      path: [[100, 250]]\n"
-           "      speed: 0\n"),
-      "t.yaml");
+  const Scenario sc = parse_scenario(with("    - polygon: [[50,200],[70,200],[70,220]]\n",
+                                          "    - polygon: [[50,200],[70,200],[70,220]]\n"
+                                          "  movers:\n"
+                                          "    - circle: {radius: 25}\n"
+                                          "      path: [[200, 100], [300, 100]]\n"
+                                          "      speed: 50\n"
+                                          "      loop: true\n"
+                                          "    - polygon: [[-20,-20],[20,-20],[20,20],[-20,20]]\n"
+                                          "      path: [[100, 250]]\n"
+                                          "      speed: 0\n"),
+                                     "t.yaml");
   ASSERT_EQ(sc.world.movers.size(), 2u);
   const Mover& m = sc.world.movers[0];
   EXPECT_EQ(m.shape, UnknownObstacle::Shape::Circle);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "free_space_connectivity.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
@@ -102,34 +103,31 @@ sonar: {min_range: 0.1, max_range: 2, max_incidence: 15}
   EXPECT_NEAR(o.rec.travelled_m, 0.0, 1e-9);
 }
 
-TEST(Navigator, ADoorwayBlockedByAnUnknownObstacleEndsWithAReason) {
+// The only doorway into the goal room is blocked by a box the map lacks. The
+// robot sees it (the obstacle layer), stops short, waits for the way to clear
+// and ends with "no path" — and that is true: the map and the box leave no
+// way for the robot (the geometry, flooded, not the roadmap), while the map
+// alone does.
+TEST(Navigator, ADoorwayBlockedByAnUnknownObstacleEndsWithATrueNoPath) {
   const Scenario sc = load_scenario(path_of("tests/data/office_blocked.yaml"));
   const Outcome o = navigate(sc, 1);
   EXPECT_FALSE(o.rec.reached);
-  EXPECT_GE(o.blocked, 1u);  // it bumped, backed off and marked the spot
-  // The first spot left no path: it was forgotten, the robot tried again,
-  // bumped at the same place and the spot, marked again, was confirmed and
-  // kept. The record holds both; no third attempt.
-  ASSERT_EQ(o.rec.blocked.size(), 2u);
-  const BlockedSpot &first = o.rec.blocked[0], &again = o.rec.blocked[1];
-  EXPECT_TRUE(std::isfinite(first.forgotten_s));
-  EXPECT_FALSE(first.confirmed);
-  EXPECT_TRUE(again.confirmed);
-  EXPECT_FALSE(std::isfinite(again.forgotten_s));
-  EXPECT_LT(norm(first.center - again.center), first.radius_m);
-  EXPECT_EQ(o.blocked, 1u);
-  for (const BlockedSpot& s : o.rec.blocked) {
-    // Marked during the run, at a time the record can show it from.
-    EXPECT_GT(s.t_s, 0.0);
-    EXPECT_LE(s.t_s, o.rec.robot_time_s);
-    EXPECT_LE(s.t_s, s.forgotten_s);
-  }
   EXPECT_NE(o.rec.reason.find("no path"), std::string::npos) << o.rec.reason;
-  bool stalled = false;
-  for (const auto& it : o.rec.iterations) stalled = stalled || it.drive == "stalled";
-  EXPECT_TRUE(stalled);
-  // It never entered the goal room.
+  ASSERT_EQ(sc.world.unknown_obstacles.size(), 1u);
+  const double r = robot::amigobot().radius_m + sc.planner.margin_m;
+  const Vec2 at = o.truth.position();
+  EXPECT_FALSE(testing::free_space_connects(sc.map, {sc.world.unknown_obstacles[0].polygon}, {}, r,
+                                            at, sc.robot.goal));
+  EXPECT_TRUE(testing::free_space_connects(sc.map, {}, {}, r, at, sc.robot.goal));
+  // It saw the box before it touched it, and never entered the goal room.
+  for (const auto& it : o.rec.iterations) EXPECT_NE(it.drive, "stalled");
   for (const auto& t : o.rec.trail) EXPECT_LT(t.true_pose->y_m, 3.6);
+  // The last plan knew of the box: confirmed cells in the doorway.
+  const auto& last = o.rec.iterations.back();
+  int in_doorway = 0;
+  for (const Vec2& c : last.obstacles)
+    in_doorway += c.x > 5.9 && c.x < 7.0 && c.y > 3.1 && c.y < 3.9;
+  EXPECT_GE(in_doorway, 2);
 }
 
 TEST(Navigator, TheIterationLimitEndsARunThatCannotFinish) {

@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 
+#include "free_space_connectivity.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/robot/motion.hpp"
@@ -89,9 +91,8 @@ bool fixes_position(const sectors::SectorMap& sm, std::uint32_t sector) {
 
 std::size_t count_features(const sectors::SectorMap& sm, FeatureKind kind, bool boundary) {
   return static_cast<std::size_t>(
-      std::count_if(sm.features().begin(), sm.features().end(), [&](const Feature& f) {
-        return f.kind == kind && (f.ring == 0) == boundary;
-      }));
+      std::count_if(sm.features().begin(), sm.features().end(),
+                    [&](const Feature& f) { return f.kind == kind && (f.ring == 0) == boundary; }));
 }
 
 // The lab has every feature kind: walls of the boundary and of obstacles,
@@ -193,7 +194,8 @@ TEST(Scenarios, OfficeFloorPlansThroughDoorways) {
   bool crosses_wall = false;
   for (const Ring& ring : sc.map.rings())
     for (std::size_t i = 0; i < ring.size(); ++i)
-      crosses_wall |= segments_intersect(start, sc.robot.goal, ring[i], ring[(i + 1) % ring.size()]);
+      crosses_wall |=
+          segments_intersect(start, sc.robot.goal, ring[i], ring[(i + 1) % ring.size()]);
   EXPECT_TRUE(crosses_wall);
   const auto path = rm.plan(start, sc.robot.goal);
   ASSERT_TRUE(path.has_value());
@@ -272,6 +274,125 @@ TEST(Scenarios, UmbmarkHallSeparatesTheWheelbaseAndDiameterErrors) {
   const double wheelbase = 0.5 * (residual[0] - residual[1]);
   EXPECT_NEAR(wheelbase, turn_part, 0.2 * std::abs(turn_part));
   EXPECT_NEAR(diameter, leg_part, 0.2 * std::abs(leg_part));
+}
+
+// The robot disc the planner keeps clear.
+double planner_radius(const Scenario& sc) {
+  return robot::amigobot().radius_m + sc.planner.margin_m;
+}
+
+// The outlines of the world's unknown obstacles, for the flooded geometry.
+void world_obstacles(const Scenario& sc, std::vector<Ring>& polygons,
+                     std::vector<testing::Disc>& discs) {
+  for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
+    if (u.shape == UnknownObstacle::Shape::Circle)
+      discs.push_back({u.center, u.radius_m});
+    else
+      polygons.push_back(u.polygon);
+  }
+}
+
+struct SimRun {
+  nav::RunRecord rec;
+  sim::Contacts contacts;
+  Pose2 truth;
+};
+
+SimRun run_seed(Scenario sc, std::uint64_t seed) {
+  sc.sim.seed = seed;
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  nav::Roadmap rm = roadmap_of(sc, sm);
+  sim::SimRobot robot(sc);
+  nav::NavigatorHooks hooks;
+  hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
+  nav::Navigator navigator(robot, sc, sm, rm, hooks);
+  SimRun r{navigator.run(), {}, {}};
+  r.contacts = robot.world().contacts();
+  r.truth = robot.true_pose();
+  return r;
+}
+
+// The boxes stand on the way the known map's roadmap takes, and leave a way
+// beside them (the flooded geometry): the robot must see them and go around;
+// at these seeds it reaches the goal without touching anything.
+TEST(Scenarios, CorridorBoxesAndDoorwayCabinetStandOnTheWayAndLeaveRoom) {
+  for (const char* name : {"corridor_boxes.yaml", "doorway_cabinet.yaml"}) {
+    SCOPED_TRACE(name);
+    const Scenario sc = scenario(name);
+    const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+    const auto path = roadmap_of(sc, sm).plan(sc.robot.start.position(), sc.robot.goal);
+    ASSERT_TRUE(path.has_value());
+    std::vector<Ring> polygons;
+    std::vector<testing::Disc> discs;
+    world_obstacles(sc, polygons, discs);
+    const double r = planner_radius(sc);
+    bool on_the_way = false;
+    for (const Ring& box : polygons)
+      for (std::size_t i = 0; i + 1 < path->points.size(); ++i)
+        for (std::size_t k = 0; k < box.size(); ++k)
+          on_the_way |= nav::segment_distance(path->points[i], path->points[i + 1], box[k],
+                                              box[(k + 1) % box.size()]) < r;
+    EXPECT_TRUE(on_the_way);
+    EXPECT_TRUE(testing::free_space_connects(sc.map, polygons, discs, r, sc.robot.start.position(),
+                                             sc.robot.goal));
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+      const SimRun run = run_seed(sc, seed);
+      EXPECT_TRUE(run.rec.reached) << "seed " << seed << ": " << run.rec.reason;
+      EXPECT_EQ(run.contacts.known.count + run.contacts.unknown.count, 0) << "seed " << seed;
+      EXPECT_LT(norm(run.truth.position() - sc.robot.goal), 3 * kInch) << "seed " << seed;
+    }
+  }
+}
+
+// Three people walk across the office floor, one across the planned way.
+TEST(Scenarios, OfficePeopleWalkAcrossTheWay) {
+  const Scenario sc = scenario("office_people.yaml");
+  ASSERT_EQ(sc.world.movers.size(), 3u);
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const auto path = roadmap_of(sc, sm).plan(sc.robot.start.position(), sc.robot.goal);
+  ASSERT_TRUE(path.has_value());
+  int crossing = 0;
+  for (const Mover& m : sc.world.movers) {
+    EXPECT_TRUE(m.loop);
+    bool crosses = false;
+    for (std::size_t i = 0; i + 1 < m.path.size(); ++i)
+      for (std::size_t j = 0; j + 1 < path->points.size(); ++j)
+        crosses |=
+            segments_intersect(m.path[i], m.path[i + 1], path->points[j], path->points[j + 1]);
+    crossing += crosses;
+  }
+  EXPECT_GE(crossing, 1);
+}
+
+// "No path" only when there is none: every run of these seeds that ends so
+// is checked against the flooded geometry of the map and the world's
+// obstacles (a proof that no way exists, see free_space_connectivity.hpp).
+TEST(Scenarios, EveryNoPathIsTrue) {
+  int no_path = 0;
+  for (const char* name : {"cluttered_room.yaml", "corridor_boxes.yaml", "doorway_cabinet.yaml"})
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const Scenario sc = scenario(name);
+      const SimRun run = run_seed(sc, seed);
+      if (run.rec.reason.find("no path") == std::string::npos) continue;
+      ++no_path;
+      std::vector<Ring> polygons;
+      std::vector<testing::Disc> discs;
+      world_obstacles(sc, polygons, discs);
+      EXPECT_FALSE(testing::free_space_connects(sc.map, polygons, discs, planner_radius(sc),
+                                                run.truth.position(), sc.robot.goal))
+          << name << " seed " << seed << ": " << run.rec.reason;
+    }
+  // And the blocked doorway, whose "no path" is real.
+  Scenario blocked =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/tests/data/office_blocked.yaml");
+  const SimRun run = run_seed(blocked, 1);
+  ASSERT_NE(run.rec.reason.find("no path"), std::string::npos) << run.rec.reason;
+  std::vector<Ring> polygons;
+  std::vector<testing::Disc> discs;
+  world_obstacles(blocked, polygons, discs);
+  EXPECT_FALSE(testing::free_space_connects(blocked.map, polygons, discs, planner_radius(blocked),
+                                            run.truth.position(), blocked.robot.goal));
+  std::printf("runs ending with no path: %d of 12, each confirmed\n", no_path);
 }
 
 }  // namespace

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <numbers>
 
-#include "sectornav/core/stats.hpp"
 #include "sectornav/core/rng.hpp"
+#include "sectornav/core/stats.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/sim/sim_robot.hpp"
@@ -268,7 +268,8 @@ TEST(Mcl, KindSaysInHowManyDirectionsTheScanFixedThePosition) {
   auto post = [](double a, double b, double angle) {
     Eigen::Matrix3d c = Eigen::Matrix3d::Identity() * 1e-4;
     const Eigen::Rotation2Dd r(angle);
-    c.topLeftCorner<2, 2>() = r.matrix() * Eigen::Vector2d(a, b).asDiagonal() * r.matrix().transpose();
+    c.topLeftCorner<2, 2>() =
+        r.matrix() * Eigen::Vector2d(a, b).asDiagonal() * r.matrix().transpose();
     return c;
   };
   EXPECT_EQ(mcl_kind(prior, post(1e-4, 1e-4, 0.0)), LocalizationKind::Precise);
@@ -296,14 +297,15 @@ TEST(Mcl, TwoParallelWallsGiveARelaxedResultAndAnAlcoveAPreciseOne) {
         std::pair{Pose2{15.1, 0.5, 0.3}, LocalizationKind::Precise}}) {
     robot.place(truth);
     const robot::Scan scan = robot::scan(robot);
-    const Belief prior = Belief::at({truth.x_m + 0.08, truth.y_m - 0.06, truth.heading_rad}, 0.15,
-                                    5 * kDeg);
+    const Belief prior =
+        Belief::at({truth.x_m + 0.08, truth.y_m - 0.06, truth.heading_rad}, 0.15, 5 * kDeg);
     for (const auto model : {MclDef::Model::RayCast, MclDef::Model::Sectors}) {
       MclDef md;
       md.model = model;
       Mcl filter(sm, md);
       const Localization r = filter.localize(prior, scan);
-      EXPECT_EQ(r.kind, expected) << "MCL model " << static_cast<int>(model) << " at x " << truth.x_m;
+      EXPECT_EQ(r.kind, expected) << "MCL model " << static_cast<int>(model) << " at x "
+                                  << truth.x_m;
       EXPECT_LT(std::abs(r.belief.mean.y() - truth.y_m), 0.05);  // across the corridor
     }
     EXPECT_EQ(loc.localize(prior, scan).kind, expected) << "sector localizer at x " << truth.x_m;

@@ -76,8 +76,8 @@ TEST(Contacts, AnUnknownObstacleIsCountedApartFromTheWalls) {
 // not the navigator's; the robot that drives into a mover standing still is
 // the navigator's (unknown).
 TEST(Contacts, AMoverThatRunsIntoTheRobotIsTheMoversContact) {
-  SimRobot r(hall(
-      "world: {movers: [{circle: {radius: 0.25}, path: [[8, 3], [1.5, 3]], speed: 0.5}]}\n"));
+  SimRobot r(
+      hall("world: {movers: [{circle: {radius: 0.25}, path: [[8, 3], [1.5, 3]], speed: 0.5}]}\n"));
   r.wait_until(14.0);
   const Contacts& c = r.world().contacts();
   EXPECT_GE(c.mover.count, 1);
@@ -90,6 +90,20 @@ TEST(Contacts, AMoverThatRunsIntoTheRobotIsTheMoversContact) {
   push(s, 0.3, 8.0);
   EXPECT_EQ(s.world().contacts().unknown.count, 1);
   EXPECT_EQ(s.world().contacts().mover.count, 0);
+}
+
+// A mover that shoves the robot into a wall: the wall contact is the mover's
+// doing too, not a contact of the navigator with a known wall.
+TEST(Contacts, AWallAMoverPushedTheRobotIntoIsTheMoversContact) {
+  SimRobot r(
+      hall("world: {movers: [{circle: {radius: 0.25}, path: [[8, 3], [0.5, 3]], speed: 0.5}]}\n"));
+  r.wait_until(20.0);
+  const Contacts& c = r.world().contacts();
+  EXPECT_LT(r.true_pose().x_m, 0.5);  // shoved against the wall at x = 0
+  EXPECT_EQ(c.known.count, 0);
+  EXPECT_GE(c.mover.count, 2);  // the mover, then the wall
+  ASSERT_GE(c.events.size(), 2u);
+  EXPECT_EQ(c.events.back().with, ContactEvent::With::Mover);
 }
 
 // Positions along the path, worked by hand: 4 m out, 3 m up; at 1 m/s.
@@ -113,9 +127,9 @@ TEST(Movers, FollowTheirPathBackAndForthOrStopAtTheEnd) {
 // The sonar hears a mover where it is now: a transducer facing along the
 // hall hears the front of the mover's box, which comes nearer as it walks in.
 TEST(Movers, TheSonarHearsThemWhereTheyAre) {
-  SimRobot r(hall(
-      "world: {movers: [{polygon: [[-0.2,-0.3],[0.2,-0.3],[0.2,0.3],[-0.2,0.3]], "
-      "path: [[5, 3], [3.5, 3]], speed: 0.3}]}\n"));
+  SimRobot r(
+      hall("world: {movers: [{polygon: [[-0.2,-0.3],[0.2,-0.3],[0.2,0.3],[-0.2,0.3]], "
+           "path: [[5, 3], [3.5, 3]], speed: 0.3}]}\n"));
   // A ray along the hall from (3, 3) meets the box's front face at x = 4.8.
   const auto hit = r.world().scene().cast({3, 3}, {1, 0}, 10.0);
   ASSERT_TRUE(hit.has_value());

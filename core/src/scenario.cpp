@@ -249,13 +249,15 @@ Mover read_mover(const Reader& r, const YAML::Node& item, std::size_t k, const M
     r.expect_map(c, what + ".circle", {"radius"});
     m.shape = UnknownObstacle::Shape::Circle;
     const YAML::Node rad = r.require(c, "radius", what + ".circle");
-    m.radius_m = r.length(rad, what + ".circle.radius", r.number(rad, what + ".circle.radius") * scale);
+    m.radius_m =
+        r.length(rad, what + ".circle.radius", r.number(rad, what + ".circle.radius") * scale);
     if (!(m.radius_m > 0.0)) r.fail(rad, what + ".circle.radius must be positive");
   } else {
     const YAML::Node pn = item["polygon"];
     m.shape = UnknownObstacle::Shape::Polygon;
     m.polygon = r.ring(pn, what + ".polygon", scale);
-    if (auto p = check_ring(m.polygon, 1e-9)) r.fail(problem_node(pn, *p), what + ": " + p->message);
+    if (auto p = check_ring(m.polygon, 1e-9))
+      r.fail(problem_node(pn, *p), what + ": " + p->message);
     if (!inside_ring(m.polygon, {0, 0}))
       r.fail(pn, what + ".polygon is about the mover's centre and must contain [0, 0]");
   }
@@ -642,7 +644,8 @@ Scenario load_scenario(const std::string& path) {
 }
 
 Vec2 Mover::position_at(double t_s) const {
-  if (path.size() < 2 || speed_mps <= 0.0 || t_s <= 0.0) return path.empty() ? Vec2{} : path.front();
+  if (path.size() < 2 || speed_mps <= 0.0 || t_s <= 0.0)
+    return path.empty() ? Vec2{} : path.front();
   double total = 0.0;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) total += norm(path[i + 1] - path[i]);
   if (total <= 0.0) return path.front();

@@ -115,6 +115,8 @@ double sample_quantile(std::vector<double> values, double q) {
   return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-double median(std::vector<double> values) { return sample_quantile(std::move(values), 0.5); }
+double median(std::vector<double> values) {
+  return sample_quantile(std::move(values), 0.5);
+}
 
 }  // namespace sectornav

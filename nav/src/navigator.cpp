@@ -134,11 +134,12 @@ void Navigator::sample_trail(RunRecord& rec, const robot::Odometry& o) {
 void Navigator::observe(const std::vector<robot::SonarReading>& readings, bool arcs) {
   const auto& mounts = robot_.description().sonars;
   // The margin covers the belief's error: twice its position sigma.
-  const double slack =
-      2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m / std::max(1.0, sc_.localizer.sigma_k);
+  const double slack = 2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m /
+                       std::max(1.0, sc_.localizer.sigma_k);
   for (const robot::SonarReading& r : readings) {
     if (r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= mounts.size()) continue;
-    const Pose2 mount = robot::compose(estimate(r.odometry), mounts[static_cast<std::size_t>(r.sonar)]);
+    const Pose2 mount =
+        robot::compose(estimate(r.odometry), mounts[static_cast<std::size_t>(r.sonar)]);
     layer_.add_reading(mount, r.range_m, r.t_s, slack, arcs);
   }
 }
@@ -150,12 +151,13 @@ void Navigator::observe(const robot::Scan& scan) {
   for (const robot::ScanReading& r : scan.readings) readings.push_back(r.reading);
   observe(readings, false);
   const Pose2 centre = estimate(scan.start);
-  const double slack =
-      2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m / std::max(1.0, sc_.localizer.sigma_k);
+  const double slack = 2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m /
+                       std::max(1.0, sc_.localizer.sigma_k);
   const double t = scan.readings.empty() ? robot_.now() : scan.readings.back().reading.t_s;
   for (const MeasuredFeature& f : extract_features(scan))
-    layer_.add_region(centre.position(), f.bearing_rad + (centre.heading_rad - scan.start.heading_rad),
-                      f.range_m, t, slack);
+    layer_.add_region(centre.position(),
+                      f.bearing_rad + (centre.heading_rad - scan.start.heading_rad), f.range_m, t,
+                      slack);
 }
 
 double Navigator::obstacle_radius() const {
@@ -185,8 +187,7 @@ void Navigator::update_blocked(IterationRecord& it) {
 }
 
 bool Navigator::blocked_ahead(const std::vector<Vec2>& path, const std::vector<double>& cum,
-                              double from_s, double ahead_m,
-                              const std::vector<Vec2>& known) const {
+                              double from_s, double ahead_m, const std::vector<Vec2>& known) const {
   // The clearance the planner keeps from a confirmed cell: a path that the
   // evidence has made invalid since it was planned.
   const double need = roadmap_.free_space().radius_m() + obstacle_radius() - 0.01;
@@ -270,7 +271,8 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
       // choose anew) when no way is found, it is much longer than the rest
       // of this one, or this has happened too often.
       std::vector<Vec2> now_known = refresh_blocked();
-      const auto around = ++replans <= kDriveReplans ? roadmap_.plan_or_grow(pos, end) : std::nullopt;
+      const auto around =
+          ++replans <= kDriveReplans ? roadmap_.plan_or_grow(pos, end) : std::nullopt;
       if (!around || around->length_m() > (total - s_proj) + kDetour_m) {
         out.status = DriveOutcome::Status::Blocked;
         break;

@@ -193,7 +193,8 @@ bool ObstacleLayer::new_confirmed_within(Vec2 p, double t_s, double within_m,
     for (int ix = x0; ix <= x1; ++ix) {
       const Vec2 c = center_of(ix, iy);
       if (norm(c - p) > within_m) continue;
-      if (evidence_at(cells_[static_cast<std::size_t>(iy * nx_ + ix)], t_s) < def_.confirm) continue;
+      if (evidence_at(cells_[static_cast<std::size_t>(iy * nx_ + ix)], t_s) < def_.confirm)
+        continue;
       if (!std::binary_search(known.begin(), known.end(), c, before)) return true;
     }
   return false;

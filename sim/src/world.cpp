@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 
 namespace sectornav::sim {
 
@@ -207,7 +207,8 @@ std::vector<Ring> World::mover_polygons() const {
 std::vector<std::pair<Vec2, double>> World::mover_circles() const {
   std::vector<std::pair<Vec2, double>> out;
   for (const Mover& m : movers_)
-    if (m.shape == UnknownObstacle::Shape::Circle) out.emplace_back(m.position_at(time_s()), m.radius_m);
+    if (m.shape == UnknownObstacle::Shape::Circle)
+      out.emplace_back(m.position_at(time_s()), m.radius_m);
   return out;
 }
 
@@ -267,6 +268,10 @@ void World::tally_contacts(Vec2 robot_velocity) {
     }
   }
   using With = ContactEvent::With;
+  if (mover) last_mover_touch_s_ = time_s();
+  // A wall met within a second of a mover's push is the mover's doing.
+  if (known && !touching_known_)
+    known_pushed_ = mover_at_fault_ && time_s() - last_mover_touch_s_ <= 1.0;
   auto tally = [&](ContactTally& t, bool now, bool& before, double pen, With with, Vec2 at) {
     if (now && !before) {
       ++t.count;
@@ -276,7 +281,8 @@ void World::tally_contacts(Vec2 robot_velocity) {
     t.max_penetration_m = std::max(t.max_penetration_m, pen);
     before = now;
   };
-  tally(contacts_.known, known, touching_known_, pen_known, With::Known, at_known);
+  tally(known_pushed_ ? contacts_.mover : contacts_.known, known, touching_known_, pen_known,
+        known_pushed_ ? With::Mover : With::Known, at_known);
   tally(contacts_.unknown, unknown, touching_unknown_, pen_unknown, With::Unknown, at_unknown);
   // A contact with a mover is the mover's when, as it began, the mover
   // approached faster than the robot did; it stays whose it was.

@@ -274,9 +274,9 @@ int run_batch(const BatchOptions& o) {
                 100.0 * g.succeeded / g.runs, g.collided, sample_quantile(g.error_m, 0.5),
                 sample_quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
     agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.succeeded
-        << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << "," << sample_quantile(g.error_m, 0.95)
-        << "," << max_err << "," << mean(g.localizations) << "," << mean(g.sim_s) << ","
-        << g.collided_unknown << "," << mean(g.contact_known_s) << ","
+        << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << ","
+        << sample_quantile(g.error_m, 0.95) << "," << max_err << "," << mean(g.localizations) << ","
+        << mean(g.sim_s) << "," << g.collided_unknown << "," << mean(g.contact_known_s) << ","
         << mean(g.contact_unknown_s) << "\n";
   }
   std::printf(

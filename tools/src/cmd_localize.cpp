@@ -285,13 +285,15 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
                   "%-12s  %6.1f%%  %7d  %7d  %6d  %7.2f  %7.2f  %8.2f  %8.2f  %5.1f%%  %9.3f\n",
                   st.method.c_str(), 100 * st.success / n, st.precise, st.relaxed, st.failed,
                   sample_quantile(st.pos_err, 0.5) / u, sample_quantile(st.pos_err, 0.95) / u,
-                  sample_quantile(st.head_err, 0.5) / kDeg, sample_quantile(st.head_err, 0.95) / kDeg,
-                  100 * st.inside / n, 1e3 * st.time_s / n);
+                  sample_quantile(st.head_err, 0.5) / kDeg,
+                  sample_quantile(st.head_err, 0.95) / kDeg, 100 * st.inside / n,
+                  1e3 * st.time_s / n);
     table << line;
     csv << st.method << "," << o.trials << "," << st.success / n << "," << st.precise << ","
         << st.relaxed << "," << st.failed << "," << sample_quantile(st.pos_err, 0.5) << ","
         << sample_quantile(st.pos_err, 0.95) << "," << sample_quantile(st.head_err, 0.5) << ","
-        << sample_quantile(st.head_err, 0.95) << "," << st.inside / n << "," << st.time_s / n << "\n";
+        << sample_quantile(st.head_err, 0.95) << "," << st.inside / n << "," << st.time_s / n
+        << "\n";
     rows.push_back({{"method", st.method},
                     {"trials", o.trials},
                     {"success_rate", st.success / n},

@@ -180,8 +180,10 @@ int run_report(const ReportOptions& o) {
   h << "<h1>sectornav batch report</h1>\n<p>" << runs.size() << " runs from <code>"
     << html_escape(runs_path.string()) << "</code>. A run <b>succeeds</b> when it reached the goal "
     << "without touching a known wall, with at most one contact with an unknown obstacle of at "
-    << "most " << num(kBriefContactS, 1) << " s, and ends within " << num(o.success_error_m * 100, 1)
-    << " cm of the goal (true position). Contacts are counted from the physics at every step.</p>\n";
+    << "most " << num(kBriefContactS, 1) << " s, and ends within "
+    << num(o.success_error_m * 100, 1)
+    << " cm of the goal (true position). Contacts are counted from the physics at every "
+       "step.</p>\n";
   h << "<h2>Summary</h2>\n<table><tr><th class=l>scenario</th><th "
        "class=l>strategy</th><th>runs</th>"
     << "<th>reached</th><th>success</th><th>runs touching a known wall</th>"

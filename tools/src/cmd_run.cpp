@@ -173,7 +173,8 @@ json contact_fields(const std::optional<sim::Contacts>& c) {
   auto put = [&](const char* kind, const sim::ContactTally* t) {
     j[std::string("collisions_") + kind] = t ? json(t->count) : json(nullptr);
     j[std::string("contact_") + kind + "_s"] = t ? json(t->duration_s) : json(nullptr);
-    j[std::string("max_penetration_") + kind + "_m"] = t ? json(t->max_penetration_m) : json(nullptr);
+    j[std::string("max_penetration_") + kind + "_m"] =
+        t ? json(t->max_penetration_m) : json(nullptr);
   };
   put("known", c ? &c->known : nullptr);
   put("unknown", c ? &c->unknown : nullptr);
@@ -207,23 +208,24 @@ json run_summary(const Scenario& sc, const RunOutcome& r) {
                {"error_after_m", norm(Vec2{after.mean.x(), after.mean.y()} - t)}};
       break;
     }
-  json summary = {{"first_localization", first},
-          {"scenario", sc.name},
-          {"file", sc.source},
-          {"seed", sc.sim.seed},
-          {"strategy", strategy_name(sc.navigator.strategy)},
-          {"reached", rec.reached},
-          {"reason", rec.reason},
-          {"final_true_error_m",
-           rec.final_true ? json(norm(rec.final_true->position() - sc.robot.goal)) : json(nullptr)},
-          {"final_believed_error_m",
-           norm(Vec2{rec.final_belief.mean.x(), rec.final_belief.mean.y()} - sc.robot.goal)},
-          {"path_length_m", rec.travelled_m},
-          {"iterations", rec.iterations.size()},
-          {"localizations",
-           {{"precise", rec.precise}, {"relaxed", rec.relaxed}, {"failed", rec.failed}}},
-          {"sim_time_s", rec.robot_time_s},
-          {"wall_time_s", r.wall_s}};
+  json summary = {
+      {"first_localization", first},
+      {"scenario", sc.name},
+      {"file", sc.source},
+      {"seed", sc.sim.seed},
+      {"strategy", strategy_name(sc.navigator.strategy)},
+      {"reached", rec.reached},
+      {"reason", rec.reason},
+      {"final_true_error_m",
+       rec.final_true ? json(norm(rec.final_true->position() - sc.robot.goal)) : json(nullptr)},
+      {"final_believed_error_m",
+       norm(Vec2{rec.final_belief.mean.x(), rec.final_belief.mean.y()} - sc.robot.goal)},
+      {"path_length_m", rec.travelled_m},
+      {"iterations", rec.iterations.size()},
+      {"localizations",
+       {{"precise", rec.precise}, {"relaxed", rec.relaxed}, {"failed", rec.failed}}},
+      {"sim_time_s", rec.robot_time_s},
+      {"wall_time_s", r.wall_s}};
   summary.update(contact_fields(r.contacts));
   return summary;
 }

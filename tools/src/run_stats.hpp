@@ -19,12 +19,13 @@ inline constexpr double kBriefContactS = 1.0;
 /// What a group of batch records (runs.jsonl lines) adds up to.
 struct RunGroup {
   int runs = 0, reached = 0, succeeded = 0;
-  int collided = 0;          ///< Runs with a contact with a known wall.
-  int collided_unknown = 0;  ///< Runs with a contact with an unknown obstacle (movers' own excluded).
+  int collided = 0;  ///< Runs with a contact with a known wall.
+  int collided_unknown =
+      0;  ///< Runs with a contact with an unknown obstacle (movers' own excluded).
   std::vector<double> contact_known_s, contact_unknown_s;  ///< Time touching, per run.
-  std::vector<double> error_m;        ///< True final errors, where known.
-  std::vector<double> localizations;  ///< Precise + relaxed per run.
-  std::vector<double> sim_s;          ///< Simulated time per run.
+  std::vector<double> error_m;                             ///< True final errors, where known.
+  std::vector<double> localizations;                       ///< Precise + relaxed per run.
+  std::vector<double> sim_s;                               ///< Simulated time per run.
   /// Adds one record. A run succeeds when it reached the goal, touched no
   /// known wall, had at most one contact with an unknown obstacle lasting at
   /// most kBriefContactS, and its true final error is at most

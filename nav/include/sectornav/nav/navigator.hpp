@@ -122,8 +122,8 @@ class Navigator {
   /// True when an obstacle confirmed since the plan (not in `known`, sorted)
   /// lies on `path` within `ahead_m` of the arc length `from_s`, nearer than
   /// the planner keeps: the evidence has made the path invalid.
-  bool blocked_ahead(const std::vector<Vec2>& path, const std::vector<double>& cum,
-                     double from_s, double ahead_m, const std::vector<Vec2>& known) const;
+  bool blocked_ahead(const std::vector<Vec2>& path, const std::vector<double>& cum, double from_s,
+                     double ahead_m, const std::vector<Vec2>& known) const;
 
   robot::Robot& robot_;
   const Scenario& sc_;

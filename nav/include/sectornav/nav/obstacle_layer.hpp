@@ -33,16 +33,16 @@
 namespace sectornav::nav {
 
 struct ObstacleLayerDef {
-  double cell_m = 0.08;          ///< Grid resolution.
-  double hit = 1.0;              ///< Evidence an unexplained echo gives its arc's cells.
-  double clear = 0.6;            ///< Evidence an echo takes from the cells nearer than it.
-  double confirm = 2.5;          ///< Evidence at which a cell is an obstacle.
-  double max_evidence = 8.0;     ///< Ceiling, so that clearing and decay catch up.
-  double half_life_s = 20.0;     ///< Evidence halves in this time...
+  double cell_m = 0.08;                ///< Grid resolution.
+  double hit = 1.0;                    ///< Evidence an unexplained echo gives its arc's cells.
+  double clear = 0.6;                  ///< Evidence an echo takes from the cells nearer than it.
+  double confirm = 2.5;                ///< Evidence at which a cell is an obstacle.
+  double max_evidence = 8.0;           ///< Ceiling, so that clearing and decay catch up.
+  double half_life_s = 20.0;           ///< Evidence halves in this time...
   double contact_half_life_s = 120.0;  ///< ...and that of a contact in this.
-  double margin_m = 0.08;        ///< Unexplained: nearer than the map in the cone by this...
-  double max_range_m = 2.0;      ///< Echoes farther than this are not used.
-  double beam_half_angle_rad = 0.26;  ///< The cone (the sonar's beam).
+  double margin_m = 0.08;              ///< Unexplained: nearer than the map in the cone by this...
+  double max_range_m = 2.0;            ///< Echoes farther than this are not used.
+  double beam_half_angle_rad = 0.26;   ///< The cone (the sonar's beam).
 };
 
 /// One obstacle cell: its centre and evidence.
@@ -83,8 +83,7 @@ class ObstacleLayer {
   /// The map distance to the nearest wall inside the cone of half-angle
   /// `half_angle_rad` about `axis_rad` from `origin`, up to `max_m`
   /// (infinity: none).
-  double map_range_in_cone(Vec2 origin, double axis_rad, double half_angle_rad,
-                           double max_m) const;
+  double map_range_in_cone(Vec2 origin, double axis_rad, double half_angle_rad, double max_m) const;
 
   const ObstacleLayerDef& def() const { return def_; }
   double cell_m() const { return def_.cell_m; }

@@ -2,9 +2,9 @@
 /// \file
 /// The simulated world: a Box2D world seen from above (no gravity, metres,
 /// fixed time step) with the map's walls and the unknown obstacles as static
-/// bodies, the movers as kinematic bodies that follow their paths, one AmigoBot as a dynamic body driven by the DriveModel, and the
-/// acoustic sonar over the same geometry. Knows the truth; a navigator only
-/// ever sees it through SimRobot's Robot interface.
+/// bodies, the movers as kinematic bodies that follow their paths, one AmigoBot as a dynamic body
+/// driven by the DriveModel, and the acoustic sonar over the same geometry. Knows the truth; a
+/// navigator only ever sees it through SimRobot's Robot interface.
 ///
 /// Box2D is an implementation detail: no Box2D type appears in this header.
 
@@ -46,7 +46,8 @@ struct ContactEvent {
 struct Contacts {
   ContactTally known;    ///< The map's walls and known obstacles.
   ContactTally unknown;  ///< Unknown obstacles, and movers the robot ran into.
-  ContactTally mover;    ///< Movers that ran into the robot: not the navigator's doing.
+  ContactTally mover;    ///< Movers that ran into the robot, and walls they pushed it into
+                         ///< (within a second): not the navigator's doing.
   std::vector<ContactEvent> events;  ///< Every contact's start, in time order.
 };
 
@@ -118,6 +119,8 @@ class World {
   bool touching_ = false;
   bool touching_known_ = false, touching_unknown_ = false, touching_mover_ = false;
   bool mover_at_fault_ = false;  ///< Of the current contact with a mover.
+  bool known_pushed_ = false;    ///< The current contact with a wall followed a mover's push.
+  double last_mover_touch_s_ = -1e300;
   Contacts contacts_;
   std::array<bool, 2> stalled_{};
   bool timing_ = false;

@@ -1,0 +1,168 @@
+// The sonar obstacle layer against hand-made readings in a known room: what
+// the map explains gives no evidence, what it cannot gives evidence where the
+// object is, echoes clear, evidence decays, contacts stay; the cone's map
+// range against a brute-force fan of rays. And the roadmap's way around
+// blocked spots: the grid search finds one where the roadmap has none, and
+// its "no way" agrees with the flooded geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "free_space_connectivity.hpp"
+#include "sectornav/nav/obstacle_layer.hpp"
+#include "sectornav/nav/roadmap.hpp"
+#include "sectornav/robot/description.hpp"
+#include "sectornav/sectors/sector_map.hpp"
+
+namespace sectornav::nav {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const Map& room() {
+  static const Map m({{0, 0}, {6, 0}, {6, 4}, {0, 4}}, {});
+  return m;
+}
+
+// A reading from `from` along `axis` that ends at `range`.
+bool read(ObstacleLayer& l, Vec2 from, double axis, double range, double t) {
+  return l.add_reading({from.x, from.y, axis}, range, t, 0.0);
+}
+
+TEST(ObstacleLayer, AWallTheMapHasGivesNoEvidence) {
+  ObstacleLayer l(room());
+  // The wall at x = 6 is 2 m from (4, 2): explained.
+  for (int i = 0; i < 20; ++i) EXPECT_FALSE(read(l, {4, 2}, 0.0, 2.0, 0.1 * i));
+  EXPECT_TRUE(l.confirmed(2.0).empty());
+  EXPECT_EQ(l.unexplained(), 0);
+}
+
+// An object at (3, 2): readings from three places meet on it; the cells
+// there are confirmed, and every confirmed cell lies near it.
+TEST(ObstacleLayer, ArcsFromSeveralPlacesMeetOnTheObject) {
+  ObstacleLayer l(room());
+  const Vec2 object{3.0, 2.0};
+  double t = 0.0;
+  for (const Vec2 from : {Vec2{1.5, 2.0}, Vec2{1.7, 1.3}, Vec2{1.7, 2.7}})
+    for (int i = 0; i < 3; ++i) {
+      const double axis = bearing(object - from);
+      EXPECT_TRUE(read(l, from, axis, norm(object - from), t += 0.1));
+    }
+  const auto cells = l.confirmed(t);
+  ASSERT_FALSE(cells.empty());
+  for (const ObstacleCell& c : cells) EXPECT_LT(norm(c.center - object), 0.15);
+  EXPECT_LT(l.nearest_confirmed(object, t, 0.5), 0.1);
+}
+
+TEST(ObstacleLayer, EvidenceDecaysAndEchoesClearIt) {
+  ObstacleLayerDef d;
+  d.max_range_m = 5.0;  // the wall at x = 6 is 4.5 m away
+  ObstacleLayer l(room(), d);
+  for (int i = 0; i < 6; ++i) read(l, {1.5, 2.0}, 0.0, 1.5, 0.1 * i);
+  ASSERT_FALSE(l.confirmed(0.6).empty());
+  // Three half-lives later it no longer blocks.
+  EXPECT_TRUE(l.confirmed(0.6 + 3 * d.half_life_s).empty());
+  // Or at once: echoes from farther along the same line (the object left).
+  ObstacleLayer m(room(), d);
+  for (int i = 0; i < 6; ++i) read(m, {1.5, 2.0}, 0.0, 1.5, 0.1 * i);
+  for (int i = 0; i < 20; ++i) read(m, {1.5, 2.0}, 0.0, 4.5, 1.0 + 0.1 * i);
+  EXPECT_TRUE(m.confirmed(3.0).empty());
+}
+
+TEST(ObstacleLayer, ContactsStayWhenEchoesPassThrough) {
+  ObstacleLayerDef d;
+  d.max_range_m = 5.0;
+  ObstacleLayer l(room(), d);
+  // The same echoes clear sonar evidence at that place...
+  ObstacleLayer m(room(), d);
+  for (int i = 0; i < 6; ++i) read(m, {1.5, 2.0}, 0.0, 1.5, 0.1 * i);
+  for (int i = 0; i < 40; ++i) read(m, {1.5, 2.0}, 0.0, 4.5, 1.0 + 0.1 * i);
+  EXPECT_TRUE(m.confirmed(5.0).empty());
+  // ...but not a contact.
+  l.add_contact({3.0, 2.0}, 0.05, 0.0);
+  ASSERT_FALSE(l.confirmed(0.0).empty());
+  for (int i = 0; i < 40; ++i) read(l, {1.5, 2.0}, 0.0, 4.5, 0.1 * i);
+  EXPECT_FALSE(l.confirmed(4.0).empty());
+  EXPECT_TRUE(l.confirmed(4.0 + 3 * d.contact_half_life_s).empty());
+}
+
+// A region of constant depth the map cannot explain is one object at its
+// centre bearing; one the map explains is nothing.
+TEST(ObstacleLayer, ARegionOfAScanMarksOnePlace) {
+  ObstacleLayer l(room());
+  EXPECT_TRUE(l.add_region({2, 2}, 30 * kDeg, 1.0, 0.0, 0.0));
+  const Vec2 expect = Vec2{2, 2} + Vec2{std::cos(30 * kDeg), std::sin(30 * kDeg)};
+  const auto cells = l.confirmed(0.0);
+  ASSERT_FALSE(cells.empty());
+  for (const ObstacleCell& c : cells) EXPECT_LE(norm(c.center - expect), l.cell_m() + 1e-9);
+  EXPECT_FALSE(l.add_region({2, 2}, 180 * kDeg, 2.0, 0.0, 0.0));  // the wall at x = 0
+}
+
+// The map's nearest wall in a cone against a dense fan of rays (the exact
+// value is never larger than the fan's minimum, and within its spacing).
+TEST(ObstacleLayer, MapRangeInTheConeAgreesWithAFanOfRays) {
+  const Map m({{0, 0}, {6, 0}, {6, 4}, {3, 4}, {3, 3}, {2, 3}, {2, 4}, {0, 4}},
+              {{{4, 1}, {4.5, 1}, {4.5, 1.5}, {4, 1.5}}});
+  ObstacleLayer l(m);
+  for (const Vec2 o : {Vec2{1, 1}, Vec2{3.5, 2.0}, Vec2{5, 3}})
+    for (int k = 0; k < 24; ++k) {
+      const double axis = k * 15 * kDeg, half = 15 * kDeg;
+      double fan = 1e300;
+      for (int i = -2000; i <= 2000; ++i) {
+        const double a = axis + half * i / 2000.0;
+        const Vec2 d{std::cos(a), std::sin(a)};
+        for (const Ring& ring : m.rings())
+          for (std::size_t j = 0; j < ring.size(); ++j) {
+            const Vec2 p = ring[j], e = ring[(j + 1) % ring.size()] - p;
+            const double den = cross(d, e);
+            if (std::abs(den) < 1e-12) continue;
+            const double t = cross(p - o, e) / den, u = cross(p - o, d) / den;
+            if (t > 0 && u >= 0 && u <= 1) fan = std::min(fan, t);
+          }
+      }
+      const double exact = l.map_range_in_cone(o, axis, half, 100.0);
+      EXPECT_LE(exact, fan + 1e-9) << o.x << "," << o.y << " axis " << k * 15;
+      EXPECT_GE(exact, fan - 0.01 * fan - 1e-3) << o.x << "," << o.y << " axis " << k * 15;
+    }
+}
+
+// A corridor with a row of blocked spots across most of it: the roadmap of
+// the empty corridor has no edge past them, the grid search finds the gap,
+// and the way found becomes roadmap nodes; with the gap closed too, the grid
+// finds nothing, as the flooded geometry says.
+TEST(Roadmap, TheGridFindsTheWayAroundBlockedSpotsThatTheRoadmapLacks) {
+  const Map corridor({{0, 0}, {10, 0}, {10, 2}, {0, 2}}, {});
+  const sectors::SectorMap sm =
+      sectors::SectorMap::build(corridor, SonarDef::limits(0.15, 2.5, 15 * kDeg));
+  PlannerDef def;
+  const double radius = robot::amigobot().radius_m;
+  Roadmap rm = Roadmap::build(corridor, sm, radius, def, 3);
+  std::vector<BlockedSpot> wall;
+  std::vector<testing::Disc> discs;
+  for (double y = 0.05; y <= 1.25; y += 0.1) {
+    wall.push_back({{5.0, y}, 0.06, 0.0});
+    discs.push_back({{5.0, y}, 0.06});
+  }
+  rm.set_blocked(wall);
+  const Vec2 from{1, 1}, to{9, 1};
+  const double r = rm.free_space().radius_m();
+  ASSERT_TRUE(testing::free_space_connects(corridor, {}, discs, r, from, to));
+  const std::size_t before = rm.nodes().size();
+  const auto path = rm.plan_or_grow(from, to);
+  ASSERT_TRUE(path.has_value());
+  for (std::size_t i = 0; i + 1 < path->points.size(); ++i)
+    EXPECT_TRUE(rm.free_space().segment_valid(path->points[i], path->points[i + 1]));
+  EXPECT_GE(rm.nodes().size(), before);
+  // Closed: the spots reach the upper wall.
+  for (double y = 1.35; y <= 1.96; y += 0.1) {
+    wall.push_back({{5.0, y}, 0.06, 0.0});
+    discs.push_back({{5.0, y}, 0.06});
+  }
+  rm.set_blocked(wall);
+  EXPECT_FALSE(rm.grid_plan(from, to).has_value());
+  EXPECT_FALSE(testing::free_space_connects(corridor, {}, discs, r, from, to));
+}
+
+}  // namespace
+}  // namespace sectornav::nav
