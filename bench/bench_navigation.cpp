@@ -7,6 +7,7 @@
 
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
+#include "sectornav/nav/obstacle_layer.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
@@ -80,6 +81,59 @@ void BM_LabRun(benchmark::State& state) {
   state.counters["reached"] = static_cast<double>(reached) / runs;
 }
 BENCHMARK(BM_LabRun)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+// The same for the cluttered room (six objects the map lacks: the obstacle
+// layer, replanning around it and the grid search at work).
+void BM_ClutteredRun(benchmark::State& state) {
+  Scenario sc = scenario("cluttered_room.yaml");
+  std::uint64_t seed = 1;
+  int reached = 0, runs = 0;
+  for (auto _ : state) {
+    sc.sim.seed = seed++;
+    const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+    nav::Roadmap rm =
+        nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, sc.sim.seed);
+    sim::SimRobot robot(sc);
+    nav::Navigator navigator(robot, sc, sm, rm);
+    reached += navigator.run().reached;
+    ++runs;
+  }
+  state.counters["reached"] = static_cast<double>(reached) / runs;
+}
+BENCHMARK(BM_ClutteredRun)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+// The obstacle layer's cost per SIP cycle: the eight readings an AmigoBot
+// reports in one, recorded by the simulated robot driving through the
+// cluttered room, fed in order with the evidence of what came before.
+void BM_ObstacleLayerPerSipCycle(benchmark::State& state) {
+  Scenario sc = scenario("cluttered_room.yaml");
+  sim::SimRobot robot(sc);
+  robot.command_velocity(0.25, 0.05);
+  std::vector<robot::SonarReading> readings;
+  while (readings.size() < 8000) {
+    robot.wait_until(robot.now() + 0.1);
+    for (const robot::SonarReading& r : robot.take_sonar()) readings.push_back(r);
+    if (robot.odometry().stalled())
+      robot.command_velocity(-0.2, 0.6);
+    else
+      robot.command_velocity(0.25, 0.05);
+  }
+  nav::ObstacleLayer layer(sc.map);
+  const auto& mounts = robot.description().sonars;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < 8; ++k, i = (i + 1) % readings.size()) {
+      const robot::SonarReading& r = readings[i];
+      layer.add_reading(robot::compose(r.odometry, mounts[static_cast<std::size_t>(r.sonar)]),
+                        r.range_m, r.t_s, 0.02);
+    }
+  }
+  state.counters["unexplained_share"] =
+      static_cast<double>(layer.unexplained()) / std::max(1L, layer.readings());
+  state.counters["confirmed_cells"] =
+      static_cast<double>(layer.confirmed(readings.back().t_s).size());
+}
+BENCHMARK(BM_ObstacleLayerPerSipCycle)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -466,9 +466,13 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       // evidence from a belief that was off): wait with the sonar firing, so
       // that what moved away is cleared and the rest decays, and try again.
       for (int w = 0; !path && w < kWaits; ++w) {
-        const double until = robot_.now() + kWait_s;
-        while (robot_.now() < until) {
-          robot_.wait_until(std::min(until, robot_.now() + 0.1));
+        if (hooks_.interrupted && hooks_.interrupted()) break;
+        // In steps counted, not until a time: a backend whose clock stands a
+        // hair short of the end must not hold the loop.
+        const double t0_wait = robot_.now();
+        const int steps = static_cast<int>(std::lround(kWait_s / 0.1));
+        for (int k = 1; k <= steps; ++k) {
+          robot_.wait_until(t0_wait + 0.1 * k);
           observe(robot_.take_sonar());
         }
         sample_trail(rec, robot_.odometry());
