@@ -60,7 +60,7 @@
 /// | `navigator.max_time`         | 1200 s         | robot clock time before the run gives up |
 /// | `navigator.scan_steps`       | 60             | stops of a 360-degree scan (0: continuous turn) |
 /// | `navigator.backoff`          | 0.15 m         | distance backed off after a stall or bump |
-/// | `navigator.blocked_radius`   | 0.3 m          | radius of the spot marked blocked in front of the robot after a bump |
+/// | `navigator.blocked_radius`   | 0.3 m          | diameter of a bump's spot in the record and the video (the obstacle itself goes into the navigator's obstacle layer) |
 /// | `video.fps`                  | 30             | frames per second of a run's video |
 /// | `video.speed`                | 10             | simulated seconds per second of video |
 /// | `video.size`                 | [1280, 720]    | frame width and height in pixels |
@@ -181,7 +181,7 @@ struct NavigatorDef {
   double max_time_s = 1200.0;             ///< Robot-clock time before giving up.
   int scan_steps = 60;                    ///< Stops of a scan; 0: continuous.
   double backoff_m = 0.15;                ///< Backed off after a stall.
-  double blocked_radius_m = 0.3;          ///< Spot marked blocked ahead of the robot after a stall.
+  double blocked_radius_m = 0.3;          ///< A bump's spot in the record: twice its radius.
 };
 
 /// Videos of runs (tools/). Command-line options override these.
