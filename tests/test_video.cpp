@@ -13,6 +13,8 @@
 #include "run_exec.hpp"
 #include "run_scene.hpp"
 #include "run_video.hpp"
+#include "sectornav/robot/description.hpp"
+#include "sectornav/sectors/sector_map.hpp"
 
 namespace sectornav::tools {
 namespace {
@@ -87,6 +89,34 @@ TEST(Video, HeadsUpLinesAreWrappedInsideTheColumn) {
   }
   EXPECT_GT(wrap_text(c, outcome, column, 12).size(), 1u);
   EXPECT_EQ(wrap_text(c, "short", column, 12).size(), 1u);
+}
+
+// A frame draws each mover where its path puts it at the frame's time (the
+// filled colour of moving obstacles at its centre), and not where it was.
+TEST(Video, MoversAreDrawnWhereTheyAreAtTheFramesTime) {
+  Scenario sc = parse_scenario(R"(units: m
+map: {boundary: [[0,0],[8,0],[8,4],[0,4]]}
+world: {movers: [{circle: {radius: 0.3}, path: [[5, 3], [7, 3]], speed: 0.5}]}
+robot: {start: [1, 1, 0], goal: [2, 1]}
+sonar: {min_range: 0.1, max_range: 3, max_incidence: 15}
+)",
+                               "movers.yaml");
+  sc.navigator.max_iterations = 1;
+  const RunOutcome r = execute_run(sc, BackendOptions{}, nullptr, false);
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const RunTimeline tl(r.rec, sc.localizer.sigma_k);
+  OpenCvCanvas c(800, 480, sc.map.bounds(), kRunLegendPx);
+  SceneOptions o;
+  o.sectors_map = &sm;
+  o.sectors = false;
+  draw_run_frame(c, sc, r.rec, tl, 4.0, robot::amigobot().footprint, o);
+  auto color_at = [&](Vec2 p) {
+    const cv::Point2d px = c.to_px(p);
+    return c.image().at<cv::Vec3b>(static_cast<int>(px.y), static_cast<int>(px.x));
+  };
+  const cv::Vec3b mover(120, 190, 250);  // BGR of the moving obstacles' fill
+  EXPECT_EQ(color_at(sc.world.movers[0].position_at(4.0)), mover);  // at (7, 3)
+  EXPECT_NE(color_at({5, 3}), mover);                               // where it started
 }
 
 TEST(Video, AnUnwritableFileIsAClearError) {

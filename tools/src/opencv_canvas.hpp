@@ -31,9 +31,10 @@ class OpenCvCanvas final : public Canvas {
   void set_image(const cv::Mat& image) { image.copyTo(image_); }
   /// Writes the image; throws std::runtime_error naming the file on failure.
   void write_png(const std::string& path) const;
+  /// Where a world point lands on the image, in pixels.
+  cv::Point2d to_px(Vec2 p) const;
 
  private:
-  cv::Point2d to_px(Vec2 p) const;
   cv::Mat image_;
   double scale_ = 1.0;    // pixels per metre along x
   double scale_y_ = 1.0;  // pixels per metre along y

@@ -31,7 +31,8 @@ constexpr Rgb kUnknown{220, 40, 40};
 constexpr Rgb kGhost{200, 0, 200};
 constexpr Rgb kNoEcho{200, 200, 200};
 constexpr Rgb kEcho{20, 20, 20};
-constexpr Rgb kMover{250, 190, 120};  // a moving obstacle, filled (outlined like the unknown ones)
+constexpr Rgb kMover{250, 190, 120};   // a moving obstacle, filled (outlined like the unknown ones)
+constexpr Rgb kEvidence{150, 90, 40};  // the obstacle layer's confirmed cells
 
 Pose2 lerp(const Pose2& a, const Pose2& b, double f) {
   return {a.x_m + (b.x_m - a.x_m) * f, a.y_m + (b.y_m - a.y_m) * f,
@@ -192,7 +193,8 @@ void draw_run_legend(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm
   item(kNoEcho, "no echo");
   if (!o.hardware) item({235, 160, 160}, "unknown obstacle", true);
   if (!o.hardware && !sc.world.movers.empty()) item(kMover, "moving obstacle", true);
-  item({200, 40, 40}, "blocked spot");
+  item({200, 40, 40}, "bump");
+  item(kEvidence, "obstacle evidence (sonar)", true);
   if (o.sectors) {
     y += 6;
     c.screen_text(x0, y, "sectors by visibility number", {0, 0, 0}, 12);
@@ -221,6 +223,10 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
 
   for (const nav::BlockedSpot& s : rec.blocked)
     if (s.t_s <= t && t < s.forgotten_s) c.circle(s.center, s.radius_m, {200, 40, 40}, 2);
+
+  // What the obstacle layer held when the current cycle planned.
+  if (it)
+    for (const Vec2& cell : it->obstacles) c.circle(cell, it->obstacle_radius_m, kEvidence, 0);
 
   // Movers where their paths put them at t (their motion is a function of
   // time: kinematic bodies that nothing pushes).
