@@ -96,10 +96,10 @@ World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng
       dt_(sc.sim.time_step_s),
       drive_(robot, sc.slip, motor),
       scene_(sc.map, sc.world),
-      movers_(sc.world.movers),
       sonar_(sc.sonar),
       slip_rng_(rng.stream(1)),
-      sonar_rng_(rng.stream(2)) {
+      sonar_rng_(rng.stream(2)),
+      movers_(sc.world.movers) {
   b2World& w = physics_->world;
   b2BodyDef ground_def;
   b2Body* ground = w.CreateBody(&ground_def);
