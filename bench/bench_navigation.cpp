@@ -59,20 +59,26 @@ void BM_PlanQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanQuery)->Unit(benchmark::kMillisecond);
 
-// A whole run as `sectornav run` does it, seeds 1, 2, 3, ... in turn.
-void BM_LabRun(benchmark::State& state) {
-  Scenario sc = scenario("paper_lab.yaml");
+// One run as `sectornav run` does it: sectors, roadmap, navigation on the
+// simulated AmigoBot, no video.
+nav::RunRecord simulate(Scenario sc, std::uint64_t seed) {
+  sc.sim.seed = seed;
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  nav::Roadmap rm =
+      nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, sc.sim.seed);
+  sim::SimRobot robot(sc);
+  nav::Navigator navigator(robot, sc, sm, rm);
+  return navigator.run();
+}
+
+// Whole runs of a scenario, seeds 1, 2, 3, ... in turn.
+void BM_Run(benchmark::State& state, const char* file) {
+  const Scenario sc = scenario(file);
   std::uint64_t seed = 1;
   double sim_s = 0.0;
   int reached = 0, runs = 0;
   for (auto _ : state) {
-    sc.sim.seed = seed++;
-    const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
-    nav::Roadmap rm =
-        nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, sc.sim.seed);
-    sim::SimRobot robot(sc);
-    nav::Navigator navigator(robot, sc, sm, rm);
-    const nav::RunRecord rec = navigator.run();
+    const nav::RunRecord rec = simulate(sc, seed++);
     sim_s += rec.robot_time_s;
     reached += rec.reached;
     ++runs;
@@ -80,27 +86,12 @@ void BM_LabRun(benchmark::State& state) {
   state.counters["sim_s_per_run"] = sim_s / runs;
   state.counters["reached"] = static_cast<double>(reached) / runs;
 }
-BENCHMARK(BM_LabRun)->Unit(benchmark::kMillisecond)->Iterations(10);
-
-// The same for the cluttered room (six objects the map lacks: the obstacle
-// layer, replanning around it and the grid search at work).
-void BM_ClutteredRun(benchmark::State& state) {
-  Scenario sc = scenario("cluttered_room.yaml");
-  std::uint64_t seed = 1;
-  int reached = 0, runs = 0;
-  for (auto _ : state) {
-    sc.sim.seed = seed++;
-    const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
-    nav::Roadmap rm =
-        nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, sc.sim.seed);
-    sim::SimRobot robot(sc);
-    nav::Navigator navigator(robot, sc, sm, rm);
-    reached += navigator.run().reached;
-    ++runs;
-  }
-  state.counters["reached"] = static_cast<double>(reached) / runs;
-}
-BENCHMARK(BM_ClutteredRun)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK_CAPTURE(BM_Run, lab, "paper_lab.yaml")->Unit(benchmark::kMillisecond)->Iterations(10);
+// The cluttered room: six objects the map lacks (the obstacle layer,
+// replanning around it and the grid search at work).
+BENCHMARK_CAPTURE(BM_Run, cluttered_room, "cluttered_room.yaml")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
 
 // The obstacle layer's cost per SIP cycle: the eight readings an AmigoBot
 // reports in one, recorded by the simulated robot driving through the

@@ -134,6 +134,26 @@ TEST(Scenarios, ClutteredRoomHasUnknownObjectsBesideThePlannedPath) {
   EXPECT_GE(near, 2);
 }
 
+struct SimRun {
+  nav::RunRecord rec;
+  sim::Contacts contacts;
+  Pose2 truth;
+};
+
+SimRun run_seed(Scenario sc, std::uint64_t seed) {
+  sc.sim.seed = seed;
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  nav::Roadmap rm = roadmap_of(sc, sm);
+  sim::SimRobot robot(sc);
+  nav::NavigatorHooks hooks;
+  hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
+  nav::Navigator navigator(robot, sc, sm, rm, hooks);
+  SimRun r{navigator.run(), {}, {}};
+  r.contacts = robot.world().contacts();
+  r.truth = robot.true_pose();
+  return r;
+}
+
 // The uncalibrated robot drives 130 in on odometry alone: the belief is
 // inches off at the first scan (the paper: 8.5 in) and the first
 // localization brings it within a fraction of that.
@@ -142,13 +162,7 @@ TEST(Scenarios, LabUncalibratedIsInchesOffAtTheFirstScanAndLocalizesThere) {
   EXPECT_EQ(sc.navigator.strategy, NavigatorDef::Strategy::FixedInterval);
   EXPECT_GT(sc.slip.wheel_diameter_ratio, 1.01);
   sc.navigator.max_iterations = 1;
-  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  nav::Roadmap rm = roadmap_of(sc, sm);
-  sim::SimRobot robot(sc);
-  nav::NavigatorHooks hooks;
-  hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
-  nav::Navigator navigator(robot, sc, sm, rm, hooks);
-  const nav::RunRecord rec = navigator.run();
+  const nav::RunRecord rec = run_seed(sc, sc.sim.seed).rec;
   ASSERT_EQ(rec.iterations.size(), 1u);
   const nav::IterationRecord& it = rec.iterations[0];
   ASSERT_TRUE(it.scanned);
@@ -290,26 +304,6 @@ void world_obstacles(const Scenario& sc, std::vector<Ring>& polygons,
     else
       polygons.push_back(u.polygon);
   }
-}
-
-struct SimRun {
-  nav::RunRecord rec;
-  sim::Contacts contacts;
-  Pose2 truth;
-};
-
-SimRun run_seed(Scenario sc, std::uint64_t seed) {
-  sc.sim.seed = seed;
-  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  nav::Roadmap rm = roadmap_of(sc, sm);
-  sim::SimRobot robot(sc);
-  nav::NavigatorHooks hooks;
-  hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
-  nav::Navigator navigator(robot, sc, sm, rm, hooks);
-  SimRun r{navigator.run(), {}, {}};
-  r.contacts = robot.world().contacts();
-  r.truth = robot.true_pose();
-  return r;
 }
 
 // The boxes stand on the way the known map's roadmap takes, and leave a way

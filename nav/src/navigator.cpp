@@ -131,11 +131,15 @@ void Navigator::sample_trail(RunRecord& rec, const robot::Odometry& o) {
   rec.trail.push_back(tp);
 }
 
+double Navigator::evidence_slack() const {
+  // The margin covers the belief's error: twice its position sigma.
+  return 2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m /
+         std::max(1.0, sc_.localizer.sigma_k);
+}
+
 void Navigator::observe(const std::vector<robot::SonarReading>& readings, bool arcs) {
   const auto& mounts = robot_.description().sonars;
-  // The margin covers the belief's error: twice its position sigma.
-  const double slack = 2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m /
-                       std::max(1.0, sc_.localizer.sigma_k);
+  const double slack = evidence_slack();
   for (const robot::SonarReading& r : readings) {
     if (r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= mounts.size()) continue;
     const Pose2 mount =
@@ -151,8 +155,7 @@ void Navigator::observe(const robot::Scan& scan) {
   for (const robot::ScanReading& r : scan.readings) readings.push_back(r.reading);
   observe(readings, false);
   const Pose2 centre = estimate(scan.start);
-  const double slack = 2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m /
-                       std::max(1.0, sc_.localizer.sigma_k);
+  const double slack = evidence_slack();
   const double t = scan.readings.empty() ? robot_.now() : scan.readings.back().reading.t_s;
   for (const MeasuredFeature& f : extract_features(scan))
     layer_.add_region(centre.position(),

@@ -109,6 +109,9 @@ class Navigator {
   bool localize_here(IterationRecord& it, RunRecord& rec);
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
+  /// How much nearer than the map an echo must be to be unexplained, beyond
+  /// the layer's margin: twice the belief's position sigma.
+  double evidence_slack() const;
   /// Readings into the obstacle layer, in the belief frame.
   void observe(const std::vector<robot::SonarReading>& readings, bool arcs = true);
   void observe(const robot::Scan& scan);
