@@ -113,6 +113,13 @@ TEST(LoaderErrors, WrongType) {
   expect_error(with("boundary: [[0,0],[400,0],[400,300],[0,300]]", "boundary: 7"), 4, 13,
                "must be a list");
 }
+TEST(Loader, TheLocalControllerIsVfhUnlessSwitchedOff) {
+  EXPECT_TRUE(parse_scenario(kValid, "t.yaml").navigator.local_controller);
+  const std::string off = std::string(kValid) + "navigator:\n  local_controller: none\n";
+  EXPECT_FALSE(parse_scenario(off, "t.yaml").navigator.local_controller);
+  expect_error(std::string(kValid) + "navigator:\n  local_controller: dwa\n", 19, 21,
+               "unknown navigator.local_controller 'dwa' (expected vfh or none)");
+}
 TEST(LoaderErrors, FewerThanThreeVertices) {
   expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[400,0]]"), 4, 13,
                "at least 3 vertices");

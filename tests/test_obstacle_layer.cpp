@@ -87,6 +87,28 @@ TEST(ObstacleLayer, ContactsStayWhenEchoesPassThrough) {
   EXPECT_TRUE(l.confirmed(4.0 + 3 * d.contact_half_life_s).empty());
 }
 
+// What the robot watched and no longer heard is forgotten, within the
+// radius only; what echoes still support stays, and so do contacts.
+TEST(ObstacleLayer, WhatNoEchoSupportsAnyMoreIsForgotten) {
+  ObstacleLayer l(room());
+  // A person's trail at (3, 2), last heard at t = 1; a box at (3, 3) heard
+  // until t = 10; a contact at (3, 1); another trail far off at (5.5, 3.5).
+  ASSERT_TRUE(l.add_region({2, 2}, 0.0, 1.0, 1.0, 0.0));
+  ASSERT_TRUE(l.add_region({2, 3}, 0.0, 1.0, 10.0, 0.0));
+  ASSERT_TRUE(l.add_region({5.5, 2.5}, 90 * kDeg, 1.0, 1.0, 0.0));
+  l.add_contact({3, 1}, 0.05, 1.0);
+  l.forget_unsupported({2.5, 2.5}, 2.0, 5.0, 10.0);
+  EXPECT_TRUE(std::isinf(l.nearest_confirmed({3, 2}, 10.0, 0.2)));
+  EXPECT_LT(l.nearest_confirmed({3, 3}, 10.0, 0.2), 0.1);
+  EXPECT_LT(l.nearest_confirmed({3, 1}, 10.0, 0.2), 0.1);
+  EXPECT_LT(l.nearest_confirmed({5.5, 3.5}, 10.0, 0.2), 0.1);
+  // confirmed_within agrees with a filter of confirmed().
+  std::size_t near = 0;
+  for (const ObstacleCell& c : l.confirmed(10.0)) near += norm(c.center - Vec2{2.5, 2.5}) <= 1.0;
+  EXPECT_EQ(l.confirmed_within({2.5, 2.5}, 10.0, 1.0).size(), near);
+  EXPECT_GT(near, 0u);
+}
+
 // A region of constant depth the map cannot explain is one object at its
 // centre bearing; one the map explains is nothing.
 TEST(ObstacleLayer, ARegionOfAScanMarksOnePlace) {

@@ -438,8 +438,14 @@ NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) 
   r.expect_map(n, "navigator",
                {"strategy", "interval", "max_subgoal_distance", "goal_tolerance", "goal_ellipse",
                 "max_speed", "lookahead", "max_iterations", "max_time", "scan_steps", "backoff",
-                "blocked_radius"});
+                "blocked_radius", "local_controller"});
   NavigatorDef d;
+  if (const YAML::Node s = n["local_controller"]) {
+    const std::string t = r.text(s, "navigator.local_controller");
+    if (t != "vfh" && t != "none")
+      r.fail(s, "unknown navigator.local_controller '" + t + "' (expected vfh or none)");
+    d.local_controller = t == "vfh";
+  }
   if (const YAML::Node s = n["strategy"]) {
     const auto st = parse_strategy(r.text(s, "navigator.strategy"));
     if (!st)

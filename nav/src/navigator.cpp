@@ -44,6 +44,17 @@ constexpr double kObstacleSkirt_m = 0.0;
 // firing, so that the layer forgets what left), at most kWaits times.
 constexpr double kWait_s = 5.0;
 constexpr int kWaits = 6;
+constexpr int kWaitsBeforeContacts = 2;
+// The local controller goes around an obstacle on the path while the robot
+// stays this near the path and gains ground along it at least every
+// kSteerPatience_s; with every direction blocked it holds still this long.
+constexpr double kMaxOffPath_m = 0.8;
+constexpr double kSteerPatience_s = 8.0;
+constexpr double kHold_s = 3.0;
+// The map's walls count in the local controller's histogram this near the
+// robot (farther ones the path already keeps clear of), sampled this densely.
+constexpr double kWallWindow_m = 0.6;
+constexpr double kWallSample_m = 0.04;
 
 // Distance from p along the direction to the first wall of the map.
 double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
@@ -71,6 +82,7 @@ struct Navigator::DriveOutcome {
   enum class Status { Done, Stalled, Blocked, TimedOut, Interrupted };
   Status status = Status::Done;
   int replans = 0;  ///< Paths planned anew on the way, around new obstacles.
+  int steered = 0;  ///< Control cycles the local controller turned away from the path.
   const char* name() const {
     switch (status) {
       case Status::Done:
@@ -107,7 +119,8 @@ Navigator::Navigator(robot::Robot& robot, const Scenario& scenario,
         d.beam_half_angle_rad = scenario.sonar.beam_half_angle_rad;
         d.max_range_m = std::min(d.max_range_m, scenario.sonar.max_range_m);
         return d;
-      }()) {
+      }()),
+      vfh_(robot.description().radius_m) {
   subgoal_def_.k = scenario.localizer.sigma_k;
   subgoal_def_.max_distance_m = def_.max_subgoal_distance_m;
 }
@@ -211,6 +224,24 @@ bool Navigator::blocked_ahead(const std::vector<Vec2>& path, const std::vector<d
   return false;
 }
 
+std::vector<VfhPoint> Navigator::local_points(Vec2 p) const {
+  std::vector<VfhPoint> points;
+  for (const ObstacleCell& c : layer_.confirmed_within(p, robot_.now(), vfh_.def().window_m))
+    points.push_back({c.center, 1.0});
+  for (const Ring& ring : sc_.map.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
+      if (distance_to_segment(p, a, b) >= kWallWindow_m) continue;
+      const double len = norm(b - a);
+      const int n = std::max(1, static_cast<int>(std::ceil(len / kWallSample_m)));
+      for (int k = 0; k <= n; ++k) {
+        const Vec2 q = a + (b - a) * (static_cast<double>(k) / n);
+        if (norm(q - p) < kWallWindow_m) points.push_back({q, 1.0});
+      }
+    }
+  return points;
+}
+
 Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunRecord& rec,
                                           const std::vector<Vec2>& planned_known) {
   DriveOutcome out;
@@ -234,6 +265,9 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
   const Vec2 end = path.back();
   double deadline = robot_.now() + 3.0 * total / vmax + 15.0;
   std::size_t seg = 0;
+  vfh_.reset();
+  std::optional<double> held_since;  // Since when every direction has been blocked.
+  double best_s = 0.0, progress_t = robot_.now();
   while (true) {
     if (hooks_.interrupted && hooks_.interrupted()) {
       out.status = DriveOutcome::Status::Interrupted;
@@ -266,28 +300,6 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         if (i > seg && t > 0.0) seg = i;
       }
     }
-    // An obstacle the layer has confirmed on the way ahead: stop short of it
-    // and let the navigator plan around it, rather than bump.
-    if (blocked_ahead(path, cum, s_proj, kStopAhead_m, known)) {
-      // Plan again from here to the same end, around what the layer now
-      // holds, and drive on without stopping; give up (and let the cycle
-      // choose anew) when no way is found, it is much longer than the rest
-      // of this one, or this has happened too often.
-      std::vector<Vec2> now_known = refresh_blocked();
-      const auto around =
-          ++replans <= kDriveReplans ? roadmap_.plan_or_grow(pos, end) : std::nullopt;
-      if (!around || around->length_m() > (total - s_proj) + kDetour_m) {
-        out.status = DriveOutcome::Status::Blocked;
-        break;
-      }
-      path = around->points;
-      known = std::move(now_known);
-      measure();
-      seg = 0;
-      deadline = std::max(deadline, o.t_s + 3.0 * total / vmax + 15.0);
-      ++out.replans;
-      continue;
-    }
     const double to_end = norm(end - pos);
     const double alpha_end = wrap_angle(bearing(end - pos) - pose.heading_rad);
     if (to_end < kDone || total - s_proj < kDone ||
@@ -303,17 +315,79 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         break;
       }
     const double dist_look = std::max(norm(look - pos), 1e-3);
-    const double alpha = wrap_angle(bearing(look - pos) - pose.heading_rad);
+    double direction = bearing(look - pos);
+    // The local controller, near what the layer has confirmed: VFH+ steers
+    // the way to the lookahead point around it, or finds none.
+    std::optional<VfhChoice> steer;
+    const bool near_evidence =
+        def_.local_controller && std::isfinite(layer_.nearest_confirmed(pos, o.t_s, vfh_.def().window_m));
+    if (near_evidence) {
+      steer = vfh_.choose(pose, direction, local_points(pos));
+      if (!steer) {
+        // Hemmed in (a person in front, in a corridor): hold still with the
+        // sonar firing for a while, then let the cycle choose anew.
+        robot_.command_velocity(0.0, 0.0);
+        if (!held_since) held_since = o.t_s;
+        if (o.t_s - *held_since > kHold_s) {
+          out.status = DriveOutcome::Status::Blocked;
+          break;
+        }
+        robot_.wait_until(o.t_s + kPeriod);
+        continue;
+      }
+      direction = steer->direction_rad;
+      if (!steer->target_free) ++out.steered;
+    }
+    held_since.reset();
+    // Progress along the path, for the steering's patience.
+    if (s_proj > best_s + 0.05) {
+      best_s = s_proj;
+      progress_t = o.t_s;
+    }
+    // An obstacle the layer has confirmed on the way ahead has made the path
+    // invalid. The local controller goes around it while it has a way on
+    // (within a right angle of the path's), stays near the path and makes
+    // progress; otherwise the path is planned anew from here to the same
+    // end, around what the layer now holds, and the drive goes on without
+    // stopping; it gives up (and lets the cycle choose anew) when no way is
+    // found, the new one is much longer than the rest of this one, or this
+    // has happened too often.
+    if (blocked_ahead(path, cum, s_proj, kStopAhead_m, known)) {
+      const bool steering_on =
+          steer && best < kMaxOffPath_m && o.t_s - progress_t < kSteerPatience_s &&
+          std::abs(wrap_angle(steer->direction_rad - bearing(look - pos))) < 0.5 * std::numbers::pi;
+      if (!steering_on) {
+        std::vector<Vec2> now_known = refresh_blocked();
+        const auto around =
+            ++replans <= kDriveReplans ? roadmap_.plan_or_grow(pos, end) : std::nullopt;
+        if (!around || around->length_m() > (total - s_proj) + kDetour_m) {
+          out.status = DriveOutcome::Status::Blocked;
+          break;
+        }
+        path = around->points;
+        known = std::move(now_known);
+        measure();
+        seg = 0;
+        best_s = 0.0;
+        progress_t = o.t_s;
+        deadline = std::max(deadline, o.t_s + 3.0 * total / vmax + 15.0);
+        ++out.replans;
+        continue;
+      }
+    }
+    const double alpha = wrap_angle(direction - pose.heading_rad);
     double v = 0.0, w = 0.0;
     if (std::abs(alpha) > 0.7) {
       w = std::clamp(2.0 * alpha, -wmax, wmax);
     } else {
       v = std::min(vmax, std::max(0.03, std::sqrt(2.0 * accel * std::max(0.0, to_end - 0.01))));
-      // Slower near obstacles the layer has confirmed.
+      // Slower near obstacles the layer has confirmed, and by the polar
+      // density in the chosen direction (VFH+'s speed rule).
       const double near = layer_.nearest_confirmed(pos, o.t_s, kSlowWithin_m);
       if (std::isfinite(near))
         v = std::min(v, std::max(kCrawl_mps, vmax * (near - robot_.description().radius_m) /
                                                  (kSlowWithin_m - robot_.description().radius_m)));
+      if (steer) v = std::max(std::min(v, kCrawl_mps), v * (1.0 - 0.5 * steer->density));
       v *= std::max(0.2, std::cos(alpha));
       w = std::clamp(2.0 * v * std::sin(alpha) / dist_look, -wmax, wmax);
     }
@@ -467,7 +541,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       }
       // No way around what the layer has confirmed (a person in a doorway, or
       // evidence from a belief that was off): wait with the sonar firing, so
-      // that what moved away is cleared and the rest decays, and try again.
+      // that what moved away is cleared and what is not heard again is
+      // forgotten, and try again (Nav2's wait-and-clear recovery).
       for (int w = 0; !path && w < kWaits; ++w) {
         if (hooks_.interrupted && hooks_.interrupted()) break;
         // In steps counted, not until a time: a backend whose clock stands a
@@ -479,8 +554,16 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
           observe(robot_.take_sonar());
         }
         sample_trail(rec, robot_.odometry());
-        update_blocked(it);
+        // In the sonar's reach, what no echo supported while the robot
+        // watched has moved on, or was a reading misplaced: forgotten.
+        // Contacts are not (what the robot touched may be silent).
         from = {belief_.mean.x(), belief_.mean.y()};
+        // From the third wait on, what was touched before the waiting began
+        // goes too: it may have been a person, and a bump more is better
+        // than giving up on a way that may be free.
+        layer_.forget_unsupported(from, layer_.def().max_range_m, t0_wait, robot_.now(),
+                                  w >= kWaitsBeforeContacts);
+        update_blocked(it);
         path = roadmap_.plan_or_grow(from, goal);
         it.note += path ? "waited for the way to clear; " : "";
       }
@@ -541,6 +624,9 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       it.drive = drive.name();
       if (drive.replans > 0)
         it.note += "planned around new obstacles " + std::to_string(drive.replans) + " time(s); ";
+      if (drive.steered > 0)
+        it.note += "local controller steered around obstacles for " +
+                   std::to_string(drive.steered) + " control cycle(s); ";
       if (drive.status == DriveOutcome::Status::Interrupted) {
         rec.reason = "interrupted";
         rec.iterations.push_back(std::move(it));

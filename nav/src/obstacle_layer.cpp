@@ -51,6 +51,7 @@ void ObstacleLayer::update(int index, double t_s, double delta, bool contact) {
   double e = c.evidence * std::exp2(-dt / def_.half_life_s);
   double k = c.contact * std::exp2(-dt / def_.contact_half_life_s);
   (contact ? k : e) += delta;
+  if (delta > 0.0) (contact ? c.touched_s : c.supported_s) = t_s;
   e = std::clamp(e, 0.0, def_.max_evidence);
   k = std::clamp(k, 0.0, def_.max_evidence);
   c.evidence = static_cast<float>(e < 0.05 ? 0.0 : e);
@@ -160,6 +161,38 @@ void ObstacleLayer::add_contact(Vec2 p, double radius_m, double t_s) {
         const int i = iy * nx_ + ix;
         update(i, t_s, def_.max_evidence, true);
       }
+}
+
+void ObstacleLayer::forget_unsupported(Vec2 center, double radius_m, double since_s, double t_s,
+                                       bool contacts) {
+  if (active_ == 0) return;
+  const auto [x0, x1, y0, y1] =
+      span(center - Vec2{radius_m, radius_m}, center + Vec2{radius_m, radius_m});
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const int i = iy * nx_ + ix;
+      const Cell& c = cells_[static_cast<std::size_t>(i)];
+      const bool sonar = c.evidence > 0.0f && c.supported_s < since_s;
+      const bool touch = contacts && c.contact > 0.0f && c.touched_s < since_s;
+      if ((!sonar && !touch) || norm(center_of(ix, iy) - center) > radius_m) continue;
+      if (sonar) update(i, t_s, -def_.max_evidence);
+      if (touch) update(i, t_s, -def_.max_evidence, true);
+    }
+}
+
+std::vector<ObstacleCell> ObstacleLayer::confirmed_within(Vec2 p, double t_s,
+                                                          double within_m) const {
+  std::vector<ObstacleCell> out;
+  if (active_ == 0) return out;
+  const auto [x0, x1, y0, y1] = span(p - Vec2{within_m, within_m}, p + Vec2{within_m, within_m});
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const Vec2 c = center_of(ix, iy);
+      if (norm(c - p) > within_m) continue;
+      const double e = evidence_at(cells_[static_cast<std::size_t>(iy * nx_ + ix)], t_s);
+      if (e >= def_.confirm) out.push_back({c, e});
+    }
+  return out;
 }
 
 std::vector<ObstacleCell> ObstacleLayer::confirmed(double t_s) const {

@@ -349,6 +349,7 @@ Localization SectorLocalizer::localize(const Belief& prior,
       Eigen::Vector2d c = prior.mean.head<2>();
       Eigen::Matrix2d a = (prior.cov.topLeftCorner<2, 2>() * k * k).inverse();
       double th = prior.mean.z(), var_th = prior.cov(2, 2);
+      std::vector<Match> kept;
       for (const Match& m : h.matches) {
         const sectors::Feature& f = features[m.feature];
         const Vec2 pc{c.x(), c.y()};
@@ -370,6 +371,11 @@ Localization SectorLocalizer::localize(const Belief& prior,
           const double extent = 2.0 / std::sqrt(std::max(es.eigenvalues()(0), 1e-18));
           w += extent * extent / (8.0 * std::max(m.measured.range_m, 1e-3));
         }
+        // A strip that misses the ellipse contradicts the prior: the
+        // measured feature is something else (an object the map lacks, in
+        // front of the wall and parallel to it, is the common case).
+        if (std::abs(n.dot(c) - d) > w + std::sqrt(n.dot(a.inverse() * n))) continue;
+        kept.push_back(m);
         Eigen::Vector2d c2;
         Eigen::Matrix2d a2;
         enclose_slab_cut(c, a, n, d, w, c2, a2);
@@ -384,7 +390,8 @@ Localization SectorLocalizer::localize(const Belief& prior,
         th = wrap_angle(th + gain * wrap_angle(measured_th - th));
         var_th = (1.0 - gain) * var_th;
       }
-      h.kind = LocalizationKind::Relaxed;
+      h.matches = std::move(kept);
+      h.kind = h.matches.empty() ? LocalizationKind::Failed : LocalizationKind::Relaxed;
       h.belief.mean = {c.x(), c.y(), th};
       h.belief.cov.setZero();
       h.belief.cov.topLeftCorner<2, 2>() = a.inverse() / (k * k);

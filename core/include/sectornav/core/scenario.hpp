@@ -61,6 +61,7 @@
 /// | `navigator.scan_steps`       | 60             | stops of a 360-degree scan (0: continuous turn) |
 /// | `navigator.backoff`          | 0.15 m         | distance backed off after a stall or bump |
 /// | `navigator.blocked_radius`   | 0.3 m          | diameter of a bump's spot in the record and the video (the obstacle itself goes into the navigator's obstacle layer) |
+/// | `navigator.local_controller` | vfh            | vfh (VFH+ steers around obstacle evidence between waypoints) or none (pure pursuit only, for comparison) |
 /// | `video.fps`                  | 30             | frames per second of a run's video |
 /// | `video.speed`                | 10             | simulated seconds per second of video |
 /// | `video.size`                 | [1280, 720]    | frame width and height in pixels |
@@ -182,6 +183,7 @@ struct NavigatorDef {
   int scan_steps = 60;                    ///< Stops of a scan; 0: continuous.
   double backoff_m = 0.15;                ///< Backed off after a stall.
   double blocked_radius_m = 0.3;          ///< A bump's spot in the record: twice its radius.
+  bool local_controller = true;           ///< VFH+ around obstacle evidence (false: pure pursuit only).
 };
 
 /// Videos of runs (tools/). Command-line options override these.

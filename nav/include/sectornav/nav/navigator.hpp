@@ -22,6 +22,7 @@
 
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/belief.hpp"
+#include "sectornav/nav/local_controller.hpp"
 #include "sectornav/nav/obstacle_layer.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
@@ -127,6 +128,9 @@ class Navigator {
   /// the planner keeps: the evidence has made the path invalid.
   bool blocked_ahead(const std::vector<Vec2>& path, const std::vector<double>& cum, double from_s,
                      double ahead_m, const std::vector<Vec2>& known) const;
+  /// What the local controller steers around from p: the confirmed cells
+  /// within its window and the map's walls near the robot, sampled.
+  std::vector<VfhPoint> local_points(Vec2 p) const;
 
   robot::Robot& robot_;
   const Scenario& sc_;
@@ -146,6 +150,7 @@ class Navigator {
   std::optional<Vec2> last_bump_;             ///< Estimated contact point of the last stall.
   std::vector<BlockedSpot> blocked_history_;  ///< Every bump's spot, for the record.
   ObstacleLayer layer_;                       ///< What the sonar says the map lacks.
+  VfhPlus vfh_;                               ///< The local controller.
 };
 
 }  // namespace sectornav::nav

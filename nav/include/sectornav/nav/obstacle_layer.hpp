@@ -71,8 +71,20 @@ class ObstacleLayer {
   /// A contact: the cells of a disc of `radius_m` at `p` confirmed at once.
   void add_contact(Vec2 p, double radius_m, double t_s);
 
+  /// Forgets the sonar evidence (not that of contacts) of every cell within
+  /// `radius_m` of `center` that no echo has supported since `since_s`: what
+  /// the robot has been watching from there and no longer hears has moved
+  /// on or was never there (a person's trail, the smear of a reading placed
+  /// by a belief that was off). With `contacts`, contacts older than
+  /// `since_s` too (the last resort before a run gives up on the way: what
+  /// was touched may have been a person).
+  void forget_unsupported(Vec2 center, double radius_m, double since_s, double t_s,
+                          bool contacts = false);
+
   /// The cells whose evidence at `t_s` is at least `confirm`, in grid order.
   std::vector<ObstacleCell> confirmed(double t_s) const;
+  /// The confirmed cells within `within_m` of p, in grid order.
+  std::vector<ObstacleCell> confirmed_within(Vec2 p, double t_s, double within_m) const;
   /// Distance from p to the nearest confirmed cell's centre (infinity: none
   /// within `within_m`).
   double nearest_confirmed(Vec2 p, double t_s, double within_m) const;
@@ -99,6 +111,8 @@ class ObstacleLayer {
     /// met at a slant).
     float contact = 0.0f;
     double t_s = 0.0;  ///< When both were last brought up to date.
+    double supported_s = -1e300;  ///< When an echo last added to its sonar evidence...
+    double touched_s = -1e300;    ///< ...and a contact to its contact evidence.
   };
   double evidence_at(const Cell& c, double t_s) const;
   /// Adds `delta` to a cell's sonar evidence (or, with `contact`, to its
