@@ -51,6 +51,9 @@ constexpr int kWaitsBeforeContacts = 2;
 constexpr double kMaxOffPath_m = 0.8;
 constexpr double kSteerPatience_s = 8.0;
 constexpr double kHold_s = 3.0;
+constexpr double kMaxTurnAway_rad = 0.5 * std::numbers::pi;
+// Held still, the robot backs away from what comes within this distance of its centre.
+constexpr double kYield_m = 0.5;
 // The map's walls count in the local controller's histogram this near the
 // robot (farther ones the path already keeps clear of), sampled this densely.
 constexpr double kWallWindow_m = 0.6;
@@ -83,6 +86,9 @@ struct Navigator::DriveOutcome {
   Status status = Status::Done;
   int replans = 0;  ///< Paths planned anew on the way, around new obstacles.
   int steered = 0;  ///< Control cycles the local controller turned away from the path.
+  /// Something came close enough to have pushed the robot (a person): its
+  /// odometry may not know where it is, so the cycle scans.
+  bool close_call = false;
   const char* name() const {
     switch (status) {
       case Status::Done:
@@ -323,10 +329,21 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         def_.local_controller && std::isfinite(layer_.nearest_confirmed(pos, o.t_s, vfh_.def().window_m));
     if (near_evidence) {
       steer = vfh_.choose(pose, direction, local_points(pos));
+      // A way on that turns away from the path by more than a right angle
+      // is no way on: the robot would leave the plan behind (a person's
+      // trail across a hall closes every forward direction for a while).
+      if (steer && std::abs(wrap_angle(steer->direction_rad - direction)) > kMaxTurnAway_rad)
+        steer.reset();
       if (!steer) {
         // Hemmed in (a person in front, in a corridor): hold still with the
-        // sonar firing for a while, then let the cycle choose anew.
-        robot_.command_velocity(0.0, 0.0);
+        // sonar firing for a while, then let the cycle choose anew; what
+        // comes nearer than kYield_m is given way to, backwards, while the
+        // way behind is free.
+        const double nearest = layer_.nearest_confirmed(pos, o.t_s, kYield_m);
+        const bool behind_free =
+            !vfh_.blocked()[static_cast<std::size_t>(vfh_.sector_of(pose.heading_rad + std::numbers::pi))];
+        robot_.command_velocity(std::isfinite(nearest) && behind_free ? -kCrawl_mps : 0.0, 0.0);
+        out.close_call = true;
         if (!held_since) held_since = o.t_s;
         if (o.t_s - *held_since > kHold_s) {
           out.status = DriveOutcome::Status::Blocked;
@@ -345,17 +362,15 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
       progress_t = o.t_s;
     }
     // An obstacle the layer has confirmed on the way ahead has made the path
-    // invalid. The local controller goes around it while it has a way on
-    // (within a right angle of the path's), stays near the path and makes
-    // progress; otherwise the path is planned anew from here to the same
+    // invalid. The local controller goes around it while it has a way on,
+    // stays near the path and makes progress; otherwise the path is planned anew from here to the same
     // end, around what the layer now holds, and the drive goes on without
     // stopping; it gives up (and lets the cycle choose anew) when no way is
     // found, the new one is much longer than the rest of this one, or this
     // has happened too often.
     if (blocked_ahead(path, cum, s_proj, kStopAhead_m, known)) {
       const bool steering_on =
-          steer && best < kMaxOffPath_m && o.t_s - progress_t < kSteerPatience_s &&
-          std::abs(wrap_angle(steer->direction_rad - bearing(look - pos))) < 0.5 * std::numbers::pi;
+          steer && best < kMaxOffPath_m && o.t_s - progress_t < kSteerPatience_s;
       if (!steering_on) {
         std::vector<Vec2> now_known = refresh_blocked();
         const auto around =
@@ -646,7 +661,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       // Stopped short of an obstacle with the belief still tight: plan again
       // at once; a scan here would cost its half minute for little.
       const bool skip_scan =
-          drive.status == DriveOutcome::Status::Blocked &&
+          drive.status == DriveOutcome::Status::Blocked && !drive.close_call &&
           belief_.ellipse(sc_.localizer.sigma_k).semi_major_m <= kRescanEllipse_m;
       if (skip_scan) it.note += "no scan (belief still tight); ";
       if (def_.strategy != NavigatorDef::Strategy::DeadReckoning && !skip_scan) {
