@@ -312,5 +312,37 @@ TEST(Mcl, TwoParallelWallsGiveARelaxedResultAndAnAlcoveAPreciseOne) {
   }
 }
 
+// In a corridor, beside a box the map lacks whose face is parallel to the
+// upper wall 0.4 m above the robot: that echo fits the upper wall's strip
+// only 0.8 m from where the lower wall puts the robot. The relaxed
+// localization cuts the strip nearest the prior first and drops the one that
+// then misses the ellipse, in either order of the measurements; without
+// the box's echo it gives the same position.
+TEST(SectorLocalizer, AStripThatMissesThePriorsEllipseIsDropped) {
+  const Map corridor({{0, 0}, {10, 0}, {10, 2}, {0, 2}}, {});
+  const sectors::SectorMap sm =
+      sectors::SectorMap::build(corridor, SonarDef::limits(0.15, 2.5, 15 * kDeg));
+  const Pose2 truth{5.0, 0.8, 0.0};
+  MeasuredFeature lower, box;
+  lower.range_m = 0.8;
+  lower.bearing_rad = -std::numbers::pi / 2;
+  box.range_m = 0.4;  // "the upper wall", 0.8 m short
+  box.bearing_rad = std::numbers::pi / 2;
+  // The prior of a robot that drove a while: wide across the corridor.
+  Belief prior = Belief::at({5.0, 0.9, 0.0}, 0.05, 3 * kDeg);
+  prior.cov(1, 1) = 0.25 * 0.25;
+  SectorLocalizer loc(sm);
+  const Localization alone = loc.localize(prior, {lower}, 0.0);
+  ASSERT_EQ(alone.kind, LocalizationKind::Relaxed);
+  EXPECT_NEAR(alone.belief.mean.y(), truth.y_m, 0.03);
+  for (const auto& m : {std::vector<MeasuredFeature>{lower, box}, std::vector<MeasuredFeature>{box, lower}}) {
+    const Localization r = loc.localize(prior, m, 0.0);
+    ASSERT_EQ(r.kind, LocalizationKind::Relaxed);
+    EXPECT_NEAR(r.belief.mean.y(), alone.belief.mean.y(), 1e-9);
+    EXPECT_NEAR(r.belief.ellipse(3).semi_minor_m, alone.belief.ellipse(3).semi_minor_m, 1e-9);
+    for (const Match& x : r.matches) EXPECT_NE(x.measured.range_m, 0.4);
+  }
+}
+
 }  // namespace
 }  // namespace sectornav::nav

@@ -739,10 +739,16 @@ void Roadmap::grow_along(const std::vector<Vec2>& path) {
 }
 
 std::optional<Path> Roadmap::plan_or_grow(Vec2 from, Vec2 to, double resolution_m) {
-  if (auto path = plan(from, to)) return path;
-  auto path = grid_plan(from, to, resolution_m);
-  if (path) grow_along(path->points);
-  return path;
+  // A roadmap way longer than the free space's own by this much is a detour
+  // that the blocked spots forced on a sparse graph (back to a far node and
+  // across): the grid's way is taken, and grown into the roadmap.
+  constexpr double kDetour_m = 1.0;
+  auto path = plan(from, to);
+  if (path && space_.blocked().empty()) return path;
+  auto grid = grid_plan(from, to, resolution_m);
+  if (!grid || (path && grid->length_m() > path->length_m() - kDetour_m)) return path;
+  grow_along(grid->points);
+  return grid;
 }
 
 }  // namespace sectornav::nav

@@ -349,32 +349,58 @@ Localization SectorLocalizer::localize(const Belief& prior,
       Eigen::Vector2d c = prior.mean.head<2>();
       Eigen::Matrix2d a = (prior.cov.topLeftCorner<2, 2>() * k * k).inverse();
       double th = prior.mean.z(), var_th = prior.cov(2, 2);
-      std::vector<Match> kept;
-      for (const Match& m : h.matches) {
+      // Each match's strip (or annulus flattened to one) about the ellipse (c, a).
+      struct Strip {
+        Eigen::Vector2d n;
+        double d = 0.0, w = 0.0;
+      };
+      const auto strip_of = [&](const Match& m, const Eigen::Vector2d& c, const Eigen::Matrix2d& a) {
         const sectors::Feature& f = features[m.feature];
         const Vec2 pc{c.x(), c.y()};
         bool on_line = false;
         const Vec2 q = echo_point(f, pc, &on_line);
-        const double w0 = k * sigma_r(m.measured.range_m);
-        Eigen::Vector2d n;
-        double d, w = w0;
+        Strip st;
+        st.w = k * sigma_r(m.measured.range_m);
         if (on_line) {
-          n = {f.normal.x, f.normal.y};
-          d = dot(f.a, f.normal) + m.measured.range_m;
+          st.n = {f.normal.x, f.normal.y};
+          st.d = dot(f.a, f.normal) + m.measured.range_m;
         } else {
           // An annulus about q, flattened to a strip across the ellipse and
           // widened by the arc's sagitta over the ellipse's extent.
           const Vec2 u = normalized(pc - q);
-          n = {u.x, u.y};
-          d = dot(q, u) + m.measured.range_m;
+          st.n = {u.x, u.y};
+          st.d = dot(q, u) + m.measured.range_m;
           const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(a);
           const double extent = 2.0 / std::sqrt(std::max(es.eigenvalues()(0), 1e-18));
-          w += extent * extent / (8.0 * std::max(m.measured.range_m, 1e-3));
+          st.w += extent * extent / (8.0 * std::max(m.measured.range_m, 1e-3));
         }
+        return st;
+      };
+      // How far a strip lies from the ellipse's centre, in units of the
+      // distance at which it would miss the ellipse.
+      const auto offset = [](const Strip& st, const Eigen::Vector2d& c, const Eigen::Matrix2d& a) {
+        return std::abs(st.n.dot(c) - st.d) / (st.w + std::sqrt(st.n.dot(a.inverse() * st.n)));
+      };
+      // The strips nearest the prior cut first, so that one far strip (an
+      // object in front of a wall) cannot pull the ellipse away from the
+      // strips that agree with the prior.
+      std::vector<std::pair<double, std::size_t>> order;
+      for (std::size_t i = 0; i < h.matches.size(); ++i)
+        order.emplace_back(offset(strip_of(h.matches[i], c, a), c, a), i);
+      std::stable_sort(order.begin(), order.end(),
+                       [](const auto& x, const auto& y) { return x.first < y.first; });
+      std::vector<Match> kept;
+      for (const auto& [unused, index] : order) {
+        const Match& m = h.matches[index];
+        const sectors::Feature& f = features[m.feature];
+        const Vec2 pc{c.x(), c.y()};
+        const Strip st = strip_of(m, c, a);
+        const Eigen::Vector2d n = st.n;
+        const double d = st.d, w = st.w;
         // A strip that misses the ellipse contradicts the prior: the
         // measured feature is something else (an object the map lacks, in
         // front of the wall and parallel to it, is the common case).
-        if (std::abs(n.dot(c) - d) > w + std::sqrt(n.dot(a.inverse() * n))) continue;
+        if (offset(st, c, a) > 1.0) continue;
         kept.push_back(m);
         Eigen::Vector2d c2;
         Eigen::Matrix2d a2;
