@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/local_controller.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/obstacle_layer.hpp"
 #include "sectornav/nav/roadmap.hpp"
@@ -125,6 +126,32 @@ void BM_ObstacleLayerPerSipCycle(benchmark::State& state) {
       static_cast<double>(layer.confirmed(readings.back().t_s).size());
 }
 BENCHMARK(BM_ObstacleLayerPerSipCycle)->Unit(benchmark::kMicrosecond);
+
+// One decision of the local controller (every 20 ms while obstacle evidence
+// is near): the window's cells and the walls near the robot gathered, then
+// VFH+. In corridor_boxes.yaml, 0.6 m before the first box, with the box's
+// face confirmed in the layer and the corridor's walls 1 m to either side.
+void BM_LocalControllerDecision(benchmark::State& state) {
+  const Scenario sc = scenario("corridor_boxes.yaml");
+  nav::ObstacleLayer layer(sc.map);
+  for (int k = 0; k < 6; ++k) layer.add_region({2.7, 0.6}, 0.0, 0.6, 0.0, 0.0);
+  for (int k = -2; k <= 2; ++k) layer.add_region({2.7, 0.6}, 0.12 * k, 0.6, 0.0, 0.0);
+  nav::VfhPlus vfh(robot::amigobot().radius_m);
+  const Pose2 pose{2.7, 0.6, 0.0};
+  std::size_t points = 0, steered = 0;
+  for (auto _ : state) {
+    const auto obstacles = nav::local_obstacles(layer, sc.map, pose.position(), 0.0, 1.2);
+    const auto choice = vfh.choose(pose, 0.0, obstacles);
+    points = obstacles.size();
+    steered += choice && !choice->target_free;
+    benchmark::DoNotOptimize(choice);
+  }
+  state.counters["points"] = static_cast<double>(points);
+  state.counters["steered_share"] =
+      static_cast<double>(steered) /
+      static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+}
+BENCHMARK(BM_LocalControllerDecision)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -19,8 +19,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kRadius = 0.15;
 
 // Least distance from the points to the ray from o along `direction`, up to `reach`.
-double ray_clearance(Vec2 o, double direction, const std::vector<VfhPoint>& points,
-                     double reach) {
+double ray_clearance(Vec2 o, double direction, const std::vector<VfhPoint>& points, double reach) {
   const Vec2 d{std::cos(direction), std::sin(direction)};
   double best = 1e300;
   for (const VfhPoint& q : points) {

@@ -335,7 +335,8 @@ TEST(SectorLocalizer, AStripThatMissesThePriorsEllipseIsDropped) {
   const Localization alone = loc.localize(prior, {lower}, 0.0);
   ASSERT_EQ(alone.kind, LocalizationKind::Relaxed);
   EXPECT_NEAR(alone.belief.mean.y(), truth.y_m, 0.03);
-  for (const auto& m : {std::vector<MeasuredFeature>{lower, box}, std::vector<MeasuredFeature>{box, lower}}) {
+  for (const auto& m :
+       {std::vector<MeasuredFeature>{lower, box}, std::vector<MeasuredFeature>{box, lower}}) {
     const Localization r = loc.localize(prior, m, 0.0);
     ASSERT_EQ(r.kind, LocalizationKind::Relaxed);
     EXPECT_NEAR(r.belief.mean.y(), alone.belief.mean.y(), 1e-9);

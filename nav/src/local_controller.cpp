@@ -12,6 +12,25 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 }  // namespace
 
+std::vector<VfhPoint> local_obstacles(const ObstacleLayer& layer, const Map& map, Vec2 p,
+                                      double t_s, double window_m, double wall_window_m,
+                                      double wall_sample_m) {
+  std::vector<VfhPoint> points;
+  for (const ObstacleCell& c : layer.confirmed_within(p, t_s, window_m))
+    points.push_back({c.center, 1.0});
+  for (const Ring& ring : map.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
+      if (distance_to_segment(p, a, b) >= wall_window_m) continue;
+      const int n = std::max(1, static_cast<int>(std::ceil(norm(b - a) / wall_sample_m)));
+      for (int k = 0; k <= n; ++k) {
+        const Vec2 q = a + (b - a) * (static_cast<double>(k) / n);
+        if (norm(q - p) < wall_window_m) points.push_back({q, 1.0});
+      }
+    }
+  return points;
+}
+
 VfhPlus::VfhPlus(double radius_m, VfhDef def) : radius_m_(radius_m), def_(def) {
   def_.sectors = std::max(8, def_.sectors);
 }
@@ -43,7 +62,8 @@ std::optional<VfhChoice> VfhPlus::choose(const Pose2& pose, double target_rad,
     const Vec2 d = q.p - o;
     const double r = norm(d);
     if (r >= def_.window_m) continue;
-    const double m = std::clamp(q.certainty, 0.0, 1.0) * (1.0 - (r / def_.window_m) * (r / def_.window_m));
+    const double m =
+        std::clamp(q.certainty, 0.0, 1.0) * (1.0 - (r / def_.window_m) * (r / def_.window_m));
     const double gamma = r <= enlarged ? 0.5 * std::numbers::pi : std::asin(enlarged / r);
     const double beta = std::atan2(d.y, d.x);
     const int k0 = static_cast<int>(std::floor((beta - gamma) / width));
@@ -55,13 +75,15 @@ std::optional<VfhChoice> VfhPlus::choose(const Pose2& pose, double target_rad,
   std::vector<char> b(static_cast<std::size_t>(n), 0);
   for (int k = 0; k < n; ++k) {
     const double v = h[static_cast<std::size_t>(k)];
-    const bool before = blocked_.size() == b.size() ? blocked_[static_cast<std::size_t>(k)] != 0
-                                                    : v > def_.low;
+    const bool before =
+        blocked_.size() == b.size() ? blocked_[static_cast<std::size_t>(k)] != 0 : v > def_.low;
     b[static_cast<std::size_t>(k)] = v > def_.high ? 1 : v < def_.low ? 0 : before;
   }
   primary_ = std::move(h);
   blocked_ = std::move(b);
-  const auto free = [&](int k) { return blocked_[static_cast<std::size_t>(((k % n) + n) % n)] == 0; };
+  const auto free = [&](int k) {
+    return blocked_[static_cast<std::size_t>(((k % n) + n) % n)] == 0;
+  };
   const auto density = [&](int k) {
     // Smoothed over the sector and its neighbours, relative to `high`.
     double s = 0.0;

@@ -120,12 +120,13 @@ Navigator::Navigator(robot::Robot& robot, const Scenario& scenario,
                    return d;
                  }()),
       def_(scenario.navigator),
-      layer_(scenario.map, [&] {
-        ObstacleLayerDef d;
-        d.beam_half_angle_rad = scenario.sonar.beam_half_angle_rad;
-        d.max_range_m = std::min(d.max_range_m, scenario.sonar.max_range_m);
-        return d;
-      }()),
+      layer_(scenario.map,
+             [&] {
+               ObstacleLayerDef d;
+               d.beam_half_angle_rad = scenario.sonar.beam_half_angle_rad;
+               d.max_range_m = std::min(d.max_range_m, scenario.sonar.max_range_m);
+               return d;
+             }()),
       vfh_(robot.description().radius_m) {
   subgoal_def_.k = scenario.localizer.sigma_k;
   subgoal_def_.max_distance_m = def_.max_subgoal_distance_m;
@@ -230,24 +231,6 @@ bool Navigator::blocked_ahead(const std::vector<Vec2>& path, const std::vector<d
   return false;
 }
 
-std::vector<VfhPoint> Navigator::local_points(Vec2 p) const {
-  std::vector<VfhPoint> points;
-  for (const ObstacleCell& c : layer_.confirmed_within(p, robot_.now(), vfh_.def().window_m))
-    points.push_back({c.center, 1.0});
-  for (const Ring& ring : sc_.map.rings())
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      const Vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
-      if (distance_to_segment(p, a, b) >= kWallWindow_m) continue;
-      const double len = norm(b - a);
-      const int n = std::max(1, static_cast<int>(std::ceil(len / kWallSample_m)));
-      for (int k = 0; k <= n; ++k) {
-        const Vec2 q = a + (b - a) * (static_cast<double>(k) / n);
-        if (norm(q - p) < kWallWindow_m) points.push_back({q, 1.0});
-      }
-    }
-  return points;
-}
-
 Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunRecord& rec,
                                           const std::vector<Vec2>& planned_known) {
   DriveOutcome out;
@@ -272,7 +255,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
   double deadline = robot_.now() + 3.0 * total / vmax + 15.0;
   std::size_t seg = 0;
   vfh_.reset();
-  std::optional<double> held_since;  // Since when every direction has been blocked.
+  double held_since = -1.0;  // Since when every direction has been blocked (< 0: not).
   double best_s = 0.0, progress_t = robot_.now();
   while (true) {
     if (hooks_.interrupted && hooks_.interrupted()) {
@@ -325,10 +308,12 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
     // The local controller, near what the layer has confirmed: VFH+ steers
     // the way to the lookahead point around it, or finds none.
     std::optional<VfhChoice> steer;
-    const bool near_evidence =
-        def_.local_controller && std::isfinite(layer_.nearest_confirmed(pos, o.t_s, vfh_.def().window_m));
+    const bool near_evidence = def_.local_controller && std::isfinite(layer_.nearest_confirmed(
+                                                            pos, o.t_s, vfh_.def().window_m));
     if (near_evidence) {
-      steer = vfh_.choose(pose, direction, local_points(pos));
+      steer = vfh_.choose(pose, direction,
+                          local_obstacles(layer_, sc_.map, pos, o.t_s, vfh_.def().window_m,
+                                          kWallWindow_m, kWallSample_m));
       // A way on that turns away from the path by more than a right angle
       // is no way on: the robot would leave the plan behind (a person's
       // trail across a hall closes every forward direction for a while).
@@ -340,12 +325,12 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         // comes nearer than kYield_m is given way to, backwards, while the
         // way behind is free.
         const double nearest = layer_.nearest_confirmed(pos, o.t_s, kYield_m);
-        const bool behind_free =
-            !vfh_.blocked()[static_cast<std::size_t>(vfh_.sector_of(pose.heading_rad + std::numbers::pi))];
+        const bool behind_free = !vfh_.blocked()[static_cast<std::size_t>(
+            vfh_.sector_of(pose.heading_rad + std::numbers::pi))];
         robot_.command_velocity(std::isfinite(nearest) && behind_free ? -kCrawl_mps : 0.0, 0.0);
         out.close_call = true;
-        if (!held_since) held_since = o.t_s;
-        if (o.t_s - *held_since > kHold_s) {
+        if (held_since < 0.0) held_since = o.t_s;
+        if (o.t_s - held_since > kHold_s) {
           out.status = DriveOutcome::Status::Blocked;
           break;
         }
@@ -355,7 +340,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
       direction = steer->direction_rad;
       if (!steer->target_free) ++out.steered;
     }
-    held_since.reset();
+    held_since = -1.0;
     // Progress along the path, for the steering's patience.
     if (s_proj > best_s + 0.05) {
       best_s = s_proj;
@@ -363,11 +348,10 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
     }
     // An obstacle the layer has confirmed on the way ahead has made the path
     // invalid. The local controller goes around it while it has a way on,
-    // stays near the path and makes progress; otherwise the path is planned anew from here to the same
-    // end, around what the layer now holds, and the drive goes on without
-    // stopping; it gives up (and lets the cycle choose anew) when no way is
-    // found, the new one is much longer than the rest of this one, or this
-    // has happened too often.
+    // stays near the path and makes progress; otherwise the path is planned anew from here to the
+    // same end, around what the layer now holds, and the drive goes on without stopping; it gives
+    // up (and lets the cycle choose anew) when no way is found, the new one is much longer than the
+    // rest of this one, or this has happened too often.
     if (blocked_ahead(path, cum, s_proj, kStopAhead_m, known)) {
       const bool steering_on =
           steer && best < kMaxOffPath_m && o.t_s - progress_t < kSteerPatience_s;

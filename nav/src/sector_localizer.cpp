@@ -354,7 +354,8 @@ Localization SectorLocalizer::localize(const Belief& prior,
         Eigen::Vector2d n;
         double d = 0.0, w = 0.0;
       };
-      const auto strip_of = [&](const Match& m, const Eigen::Vector2d& c, const Eigen::Matrix2d& a) {
+      const auto strip_of = [&](const Match& m, const Eigen::Vector2d& c,
+                                const Eigen::Matrix2d& a) {
         const sectors::Feature& f = features[m.feature];
         const Vec2 pc{c.x(), c.y()};
         bool on_line = false;

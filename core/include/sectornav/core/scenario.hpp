@@ -183,7 +183,7 @@ struct NavigatorDef {
   int scan_steps = 60;                    ///< Stops of a scan; 0: continuous.
   double backoff_m = 0.15;                ///< Backed off after a stall.
   double blocked_radius_m = 0.3;          ///< A bump's spot in the record: twice its radius.
-  bool local_controller = true;           ///< VFH+ around obstacle evidence (false: pure pursuit only).
+  bool local_controller = true;  ///< VFH+ around obstacle evidence (false: pure pursuit only).
 };
 
 /// Videos of runs (tools/). Command-line options override these.

@@ -31,6 +31,8 @@
 #include <vector>
 
 #include "sectornav/core/geometry.hpp"
+#include "sectornav/core/map.hpp"
+#include "sectornav/nav/obstacle_layer.hpp"
 
 namespace sectornav::nav {
 
@@ -60,6 +62,14 @@ struct VfhChoice {
   double density = 0.0;
   bool target_free = false;  ///< The target direction itself was free.
 };
+
+/// What the local controller steers around from p at `t_s`: the layer's
+/// confirmed cells within `window_m`, and the map's walls within
+/// `wall_window_m` (farther ones the roadmap's path keeps clear of) sampled
+/// every `wall_sample_m`.
+std::vector<VfhPoint> local_obstacles(const ObstacleLayer& layer, const Map& map, Vec2 p,
+                                      double t_s, double window_m, double wall_window_m = 0.6,
+                                      double wall_sample_m = 0.04);
 
 class VfhPlus {
  public:

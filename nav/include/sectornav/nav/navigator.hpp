@@ -128,9 +128,6 @@ class Navigator {
   /// the planner keeps: the evidence has made the path invalid.
   bool blocked_ahead(const std::vector<Vec2>& path, const std::vector<double>& cum, double from_s,
                      double ahead_m, const std::vector<Vec2>& known) const;
-  /// What the local controller steers around from p: the confirmed cells
-  /// within its window and the map's walls near the robot, sampled.
-  std::vector<VfhPoint> local_points(Vec2 p) const;
 
   robot::Robot& robot_;
   const Scenario& sc_;

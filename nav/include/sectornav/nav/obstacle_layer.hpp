@@ -110,7 +110,7 @@ class ObstacleLayer {
     /// it (what the robot touched may be silent to the sonar: a box's corner
     /// met at a slant).
     float contact = 0.0f;
-    double t_s = 0.0;  ///< When both were last brought up to date.
+    double t_s = 0.0;             ///< When both were last brought up to date.
     double supported_s = -1e300;  ///< When an echo last added to its sonar evidence...
     double touched_s = -1e300;    ///< ...and a contact to its contact evidence.
   };

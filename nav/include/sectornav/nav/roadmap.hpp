@@ -150,8 +150,8 @@ class Roadmap {
   std::optional<Path> plan(Vec2 from, Vec2 to, double smoothing_clearance_m = 0.2) const;
 
   /// plan(), and where the roadmap has no way around the blocked spots (or
-  /// only one at least a metre longer), a search of the free space itself: A* over a grid of `resolution_m` whose
-  /// cells are valid by the exact clearance (a start too near a wall or spot
+  /// only one at least a metre longer), a search of the free space itself: A* over a grid of
+  /// `resolution_m` whose cells are valid by the exact clearance (a start too near a wall or spot
   /// may only climb the clearance until valid), shortened where straight
   /// segments are valid. Empty only when that grid finds no way: resolution
   /// complete. A way found so becomes part of the roadmap (its waypoints
