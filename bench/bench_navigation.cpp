@@ -130,14 +130,13 @@ BENCHMARK(BM_ObstacleLayerPerSipCycle)->Unit(benchmark::kMicrosecond);
 // One decision of the local controller (every 20 ms while obstacle evidence
 // is near): the window's cells and the walls near the robot gathered, then
 // VFH+. In corridor_boxes.yaml, 0.6 m before the first box, with the box's
-// face confirmed in the layer and the corridor's walls 1 m to either side.
+// face confirmed in the layer and the corridor's lower wall 0.5 m away.
 void BM_LocalControllerDecision(benchmark::State& state) {
   const Scenario sc = scenario("corridor_boxes.yaml");
   nav::ObstacleLayer layer(sc.map);
-  for (int k = 0; k < 6; ++k) layer.add_region({2.7, 0.6}, 0.0, 0.6, 0.0, 0.0);
-  for (int k = -2; k <= 2; ++k) layer.add_region({2.7, 0.6}, 0.12 * k, 0.6, 0.0, 0.0);
+  for (int k = -2; k <= 2; ++k) layer.add_region({2.7, 0.5}, 0.12 * k, 0.6, 0.0, 0.0);
   nav::VfhPlus vfh(robot::amigobot().radius_m);
-  const Pose2 pose{2.7, 0.6, 0.0};
+  const Pose2 pose{2.7, 0.5, 0.0};
   std::size_t points = 0, steered = 0;
   for (auto _ : state) {
     const auto obstacles = nav::local_obstacles(layer, sc.map, pose.position(), 0.0, 1.2);
