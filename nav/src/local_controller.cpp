@@ -17,7 +17,7 @@ std::vector<VfhPoint> local_obstacles(const ObstacleLayer& layer, const Map& map
                                       double wall_sample_m) {
   std::vector<VfhPoint> points;
   for (const ObstacleCell& c : layer.confirmed_within(p, t_s, window_m))
-    points.push_back({c.center, 1.0});
+    points.push_back({c.center, 1.0, 0.75 * layer.cell_m()});
   for (const Ring& ring : map.rings())
     for (std::size_t i = 0; i < ring.size(); ++i) {
       const Vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
@@ -64,7 +64,8 @@ std::optional<VfhChoice> VfhPlus::choose(const Pose2& pose, double target_rad,
     if (r >= def_.window_m) continue;
     const double m =
         std::clamp(q.certainty, 0.0, 1.0) * (1.0 - (r / def_.window_m) * (r / def_.window_m));
-    const double gamma = r <= enlarged ? 0.5 * std::numbers::pi : std::asin(enlarged / r);
+    const double reach = enlarged + q.radius_m;
+    const double gamma = r <= reach ? 0.5 * std::numbers::pi : std::asin(reach / r);
     const double beta = std::atan2(d.y, d.x);
     const int k0 = static_cast<int>(std::floor((beta - gamma) / width));
     const int k1 = static_cast<int>(std::floor((beta + gamma) / width));

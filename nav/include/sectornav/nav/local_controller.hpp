@@ -14,8 +14,9 @@
 /// The stages, as in the paper:
 ///  1. *Primary polar histogram*: every obstacle point within `window_m` at
 ///     distance d adds c·(1 − (d/window)²) to every sector within its
-///     enlargement angle asin((radius + safety)/d) of its bearing, so that a
-///     free sector is a direction the robot's disc can move along.
+///     enlargement angle asin((radius + safety + its own radius)/d) of its
+///     bearing, so that a free sector is a direction the robot's disc can
+///     move along.
 ///  2. *Binary histogram* with hysteresis: blocked above `high`, free below
 ///     `low`, as before in between (no flicker between two decisions).
 ///  3. *Masked histogram*: not needed for a differential drive that turns in
@@ -48,10 +49,12 @@ struct VfhDef {
   double mu_previous = 2.0;  ///< ...from the previous choice.
 };
 
-/// An obstacle point: a position and a certainty in [0, 1].
+/// An obstacle point: a position, its own radius (a grid cell's extent) and
+/// a certainty in [0, 1].
 struct VfhPoint {
   Vec2 p;
   double certainty = 1.0;
+  double radius_m = 0.0;
 };
 
 /// What one decision says.
@@ -64,7 +67,8 @@ struct VfhChoice {
 };
 
 /// What the local controller steers around from p at `t_s`: the layer's
-/// confirmed cells within `window_m`, and the map's walls within
+/// confirmed cells within `window_m` (each with the radius of the disc that
+/// covers it, as the planner blocks it), and the map's walls within
 /// `wall_window_m` (farther ones the roadmap's path keeps clear of) sampled
 /// every `wall_sample_m`.
 std::vector<VfhPoint> local_obstacles(const ObstacleLayer& layer, const Map& map, Vec2 p,
