@@ -45,6 +45,8 @@ constexpr double kObstacleSkirt_m = 0.0;
 constexpr double kWait_s = 5.0;
 constexpr int kWaits = 6;
 constexpr int kWaitsBeforeContacts = 2;
+constexpr int kWaitsMoving = 24;
+constexpr std::size_t kMovingCells = 4;
 // The local controller goes around an obstacle on the path while the robot
 // stays this near the path and gains ground along it at least every
 // kSteerPatience_s; with every direction blocked it holds still this long.
@@ -54,6 +56,11 @@ constexpr double kHold_s = 3.0;
 constexpr double kMaxTurnAway_rad = 0.5 * std::numbers::pi;
 // Held still, the robot backs away from what comes within this distance of its centre.
 constexpr double kYield_m = 0.5;
+// Something this near the body of a robot that stands may have pushed it:
+// the belief is widened by a push's reach (kPush_m, kPush_rad, one sigma).
+constexpr double kPushReach_m = 0.1;
+constexpr double kPush_m = 0.12;
+constexpr double kPush_rad = 0.3;
 // The map's walls count in the local controller's histogram this near the
 // robot (farther ones the path already keeps clear of), sampled this densely.
 constexpr double kWallWindow_m = 0.6;
@@ -89,6 +96,8 @@ struct Navigator::DriveOutcome {
   /// Something came close enough to have pushed the robot (a person): its
   /// odometry may not know where it is, so the cycle scans.
   bool close_call = false;
+  /// ...and came within kPushReach_m of its body while it held still.
+  bool touched = false;
   const char* name() const {
     switch (status) {
       case Status::Done:
@@ -329,6 +338,8 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
             vfh_.sector_of(pose.heading_rad + std::numbers::pi))];
         robot_.command_velocity(std::isfinite(nearest) && behind_free ? -kCrawl_mps : 0.0, 0.0);
         out.close_call = true;
+        out.touched |= layer_.nearest_confirmed(pos, o.t_s, kPushReach_m + d.radius_m) <
+                       std::numeric_limits<double>::infinity();
         if (held_since < 0.0) held_since = o.t_s;
         if (o.t_s - held_since > kHold_s) {
           out.status = DriveOutcome::Status::Blocked;
@@ -488,6 +499,12 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   it.note += "stalled, backed off (" + r.describe() + "); ";
 }
 
+void Navigator::widen_for_push() {
+  belief_.cov(0, 0) += kPush_m * kPush_m;
+  belief_.cov(1, 1) += kPush_m * kPush_m;
+  belief_.cov(2, 2) += kPush_rad * kPush_rad;
+}
+
 bool Navigator::goal_reached() const {
   const double off = norm(Vec2{belief_.mean.x(), belief_.mean.y()} - sc_.robot.goal);
   if (off > def_.goal_tolerance_m) return false;
@@ -542,8 +559,15 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       // evidence from a belief that was off): wait with the sonar firing, so
       // that what moved away is cleared and what is not heard again is
       // forgotten, and try again (Nav2's wait-and-clear recovery).
-      for (int w = 0; !path && w < kWaits; ++w) {
+      // While what blocks keeps changing from one wait to the next (cells
+      // appear where there were none: people walking), the robot waits up to
+      // kWaitsMoving times; a blockage that stays as it is ends the run
+      // after kWaits.
+      int wait_limit = kWaits;
+      bool widened = false;
+      for (int w = 0; !path && w < wait_limit; ++w) {
         if (hooks_.interrupted && hooks_.interrupted()) break;
+        const std::vector<Vec2> before = it.obstacles;
         // In steps counted, not until a time: a backend whose clock stands a
         // hair short of the end must not hold the loop.
         const double t0_wait = robot_.now();
@@ -562,7 +586,19 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         // than giving up on a way that may be free.
         layer_.forget_unsupported(from, layer_.def().max_range_m, t0_wait, robot_.now(),
                                   w >= kWaitsBeforeContacts);
+        if (std::isfinite(layer_.nearest_confirmed(from, robot_.now(),
+                                                   kPushReach_m + robot_.description().radius_m)) &&
+            !widened) {
+          widen_for_push();
+          widened = true;
+          it.note += "something came within reach while waiting: belief widened; ";
+        }
         update_blocked(it);
+        const auto order = [](Vec2 a, Vec2 b) { return a.y < b.y || (a.y == b.y && a.x < b.x); };
+        std::size_t appeared = 0;
+        for (const Vec2 c : it.obstacles)
+          appeared += !std::binary_search(before.begin(), before.end(), c, order);
+        if (appeared >= kMovingCells) wait_limit = kWaitsMoving;
         path = roadmap_.plan_or_grow(from, goal);
         it.note += path ? "waited for the way to clear; " : "";
       }
@@ -640,6 +676,10 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         best_remaining = std::numeric_limits<double>::infinity();
       }
       if (drive.status == DriveOutcome::Status::TimedOut) it.note += "drive timed out; ";
+      if (drive.touched) {
+        widen_for_push();
+        it.note += "something came within reach while holding: belief widened; ";
+      }
       if (recovery && drive.status == DriveOutcome::Status::Done) recovery.reset();
 
       // Stopped short of an obstacle with the belief still tight: plan again

@@ -110,6 +110,9 @@ class Navigator {
   bool localize_here(IterationRecord& it, RunRecord& rec);
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
+  /// Something came within reach of the standing robot and may have pushed
+  /// it (a person walking on): the belief grows by a push's reach.
+  void widen_for_push();
   /// How much nearer than the map an echo must be to be unexplained, beyond
   /// the layer's margin: twice the belief's position sigma.
   double evidence_slack() const;
