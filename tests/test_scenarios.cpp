@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -336,6 +337,38 @@ TEST(Scenarios, CorridorBoxesAndDoorwayCabinetStandOnTheWayAndLeaveRoom) {
       EXPECT_LT(norm(run.truth.position() - sc.robot.goal), 3 * kInch) << "seed " << seed;
     }
   }
+}
+
+// The local controller goes round the boxes between waypoints: with it the
+// drives steer (VFH+) and need fewer replans on the way than with pure
+// pursuit alone, and every run still reaches the goal.
+TEST(Scenarios, TheLocalControllerSteersRoundTheBoxesWithFewerReplans) {
+  const auto count = [](const nav::RunRecord& rec, const std::string& what) {
+    int n = 0;
+    for (const nav::IterationRecord& it : rec.iterations) {
+      const auto at = it.note.find(what);
+      if (at == std::string::npos) continue;
+      n += std::atoi(it.note.c_str() + at + what.size());
+    }
+    return n;
+  };
+  Scenario with = scenario("corridor_boxes.yaml");
+  Scenario without = with;
+  without.navigator.local_controller = false;
+  int steered = 0, replans_with = 0, replans_without = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const SimRun a = run_seed(with, seed), b = run_seed(without, seed);
+    EXPECT_TRUE(a.rec.reached) << "seed " << seed << ": " << a.rec.reason;
+    EXPECT_TRUE(b.rec.reached) << "seed " << seed << ": " << b.rec.reason;
+    steered += count(a.rec, "steered around obstacles for ");
+    EXPECT_EQ(count(b.rec, "steered around obstacles for "), 0);
+    replans_with += count(a.rec, "planned around new obstacles ");
+    replans_without += count(b.rec, "planned around new obstacles ");
+  }
+  std::printf("steering cycles %d; replans on the way %d with VFH+, %d without\n", steered,
+              replans_with, replans_without);
+  EXPECT_GT(steered, 0);
+  EXPECT_LT(replans_with, replans_without);
 }
 
 // Three people walk across the office floor, one across the planned way.
