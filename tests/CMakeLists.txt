@@ -223,6 +223,14 @@ add_test(NAME cli.batch_and_report
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_batch.py $<TARGET_FILE:sectornav>
                  scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_check
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# An interrupted study: SIGINT to the main process stops the workers, no run
+# cut short is recorded, exit 130; --resume runs the rest, identical to the
+# study at once; a changed scenario is refused; a failed run gives exit 1.
+add_test(NAME cli.batch_interrupt_resume
+         COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_batch_interrupt.py
+                 $<TARGET_FILE:sectornav> scenarios/paper_lab.yaml tests/data/office_blocked.yaml
+                 ${CMAKE_CURRENT_BINARY_DIR}/batch_interrupt
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The navigator over ARCOS against the served simulator (real time, about 30 s).
 add_test(NAME cli.run_over_arcos

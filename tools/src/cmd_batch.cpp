@@ -1,12 +1,15 @@
 // sectornav batch: every scenario x strategy x seed run in worker processes,
 // one JSON Lines record per run, a per-run CSV and an aggregate table.
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -43,6 +46,7 @@ std::string record_path(const fs::path& dir, std::size_t index) {
 void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks,
           const fs::path& dir, int video_every, int fd) {
   for (const Task& t : tasks) {
+    if (interrupted()) return;
     Scenario sc = scenarios[t.scenario];
     sc.sim.seed = t.seed;
     json line;
@@ -71,6 +75,8 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks
               {"reason", std::string("error: ") + e.what()},
               {"final_true_error_m", nullptr}};
     }
+    // A run that the interruption cut short is no result: no record.
+    if (interrupted()) return;
     line["task"] = t.index;
     const std::string path = record_path(dir, t.index);
     {
@@ -80,6 +86,78 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks
     fs::rename(path + ".part", path);
     const char ok = line["reached"].get<bool>() ? 'y' : 'n';
     if (::write(fd, &ok, 1) != 1) return;
+  }
+}
+
+// FNV-1a over a file's bytes: tells a scenario file that changed.
+std::string file_hash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError("cannot open " + path);
+  std::uint64_t h = 1469598103934665603ull;
+  char c;
+  while (in.get(c)) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// How the study was made (DIR/study.json): what --resume repeats and checks.
+json study_of(const BatchOptions& o) {
+  json files = json::array();
+  for (const std::string& f : o.scenarios) files.push_back({{"file", f}, {"fnv1a", file_hash(f)}});
+  return {{"made_by", "sectornav batch"}, {"scenarios", files},
+          {"strategies", o.strategies},   {"seeds", o.seeds},
+          {"first_seed", o.first_seed},   {"shard", o.shard},
+          {"video_every", o.video_every}, {"success_error_m", o.success_error_m}};
+}
+
+// The options of the study in `dir`, for --resume; a scenario file that
+// changed since is refused.
+BatchOptions resumed(const std::string& dir, int jobs) {
+  const fs::path file = fs::path(dir) / "study.json";
+  std::ifstream in(file);
+  if (!in) throw UsageError("--resume: " + file.string() + " not found (not a batch folder?)");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw UsageError("--resume: " + file.string() + ": " + e.what());
+  }
+  BatchOptions o;
+  try {
+    for (const json& f : j.at("scenarios")) {
+      const std::string path = f.at("file").get<std::string>();
+      if (file_hash(path) != f.at("fnv1a").get<std::string>())
+        throw UsageError("--resume: " + path + " changed since the study in " + dir + " began");
+      o.scenarios.push_back(path);
+    }
+    o.strategies = j.at("strategies").get<std::vector<std::string>>();
+    o.seeds = j.at("seeds").get<int>();
+    o.first_seed = j.at("first_seed").get<std::uint64_t>();
+    o.shard = j.at("shard").get<std::string>();
+    o.video_every = j.at("video_every").get<int>();
+    o.success_error_m = j.at("success_error_m").get<double>();
+  } catch (const json::exception& e) {
+    throw UsageError("--resume: " + file.string() + ": " + e.what());
+  }
+  o.out = dir;
+  o.jobs = jobs;
+  return o;
+}
+
+// A whole record of task `index` (a run that finished).
+bool has_record(const fs::path& dir, std::size_t index) {
+  std::ifstream in(record_path(dir, index));
+  std::string text;
+  if (!in || !std::getline(in, text)) return false;
+  try {
+    const json r = json::parse(text);
+    return r.value("task", std::size_t{0}) == index && r.contains("reached");
+  } catch (const json::exception&) {
+    return false;
   }
 }
 
@@ -103,7 +181,12 @@ std::string csv_field(const json& v) {
 
 }  // namespace
 
-int run_batch(const BatchOptions& o) {
+int run_batch(const BatchOptions& given) {
+  const BatchOptions o = given.resume.empty() ? given : resumed(given.resume, given.jobs);
+  if (!given.resume.empty() && (!given.scenarios.empty() || !given.out.empty()))
+    throw UsageError(
+        "--resume DIR takes the study's own scenarios, options and folder; give no "
+        "scenarios and no --out");
   if (o.scenarios.empty()) throw UsageError("batch needs at least one scenario file");
   if (o.seeds < 1) throw UsageError("--seeds must be at least 1");
   if (o.jobs < 1) throw UsageError("--jobs must be at least 1");
@@ -143,10 +226,22 @@ int run_batch(const BatchOptions& o) {
   fs::create_directories(dir / "runs", ec);
   if (!ec && o.video_every > 0) fs::create_directories(dir / "videos", ec);
   if (ec) throw UsageError("cannot create " + (dir / "runs").string() + ": " + ec.message());
-  for (const Task& t : mine) fs::remove(record_path(dir, t.index), ec);
+  // A new study starts clean; a resumed one keeps every whole record and
+  // runs only the tasks without one.
+  std::vector<Task> todo;
+  for (const Task& t : mine) {
+    if (!given.resume.empty() && has_record(dir, t.index)) continue;
+    fs::remove(record_path(dir, t.index), ec);
+    todo.push_back(t);
+  }
+  if (given.resume.empty()) {
+    std::ofstream study(dir / "study.json");
+    study << study_of(o).dump(2) << "\n";
+    if (!study) throw IoError("cannot write " + (dir / "study.json").string());
+  }
 
   // Workers: task i of this shard goes to worker i mod J.
-  const int jobs = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, mine.size())));
+  const int jobs = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, todo.size())));
   int pipe_fd[2];
   if (::pipe(pipe_fd) != 0) throw std::runtime_error("cannot create a pipe");
   std::vector<pid_t> workers;
@@ -154,9 +249,9 @@ int run_batch(const BatchOptions& o) {
   std::cerr.flush();
   for (int j = 0; j < jobs; ++j) {
     std::vector<Task> share;
-    for (std::size_t i = static_cast<std::size_t>(j); i < mine.size();
+    for (std::size_t i = static_cast<std::size_t>(j); i < todo.size();
          i += static_cast<std::size_t>(jobs))
-      share.push_back(mine[i]);
+      share.push_back(todo[i]);
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error("cannot start a worker process");
     if (pid == 0) {
@@ -180,23 +275,35 @@ int run_batch(const BatchOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t done = 0, failures = 0, last_line = 0;
   char c;
-  while (::read(pipe_fd[0], &c, 1) == 1) {
+  bool forwarded = false;
+  while (true) {
+    // Waits for a worker's news a fifth of a second at a time, so that an
+    // interruption of this process alone (SIGINT to its pid) reaches the
+    // workers too: each finishes nothing more and records nothing cut short.
+    pollfd pfd{pipe_fd[0], POLLIN, 0};
+    const int ready = ::poll(&pfd, 1, 200);
+    if (interrupted() && !forwarded) {
+      forwarded = true;
+      for (const pid_t pid : workers) ::kill(pid, SIGINT);
+    }
+    if (ready == 0 || (ready < 0 && errno == EINTR)) continue;
+    if (ready < 0 || ::read(pipe_fd[0], &c, 1) != 1) break;
     ++done;
     if (c != 'y') ++failures;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double left = el / static_cast<double>(done) * static_cast<double>(mine.size() - done);
+    const double left = el / static_cast<double>(done) * static_cast<double>(todo.size() - done);
     if (tty) {
       const int width = 30;
-      const int fill = static_cast<int>(width * done / mine.size());
+      const int fill = static_cast<int>(width * done / todo.size());
       std::fprintf(stderr, "\r[%s%s] %zu/%zu runs, %zu not reached, %.0f s left   ",
                    std::string(static_cast<std::size_t>(fill), '#').c_str(),
                    std::string(static_cast<std::size_t>(width - fill), '.').c_str(), done,
-                   mine.size(), failures, left);
-    } else if (done == mine.size() ||
-               done - last_line >= std::max<std::size_t>(1, mine.size() / 20)) {
+                   todo.size(), failures, left);
+    } else if (done == todo.size() ||
+               done - last_line >= std::max<std::size_t>(1, todo.size() / 20)) {
       std::fprintf(stderr,
                    "batch: %zu/%zu runs done, %zu not reached, %.0f s elapsed, %.0f s left\n", done,
-                   mine.size(), failures, el, left);
+                   todo.size(), failures, el, left);
       last_line = done;
     }
   }
@@ -240,7 +347,7 @@ int run_batch(const BatchOptions& o) {
     csv << "\n";
   }
   std::map<std::pair<std::string, std::string>, RunGroup> groups;
-  std::size_t missing = 0;
+  std::size_t missing = 0, not_reached = 0;
   for (const Task& t : mine) {
     std::ifstream in(record_path(dir, t.index));
     std::string text;
@@ -250,6 +357,7 @@ int run_batch(const BatchOptions& o) {
     }
     jsonl << text << "\n";
     const json r = json::parse(text);
+    not_reached += !r.value("reached", false);
     json flat = r;
     if (r.contains("localizations"))
       for (const char* k : {"precise", "relaxed", "failed"}) flat[k] = r["localizations"][k];
@@ -285,12 +393,20 @@ int run_batch(const BatchOptions& o) {
       "%zu runs in %.1f s with %d worker(s)%s\n",
       kBriefContactS, o.success_error_m, mine.size(), wall, jobs,
       o.shard.empty() ? "" : (", shard " + o.shard).c_str());
+  if (!jsonl || !csv || !agg) throw IoError("cannot write the outputs in " + dir.string());
+  if (interrupted()) {
+    std::fprintf(stderr,
+                 "batch: interrupted after %zu of %zu runs; the rest have no record "
+                 "(sectornav batch --resume %s runs them)\n",
+                 mine.size() - missing, mine.size(), dir.string().c_str());
+    return kExitInterrupted;
+  }
   if (missing || worker_failed) {
     std::fprintf(stderr, "batch: %zu run(s) left no record%s\n", missing,
                  worker_failed ? "; a worker failed" : "");
-    return 1;
+    return kExitIo;
   }
-  return interrupted() ? 1 : 0;
+  return not_reached ? kExitFailedRun : 0;
 }
 
 }  // namespace sectornav::tools

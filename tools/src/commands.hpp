@@ -19,6 +19,18 @@ namespace sectornav::tools {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+/// An output that cannot be written (exit status kExitIo).
+struct IoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Exit statuses (docs/runs.md): 0 every run reached its goal; 1 a run did
+/// not (or a robot link failed); 2 bad usage or input; 3 an output could not
+/// be written or a batch worker died; 130 interrupted (SIGINT, SIGTERM).
+inline constexpr int kExitFailedRun = 1;
+inline constexpr int kExitUsage = 2;
+inline constexpr int kExitIo = 3;
+inline constexpr int kExitInterrupted = 130;
 
 struct SectorsOptions {
   std::string scenario;
@@ -137,6 +149,7 @@ struct BatchOptions {
   std::string out;
   int video_every = 0;
   double success_error_m = 3 * 0.0254;
+  std::string resume;  // a study folder: run only its tasks without a record
 };
 int run_batch(const BatchOptions& o);
 

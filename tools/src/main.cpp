@@ -1,5 +1,6 @@
 // sectornav: the command line (DESIGN.md, "The sectornav command line").
-// Exit status: 0 success, 1 failed run, 2 bad usage or input.
+// Exit status: 0 success, 1 failed run, 2 bad usage or input, 3 an output
+// that cannot be written, 130 interrupted (batch; commands.hpp).
 
 #include <CLI/CLI.hpp>
 
@@ -258,7 +259,10 @@ int main(int argc, char** argv) {
   BatchOptions batch_opt;
   CLI::App* batch = app.add_subcommand(
       "batch", "Every scenario x strategy x seed run in parallel worker processes, with records");
-  batch->add_option("scenarios", batch_opt.scenarios, "Scenario files (YAML)")->required();
+  batch->add_option("scenarios", batch_opt.scenarios, "Scenario files (YAML)");
+  batch->add_option("--resume", batch_opt.resume,
+                    "A study folder: run only its tasks without a record (after an interruption "
+                    "or a lost node), with the options it was made with");
   batch->add_option("--seeds", batch_opt.seeds, "Seeds per scenario and strategy")
       ->capture_default_str();
   batch->add_option("--first-seed", batch_opt.first_seed, "The first seed")->capture_default_str();
@@ -269,7 +273,7 @@ int main(int argc, char** argv) {
       ->add_option("--strategies", batch_opt.strategies,
                    "sectors, fixed-interval, dead-reckoning (default: each scenario's)")
       ->delimiter(',');
-  batch->add_option("--out", batch_opt.out, "Output directory")->required();
+  batch->add_option("--out", batch_opt.out, "Output directory (required unless --resume)");
   batch
       ->add_option("--video-every", batch_opt.video_every,
                    "Write a video of every N-th seed of each scenario and strategy (0: none)")
@@ -347,6 +351,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "sectornav: " << e.what() << "\n";
     return 2;
+  } catch (const IoError& e) {
+    std::cerr << "sectornav: " << e.what() << "\n";
+    return kExitIo;
   } catch (const sectornav::robot::RobotError& e) {
     std::cerr << "sectornav: robot: " << e.what() << "\n";
     return 1;
