@@ -223,6 +223,11 @@ add_test(NAME cli.batch_and_report
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_batch.py $<TARGET_FILE:sectornav>
                  scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_check
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Shards merged: the study at once; missing, repeated, foreign and torn shards refused.
+add_test(NAME cli.batch_merge
+         COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_merge.py $<TARGET_FILE:sectornav>
+                 scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_merge
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # An interrupted study: SIGINT to the main process stops the workers, no run
 # cut short is recorded, exit 130; --resume runs the rest, identical to the
 # study at once; a changed scenario is refused; a failed run gives exit 1.

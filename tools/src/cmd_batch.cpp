@@ -179,6 +179,82 @@ std::string csv_field(const json& v) {
   return v.dump();
 }
 
+// Writes runs.jsonl (the lines as they are), summary.csv (with its header
+// when `header`) and aggregate.csv in `dir`, and prints the table; returns
+// how many runs did not reach the goal.
+std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& lines,
+                          double success_error_m, bool header) {
+  std::ofstream jsonl(dir / "runs.jsonl");
+  std::ofstream csv(dir / "summary.csv");
+  const std::vector<std::string> cols{"scenario",
+                                      "file",
+                                      "strategy",
+                                      "seed",
+                                      "reached",
+                                      "reason",
+                                      "final_true_error_m",
+                                      "final_believed_error_m",
+                                      "path_length_m",
+                                      "iterations",
+                                      "precise",
+                                      "relaxed",
+                                      "failed",
+                                      "collisions_known",
+                                      "sim_time_s",
+                                      "wall_time_s",
+                                      "video",
+                                      "collisions_unknown",
+                                      "collisions_mover",
+                                      "contact_known_s",
+                                      "contact_unknown_s",
+                                      "max_penetration_known_m",
+                                      "max_penetration_unknown_m"};
+  if (header) {
+    for (std::size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
+    csv << "\n";
+  }
+  std::map<std::pair<std::string, std::string>, RunGroup> groups;
+  std::size_t not_reached = 0;
+  for (const std::string& text : lines) {
+    jsonl << text << "\n";
+    const json r = json::parse(text);
+    not_reached += !r.value("reached", false);
+    json flat = r;
+    if (r.contains("localizations"))
+      for (const char* k : {"precise", "relaxed", "failed"}) flat[k] = r["localizations"][k];
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      csv << (i ? "," : "") << (flat.contains(cols[i]) ? csv_field(flat[cols[i]]) : "");
+    csv << "\n";
+    groups[{r.value("scenario", std::string()), r.value("strategy", std::string())}].add(
+        r, success_error_m);
+  }
+  std::ofstream agg(dir / "aggregate.csv");
+  agg << "scenario,strategy,runs,reached,success,collided,median_error_m,p95_error_m,max_error_m,"
+         "mean_localizations,mean_sim_time_s,collided_unknown,mean_contact_known_s,"
+         "mean_contact_unknown_s\n";
+  std::printf("%-16s %-15s %5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy", "runs",
+              "reached", "success", "collided", "median_err", "p95_err", "locs", "sim_s");
+  for (const auto& [key, g] : groups) {
+    const double max_err =
+        g.error_m.empty() ? std::nan("") : *std::max_element(g.error_m.begin(), g.error_m.end());
+    std::printf("%-16s %-15s %5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
+                key.first.c_str(), key.second.c_str(), g.runs, 100.0 * g.reached / g.runs,
+                100.0 * g.succeeded / g.runs, g.collided, sample_quantile(g.error_m, 0.5),
+                sample_quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
+    agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.succeeded
+        << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << ","
+        << sample_quantile(g.error_m, 0.95) << "," << max_err << "," << mean(g.localizations) << ","
+        << mean(g.sim_s) << "," << g.collided_unknown << "," << mean(g.contact_known_s) << ","
+        << mean(g.contact_unknown_s) << "\n";
+  }
+  std::printf(
+      "success: reached, no contact with a known wall, at most one contact with an unknown "
+      "obstacle of at most %.1f s, true final error <= %.4f m\n",
+      kBriefContactS, success_error_m);
+  if (!jsonl || !csv || !agg) throw IoError("cannot write the outputs in " + dir.string());
+  return not_reached;
+}
+
 }  // namespace
 
 int run_batch(const BatchOptions& given) {
@@ -317,37 +393,8 @@ int run_batch(const BatchOptions& given) {
   }
 
   // Outputs in task order, whatever the number of workers.
-  std::ofstream jsonl(dir / "runs.jsonl");
-  std::ofstream csv(dir / "summary.csv");
-  const std::vector<std::string> cols{"scenario",
-                                      "file",
-                                      "strategy",
-                                      "seed",
-                                      "reached",
-                                      "reason",
-                                      "final_true_error_m",
-                                      "final_believed_error_m",
-                                      "path_length_m",
-                                      "iterations",
-                                      "precise",
-                                      "relaxed",
-                                      "failed",
-                                      "collisions_known",
-                                      "sim_time_s",
-                                      "wall_time_s",
-                                      "video",
-                                      "collisions_unknown",
-                                      "collisions_mover",
-                                      "contact_known_s",
-                                      "contact_unknown_s",
-                                      "max_penetration_known_m",
-                                      "max_penetration_unknown_m"};
-  if (shard_k == 1) {
-    for (std::size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
-    csv << "\n";
-  }
-  std::map<std::pair<std::string, std::string>, RunGroup> groups;
-  std::size_t missing = 0, not_reached = 0;
+  std::vector<std::string> lines;
+  std::size_t missing = 0;
   for (const Task& t : mine) {
     std::ifstream in(record_path(dir, t.index));
     std::string text;
@@ -355,45 +402,12 @@ int run_batch(const BatchOptions& given) {
       ++missing;
       continue;
     }
-    jsonl << text << "\n";
-    const json r = json::parse(text);
-    not_reached += !r.value("reached", false);
-    json flat = r;
-    if (r.contains("localizations"))
-      for (const char* k : {"precise", "relaxed", "failed"}) flat[k] = r["localizations"][k];
-    for (std::size_t i = 0; i < cols.size(); ++i)
-      csv << (i ? "," : "") << (flat.contains(cols[i]) ? csv_field(flat[cols[i]]) : "");
-    csv << "\n";
-    groups[{r.value("scenario", std::string()), r.value("strategy", std::string())}].add(
-        r, o.success_error_m);
+    lines.push_back(std::move(text));
   }
+  const std::size_t not_reached = write_outputs(dir, lines, o.success_error_m, shard_k == 1);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::ofstream agg(dir / "aggregate.csv");
-  agg << "scenario,strategy,runs,reached,success,collided,median_error_m,p95_error_m,max_error_m,"
-         "mean_localizations,mean_sim_time_s,collided_unknown,mean_contact_known_s,"
-         "mean_contact_unknown_s\n";
-  std::printf("%-16s %-15s %5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy", "runs",
-              "reached", "success", "collided", "median_err", "p95_err", "locs", "sim_s");
-  for (const auto& [key, g] : groups) {
-    const double max_err =
-        g.error_m.empty() ? std::nan("") : *std::max_element(g.error_m.begin(), g.error_m.end());
-    std::printf("%-16s %-15s %5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
-                key.first.c_str(), key.second.c_str(), g.runs, 100.0 * g.reached / g.runs,
-                100.0 * g.succeeded / g.runs, g.collided, sample_quantile(g.error_m, 0.5),
-                sample_quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
-    agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.succeeded
-        << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << ","
-        << sample_quantile(g.error_m, 0.95) << "," << max_err << "," << mean(g.localizations) << ","
-        << mean(g.sim_s) << "," << g.collided_unknown << "," << mean(g.contact_known_s) << ","
-        << mean(g.contact_unknown_s) << "\n";
-  }
-  std::printf(
-      "success: reached, no contact with a known wall, at most one contact with an unknown "
-      "obstacle of at most %.1f s, true final error <= %.4f m; "
-      "%zu runs in %.1f s with %d worker(s)%s\n",
-      kBriefContactS, o.success_error_m, mine.size(), wall, jobs,
-      o.shard.empty() ? "" : (", shard " + o.shard).c_str());
-  if (!jsonl || !csv || !agg) throw IoError("cannot write the outputs in " + dir.string());
+  std::printf("%zu runs in %.1f s with %d worker(s)%s\n", lines.size(), wall, jobs,
+              o.shard.empty() ? "" : (", shard " + o.shard).c_str());
   if (interrupted()) {
     std::fprintf(stderr,
                  "batch: interrupted after %zu of %zu runs; the rest have no record "
@@ -407,6 +421,159 @@ int run_batch(const BatchOptions& given) {
     return kExitIo;
   }
   return not_reached ? kExitFailedRun : 0;
+}
+
+namespace {
+
+// One shard folder of a study, read for merge.
+struct ShardFolder {
+  std::string dir;
+  json study;
+  int k = 1, m = 1;
+  std::map<std::size_t, std::string> records;  // task -> its line
+};
+
+ShardFolder read_shard(const std::string& dir) {
+  ShardFolder f;
+  f.dir = dir;
+  const fs::path study = fs::path(dir) / "study.json";
+  std::ifstream in(study);
+  if (!in) throw UsageError(dir + ": no study.json (not a batch folder)");
+  try {
+    f.study = json::parse(in);
+  } catch (const json::exception& e) {
+    throw UsageError(study.string() + ": " + e.what());
+  }
+  const std::string shard = f.study.value("shard", std::string());
+  if (!shard.empty()) {
+    char slash = 0;
+    std::istringstream s(shard);
+    if (!(s >> f.k >> slash >> f.m) || slash != '/' || f.k < 1 || f.k > f.m)
+      throw UsageError(study.string() + ": bad shard '" + shard + "'");
+  }
+  const fs::path runs = fs::path(dir) / "runs.jsonl";
+  std::ifstream r(runs, std::ios::binary);
+  if (!r) throw UsageError(dir + ": no runs.jsonl");
+  const std::string text((std::istreambuf_iterator<char>(r)), std::istreambuf_iterator<char>());
+  std::size_t line_no = 0, at = 0;
+  while (at < text.size()) {
+    ++line_no;
+    const std::size_t end = text.find('\n', at);
+    const std::string where = runs.string() + ":" + std::to_string(line_no);
+    if (end == std::string::npos)
+      throw UsageError(where + ": torn last line (no newline: the shard did not finish writing)");
+    const std::string line = text.substr(at, end - at);
+    at = end + 1;
+    json rec;
+    try {
+      rec = json::parse(line);
+    } catch (const json::exception& e) {
+      throw UsageError(where + ": not a whole record: " + e.what());
+    }
+    if (!rec.contains("task") || !rec["task"].is_number_unsigned())
+      throw UsageError(where + ": a record without its task index");
+    const std::size_t task = rec["task"].get<std::size_t>();
+    if (task % static_cast<std::size_t>(f.m) != static_cast<std::size_t>(f.k - 1))
+      throw UsageError(where + ": task " + std::to_string(task) + " is not of shard " + shard);
+    if (!f.records.emplace(task, line).second)
+      throw UsageError(where + ": task " + std::to_string(task) + " repeated");
+  }
+  return f;
+}
+
+// The study without its shard: what every shard of one study shares.
+json whole_study(json study) {
+  study.erase("shard");
+  return study;
+}
+
+}  // namespace
+
+int run_merge(const MergeOptions& o) {
+  if (o.dirs.empty()) throw UsageError("merge needs shard folders");
+  if (o.out.empty()) throw UsageError("--out DIR is required");
+  std::vector<ShardFolder> shards;
+  for (const std::string& d : o.dirs) shards.push_back(read_shard(d));
+  const json study = whole_study(shards.front().study);
+  const int m = shards.front().m;
+  std::map<int, const ShardFolder*> by_k;
+  for (const ShardFolder& f : shards) {
+    if (whole_study(f.study) != study || f.m != m)
+      throw UsageError("shards of different studies: " + shards.front().dir + " and " + f.dir +
+                       " (their study.json differ)");
+    const auto [it, fresh] = by_k.emplace(f.k, &f);
+    if (!fresh)
+      throw UsageError("shard " + std::to_string(f.k) + "/" + std::to_string(m) +
+                       " is repeated: " + it->second->dir + " and " + f.dir);
+  }
+  std::string absent;
+  for (int k = 1; k <= m; ++k)
+    if (!by_k.count(k))
+      absent += (absent.empty() ? "" : ", ") + std::to_string(k) + "/" + std::to_string(m);
+  if (!absent.empty()) throw UsageError("missing shard(s) " + absent);
+
+  // Every task of the study, from the one shard that holds it.
+  std::size_t per_scenario = 0, seeds = 0;
+  std::vector<std::string> files, strategies;
+  try {
+    for (const json& f : study.at("scenarios")) files.push_back(f.at("file").get<std::string>());
+    strategies = study.at("strategies").get<std::vector<std::string>>();
+    seeds = study.at("seeds").get<std::size_t>();
+  } catch (const json::exception& e) {
+    throw UsageError(shards.front().dir + "/study.json: " + e.what());
+  }
+  per_scenario = std::max<std::size_t>(1, strategies.size()) * seeds;
+  const std::size_t total = files.size() * per_scenario;
+  const std::uint64_t first_seed = study.value("first_seed", std::uint64_t{1});
+  std::vector<std::string> lines;
+  std::string missing;
+  std::size_t n_missing = 0;
+  for (std::size_t task = 0; task < total; ++task) {
+    const ShardFolder& f = *by_k.at(static_cast<int>(task % static_cast<std::size_t>(m)) + 1);
+    const auto it = f.records.find(task);
+    if (it != f.records.end()) {
+      lines.push_back(it->second);
+      continue;
+    }
+    if (++n_missing <= 10) {
+      const std::size_t s = task / per_scenario, j = task % per_scenario;
+      const std::string strategy = strategies.empty() ? "" : strategies[j / seeds];
+      missing += "\n  task " + std::to_string(task) + ": " + files[s] +
+                 (strategy.empty() ? "" : " " + strategy) + " seed " +
+                 std::to_string(first_seed + j % seeds) + " (in " + f.dir + ")";
+    }
+  }
+  if (n_missing)
+    throw UsageError(std::to_string(n_missing) + " of " + std::to_string(total) +
+                     " runs are missing (sectornav batch --resume SHARD runs them):" + missing +
+                     (n_missing > 10 ? "\n  ..." : ""));
+  const fs::path out(o.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw IoError("cannot create " + out.string() + ": " + ec.message());
+  // Videos: linked from the merged folder under the same relative names.
+  for (const ShardFolder& f : shards)
+    for (const auto& [task, line] : f.records) {
+      const json r = json::parse(line);
+      if (!r.contains("video") || !r["video"].is_string()) continue;
+      const fs::path rel = r["video"].get<std::string>();
+      fs::create_directories((out / rel).parent_path(), ec);
+      fs::remove(out / rel, ec);
+      fs::create_symlink(fs::absolute(fs::path(f.dir) / rel), out / rel, ec);
+      if (ec) throw IoError("cannot link " + (out / rel).string() + ": " + ec.message());
+    }
+  json merged = study;
+  merged["shard"] = "";
+  merged["merged_from"] = o.dirs;
+  {
+    std::ofstream st(out / "study.json");
+    st << merged.dump(2) << "\n";
+    if (!st) throw IoError("cannot write " + (out / "study.json").string());
+  }
+  write_outputs(out, lines, study.value("success_error_m", 3 * 0.0254), true);
+  std::printf("%zu runs from %zu shards in %s\n", lines.size(), shards.size(),
+              out.string().c_str());
+  return 0;
 }
 
 }  // namespace sectornav::tools

@@ -153,6 +153,14 @@ struct BatchOptions {
 };
 int run_batch(const BatchOptions& o);
 
+struct MergeOptions {
+  std::vector<std::string> dirs;  // shard folders of one study
+  std::string out;
+};
+/// Shard folders of one study into one: records in task order, the CSVs
+/// recomputed, videos linked; refuses (UsageError) what does not make one study.
+int run_merge(const MergeOptions& o);
+
 struct ReportOptions {
   std::string dir;  // a batch output directory
   std::string out = "report.html";

@@ -282,6 +282,11 @@ int main(int argc, char** argv) {
                     "A run succeeds within this true final error, metres (default 3 in)");
 
   ReportOptions report_opt;
+  MergeOptions merge_opt;
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Shard folders of one study (batch --shard K/M) into one study folder");
+  merge->add_option("dirs", merge_opt.dirs, "Shard folders")->required();
+  merge->add_option("--out", merge_opt.out, "Output directory")->required();
   CLI::App* report = app.add_subcommand(
       "report", "A self-contained HTML page of a batch: summary, success, errors, videos");
   report->add_option("dir", report_opt.dir, "Batch output directory (with runs.jsonl)")->required();
@@ -345,6 +350,7 @@ int main(int argc, char** argv) {
     if (*run) return run_run(run_opt);
     if (*batch) return run_batch(batch_opt);
     if (*report) return run_report(report_opt);
+    if (*merge) return run_merge(merge_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;
