@@ -19,6 +19,7 @@ PACKAGES=(
   libompl-dev libboost-filesystem-dev libboost-serialization-dev libgoogle-perftools-dev
   libopencv-dev python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
+  parallel
 )
 
 mode="${1:-build}"

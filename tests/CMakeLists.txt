@@ -223,6 +223,12 @@ add_test(NAME cli.batch_and_report
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_batch.py $<TARGET_FILE:sectornav>
                  scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_check
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Job scripts (--slurm, --parallel): directives, shard arithmetic, run and merged = the study
+# at once; submitted to Slurm where sbatch exists (skipped, saying so, otherwise).
+add_test(NAME cli.batch_job_scripts
+         COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_job_scripts.py
+                 $<TARGET_FILE:sectornav> scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_jobs
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # Shards merged: the study at once; missing, repeated, foreign and torn shards refused.
 add_test(NAME cli.batch_merge
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_merge.py $<TARGET_FILE:sectornav>

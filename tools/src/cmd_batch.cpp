@@ -11,10 +11,12 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "commands.hpp"
@@ -255,6 +257,102 @@ std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& l
   return not_reached;
 }
 
+// A word for the shell, in single quotes where it needs them.
+std::string shell_word(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./:=,+@%") == std::string::npos)
+    return w;
+  std::string out = "'";
+  for (const char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// The job script of --slurm or --parallel: the batch's own command, one
+// shard per array task or line, each into DIR/shard-K.
+int write_job_script(const BatchOptions& o) {
+  if (o.slurm == o.parallel) throw UsageError("choose one of --slurm and --parallel");
+  if (o.shards < 1) throw UsageError("--slurm and --parallel need --shards M with M >= 1");
+  if (!o.shard.empty()) throw UsageError("--shard is set by the job script; do not give it");
+  if (!o.resume.empty()) throw UsageError("--resume runs a study; it makes no job script");
+  if (o.cpus_per_task < 1) throw UsageError("--cpus-per-task must be at least 1");
+  if (o.submit && !o.slurm) throw UsageError("--submit goes with --slurm");
+  const std::regex time_re("^([0-9]+-)?[0-9]+(:[0-9]{2}){0,2}$");
+  if (!std::regex_match(o.time_limit, time_re))
+    throw UsageError("--time must be a Slurm time (MM, HH:MM:SS or D-HH:MM:SS), got '" +
+                     o.time_limit + "'");
+  if (!std::regex_match(o.mem, std::regex("^[0-9]+[KMGT]?$")))
+    throw UsageError("--mem must be a Slurm size such as 2G or 500M, got '" + o.mem + "'");
+  std::error_code ec;
+  const fs::path dir = fs::absolute(o.out);
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError("cannot create " + dir.string() + ": " + ec.message());
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw IoError("cannot find this program's path: " + ec.message());
+  // The command, common to every shard (absolute paths: jobs start elsewhere).
+  std::string common = shell_word(exe.string()) + " batch";
+  for (const std::string& f : o.scenarios) common += " " + shell_word(fs::absolute(f).string());
+  common += " --seeds " + std::to_string(o.seeds) + " --first-seed " + std::to_string(o.first_seed);
+  if (!o.strategies.empty()) {
+    std::string list;
+    for (const std::string& st : o.strategies) list += (list.empty() ? "" : ",") + st;
+    common += " --strategies " + shell_word(list);
+  }
+  if (o.video_every > 0) common += " --video-every " + std::to_string(o.video_every);
+  char err[32];
+  std::snprintf(err, sizeof err, "%.17g", o.success_error_m);
+  common += std::string(" --success-error ") + err;
+  const std::string m = std::to_string(o.shards);
+  const std::string merge = shell_word(exe.string()) + " merge " +
+                            shell_word((dir / "shard-").string()) + "* --out " +
+                            shell_word((dir / "study").string());
+  if (o.slurm) {
+    const fs::path script = dir / "batch.sbatch";
+    std::ofstream out(script);
+    out << "#!/bin/bash\n"
+        << "# A Slurm job array written by sectornav batch --slurm: shard K of " << m
+        << " runs as array task K\n"
+        << "# into " << (dir / "shard-K").string() << ". When all are done:\n"
+        << "#   " << merge << "\n"
+        << "#SBATCH --job-name=sectornav-batch\n"
+        << "#SBATCH --array=1-" << m << "\n"
+        << "#SBATCH --time=" << o.time_limit << "\n"
+        << "#SBATCH --mem=" << o.mem << "\n"
+        << "#SBATCH --cpus-per-task=" << o.cpus_per_task << "\n"
+        << "#SBATCH --output=" << (dir / "slurm-%A_%a.out").string() << "\n"
+        << "set -euo pipefail\n"
+        << "K=${SLURM_ARRAY_TASK_ID:?run by sbatch as a job array (or set SLURM_ARRAY_TASK_ID)}\n"
+        << "exec " << common << " --jobs ${SLURM_CPUS_PER_TASK:-" << o.cpus_per_task << "}"
+        << " --shard \"$((K))/" << m << "\" --out " << shell_word((dir / "shard-").string())
+        << "\"$((K))\"\n";
+    if (!out) throw IoError("cannot write " + script.string());
+    out.close();
+    fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add,
+                    ec);
+    std::printf("wrote %s (%s shards); when they are done: %s\n", script.string().c_str(),
+                m.c_str(), merge.c_str());
+    if (o.submit) {
+      const std::string cmd = "sbatch " + shell_word(script.string());
+      const int rc = std::system(cmd.c_str());
+      if (rc != 0) {
+        std::fprintf(stderr, "batch: '%s' failed (status %d)\n", cmd.c_str(), rc);
+        return kExitIo;
+      }
+    }
+    return 0;
+  }
+  const fs::path list = dir / "batch.parallel";
+  std::ofstream out(list);
+  for (int k = 1; k <= o.shards; ++k)
+    out << common << " --jobs " << o.cpus_per_task << " --shard " << k << "/" << m << " --out "
+        << shell_word((dir / ("shard-" + std::to_string(k))).string()) << "\n";
+  if (!out) throw IoError("cannot write " + list.string());
+  std::printf(
+      "wrote %s (%s shards): parallel < %s (add --sshloginfile HOSTS for several machines); "
+      "then: %s\n",
+      list.string().c_str(), m.c_str(), list.string().c_str(), merge.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int run_batch(const BatchOptions& given) {
@@ -264,6 +362,7 @@ int run_batch(const BatchOptions& given) {
         "--resume DIR takes the study's own scenarios, options and folder; give no "
         "scenarios and no --out");
   if (o.scenarios.empty()) throw UsageError("batch needs at least one scenario file");
+
   if (o.seeds < 1) throw UsageError("--seeds must be at least 1");
   if (o.jobs < 1) throw UsageError("--jobs must be at least 1");
   if (o.video_every < 0) throw UsageError("--video-every must be 0 (none) or positive");
@@ -285,6 +384,7 @@ int run_batch(const BatchOptions& given) {
   // Every scenario is read before any run starts: a bad file stops the batch at once.
   std::vector<Scenario> scenarios;
   for (const std::string& f : o.scenarios) scenarios.push_back(load_scenario(f));
+  if (o.slurm || o.parallel) return write_job_script(o);
 
   std::vector<Task> all;
   for (std::size_t s = 0; s < scenarios.size(); ++s)

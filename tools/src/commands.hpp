@@ -150,6 +150,15 @@ struct BatchOptions {
   int video_every = 0;
   double success_error_m = 3 * 0.0254;
   std::string resume;  // a study folder: run only its tasks without a record
+  // Instead of running: a job script of `shards` shards, each its own folder
+  // DIR/shard-K (merge them with `sectornav merge`).
+  bool slurm = false;     // DIR/batch.sbatch, a Slurm job array (with `submit`: sbatch it)
+  bool parallel = false;  // DIR/batch.parallel, one command line per shard (GNU parallel)
+  bool submit = false;
+  int shards = 0;
+  std::string time_limit = "01:00:00";  // #SBATCH --time
+  std::string mem = "2G";               // #SBATCH --mem
+  int cpus_per_task = 2;                // #SBATCH --cpus-per-task (and each shard's --jobs)
 };
 int run_batch(const BatchOptions& o);
 

@@ -280,6 +280,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   batch->add_option("--success-error", batch_opt.success_error_m,
                     "A run succeeds within this true final error, metres (default 3 in)");
+  batch->add_flag(
+      "--slurm", batch_opt.slurm,
+      "Write DIR/batch.sbatch, a Slurm job array of --shards shards, instead of running");
+  batch->add_flag("--parallel", batch_opt.parallel,
+                  "Write DIR/batch.parallel, one command line per shard for GNU parallel");
+  batch->add_flag("--submit", batch_opt.submit, "With --slurm: submit the script with sbatch");
+  batch->add_option("--shards", batch_opt.shards, "Shards of --slurm or --parallel");
+  batch->add_option("--time", batch_opt.time_limit, "--slurm: time limit of a shard")
+      ->capture_default_str();
+  batch->add_option("--mem", batch_opt.mem, "--slurm: memory of a shard")->capture_default_str();
+  batch
+      ->add_option("--cpus-per-task", batch_opt.cpus_per_task,
+                   "--slurm, --parallel: CPUs (worker processes) of a shard")
+      ->capture_default_str();
 
   ReportOptions report_opt;
   MergeOptions merge_opt;

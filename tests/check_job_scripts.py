@@ -1,0 +1,95 @@
+"""`batch --slurm` and `batch --parallel` write job scripts that run the
+study as shards: the Slurm script's directives come from the options and its
+shard arithmetic maps array task K to --shard K/M; run as the array tasks
+would (SLURM_ARRAY_TASK_ID=1..M, here one after the other) and merged, the
+shards give the study run at once. The GNU parallel list the same (through
+`parallel` where installed). Where `sbatch` exists the script is also
+submitted to the cluster; otherwise that part is skipped, saying so.
+Usage: check_job_scripts.py SECTORNAV SCENARIO WORKDIR"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+exe, scenario, work = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+study = ["--seeds", "3", "--strategies", "sectors,dead-reckoning"]
+d = lambda *p: os.path.join(work, *p)
+
+
+def run(*args, code=0, env=None):
+    r = subprocess.run(list(args), capture_output=True, text=True, env=env)
+    assert r.returncode == code, (args, r.returncode, r.stdout, r.stderr)
+    return r
+
+
+def records(path):
+    out = []
+    for line in open(path):
+        r = json.loads(line)
+        r.pop("wall_time_s")
+        out.append(r)
+    return out
+
+
+run(exe, "batch", scenario, *study, "--out", d("once"))
+once = records(d("once", "runs.jsonl"))
+
+# Slurm: the directives and the shard arithmetic.
+run(exe, "batch", scenario, *study, "--slurm", "--shards", "3", "--time", "00:20:00", "--mem", "1G",
+    "--cpus-per-task", "1", "--out", d("slurm"))
+script = open(d("slurm", "batch.sbatch")).read()
+for directive in ("#SBATCH --array=1-3\n", "#SBATCH --time=00:20:00\n", "#SBATCH --mem=1G\n",
+                  "#SBATCH --cpus-per-task=1\n"):
+    assert directive in script, (directive, script)
+assert '--shard "$((K))/3"' in script and "shard-" in script, script
+# Not as an array task: refused.
+env = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
+run("bash", d("slurm", "batch.sbatch"), code=1, env=env)
+for k in (1, 2, 3):
+    run("bash", d("slurm", "batch.sbatch"), env=dict(env, SLURM_ARRAY_TASK_ID=str(k), SLURM_CPUS_PER_TASK="1"))
+shards = sorted(d("slurm", n) for n in os.listdir(d("slurm")) if n.startswith("shard-"))
+assert len(shards) == 3, shards
+run(exe, "merge", *shards, "--out", d("slurm", "study"))
+assert records(d("slurm", "study", "runs.jsonl")) == once
+
+# GNU parallel: one line per shard.
+run(exe, "batch", scenario, *study, "--parallel", "--shards", "2", "--cpus-per-task", "1",
+    "--out", d("par"))
+lines = open(d("par", "batch.parallel")).read().splitlines()
+assert len(lines) == 2 and "--shard 1/2" in lines[0] and "--shard 2/2" in lines[1], lines
+if shutil.which("parallel"):
+    with open(d("par", "batch.parallel")) as f:
+        r = subprocess.run(["parallel"], stdin=f, capture_output=True, text=True)
+    assert r.returncode == 0, (r.returncode, r.stderr)
+else:
+    print("GNU parallel not installed: the two lines run one after the other")
+    for line in lines:
+        run("bash", "-c", line)
+run(exe, "merge", d("par", "shard-1"), d("par", "shard-2"), "--out", d("par", "study"))
+assert records(d("par", "study", "runs.jsonl")) == once
+
+# Bad options: exit 2, before anything is written.
+r = run(exe, "batch", scenario, *study, "--slurm", "--shards", "3", "--time", "soon", "--out", d("bad"), code=2)
+assert "--time" in r.stderr, r.stderr
+r = run(exe, "batch", scenario, *study, "--slurm", "--out", d("bad"), code=2)
+assert "--shards" in r.stderr, r.stderr
+
+if shutil.which("sbatch"):
+    run(exe, "batch", scenario, *study, "--slurm", "--submit", "--shards", "2", "--cpus-per-task", "1",
+        "--time", "00:10:00", "--out", d("cluster"))
+    deadline = time.time() + 600
+    while time.time() < deadline:
+        done = [n for n in ("shard-1", "shard-2") if os.path.exists(d("cluster", n, "aggregate.csv"))]
+        if len(done) == 2:
+            break
+        time.sleep(2)
+    run(exe, "merge", d("cluster", "shard-1"), d("cluster", "shard-2"), "--out", d("cluster", "study"))
+    assert records(d("cluster", "study", "runs.jsonl")) == once
+    print("submitted to Slurm: 2 array tasks, merged = the study at once")
+else:
+    print("sbatch not found (no Slurm here): the end-to-end cluster test is skipped")
+print("job scripts: directives and shard arithmetic checked; shards merged = the study at once")
