@@ -64,4 +64,9 @@ lost = json.loads(lines[-1])
 r = run("merge", d("s1"), d("s2"), d("short"), "--out", d("x"), code=2)
 assert "1 of 8 runs are missing" in r.stderr and ("task %d:" % lost["task"]) in r.stderr, r.stderr
 assert "seed %d" % lost["seed"] in r.stderr and d("short") in r.stderr, r.stderr
-print("3 shards merged = the study at once; 5 refusals named")
+# report takes the shard folders of one study as they are, as merge checks them.
+r = run("report", d("s1"), d("s2"), d("s3"), "--out", d("report.html"))
+assert ": 8 runs" in r.stdout and os.path.getsize(d("report.html")) > 1000, r.stdout
+r = run("report", d("s1"), d("s2"), "--out", d("report2.html"), code=2)
+assert "missing shard(s) 3/3" in r.stderr, r.stderr
+print("3 shards merged = the study at once; 5 refusals named; report over the shards")

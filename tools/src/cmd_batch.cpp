@@ -185,7 +185,7 @@ std::string csv_field(const json& v) {
 // when `header`) and aggregate.csv in `dir`, and prints the table; returns
 // how many runs did not reach the goal.
 std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& lines,
-                          double success_error_m, bool header) {
+                          double success_error_m, bool header, bool quiet = false) {
   std::ofstream jsonl(dir / "runs.jsonl");
   std::ofstream csv(dir / "summary.csv");
   const std::vector<std::string> cols{"scenario",
@@ -234,25 +234,29 @@ std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& l
   agg << "scenario,strategy,runs,reached,success,collided,median_error_m,p95_error_m,max_error_m,"
          "mean_localizations,mean_sim_time_s,collided_unknown,mean_contact_known_s,"
          "mean_contact_unknown_s\n";
-  std::printf("%-16s %-15s %5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy", "runs",
-              "reached", "success", "collided", "median_err", "p95_err", "locs", "sim_s");
+  if (!quiet)
+    std::printf("%-16s %-15s %5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy", "runs",
+                "reached", "success", "collided", "median_err", "p95_err", "locs", "sim_s");
   for (const auto& [key, g] : groups) {
     const double max_err =
         g.error_m.empty() ? std::nan("") : *std::max_element(g.error_m.begin(), g.error_m.end());
-    std::printf("%-16s %-15s %5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
-                key.first.c_str(), key.second.c_str(), g.runs, 100.0 * g.reached / g.runs,
-                100.0 * g.succeeded / g.runs, g.collided, sample_quantile(g.error_m, 0.5),
-                sample_quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
+    if (!quiet)
+      if (!quiet)
+        std::printf("%-16s %-15s %5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
+                    key.first.c_str(), key.second.c_str(), g.runs, 100.0 * g.reached / g.runs,
+                    100.0 * g.succeeded / g.runs, g.collided, sample_quantile(g.error_m, 0.5),
+                    sample_quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
     agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.succeeded
         << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << ","
         << sample_quantile(g.error_m, 0.95) << "," << max_err << "," << mean(g.localizations) << ","
         << mean(g.sim_s) << "," << g.collided_unknown << "," << mean(g.contact_known_s) << ","
         << mean(g.contact_unknown_s) << "\n";
   }
-  std::printf(
-      "success: reached, no contact with a known wall, at most one contact with an unknown "
-      "obstacle of at most %.1f s, true final error <= %.4f m\n",
-      kBriefContactS, success_error_m);
+  if (!quiet)
+    std::printf(
+        "success: reached, no contact with a known wall, at most one contact with an unknown "
+        "obstacle of at most %.1f s, true final error <= %.4f m\n",
+        kBriefContactS, success_error_m);
   if (!jsonl || !csv || !agg) throw IoError("cannot write the outputs in " + dir.string());
   return not_reached;
 }

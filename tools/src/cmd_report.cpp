@@ -120,7 +120,27 @@ std::string num(double v, int precision) {
 }  // namespace
 
 int run_report(const ReportOptions& o) {
-  const fs::path dir(o.dir);
+  // Shard folders of one study: merged (checked as `merge` checks them) into
+  // a folder of their own for this report, whose video links lead to the shards.
+  fs::path merged;
+  if (!o.more_dirs.empty()) {
+    MergeOptions m;
+    m.dirs.push_back(o.dir);
+    m.dirs.insert(m.dirs.end(), o.more_dirs.begin(), o.more_dirs.end());
+    merged = fs::temp_directory_path() / ("sectornav_report_study_" + std::to_string(::getpid()));
+    fs::remove_all(merged);
+    m.out = merged.string();
+    m.quiet = true;
+    run_merge(m);
+  }
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!p.empty()) fs::remove_all(p, ec);
+    }
+  } cleanup{merged};
+  const fs::path dir = merged.empty() ? fs::path(o.dir) : merged;
   const fs::path runs_path = dir / "runs.jsonl";
   std::ifstream in(runs_path);
   if (!in)
@@ -227,7 +247,9 @@ int run_report(const ReportOptions& o) {
     const fs::path report_dir = fs::absolute(fs::path(o.out)).parent_path();
     for (const auto& [key, list] : videos)
       for (std::size_t i = 0; i < list.size() && i < 6; ++i) {
-        const fs::path target = fs::relative(fs::absolute(dir / list[i].second), report_dir);
+        // Through the merged folder's links to the shard's own file.
+        const fs::path target =
+            fs::relative(fs::weakly_canonical(fs::absolute(dir / list[i].second)), report_dir);
         h << "<li><a href=\"" << html_escape(target.string()) << "\">" << html_escape(key.first)
           << ", " << html_escape(key.second) << ", seed " << list[i].first << "</a></li>\n";
       }

@@ -165,13 +165,15 @@ int run_batch(const BatchOptions& o);
 struct MergeOptions {
   std::vector<std::string> dirs;  // shard folders of one study
   std::string out;
+  bool quiet = false;  // no table on standard output
 };
 /// Shard folders of one study into one: records in task order, the CSVs
 /// recomputed, videos linked; refuses (UsageError) what does not make one study.
 int run_merge(const MergeOptions& o);
 
 struct ReportOptions {
-  std::string dir;  // a batch output directory
+  std::string dir;                     // a batch output directory...
+  std::vector<std::string> more_dirs;  // ...or, with these, shard folders of one study
   std::string out = "report.html";
   double success_error_m = 3 * 0.0254;
 };

@@ -304,6 +304,8 @@ int main(int argc, char** argv) {
   CLI::App* report = app.add_subcommand(
       "report", "A self-contained HTML page of a batch: summary, success, errors, videos");
   report->add_option("dir", report_opt.dir, "Batch output directory (with runs.jsonl)")->required();
+  report->add_option("more", report_opt.more_dirs,
+                     "More shard folders: DIR and these are the shards of one study, merged");
   report->add_option("--out", report_opt.out, "HTML file to write")
       ->check(output_file({".html", ".htm"}))
       ->capture_default_str();
