@@ -9,6 +9,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from batch_records import records  # noqa: E402
+
 exe, scenario, work = sys.argv[1], sys.argv[2], sys.argv[3]
 shutil.rmtree(work, ignore_errors=True)
 
@@ -20,14 +23,6 @@ def batch(out, *extra):
     return r
 
 
-def records(path):
-    out = []
-    for line in open(path):
-        r = json.loads(line)
-        for k in ("wall_time_s",):
-            r.pop(k)
-        out.append(r)
-    return out
 
 
 r1 = batch(f"{work}/j1", "--jobs", "1")

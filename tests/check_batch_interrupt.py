@@ -13,6 +13,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from batch_records import records  # noqa: E402
+
 exe, scenario, blocked, work = sys.argv[1:5]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
@@ -57,13 +60,6 @@ r = subprocess.run([exe, "batch", mine, "--seeds", str(seeds), "--jobs", "2", "-
 assert r.returncode == 0, (r.returncode, r.stderr)
 
 
-def records(path):
-    out = []
-    for line in open(path):
-        rec = json.loads(line)
-        rec.pop("wall_time_s")
-        out.append(rec)
-    return out
 
 
 a, b = records(os.path.join(study, "runs.jsonl")), records(os.path.join(once, "runs.jsonl"))

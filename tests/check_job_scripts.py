@@ -13,6 +13,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from batch_records import records  # noqa: E402
+
 exe, scenario, work = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
@@ -26,13 +29,6 @@ def run(*args, code=0, env=None):
     return r
 
 
-def records(path):
-    out = []
-    for line in open(path):
-        r = json.loads(line)
-        r.pop("wall_time_s")
-        out.append(r)
-    return out
 
 
 run(exe, "batch", scenario, *study, "--out", d("once"))

@@ -10,6 +10,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from batch_records import records  # noqa: E402
+
 exe, scenario, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
@@ -29,13 +32,6 @@ for k in (1, 2, 3):
 run("merge", d("s3"), d("s1"), d("s2"), "--out", d("merged"))
 
 
-def records(path):
-    out = []
-    for line in open(path):
-        r = json.loads(line)
-        r.pop("wall_time_s")
-        out.append(r)
-    return out
 
 
 assert records(d("once/runs.jsonl")) == records(d("merged/runs.jsonl"))

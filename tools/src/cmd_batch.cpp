@@ -91,6 +91,13 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks
   }
 }
 
+// "K/M" with 1 <= K <= M.
+bool parse_shard(const std::string& text, int& k, int& m) {
+  char slash = 0;
+  std::istringstream in(text);
+  return (in >> k >> slash >> m) && slash == '/' && in.eof() && m >= 1 && k >= 1 && k <= m;
+}
+
 // FNV-1a over a file's bytes: tells a scenario file that changed.
 std::string file_hash(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -372,13 +379,8 @@ int run_batch(const BatchOptions& given) {
   if (o.video_every < 0) throw UsageError("--video-every must be 0 (none) or positive");
   if (o.out.empty()) throw UsageError("--out DIR is required");
   int shard_k = 1, shard_m = 1;
-  if (!o.shard.empty()) {
-    char slash = 0;
-    std::istringstream in(o.shard);
-    if (!(in >> shard_k >> slash >> shard_m) || slash != '/' || !in.eof() || shard_m < 1 ||
-        shard_k < 1 || shard_k > shard_m)
-      throw UsageError("--shard must be K/M with 1 <= K <= M, got '" + o.shard + "'");
-  }
+  if (!o.shard.empty() && !parse_shard(o.shard, shard_k, shard_m))
+    throw UsageError("--shard must be K/M with 1 <= K <= M, got '" + o.shard + "'");
   std::vector<std::string> strategies = o.strategies;
   if (strategies.empty()) strategies.push_back("");
   for (const std::string& s : strategies)
@@ -535,6 +537,7 @@ struct ShardFolder {
   json study;
   int k = 1, m = 1;
   std::map<std::size_t, std::string> records;  // task -> its line
+  std::vector<std::string> videos;             // the records' videos, relative to `dir`
 };
 
 ShardFolder read_shard(const std::string& dir) {
@@ -549,12 +552,8 @@ ShardFolder read_shard(const std::string& dir) {
     throw UsageError(study.string() + ": " + e.what());
   }
   const std::string shard = f.study.value("shard", std::string());
-  if (!shard.empty()) {
-    char slash = 0;
-    std::istringstream s(shard);
-    if (!(s >> f.k >> slash >> f.m) || slash != '/' || f.k < 1 || f.k > f.m)
-      throw UsageError(study.string() + ": bad shard '" + shard + "'");
-  }
+  if (!shard.empty() && !parse_shard(shard, f.k, f.m))
+    throw UsageError(study.string() + ": bad shard '" + shard + "'");
   const fs::path runs = fs::path(dir) / "runs.jsonl";
   std::ifstream r(runs, std::ios::binary);
   if (!r) throw UsageError(dir + ": no runs.jsonl");
@@ -581,6 +580,8 @@ ShardFolder read_shard(const std::string& dir) {
       throw UsageError(where + ": task " + std::to_string(task) + " is not of shard " + shard);
     if (!f.records.emplace(task, line).second)
       throw UsageError(where + ": task " + std::to_string(task) + " repeated");
+    if (rec.contains("video") && rec["video"].is_string())
+      f.videos.push_back(rec["video"].get<std::string>());
   }
   return f;
 }
@@ -657,10 +658,7 @@ int run_merge(const MergeOptions& o) {
   if (ec) throw IoError("cannot create " + out.string() + ": " + ec.message());
   // Videos: linked from the merged folder under the same relative names.
   for (const ShardFolder& f : shards)
-    for (const auto& [task, line] : f.records) {
-      const json r = json::parse(line);
-      if (!r.contains("video") || !r["video"].is_string()) continue;
-      const fs::path rel = r["video"].get<std::string>();
+    for (const fs::path rel : f.videos) {
       fs::create_directories((out / rel).parent_path(), ec);
       fs::remove(out / rel, ec);
       fs::create_symlink(fs::absolute(fs::path(f.dir) / rel), out / rel, ec);
