@@ -234,6 +234,12 @@ add_test(NAME cli.batch_merge
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_merge.py $<TARGET_FILE:sectornav>
                  scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_merge
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Parameter studies (--set): each group is the scenario edited by hand; CSVs,
+# merge and report carry the values; bad keys and values refused before any run.
+add_test(NAME cli.batch_set
+         COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_batch_set.py $<TARGET_FILE:sectornav>
+                 scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_set
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # An interrupted study: SIGINT to the main process stops the workers, no run
 # cut short is recorded, exit 130; --resume runs the rest, identical to the
 # study at once; a changed scenario is refused; a failed run gives exit 1.

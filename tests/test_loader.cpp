@@ -366,3 +366,77 @@ TEST(LoaderErrors, Movers) {
 
 }  // namespace
 }  // namespace sectornav
+
+namespace sectornav {
+namespace {
+
+Scenario with_set(std::vector<ScenarioOverride> set) {
+  return parse_scenario(kValid, "t.yaml", set);
+}
+
+// The message of the ScenarioError that `set` raises ("" if none).
+std::string set_error(std::vector<ScenarioOverride> set, const std::string& text = kValid) {
+  try {
+    parse_scenario(text, "t.yaml", set);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LoaderOverrides, ReplaceAddAndIndex) {
+  // A value the file has, one it lacks (its mapping made), a list entry, a list.
+  const Scenario sc = with_set({{"sonar.max_incidence", "20"},
+                                {"slip.friction", "0.4"},
+                                {"world.unknown_obstacles.0.circle.radius", "25"},
+                                {"robot.start", "[30, 40, 0]"}});
+  EXPECT_DOUBLE_EQ(sc.sonar.max_incidence_rad, 20.0 * std::numbers::pi / 180.0);
+  EXPECT_DOUBLE_EQ(sc.slip.friction, 0.4);
+  EXPECT_DOUBLE_EQ(sc.world.unknown_obstacles[0].radius_m, 0.25);
+  EXPECT_DOUBLE_EQ(sc.robot.start.x_m, 0.3);
+  EXPECT_DOUBLE_EQ(sc.robot.start.heading_rad, 0.0);
+  // Everything else as the file says.
+  const Scenario plain = parse_scenario(kValid, "t.yaml");
+  EXPECT_DOUBLE_EQ(sc.sonar.max_range_m, plain.sonar.max_range_m);
+  EXPECT_DOUBLE_EQ(sc.world.unknown_obstacles[1].polygon[0].x,
+                   plain.world.unknown_obstacles[1].polygon[0].x);
+}
+
+TEST(LoaderOverrides, ABadValueIsNamedByItsOverride) {
+  EXPECT_EQ(set_error({{"slip.friction", "abc"}}),
+            "t.yaml: --set slip.friction=abc: slip.friction must be a number, got 'abc'");
+  EXPECT_EQ(set_error({{"sonar.max_incidence", "95"}}),
+            "t.yaml: --set sonar.max_incidence=95: sonar.max_incidence must lie strictly between "
+            "0 and 90 degrees");
+  // The key the file lacks is the override's too.
+  const std::string unknown = set_error({{"slip.fricton", "0.3"}});
+  EXPECT_EQ(unknown.rfind("t.yaml: --set slip.fricton=0.3: unknown key 'fricton' in slip", 0), 0u)
+      << unknown;
+  EXPECT_NE(set_error({{"bogus", "1"}}).find("--set bogus=1: unknown key 'bogus'"),
+            std::string::npos);
+}
+
+TEST(LoaderOverrides, AProblemElsewhereIsLocatedInTheFileAndNamesTheOverride) {
+  // max_range below the file's min_range: the file's min_range (line 15) is
+  // at fault, given the override.
+  EXPECT_EQ(set_error({{"sonar.max_range", "5"}}),
+            "t.yaml:15:14: sonar.min_range must be smaller than sonar.max_range (with --set "
+            "sonar.max_range=5)");
+}
+
+TEST(LoaderOverrides, PathsThatLeadNowhere) {
+  EXPECT_EQ(set_error({{"sonar.max_range.x", "1"}}),
+            "t.yaml: --set sonar.max_range.x=1: sonar.max_range is a value, not a mapping with "
+            "'x'");
+  EXPECT_EQ(set_error({{"world.unknown_obstacles.7.circle.radius", "1"}}),
+            "t.yaml: --set world.unknown_obstacles.7.circle.radius=1: world.unknown_obstacles is "
+            "a list of 2 entries; '7' is not an index from 0 to 1");
+  EXPECT_EQ(set_error({{"slip..friction", "1"}}),
+            "t.yaml: --set slip..friction=1: the key must be a dotted path of names such as "
+            "slip.friction");
+  EXPECT_NE(set_error({{"robot.start", "[1, 2"}}).find("--set robot.start=[1, 2: malformed YAML"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace sectornav

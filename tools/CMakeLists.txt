@@ -3,10 +3,20 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(sectornav_tools_lib STATIC src/opencv_canvas.cpp src/draw.cpp src/geojson.cpp src/cmd_sectors.cpp
+# The program's version with the commit it is built from, refreshed at every build.
+set(SECTORNAV_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+add_custom_target(sectornav_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${SECTORNAV_VERSION_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${SECTORNAV_VERSION_CPP}
+  COMMENT "sectornav version"
+  VERBATIM)
+
+add_library(sectornav_tools_lib STATIC ${SECTORNAV_VERSION_CPP} src/opencv_canvas.cpp src/draw.cpp src/geojson.cpp src/cmd_sectors.cpp
             src/cmd_sim.cpp src/cmd_localize.cpp src/cmd_run.cpp src/run_json.cpp src/cmd_batch.cpp
             src/run_scene.cpp src/run_video.cpp src/cmd_report.cpp src/run_stats.cpp)
 target_include_directories(sectornav_tools_lib PUBLIC src)
+add_dependencies(sectornav_tools_lib sectornav_version)
 target_link_libraries(sectornav_tools_lib PUBLIC sectornav::sectors sectornav::sim sectornav::nav nlohmann_json::nlohmann_json
                       opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PRIVATE sectornav_warnings)
 

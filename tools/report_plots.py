@@ -5,8 +5,15 @@
   success.png   success rate and reach rate per scenario and strategy
   errors.png    distribution of the true final error per scenario and strategy
   effort.png    localizations and simulated time per run
+  values.png    success against each parameter of `batch --set`, with 95 %
+                Wilson intervals (only for parameter studies)
 
-Usage: report_plots.py RUNS_JSONL OUT_DIR [SUCCESS_ERROR_M]
+Groups are scenario x strategy x parameter values. Success is the rule of
+tools/src/run_stats.hpp: reached, no contact with a known wall, at most one
+contact with an unknown obstacle of at most BRIEF_CONTACT_S, true final error
+at most SUCCESS_ERROR_M.
+
+Usage: report_plots.py RUNS_JSONL OUT_DIR [SUCCESS_ERROR_M [BRIEF_CONTACT_S]]
 Needs matplotlib (Debian: python3-matplotlib)."""
 import json
 import sys
@@ -34,18 +41,88 @@ def load(path):
     return runs
 
 
+def value_text(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return v if isinstance(v, str) else json.dumps(v)
+
+
+def set_label(r):
+    """KEY=VALUE KEY=VALUE of a record's parameter values, keys sorted."""
+    values = r.get("set") or {}
+    return " ".join(f"{k}={value_text(values[k])}" for k in sorted(values))
+
+
+def wilson(successes, n, z=1.96):
+    """The 95 % Wilson score interval of a success rate, in %."""
+    if n == 0:
+        return float("nan"), float("nan")
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5
+    return 100.0 * (centre - half), 100.0 * (centre + half)
+
+
+def values_plot(runs, success, out):
+    """Success against each parameter, one line per scenario and strategy,
+    pooled over the other parameters' values."""
+    keys = sorted({k for r in runs for k in (r.get("set") or {})})
+    fig, axes = plt.subplots(1, len(keys), figsize=(5.2 * len(keys), 3.8), squeeze=False)
+    for ax, key in zip(axes[0], keys):
+        lines = OrderedDict()
+        for r in runs:
+            if key in (r.get("set") or {}):
+                line = lines.setdefault((r.get("scenario", "?"), r.get("strategy", "?")), OrderedDict())
+                line.setdefault(value_text(r["set"][key]), [r["set"][key], 0, 0])
+                cell = line[value_text(r["set"][key])]
+                cell[1] += success(r)
+                cell[2] += 1
+        numeric = all(isinstance(c[0], (int, float)) and not isinstance(c[0], bool)
+                      for line in lines.values() for c in line.values())
+        ticks = []
+        for line in lines.values():
+            for c in line.values():
+                if c[0] not in ticks:
+                    ticks.append(c[0])
+        for (scenario, strategy), line in lines.items():
+            cells = sorted(line.values(), key=lambda c: c[0]) if numeric else list(line.values())
+            xs = [c[0] if numeric else ticks.index(c[0]) for c in cells]
+            ys = [100.0 * c[1] / c[2] for c in cells]
+            lo_hi = [wilson(c[1], c[2]) for c in cells]
+            err = [[y - lo for y, (lo, hi) in zip(ys, lo_hi)], [hi - y for y, (lo, hi) in zip(ys, lo_hi)]]
+            ax.errorbar(xs, ys, yerr=err, marker="o", capsize=3, label=f"{scenario}, {strategy}")
+        if not numeric:
+            ax.set_xticks(range(len(ticks)))
+            ax.set_xticklabels([value_text(t) for t in ticks], fontsize=8)
+        ax.set_xlabel(key)
+        ax.set_ylabel("success (% of runs, 95 % Wilson interval)")
+        ax.set_ylim(-2, 105)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    fig.savefig(f"{out}/values.png", dpi=110)
+    plt.close(fig)
+
+
 def main():
     runs_path, out = sys.argv[1], sys.argv[2]
     ok_m = float(sys.argv[3]) if len(sys.argv) > 3 else 3 * 0.0254
+    brief_s = float(sys.argv[4]) if len(sys.argv) > 4 else 1.0
     runs = load(runs_path)
     groups = OrderedDict()
+    # Scenario, then strategy, then the values in the order of the records.
     for r in sorted(runs, key=lambda r: (r.get("scenario", ""), r.get("strategy", ""))):
-        groups.setdefault((r.get("scenario", "?"), r.get("strategy", "?")), []).append(r)
-    labels = [f"{s}\n{m}" for s, m in groups]
+        groups.setdefault((r.get("scenario", "?"), r.get("strategy", "?"), set_label(r)), []).append(r)
+    labels = [f"{s}\n{m}" + (f"\n{v}" if v else "") for s, m, v in groups]
 
     def success(r):
         e = r.get("final_true_error_m")
-        return bool(r.get("reached")) and not (r.get("collisions_known") or 0) and e is not None and e <= ok_m
+        brief = (r.get("collisions_unknown") or 0) <= 1 and (r.get("contact_unknown_s") or 0.0) <= brief_s
+        return (bool(r.get("reached")) and not (r.get("collisions_known") or 0) and brief
+                and e is not None and e <= ok_m)
+
+    if any(r.get("set") for r in runs):
+        values_plot(runs, success, out)
 
     fig, ax = plt.subplots(figsize=(max(5, 1.4 * len(groups)), 3.6))
     x = range(len(groups))

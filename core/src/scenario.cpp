@@ -111,8 +111,71 @@ class Reader {
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const {
+    // A node that an override put in: the override is the place to name.
+    for (const Given& g : given_)
+      for (const YAML::Node& n : g.nodes)
+        if (at.IsDefined() && n.is(at))
+          throw ScenarioError(source_, 0, 0, "--set " + g.text + ": " + message);
+    std::string with;
+    for (const Given& g : given_) with += (with.empty() ? " (with --set " : ", --set ") + g.text;
     const YAML::Mark m = at.Mark();
-    throw ScenarioError(source_, m.line + 1, m.column + 1, message);
+    throw ScenarioError(source_, m.line + 1, m.column + 1,
+                        message + (with.empty() ? "" : with + ")"));
+  }
+
+  // Puts override `o` into `root`, remembering the nodes it made.
+  void apply(YAML::Node root, const ScenarioOverride& o) {
+    Given g{o.text(), {}};
+    const auto refuse = [&](const std::string& why) {
+      throw ScenarioError(source_, 0, 0, "--set " + g.text + ": " + why);
+    };
+    std::vector<std::string> path;
+    for (std::size_t at = 0;;) {
+      const std::size_t dot = o.key.find('.', at);
+      path.push_back(o.key.substr(at, dot == std::string::npos ? std::string::npos : dot - at));
+      if (path.back().empty())
+        refuse("the key must be a dotted path of names such as slip.friction");
+      if (dot == std::string::npos) break;
+      at = dot + 1;
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.value);
+    } catch (const YAML::ParserException& e) {
+      refuse("malformed YAML value: " + e.msg);
+    }
+    YAML::Node node = root;
+    std::string so_far;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const std::string& name = path[i];
+      const bool last = i + 1 == path.size();
+      if (node.IsSequence()) {
+        const bool digits = name.find_first_not_of("0123456789") == std::string::npos;
+        const std::size_t k = digits && name.size() < 9 ? std::stoul(name) : node.size();
+        if (k >= node.size())
+          refuse(so_far + " is a list of " + std::to_string(node.size()) + " entries; '" + name +
+                 "' is not an index from 0 to " + std::to_string(node.size() - 1));
+        if (last) node[k] = value;
+        node.reset(node[k]);
+      } else if (node.IsMap() || node.IsNull()) {
+        const bool fresh = !node[name];
+        if (last)
+          node[name] = value;
+        else if (fresh || node[name].IsNull())
+          node[name] = YAML::Node(YAML::NodeType::Map);
+        if (fresh)
+          for (auto it = node.begin(); it != node.end(); ++it)
+            if (it->first.IsScalar() && it->first.Scalar() == name) g.nodes.push_back(it->first);
+        YAML::Node child = node[name];
+        if (fresh && !last) g.nodes.push_back(child);
+        node.reset(child);
+      } else {
+        refuse(so_far + " is a value, not a mapping with '" + name + "'");
+      }
+      so_far += (so_far.empty() ? "" : ".") + name;
+    }
+    collect(value, g.nodes);
+    given_.push_back(std::move(g));
   }
 
   // A mapping whose keys must all be in `allowed`.
@@ -200,6 +263,24 @@ class Reader {
   const std::string& source() const { return source_; }
 
  private:
+  // An override's text and the nodes it put into the tree.
+  struct Given {
+    std::string text;
+    std::vector<YAML::Node> nodes;
+  };
+
+  static void collect(const YAML::Node& n, std::vector<YAML::Node>& out) {
+    out.push_back(n);
+    if (n.IsSequence())
+      for (std::size_t i = 0; i < n.size(); ++i) collect(n[i], out);
+    if (n.IsMap())
+      for (auto it = n.begin(); it != n.end(); ++it) {
+        out.push_back(it->first);
+        collect(it->second, out);
+      }
+  }
+
+  std::vector<Given> given_;
   std::string source_;
 };
 
@@ -508,7 +589,8 @@ SimDef read_sim(const Reader& r, const YAML::Node& n) {
 
 }  // namespace
 
-Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
+Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
+                        const std::vector<ScenarioOverride>& overrides) {
   Reader r(source);
   YAML::Node root;
   try {
@@ -517,6 +599,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
     throw ScenarioError(source, e.mark.line + 1, e.mark.column + 1, "malformed YAML: " + e.msg);
   }
   if (!root || root.IsNull()) throw ScenarioError(source, 1, 1, "the scenario file is empty");
+  for (const ScenarioOverride& o : overrides) r.apply(root, o);
   r.expect_map(root, "the scenario",
                {"name", "units", "map", "world", "robot", "sonar", "slip", "sim", "localizer",
                 "planner", "navigator", "video"});
@@ -633,7 +716,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source) {
   return sc;
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw ScenarioError(path, 0, 0, "is a directory, not a scenario file");
@@ -646,7 +729,7 @@ Scenario load_scenario(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_scenario(text.str(), path);
+  return parse_scenario(text.str(), path, overrides);
 }
 
 Vec2 Mover::position_at(double t_s) const {

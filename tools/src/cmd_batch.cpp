@@ -17,6 +17,7 @@
 #include <iostream>
 #include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "commands.hpp"
@@ -31,12 +32,97 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Task {
-  std::size_t index = 0;  // Global index over every scenario x strategy x seed.
-  std::size_t scenario = 0;
-  std::string strategy;  // Empty: the scenario's.
+  std::size_t index = 0;     // Global index over every scenario x values x strategy x seed.
+  std::size_t scenario = 0;  // Into the loaded scenarios: file x values of --set.
+  std::size_t variant = 0;   // Which values of --set (0 without --set).
+  std::string strategy;      // Empty: the scenario's.
   std::uint64_t seed = 0;
   std::size_t seed_index = 0;  // 0 for the first seed.
 };
+
+// One combination of the values of --set: what is put into each scenario.
+struct Variant {
+  std::vector<ScenarioOverride> set;
+  json values = json::object();  // key -> the value as a number, a boolean or text
+  std::string tag;               // for file names: "v1", "v2", ...
+};
+
+// A value of --set as the records carry it: a number where it reads as one.
+json value_of(const std::string& text) {
+  if (text == "true" || text == "false") return text == "true";
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) ||
+      text.find_first_of("xXpP") != std::string::npos)
+    return text;
+  // Whole numbers written without a point or exponent stay whole (5, not 5.0).
+  if (text.find_first_of(".eE") == std::string::npos && std::abs(v) < 9007199254740992.0)
+    return static_cast<std::int64_t>(v);
+  return v;
+}
+
+// "KEY=V1,V2,...": the key and its values, split at the commas outside
+// brackets, braces and quotes (a value may be a YAML list: [1, 2, 0]).
+std::pair<std::string, std::vector<std::string>> parse_set(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw UsageError(
+        "--set must be KEY=V1,V2,... (a scenario key path such as slip.friction), "
+        "got '" +
+        text + "'");
+  const std::string key = text.substr(0, eq);
+  std::vector<std::string> values;
+  std::string cur;
+  int depth = 0;
+  char quote = 0;
+  const auto trimmed = [](const std::string& v) {
+    const std::size_t a = v.find_first_not_of(" \t"), b = v.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
+  };
+  for (const char c : text.substr(eq + 1)) {
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    } else if (c == ',' && depth == 0) {
+      values.push_back(trimmed(cur));
+      cur.clear();
+      continue;
+    }
+    cur += c;
+  }
+  values.push_back(trimmed(cur));
+  for (const std::string& v : values)
+    if (v.empty()) throw UsageError("--set " + text + ": an empty value");
+  return {key, values};
+}
+
+// Every combination of the values of `sets`, the first --set varying
+// slowest; one empty variant without --set.
+std::vector<Variant> variants_of(const std::vector<std::string>& sets) {
+  std::vector<Variant> out(1);
+  std::set<std::string> keys;
+  for (const std::string& text : sets) {
+    const auto [key, values] = parse_set(text);
+    if (!keys.insert(key).second) throw UsageError("--set " + key + " is given twice");
+    std::vector<Variant> next;
+    for (const Variant& v : out)
+      for (const std::string& value : values) {
+        Variant w = v;
+        w.set.push_back({key, value});
+        w.values[key] = value_of(value);
+        next.push_back(std::move(w));
+      }
+    out = std::move(next);
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i].tag = sets.empty() ? "" : "v" + std::to_string(i + 1);
+  return out;
+}
 
 std::string record_path(const fs::path& dir, std::size_t index) {
   char name[32];
@@ -45,8 +131,8 @@ std::string record_path(const fs::path& dir, std::size_t index) {
 }
 
 // Runs `tasks` one after the other in this process; reports each on `fd`.
-void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks,
-          const fs::path& dir, int video_every, int fd) {
+void work(const std::vector<Scenario>& scenarios, const std::vector<Variant>& variants,
+          const std::vector<Task>& tasks, const fs::path& dir, int video_every, int fd) {
   for (const Task& t : tasks) {
     if (interrupted()) return;
     Scenario sc = scenarios[t.scenario];
@@ -59,10 +145,12 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks
       if (video_every > 0 && t.seed_index % static_cast<std::size_t>(video_every) == 0) {
         video.emplace();
         video->def = sc.video;
-        video->mp4 = (dir / "videos" /
-                      (sc.name + "-" + strategy_name(sc.navigator.strategy) + "-" +
-                       std::to_string(t.seed) + ".mp4"))
-                         .string();
+        const std::string& tag = variants[t.variant].tag;
+        video->mp4 =
+            (dir / "videos" /
+             (sc.name + (tag.empty() ? "" : "-" + tag) + "-" +
+              strategy_name(sc.navigator.strategy) + "-" + std::to_string(t.seed) + ".mp4"))
+                .string();
       }
       const RunOutcome r =
           execute_run(sc, BackendOptions{}, nullptr, false, video ? &*video : nullptr);
@@ -79,6 +167,7 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Task>& tasks
     }
     // A run that the interruption cut short is no result: no record.
     if (interrupted()) return;
+    if (!variants[t.variant].set.empty()) line["set"] = variants[t.variant].values;
     line["task"] = t.index;
     const std::string path = record_path(dir, t.index);
     {
@@ -117,10 +206,17 @@ std::string file_hash(const std::string& path) {
 json study_of(const BatchOptions& o) {
   json files = json::array();
   for (const std::string& f : o.scenarios) files.push_back({{"file", f}, {"fnv1a", file_hash(f)}});
-  return {{"made_by", "sectornav batch"}, {"scenarios", files},
-          {"strategies", o.strategies},   {"seeds", o.seeds},
-          {"first_seed", o.first_seed},   {"shard", o.shard},
-          {"video_every", o.video_every}, {"success_error_m", o.success_error_m}};
+  return {{"made_by", "sectornav batch"},
+          {"version", program_version()},
+          {"command", o.command},
+          {"scenarios", files},
+          {"set", o.sets},
+          {"strategies", o.strategies},
+          {"seeds", o.seeds},
+          {"first_seed", o.first_seed},
+          {"shard", o.shard},
+          {"video_every", o.video_every},
+          {"success_error_m", o.success_error_m}};
 }
 
 // The options of the study in `dir`, for --resume; a scenario file that
@@ -143,17 +239,24 @@ BatchOptions resumed(const std::string& dir, int jobs) {
         throw UsageError("--resume: " + path + " changed since the study in " + dir + " began");
       o.scenarios.push_back(path);
     }
+    o.sets = j.value("set", std::vector<std::string>{});
     o.strategies = j.at("strategies").get<std::vector<std::string>>();
     o.seeds = j.at("seeds").get<int>();
     o.first_seed = j.at("first_seed").get<std::uint64_t>();
     o.shard = j.at("shard").get<std::string>();
     o.video_every = j.at("video_every").get<int>();
     o.success_error_m = j.at("success_error_m").get<double>();
+    const std::string made_by = j.value("version", std::string("an unknown version"));
+    if (made_by != program_version())
+      throw UsageError("--resume: the study in " + dir + " was made by sectornav " + made_by +
+                       ", this is " + program_version() +
+                       "; its runs and new ones would not be comparable");
   } catch (const json::exception& e) {
     throw UsageError("--resume: " + file.string() + ": " + e.what());
   }
   o.out = dir;
   o.jobs = jobs;
+  o.command = j.value("command", std::vector<std::string>{});
   return o;
 }
 
@@ -218,46 +321,69 @@ std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& l
                                       "contact_unknown_s",
                                       "max_penetration_known_m",
                                       "max_penetration_unknown_m"};
+  // Parameter values (batch --set) go in one column per key, after the rest.
+  GroupedRuns groups;
+  std::vector<json> records;
+  records.reserve(lines.size());
+  for (const std::string& text : lines) {
+    records.push_back(json::parse(text));
+    groups.add(records.back(), success_error_m);
+  }
+  const std::vector<std::string> keys = groups.set_keys();
+  const auto value_at = [](const json& values, const std::string& key) {
+    return values.is_object() && values.contains(key) ? csv_field(values[key]) : std::string();
+  };
   if (header) {
     for (std::size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
+    for (const std::string& k : keys) csv << "," << k;
     csv << "\n";
   }
-  std::map<std::pair<std::string, std::string>, RunGroup> groups;
   std::size_t not_reached = 0;
-  for (const std::string& text : lines) {
-    jsonl << text << "\n";
-    const json r = json::parse(text);
+  for (std::size_t n = 0; n < lines.size(); ++n) {
+    const json& r = records[n];
+    jsonl << lines[n] << "\n";
     not_reached += !r.value("reached", false);
     json flat = r;
     if (r.contains("localizations"))
       for (const char* k : {"precise", "relaxed", "failed"}) flat[k] = r["localizations"][k];
     for (std::size_t i = 0; i < cols.size(); ++i)
       csv << (i ? "," : "") << (flat.contains(cols[i]) ? csv_field(flat[cols[i]]) : "");
+    for (const std::string& k : keys) csv << "," << value_at(r.value("set", json()), k);
     csv << "\n";
-    groups[{r.value("scenario", std::string()), r.value("strategy", std::string())}].add(
-        r, success_error_m);
   }
   std::ofstream agg(dir / "aggregate.csv");
   agg << "scenario,strategy,runs,reached,success,collided,median_error_m,p95_error_m,max_error_m,"
          "mean_localizations,mean_sim_time_s,collided_unknown,mean_contact_known_s,"
-         "mean_contact_unknown_s\n";
+         "mean_contact_unknown_s";
+  for (const std::string& k : keys) agg << "," << k;
+  agg << "\n";
+  // The values' column, as wide as its longest label.
+  int set_width = 0;
+  for (const GroupedRuns::Group& gr : groups.groups())
+    set_width = std::max(set_width, static_cast<int>(gr.set.size()) + 1);
+  if (set_width > 0) set_width = std::max(set_width, 7);
   if (!quiet)
-    std::printf("%-16s %-15s %5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy", "runs",
-                "reached", "success", "collided", "median_err", "p95_err", "locs", "sim_s");
-  for (const auto& [key, g] : groups) {
+    std::printf("%-16s %-15s %-*s%5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy",
+                set_width, set_width ? "values" : "", "runs", "reached", "success", "collided",
+                "median_err", "p95_err", "locs", "sim_s");
+  for (const std::size_t i : groups.order()) {
+    const GroupedRuns::Group& gr = groups.groups()[i];
+    const RunGroup& g = gr.stats;
     const double max_err =
         g.error_m.empty() ? std::nan("") : *std::max_element(g.error_m.begin(), g.error_m.end());
     if (!quiet)
-      if (!quiet)
-        std::printf("%-16s %-15s %5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
-                    key.first.c_str(), key.second.c_str(), g.runs, 100.0 * g.reached / g.runs,
-                    100.0 * g.succeeded / g.runs, g.collided, sample_quantile(g.error_m, 0.5),
-                    sample_quantile(g.error_m, 0.95), mean(g.localizations), mean(g.sim_s));
-    agg << key.first << "," << key.second << "," << g.runs << "," << g.reached << "," << g.succeeded
-        << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << ","
+      std::printf("%-16s %-15s %-*s%5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
+                  gr.scenario.c_str(), gr.strategy.c_str(), set_width, gr.set.c_str(), g.runs,
+                  100.0 * g.reached / g.runs, 100.0 * g.succeeded / g.runs, g.collided,
+                  sample_quantile(g.error_m, 0.5), sample_quantile(g.error_m, 0.95),
+                  mean(g.localizations), mean(g.sim_s));
+    agg << gr.scenario << "," << gr.strategy << "," << g.runs << "," << g.reached << ","
+        << g.succeeded << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << ","
         << sample_quantile(g.error_m, 0.95) << "," << max_err << "," << mean(g.localizations) << ","
         << mean(g.sim_s) << "," << g.collided_unknown << "," << mean(g.contact_known_s) << ","
-        << mean(g.contact_unknown_s) << "\n";
+        << mean(g.contact_unknown_s);
+    for (const std::string& k : keys) agg << "," << value_at(gr.values, k);
+    agg << "\n";
   }
   if (!quiet)
     std::printf(
@@ -308,6 +434,7 @@ int write_job_script(const BatchOptions& o) {
     for (const std::string& st : o.strategies) list += (list.empty() ? "" : ",") + st;
     common += " --strategies " + shell_word(list);
   }
+  for (const std::string& set : o.sets) common += " --set " + shell_word(set);
   if (o.video_every > 0) common += " --video-every " + std::to_string(o.video_every);
   char err[32];
   std::snprintf(err, sizeof err, "%.17g", o.success_error_m);
@@ -387,17 +514,20 @@ int run_batch(const BatchOptions& given) {
     if (!s.empty() && !parse_strategy(s))
       throw UsageError("--strategies: unknown strategy '" + s +
                        "' (expected sectors, fixed-interval or dead-reckoning)");
-  // Every scenario is read before any run starts: a bad file stops the batch at once.
+  // Every scenario is read with every value of --set before any run starts:
+  // a bad file, key or value stops the batch at once.
+  const std::vector<Variant> variants = variants_of(o.sets);
   std::vector<Scenario> scenarios;
-  for (const std::string& f : o.scenarios) scenarios.push_back(load_scenario(f));
+  for (const std::string& f : o.scenarios)
+    for (const Variant& v : variants) scenarios.push_back(load_scenario(f, v.set));
   if (o.slurm || o.parallel) return write_job_script(o);
 
   std::vector<Task> all;
   for (std::size_t s = 0; s < scenarios.size(); ++s)
     for (const std::string& st : strategies)
       for (int k = 0; k < o.seeds; ++k)
-        all.push_back({all.size(), s, st, o.first_seed + static_cast<std::uint64_t>(k),
-                       static_cast<std::size_t>(k)});
+        all.push_back({all.size(), s, s % variants.size(), st,
+                       o.first_seed + static_cast<std::uint64_t>(k), static_cast<std::size_t>(k)});
   std::vector<Task> mine;
   for (const Task& t : all)
     if (static_cast<int>(t.index % static_cast<std::size_t>(shard_m)) == shard_k - 1)
@@ -416,9 +546,16 @@ int run_batch(const BatchOptions& given) {
     fs::remove(record_path(dir, t.index), ec);
     todo.push_back(t);
   }
-  if (given.resume.empty()) {
+  {
+    // A resumed study keeps how it was made and adds how it was resumed.
+    json made = study_of(o);
+    if (!given.resume.empty()) {
+      std::ifstream in(dir / "study.json");
+      made = json::parse(in);
+      made["resumed_by"].push_back(given.command);
+    }
     std::ofstream study(dir / "study.json");
-    study << study_of(o).dump(2) << "\n";
+    study << made.dump(2) << "\n";
     if (!study) throw IoError("cannot write " + (dir / "study.json").string());
   }
 
@@ -440,7 +577,7 @@ int run_batch(const BatchOptions& given) {
       ::close(pipe_fd[0]);
       int status = 0;
       try {
-        work(scenarios, share, dir, o.video_every, pipe_fd[1]);
+        work(scenarios, variants, share, dir, o.video_every, pipe_fd[1]);
       } catch (...) {
         status = 1;
       }
@@ -586,9 +723,10 @@ ShardFolder read_shard(const std::string& dir) {
   return f;
 }
 
-// The study without its shard: what every shard of one study shares.
+// The study without its shard and the commands that ran it: what every
+// shard of one study shares.
 json whole_study(json study) {
-  study.erase("shard");
+  for (const char* k : {"shard", "command", "resumed_by", "merged_from"}) study.erase(k);
   return study;
 }
 
@@ -603,6 +741,10 @@ int run_merge(const MergeOptions& o) {
   const int m = shards.front().m;
   std::map<int, const ShardFolder*> by_k;
   for (const ShardFolder& f : shards) {
+    if (f.study.value("version", "") != study.value("version", ""))
+      throw UsageError("shards made by different versions: " + shards.front().dir + " by " +
+                       study.value("version", "an unknown version") + ", " + f.dir + " by " +
+                       f.study.value("version", "an unknown version"));
     if (whole_study(f.study) != study || f.m != m)
       throw UsageError("shards of different studies: " + shards.front().dir + " and " + f.dir +
                        " (their study.json differ)");
@@ -620,15 +762,18 @@ int run_merge(const MergeOptions& o) {
   // Every task of the study, from the one shard that holds it.
   std::size_t per_scenario = 0, seeds = 0;
   std::vector<std::string> files, strategies;
+  std::vector<Variant> variants;
   try {
     for (const json& f : study.at("scenarios")) files.push_back(f.at("file").get<std::string>());
     strategies = study.at("strategies").get<std::vector<std::string>>();
     seeds = study.at("seeds").get<std::size_t>();
+    variants = variants_of(study.value("set", std::vector<std::string>{}));
   } catch (const json::exception& e) {
     throw UsageError(shards.front().dir + "/study.json: " + e.what());
   }
+  // Tasks run over files, then values of --set, then strategies, then seeds.
   per_scenario = std::max<std::size_t>(1, strategies.size()) * seeds;
-  const std::size_t total = files.size() * per_scenario;
+  const std::size_t total = files.size() * variants.size() * per_scenario;
   const std::uint64_t first_seed = study.value("first_seed", std::uint64_t{1});
   std::vector<std::string> lines;
   std::string missing;
@@ -643,7 +788,10 @@ int run_merge(const MergeOptions& o) {
     if (++n_missing <= 10) {
       const std::size_t s = task / per_scenario, j = task % per_scenario;
       const std::string strategy = strategies.empty() ? "" : strategies[j / seeds];
-      missing += "\n  task " + std::to_string(task) + ": " + files[s] +
+      std::string values;
+      for (const ScenarioOverride& set : variants[s % variants.size()].set)
+        values += " " + set.text();
+      missing += "\n  task " + std::to_string(task) + ": " + files[s / variants.size()] + values +
                  (strategy.empty() ? "" : " " + strategy) + " seed " +
                  std::to_string(first_seed + j % seeds) + " (in " + f.dir + ")";
     }

@@ -117,6 +117,43 @@ std::string num(double v, int precision) {
   return o.str();
 }
 
+// How the study was made, from its study.json (none: "").
+std::string provenance(const fs::path& dir) {
+  std::ifstream in(dir / "study.json");
+  if (!in) return "";
+  json st;
+  try {
+    st = json::parse(in);
+  } catch (const json::exception&) {
+    return "";
+  }
+  std::ostringstream h;
+  h << "<h2>How the study was made</h2>\n<table>\n";
+  const auto row = [&](const std::string& what, const std::string& value) {
+    h << "<tr><th class=l>" << what << "</th><td class=l><code>" << html_escape(value)
+      << "</code></td></tr>\n";
+  };
+  const auto words = [](const json& argv) {
+    std::string line;
+    if (argv.is_array())
+      for (const json& w : argv) line += (line.empty() ? "" : " ") + w.get<std::string>();
+    return line;
+  };
+  row("program", "sectornav " + st.value("version", std::string("(version not recorded)")));
+  if (st.contains("command")) row("command", words(st["command"]));
+  if (st.contains("resumed_by"))
+    for (const json& c : st["resumed_by"]) row("resumed by", words(c));
+  if (st.contains("merged_from")) row("merged from", words(st["merged_from"]));
+  if (st.contains("scenarios"))
+    for (const json& f : st["scenarios"])
+      row("scenario",
+          f.value("file", std::string()) + "  (FNV-1a " + f.value("fnv1a", std::string()) + ")");
+  if (st.contains("set"))
+    for (const json& v : st["set"]) row("--set", v.get<std::string>());
+  h << "</table>\n";
+  return h.str();
+}
+
 }  // namespace
 
 int run_report(const ReportOptions& o) {
@@ -168,8 +205,8 @@ int run_report(const ReportOptions& o) {
       fs::temp_directory_path() / ("sectornav_report_" + std::to_string(::getpid()));
   fs::create_directories(plots);
   const std::string script = (fs::path(SECTORNAV_TOOLS_DIR) / "report_plots.py").string();
-  const int rc = run_command(
-      {python(), script, runs_path.string(), plots.string(), std::to_string(o.success_error_m)});
+  const int rc = run_command({python(), script, runs_path.string(), plots.string(),
+                              std::to_string(o.success_error_m), std::to_string(kBriefContactS)});
   if (rc != 0) {
     fs::remove_all(plots);
     throw std::runtime_error("the plotting script " + script + " failed (exit status " +
@@ -177,19 +214,22 @@ int run_report(const ReportOptions& o) {
                              "(Debian: python3-matplotlib), or set SECTORNAV_PYTHON");
   }
 
-  // Per scenario and strategy: the statistics and up to six videos.
-  std::map<std::pair<std::string, std::string>, RunGroup> groups;
-  std::map<std::pair<std::string, std::string>, std::vector<std::pair<std::uint64_t, std::string>>>
-      videos;
+  // Per scenario, strategy and parameter values: the statistics and up to six videos.
+  GroupedRuns groups;
+  std::map<std::size_t, std::vector<std::pair<std::uint64_t, std::string>>> videos;
   std::map<std::string, int> reasons;
   for (const json& r : runs) {
-    const std::pair<std::string, std::string> key{r.value("scenario", ""), r.value("strategy", "")};
-    groups[key].add(r, o.success_error_m);
+    const std::size_t g = groups.add(r, o.success_error_m);
     const bool reached = r.value("reached", false);
     if (r.contains("video") && r["video"].is_string())
-      videos[key].emplace_back(r.value("seed", std::uint64_t{0}), r["video"].get<std::string>());
+      videos[g].emplace_back(r.value("seed", std::uint64_t{0}), r["video"].get<std::string>());
     if (!reached) ++reasons[r.value("reason", std::string("?")).substr(0, 60)];
   }
+  const bool with_values = !groups.set_keys().empty();
+  const auto group_name = [&](std::size_t i) {
+    const GroupedRuns::Group& g = groups.groups()[i];
+    return g.scenario + ", " + g.strategy + (g.set.empty() ? "" : ", " + g.set);
+  };
 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sectornav report: "
@@ -204,17 +244,22 @@ int run_report(const ReportOptions& o) {
     << num(o.success_error_m * 100, 1)
     << " cm of the goal (true position). Contacts are counted from the physics at every "
        "step.</p>\n";
+  h << provenance(dir);
   h << "<h2>Summary</h2>\n<table><tr><th class=l>scenario</th><th "
-       "class=l>strategy</th><th>runs</th>"
+       "class=l>strategy</th>"
+    << (with_values ? "<th class=l>values (--set)</th>" : "") << "<th>runs</th>"
     << "<th>reached</th><th>success</th><th>runs touching a known wall</th>"
     << "<th>runs touching an unknown obstacle</th><th>time touching (s per run: known, "
        "unknown)</th><th>median error (cm)</th>"
     << "<th>95th percentile (cm)</th><th>max (cm)</th><th>localizations per run</th>"
     << "<th>simulated time per run (s)</th></tr>\n";
-  for (const auto& [key, g] : groups) {
-    h << "<tr><td class=l>" << html_escape(key.first) << "</td><td class=l>"
-      << html_escape(key.second) << "</td><td>" << g.runs << "</td><td>"
-      << num(100.0 * g.reached / g.runs, 1) << " %</td><td><b>"
+  for (const std::size_t i : groups.order()) {
+    const GroupedRuns::Group& gr = groups.groups()[i];
+    const RunGroup& g = gr.stats;
+    h << "<tr><td class=l>" << html_escape(gr.scenario) << "</td><td class=l>"
+      << html_escape(gr.strategy) << "</td>"
+      << (with_values ? "<td class=l>" + html_escape(gr.set) + "</td>" : "") << "<td>" << g.runs
+      << "</td><td>" << num(100.0 * g.reached / g.runs, 1) << " %</td><td><b>"
       << num(100.0 * g.succeeded / g.runs, 1) << " %</b></td><td>" << g.collided << "</td><td>"
       << g.collided_unknown << "</td><td>" << num(mean(g.contact_known_s), 2) << ", "
       << num(mean(g.contact_unknown_s), 2) << "</td><td>"
@@ -227,10 +272,13 @@ int run_report(const ReportOptions& o) {
       << "</td></tr>\n";
   }
   h << "</table>\n";
-  for (const auto& [file, title] : std::vector<std::pair<std::string, std::string>>{
-           {"success.png", "Success per scenario and strategy"},
-           {"errors.png", "True final error"},
-           {"effort.png", "Localizations and time per run"}})
+  std::vector<std::pair<std::string, std::string>> figures{
+      {"success.png", "Success per scenario and strategy"},
+      {"errors.png", "True final error"},
+      {"effort.png", "Localizations and time per run"}};
+  if (with_values)
+    figures.insert(figures.begin() + 1, {"values.png", "Success against the values"});
+  for (const auto& [file, title] : figures)
     h << "<h2>" << title << "</h2>\n<img alt=\"" << title << "\" src=\"data:image/png;base64,"
       << base64(read_file(plots / file)) << "\">\n";
   if (!reasons.empty()) {
@@ -245,21 +293,21 @@ int run_report(const ReportOptions& o) {
   if (any_video) {
     h << "<h2>Videos</h2>\n<ul>\n";
     const fs::path report_dir = fs::absolute(fs::path(o.out)).parent_path();
-    for (const auto& [key, list] : videos)
+    for (const auto& [group, list] : videos)
       for (std::size_t i = 0; i < list.size() && i < 6; ++i) {
         // Through the merged folder's links to the shard's own file.
         const fs::path target =
             fs::relative(fs::weakly_canonical(fs::absolute(dir / list[i].second)), report_dir);
-        h << "<li><a href=\"" << html_escape(target.string()) << "\">" << html_escape(key.first)
-          << ", " << html_escape(key.second) << ", seed " << list[i].first << "</a></li>\n";
+        h << "<li><a href=\"" << html_escape(target.string()) << "\">"
+          << html_escape(group_name(group)) << ", seed " << list[i].first << "</a></li>\n";
       }
     h << "</ul>\n";
   }
   h << "</body></html>\n";
   fs::remove_all(plots);
   write_text(o.out, h.str());
-  std::printf("report %s: %zu runs, %zu scenario x strategy groups\n", o.out.c_str(), runs.size(),
-              groups.size());
+  std::printf("report %s: %zu runs, %zu groups\n", o.out.c_str(), runs.size(),
+              groups.groups().size());
   return 0;
 }
 

@@ -139,6 +139,10 @@ struct RunOptions {
 };
 int run_run(const RunOptions& o);
 
+/// "0.1.0 (COMMIT)": the project's version and the git commit it was built
+/// from ("-dirty" with uncommitted changes; "no git" outside a clone).
+const char* program_version();
+
 struct BatchOptions {
   std::vector<std::string> scenarios;
   int seeds = 10;
@@ -149,7 +153,9 @@ struct BatchOptions {
   std::string out;
   int video_every = 0;
   double success_error_m = 3 * 0.0254;
-  std::string resume;  // a study folder: run only its tasks without a record
+  std::vector<std::string> sets;     // KEY=V1,V2,...: each value its own group (every combination)
+  std::vector<std::string> command;  // the command line, recorded in DIR/study.json
+  std::string resume;                // a study folder: run only its tasks without a record
   // Instead of running: a job script of `shards` shards, each its own folder
   // DIR/shard-K (merge them with `sectornav merge`).
   bool slurm = false;     // DIR/batch.sbatch, a Slurm job array (with `submit`: sbatch it)

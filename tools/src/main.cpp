@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   CLI::App app{"sectornav: a testbed for sonar-based indoor navigation with scannable sectors"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("sectornav ") + program_version());
   app.set_help_all_flag("--help-all", "Help for every subcommand");
 
   SectorsOptions sectors_opt;
@@ -273,6 +274,14 @@ int main(int argc, char** argv) {
       ->add_option("--strategies", batch_opt.strategies,
                    "sectors, fixed-interval, dead-reckoning (default: each scenario's)")
       ->delimiter(',');
+  batch
+      ->add_option("--set", batch_opt.sets,
+                   "KEY=V1,V2,...: a parameter study, every value of the scenario key "
+                   "(slip.friction, sonar.max_incidence, world.movers.0.speed) its own group; "
+                   "repeat for every combination")
+      ->take_all()
+      ->expected(1)
+      ->allow_extra_args(false);
   batch->add_option("--out", batch_opt.out, "Output directory (required unless --resume)");
   batch
       ->add_option("--video-every", batch_opt.video_every,
@@ -350,6 +359,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
@@ -364,7 +375,10 @@ int main(int argc, char** argv) {
     if (*eval) return run_eval_localize(eval_opt);
     if (*plan) return run_plan(plan_opt);
     if (*run) return run_run(run_opt);
-    if (*batch) return run_batch(batch_opt);
+    if (*batch) {
+      batch_opt.command.assign(argv, argv + argc);
+      return run_batch(batch_opt);
+    }
     if (*report) return run_report(report_opt);
     if (*merge) return run_merge(merge_opt);
   } catch (const sectornav::ScenarioError& e) {

@@ -3,6 +3,9 @@
 // the batch table and the report.
 #include <nlohmann/json.hpp>
 
+#include <map>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "sectornav/core/stats.hpp"
@@ -32,6 +35,36 @@ struct RunGroup {
   /// `success_error_m`. Records without contact fields (hardware) count as
   /// without contacts.
   void add(const nlohmann::json& record, double success_error_m);
+};
+
+/// "KEY=VALUE KEY=VALUE" of a record's parameter values (its `set`, written
+/// by `batch --set`), keys in alphabetical order; "" for none.
+std::string set_label(const nlohmann::json& record);
+
+/// Run records in groups of one scenario, strategy and parameter values.
+class GroupedRuns {
+ public:
+  struct Group {
+    std::string scenario, strategy;
+    std::string set;        ///< set_label() of its records.
+    nlohmann::json values;  ///< Its parameter values: key -> value (null if none).
+    RunGroup stats;
+  };
+  /// Adds a record to its group; returns the group's index in groups().
+  std::size_t add(const nlohmann::json& record, double success_error_m);
+  /// Every group, in insertion order.
+  const std::vector<Group>& groups() const { return groups_; }
+  /// Indices into groups() sorted by scenario, then strategy, then the
+  /// parameter values in the order their first record came (task order:
+  /// the order of the values of --set).
+  std::vector<std::size_t> order() const;
+  /// The parameter keys of every record, alphabetical.
+  std::vector<std::string> set_keys() const;
+
+ private:
+  std::vector<Group> groups_;
+  std::map<std::tuple<std::string, std::string, std::string>, std::size_t> index_;
+  std::map<std::string, std::size_t> set_rank_;  // label -> when first seen
 };
 
 }  // namespace sectornav::tools

@@ -285,9 +285,25 @@ class ScenarioError : public std::runtime_error {
   std::string message_;
 };
 
-/// Reads and validates a scenario file. Throws ScenarioError.
-Scenario load_scenario(const std::string& path);
+/// A value given for one key of a scenario from outside its file (`batch
+/// --set`): `key` is a dotted path through the file's mappings, with list
+/// indices from 0 (`slip.friction`, `world.movers.0.speed`); `value` is YAML
+/// text (`0.3`, `[1, 2, 0]`). Missing mappings on the way are created.
+struct ScenarioOverride {
+  std::string key;
+  std::string value;
+  /// "KEY=VALUE", as a message names it.
+  std::string text() const { return key + "=" + value; }
+};
+
+/// Reads and validates a scenario file, with `overrides` applied to its YAML
+/// before validation. Throws ScenarioError; an error in a value given by an
+/// override reads "file: --set KEY=VALUE: message", and one elsewhere while
+/// overrides apply names them after the message.
+Scenario load_scenario(const std::string& path,
+                       const std::vector<ScenarioOverride>& overrides = {});
 /// Parses scenario text; `source` names it in messages. Throws ScenarioError.
-Scenario parse_scenario(std::string_view yaml_text, const std::string& source);
+Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
+                        const std::vector<ScenarioOverride>& overrides = {});
 
 }  // namespace sectornav
