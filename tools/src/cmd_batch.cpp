@@ -360,7 +360,7 @@ std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& l
   // The values' column, as wide as its longest label.
   int set_width = 0;
   for (const GroupedRuns::Group& gr : groups.groups())
-    set_width = std::max(set_width, static_cast<int>(gr.set.size()) + 1);
+    if (!gr.set.empty()) set_width = std::max(set_width, static_cast<int>(gr.set.size()) + 1);
   if (set_width > 0) set_width = std::max(set_width, 7);
   if (!quiet)
     std::printf("%-16s %-15s %-*s%5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy",
@@ -469,6 +469,7 @@ int write_job_script(const BatchOptions& o) {
     std::printf("wrote %s (%s shards); when they are done: %s\n", script.string().c_str(),
                 m.c_str(), merge.c_str());
     if (o.submit) {
+      std::fflush(stdout);
       const std::string cmd = "sbatch " + shell_word(script.string());
       const int rc = std::system(cmd.c_str());
       if (rc != 0) {
