@@ -11,6 +11,7 @@ endfunction()
 set(SECTORNAV_TEST_LIBS sectornav::core)
 sectornav_test(test_loader test_loader.cpp)
 sectornav_test(test_stats test_stats.cpp)
+sectornav_test(test_simplify test_simplify.cpp)
 
 set(SECTORNAV_TEST_LIBS sectornav::sectors)
 sectornav_test(test_features test_features.cpp)
@@ -183,6 +184,7 @@ sectornav_cli_test(plan_bad_sampler 2 "bad_sampler.yaml:5:12: unknown planner.sa
 # Videos of runs (tools/, OpenCV).
 set(SECTORNAV_TEST_LIBS sectornav_tools_lib)
 sectornav_test(test_video test_video.cpp)
+sectornav_test(test_map_import test_map_import.cpp)
 sectornav_cli_test(run_video 0 "video .*lab_run.mp4: [0-9]+ frames"
   "run;scenarios/paper_lab.yaml;--video;${CMAKE_CURRENT_BINARY_DIR}/lab_run.mp4;--size;640x360;--png;${CMAKE_CURRENT_BINARY_DIR}/lab_run.png")
 sectornav_cli_test(run_bad_size 2 "--size must be WIDTHxHEIGHT"

@@ -14,11 +14,12 @@ add_custom_target(sectornav_version
 
 add_library(sectornav_tools_lib STATIC ${SECTORNAV_VERSION_CPP} src/opencv_canvas.cpp src/draw.cpp src/geojson.cpp src/cmd_sectors.cpp
             src/cmd_sim.cpp src/cmd_localize.cpp src/cmd_run.cpp src/run_json.cpp src/cmd_batch.cpp
-            src/run_scene.cpp src/run_video.cpp src/cmd_report.cpp src/run_stats.cpp)
+            src/run_scene.cpp src/run_video.cpp src/cmd_report.cpp src/run_stats.cpp
+            src/map_io.cpp src/cmd_map.cpp)
 target_include_directories(sectornav_tools_lib PUBLIC src)
 add_dependencies(sectornav_tools_lib sectornav_version)
 target_link_libraries(sectornav_tools_lib PUBLIC sectornav::sectors sectornav::sim sectornav::nav nlohmann_json::nlohmann_json
-                      opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PRIVATE sectornav_warnings)
+                      opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PRIVATE yaml-cpp sectornav_warnings)
 
 add_executable(sectornav src/main.cpp)
 target_link_libraries(sectornav PRIVATE sectornav_tools_lib CLI11::CLI11 sectornav_warnings)

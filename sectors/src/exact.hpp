@@ -9,8 +9,10 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <unordered_set>
 #include <vector>
 
@@ -89,6 +91,78 @@ std::vector<std::vector<Cycle>> group_cycles(const Arr& arr, int group_count) {
       cur = next;
     } while (cur != h);
     if (c.size() >= 3) out[static_cast<std::size_t>(g)].push_back(std::move(c));
+  }
+  return out;
+}
+
+/// The segments with every collinear overlap cut at the overlapping
+/// segments' endpoints, so that segments overlap only where they are
+/// identical; each piece with the index of the segment it came from. CGAL
+/// 5.5.1 (Debian 12) fails an assertion of its sweep on an overlap that
+/// begins in a curve's interior (Surface_sweep_2_impl.h, fixed upstream by
+/// CGAL pull request 7243); overlaps that begin at both curves' ends are
+/// handled. Found on a scanned office map (docs/maps.md).
+inline std::vector<std::pair<Segment, std::size_t>> split_overlaps(const std::vector<Segment>& in) {
+  // Candidates: segments of about one direction and offset (clusters chained
+  // at 1e-9 rad and 1e-7 m of their double approximations); then exact tests.
+  struct Key {
+    double angle, offset;
+    std::size_t i;
+  };
+  std::vector<Key> keys;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    Vec2 a = to_double(in[i].source()), b = to_double(in[i].target());
+    Vec2 d = normalized(b - a);
+    if (d.y < 0 || (d.y == 0 && d.x < 0)) d = -d;
+    const double angle = std::atan2(d.y, d.x), offset = cross(d, a);
+    keys.push_back({angle, offset, i});
+    // Directions near 0 and near pi are one direction.
+    if (angle > std::numbers::pi - 1e-6) keys.push_back({angle - std::numbers::pi, -offset, i});
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) { return x.angle < y.angle; });
+  std::vector<std::vector<Point>> cuts(in.size());
+  std::size_t lo = 0;
+  while (lo < keys.size()) {
+    std::size_t hi = lo + 1;
+    while (hi < keys.size() && keys[hi].angle - keys[hi - 1].angle < 1e-9) ++hi;
+    std::sort(keys.begin() + static_cast<long>(lo), keys.begin() + static_cast<long>(hi),
+              [](const Key& x, const Key& y) { return x.offset < y.offset; });
+    for (std::size_t a = lo; a < hi;) {
+      std::size_t b = a + 1;
+      while (b < hi && keys[b].offset - keys[b - 1].offset < 1e-7) ++b;
+      for (std::size_t u = a; u < b; ++u)
+        for (std::size_t v = a; v < b; ++v) {
+          const Segment &s = in[keys[u].i], &t = in[keys[v].i];
+          if (keys[u].i == keys[v].i || !CGAL::collinear(s.source(), s.target(), t.source()) ||
+              !CGAL::collinear(s.source(), s.target(), t.target()))
+            continue;
+          for (const Point& p : {t.source(), t.target()})
+            if (CGAL::collinear_are_strictly_ordered_along_line(s.source(), p, s.target()))
+              cuts[keys[u].i].push_back(p);
+        }
+      a = b;
+    }
+    lo = hi;
+  }
+  std::vector<std::pair<Segment, std::size_t>> out;
+  out.reserve(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    std::vector<Point>& c = cuts[i];
+    if (c.empty()) {
+      out.emplace_back(in[i], i);
+      continue;
+    }
+    const Point& a = in[i].source();
+    std::sort(c.begin(), c.end(), [&](const Point& p, const Point& q) {
+      return CGAL::compare_distance_to_point(a, p, q) == CGAL::SMALLER;
+    });
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    Point from = a;
+    for (const Point& p : c) {
+      out.emplace_back(Segment(from, p), i);
+      from = p;
+    }
+    out.emplace_back(Segment(from, in[i].target()), i);
   }
   return out;
 }

@@ -178,14 +178,21 @@ namespace {
 
 std::vector<Sector> overlay_sweep(const Map& map, const std::vector<ExactRegion>& regions,
                                   SectorMap::Locator& loc) {
-  std::vector<Traits::Curve_2> curves;
+  std::vector<Segment> segments;
+  std::vector<std::uint32_t> data;
   for (const Ring& r : map.rings())
-    for (std::size_t i = 0; i < r.size(); ++i)
-      curves.emplace_back(Segment(to_exact(r[i]), to_exact(r[(i + 1) % r.size()])), kMapEdge);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      segments.emplace_back(to_exact(r[i]), to_exact(r[(i + 1) % r.size()]));
+      data.push_back(kMapEdge);
+    }
   for (std::uint32_t f = 0; f < regions.size(); ++f)
     for (const Cycle& c : regions[f].cycles)
-      for (std::size_t i = 0; i < c.size(); ++i)
-        curves.emplace_back(Segment(c[i], c[(i + 1) % c.size()]), f);
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        segments.emplace_back(c[i], c[(i + 1) % c.size()]);
+        data.push_back(f);
+      }
+  std::vector<Traits::Curve_2> curves;
+  for (const auto& [piece, from] : split_overlaps(segments)) curves.emplace_back(piece, data[from]);
   Overlay& arr = loc.arr;
   CGAL::insert(arr, curves.begin(), curves.end());
 

@@ -246,7 +246,9 @@ ExactRegion exact_visibility(const Map& map, const Feature& f, const SonarDef& s
     corner_curves(f, sonar, occ, cs);
 
   Arrangement arr;
-  CGAL::insert(arr, cs.segments().begin(), cs.segments().end());
+  std::vector<Segment> pieces;
+  for (const auto& [piece, from] : split_overlaps(cs.segments())) pieces.push_back(piece);
+  CGAL::insert(arr, pieces.begin(), pieces.end());
   const ScannabilityOracle oracle(occ, sonar);
   bool any = false;
   for (auto face = arr.faces_begin(); face != arr.faces_end(); ++face) {

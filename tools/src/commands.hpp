@@ -139,6 +139,29 @@ struct RunOptions {
 };
 int run_run(const RunOptions& o);
 
+struct ImportMapOptions {
+  std::string file;  // an ArMap .map or a ROS map_server YAML
+  std::string out;   // the scenario to write
+  std::string units = "m";
+  double resolution_m = 0.025;
+  double close_m = 0.4;
+  double simplify_m = 0.05;
+  double min_area_m2 = 0.02;
+  std::vector<double> start;  // X,Y,H in `units` and degrees
+  std::vector<double> goal;   // X,Y in `units`
+  std::string name;           // default: the file's stem
+};
+/// sectornav import-map: a map from the field as a scenario (docs/maps.md).
+int run_import_map(const ImportMapOptions& o);
+
+struct ExportMapOptions {
+  std::string scenario;
+  std::string out;  // FILE.map
+  bool with_unknown = false;
+};
+/// sectornav export-map: a scenario as a MobileRobots ArMap.
+int run_export_map(const ExportMapOptions& o);
+
 /// "0.1.0 (COMMIT)": the project's version and the git commit it was built
 /// from ("-dirty" with uncommitted changes; "no git" outside a clone).
 const char* program_version();

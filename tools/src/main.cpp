@@ -304,6 +304,54 @@ int main(int argc, char** argv) {
                    "--slurm, --parallel: CPUs (worker processes) of a shard")
       ->capture_default_str();
 
+  ImportMapOptions import_opt;
+  CLI::App* import_map = app.add_subcommand(
+      "import-map",
+      "A MobileRobots/MobileSim .map or a ROS map_server map as a scenario (docs/maps.md)");
+  import_map->add_option("file", import_opt.file, "The map: FILE.map (ArMap) or FILE.yaml (ROS)")
+      ->required();
+  import_map->add_option("--out", import_opt.out, "The scenario to write (YAML)")
+      ->required()
+      ->check(output_file({".yaml", ".yml"}));
+  import_map->add_option("--units", import_opt.units, "Units of the scenario: m, cm, mm, inch, ft")
+      ->capture_default_str();
+  import_map
+      ->add_option("--resolution", import_opt.resolution_m,
+                   "Raster cell of the map's lines and points, m (a ROS map keeps its own)")
+      ->capture_default_str();
+  import_map
+      ->add_option("--close", import_opt.close_m,
+                   "Gaps narrower than this are closed, m (the robot cannot pass them)")
+      ->capture_default_str();
+  import_map
+      ->add_option("--simplify", import_opt.simplify_m,
+                   "Douglas-Peucker tolerance, m: a straight wall becomes one wall")
+      ->capture_default_str();
+  import_map
+      ->add_option("--min-area", import_opt.min_area_m2,
+                   "Obstacles smaller than this are dropped, m^2 (stray points)")
+      ->capture_default_str();
+  import_map
+      ->add_option("--start", import_opt.start,
+                   "X,Y,H: the start, in --units and degrees (default: the map's RobotHome, "
+                   "else Dock)")
+      ->delimiter(',');
+  import_map
+      ->add_option("--goal", import_opt.goal,
+                   "X,Y: the goal, in --units (default: the map's first Goal, else the "
+                   "reachable point farthest from the start)")
+      ->delimiter(',');
+  import_map->add_option("--name", import_opt.name, "The scenario's name (default: the file's)");
+  ExportMapOptions export_opt;
+  CLI::App* export_map = app.add_subcommand(
+      "export-map", "A scenario as a MobileRobots ArMap for MobileSim and AMRISim");
+  export_map->add_option("scenario", export_opt.scenario, "Scenario file (YAML)")->required();
+  export_map->add_option("--out", export_opt.out, "The map to write (FILE.map)")
+      ->required()
+      ->check(output_file({".map"}));
+  export_map->add_flag("--with-unknown", export_opt.with_unknown,
+                       "Also the world's obstacles, as Sim.BoxObstacle boxes");
+
   ReportOptions report_opt;
   MergeOptions merge_opt;
   CLI::App* merge = app.add_subcommand(
@@ -381,6 +429,8 @@ int main(int argc, char** argv) {
     }
     if (*report) return run_report(report_opt);
     if (*merge) return run_merge(merge_opt);
+    if (*import_map) return run_import_map(import_opt);
+    if (*export_map) return run_export_map(export_opt);
   } catch (const sectornav::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return 2;

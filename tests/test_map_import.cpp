@@ -1,0 +1,232 @@
+// Maps from the field: a hand-made ArMap with gaps and stray points, a ROS
+// map_server map rasterized by the test from a known polygon map, and the
+// round trip export-map -> import-map, each compared with the polygons they
+// came from; and every refusal with its file (and line and column).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <sstream>
+
+#include "map_io.hpp"
+#include "sectornav/core/features.hpp"
+#include "sectornav/core/scenario.hpp"
+
+namespace sectornav::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "sectornav_test_map_import";
+  fs::create_directories(d);
+  return d / name;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+// The largest distance from any vertex of `a`'s rings to `b`'s walls, and back.
+double hausdorff(const Map& a, const Map& b) {
+  const auto one_way = [](const Map& from, const Map& to) {
+    double worst = 0.0;
+    for (const Ring& r : from.rings())
+      for (const Vec2 p : r) {
+        double best = 1e9;
+        for (const Ring& q : to.rings()) best = std::min(best, distance_to_ring(q, p));
+        worst = std::max(worst, best);
+      }
+    return worst;
+  };
+  return std::max(one_way(a, b), one_way(b, a));
+}
+
+std::pair<std::size_t, std::size_t> walls_and_corners(const Map& m) {
+  std::size_t w = 0, c = 0;
+  for (const Feature& f : extract_features(m)) (f.kind == FeatureKind::Wall ? w : c)++;
+  return {w, c};
+}
+
+Scenario imported(const std::string& file, const ImportDef& def = {}) {
+  const ImportedMap m = import_map(read_map_file(file), def);
+  return parse_scenario(scenario_yaml(m, LengthUnit::Metre, "t", "test"), file);
+}
+
+// A 6 m x 4 m room with a 1 m x 0.6 m cabinet, as a laser mapper writes it:
+// walls as unjoined LINES with gaps of 5-15 cm, scan points every 4 cm along
+// them with 1 cm of noise, stray points in the room and outside.
+std::string handmade_map() {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> noise(-10, 10);  // mm
+  std::ostringstream lines, data;
+  int n_lines = 0, n_points = 0;
+  const auto wall = [&](double x1, double y1, double x2, double y2, double gap) {
+    // Two pieces with a gap in the middle, each ending short of the corner.
+    const double mx = (x1 + x2) / 2, my = (y1 + y2) / 2, len = std::hypot(x2 - x1, y2 - y1);
+    const double ux = (x2 - x1) / len, uy = (y2 - y1) / len;
+    lines << std::lround(x1 + 30 * ux) << " " << std::lround(y1 + 30 * uy) << " "
+          << std::lround(mx - gap / 2 * ux) << " " << std::lround(my - gap / 2 * uy) << "\n";
+    lines << std::lround(mx + gap / 2 * ux) << " " << std::lround(my + gap / 2 * uy) << " "
+          << std::lround(x2 - 30 * ux) << " " << std::lround(y2 - 30 * uy) << "\n";
+    n_lines += 2;
+    for (double s = 0; s < len; s += 40) {
+      data << std::lround(x1 + s * ux + noise(rng)) << " " << std::lround(y1 + s * uy + noise(rng))
+           << "\n";
+      ++n_points;
+    }
+  };
+  wall(0, 0, 6000, 0, 150);
+  wall(6000, 0, 6000, 4000, 100);
+  wall(6000, 4000, 0, 4000, 120);
+  wall(0, 4000, 0, 0, 50);
+  wall(3000, 1500, 4000, 1500, 60);
+  wall(4000, 1500, 4000, 2100, 60);
+  wall(4000, 2100, 3000, 2100, 60);
+  wall(3000, 2100, 3000, 1500, 60);
+  for (const auto& [x, y] :
+       std::vector<std::pair<int, int>>{{1500, 3000}, {5200, 800}, {-2000, 500}})
+    data << x << " " << y << "\n", ++n_points;
+  std::ostringstream m;
+  m << "2D-Map\nMinPos: -2000 0\nMaxPos: 6000 4000\nNumPoints: " << n_points
+    << "\nLineMinPos: 0 0\nLineMaxPos: 6000 4000\nNumLines: " << n_lines << "\n"
+    << "MapInfo: GoalType \"Name=Goal\" \"Label=Goal\"\n"
+    << "Cairn: RobotHome 800 700 90.0 \"\" ICON \"home\"\n"
+    << "Cairn: Goal 5200 3300 0 \"\" ICON \"desk\"\n"
+    << "Cairn: Sim.BoxObstacle 0 0 0 \"\" ICON \"\" 1500 1500 1800 1800\n"
+    << "LINES\n"
+    << lines.str() << "DATA\n"
+    << data.str();
+  return m.str();
+}
+
+TEST(ImportArMap, GapsAreClosedStrayPointsDroppedWallsStraight) {
+  const fs::path file = scratch("handmade.map");
+  write(file, handmade_map());
+  const MapSource src = read_map_file(file.string());
+  EXPECT_EQ(src.format, "armap");
+  EXPECT_EQ(src.lines.size(), 16u);
+  ASSERT_TRUE(src.home);
+  EXPECT_DOUBLE_EQ(src.home->x_m, 0.8);
+  ASSERT_EQ(src.objects.size(), 1u);
+  const ImportedMap m = import_map(src, ImportDef{});
+  const Scenario sc = parse_scenario(scenario_yaml(m, LengthUnit::Metre, "room", "t"), "t.yaml");
+  // The room and the cabinet, each wall one wall, within the raster's cell.
+  const Map truth({{0, 0}, {6, 0}, {6, 4}, {0, 4}}, {{{3, 1.5}, {4, 1.5}, {4, 2.1}, {3, 2.1}}});
+  EXPECT_EQ(sc.map.boundary().size(), 4u);
+  ASSERT_EQ(sc.map.obstacle_count(), 1u) << "stray points made obstacles";
+  EXPECT_EQ(sc.map.obstacle(0).size(), 4u);
+  EXPECT_LE(hausdorff(sc.map, truth), 0.05);
+  EXPECT_EQ(walls_and_corners(sc.map), walls_and_corners(truth));
+  EXPECT_GE(m.dropped_obstacles, 1u);  // the stray point in the room
+  EXPECT_DOUBLE_EQ(sc.robot.start.heading_rad, std::numbers::pi / 2);
+  EXPECT_NEAR(sc.robot.goal.x, 5.2, 1e-9);
+  ASSERT_EQ(sc.world.unknown_obstacles.size(), 1u);  // the box of the simulator
+}
+
+// Paper lab drawn into an image as map_server expects it (white free, black
+// occupied, grey unknown outside), 2 cm a pixel.
+TEST(ImportRos, AKnownPolygonMapComesBack) {
+  const Scenario lab =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
+  const double res = 0.02;
+  const Box2 b = lab.map.bounds().inflated(0.3);
+  const int cols = static_cast<int>(std::ceil((b.max.x - b.min.x) / res));
+  const int rows = static_cast<int>(std::ceil((b.max.y - b.min.y) / res));
+  cv::Mat img(rows, cols, CV_8U, cv::Scalar(205));
+  const auto px = [&](const Ring& r) {
+    std::vector<cv::Point> out;
+    for (const Vec2 p : r)
+      out.emplace_back(static_cast<int>(std::lround((p.x - b.min.x) / res)),
+                       static_cast<int>(std::lround((b.max.y - p.y) / res)));
+    return out;
+  };
+  // Walls 10 cm thick around the free space.
+  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{px(lab.map.boundary())}, 0);
+  cv::polylines(img, std::vector<std::vector<cv::Point>>{px(lab.map.boundary())}, true, 0, 5);
+  cv::Mat inner(rows, cols, CV_8U, cv::Scalar(0));
+  cv::fillPoly(inner, std::vector<std::vector<cv::Point>>{px(lab.map.boundary())}, 254);
+  for (std::size_t k = 0; k < lab.map.obstacle_count(); ++k)
+    cv::fillPoly(inner, std::vector<std::vector<cv::Point>>{px(lab.map.obstacle(k))}, 0);
+  img.setTo(254, inner == 254);
+  ASSERT_TRUE(cv::imwrite(scratch("lab.pgm").string(), img));
+  write(scratch("lab_ros.yaml"),
+        "image: lab.pgm\nresolution: 0.02\norigin: [" + std::to_string(b.min.x) + ", " +
+            std::to_string(b.min.y) +
+            ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  ImportDef def;
+  def.start = lab.robot.start;
+  def.goal = lab.robot.goal;
+  const Scenario sc = imported(scratch("lab_ros.yaml").string(), def);
+  EXPECT_EQ(walls_and_corners(sc.map), walls_and_corners(lab.map));
+  EXPECT_LE(hausdorff(sc.map, lab.map), 2 * res + 0.01);
+  EXPECT_NEAR(sc.map.free_area(), lab.map.free_area(), 0.05 * lab.map.free_area());
+}
+
+TEST(ExportImport, RoundTripGivesTheSameWallsWithinTheResolution) {
+  for (const char* name : {"paper_lab", "office_floor", "doorway_cabinet"}) {
+    const Scenario sc =
+        load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+    const fs::path file = scratch(std::string(name) + ".map");
+    write(file, armap_text(sc, true));
+    const MapSource src = read_map_file(file.string());
+    ASSERT_TRUE(src.home) << name;
+    EXPECT_NEAR(src.home->x_m, sc.robot.start.x_m, 0.001);
+    EXPECT_EQ(src.objects.size(), sc.world.unknown_obstacles.size()) << name;
+    // Gaps narrower than --close are shut: the office's cabinet stands 0.3 m
+    // from its walls, so a round trip closes less.
+    ImportDef def;
+    def.close_m = 0.25;
+    const Scenario back = imported(file.string(), def);
+    EXPECT_EQ(walls_and_corners(back.map), walls_and_corners(sc.map)) << name;
+    EXPECT_LE(hausdorff(back.map, sc.map), 0.025 + 0.01) << name;  // the default resolution
+    EXPECT_NEAR(back.robot.goal.x, sc.robot.goal.x, 0.001) << name;
+  }
+}
+
+std::string error_of(const std::string& text, const std::string& name, const ImportDef& def = {}) {
+  const fs::path file = scratch(name);
+  write(file, text);
+  try {
+    import_map(read_map_file(file.string()), def);
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), file.string());
+    return std::string(e.what()).substr(file.string().size());
+  }
+  return "accepted";
+}
+
+TEST(ImportErrors, EachWithItsFileLineAndColumn) {
+  const std::string room =
+      "2D-Map\nCairn: RobotHome 1000 1000 0 \"\" ICON \"\"\nLINES\n0 0 4000 0\n4000 0 4000 3000\n"
+      "4000 3000 0 3000\n";
+  // The fourth wall missing: the room is open to infinity.
+  EXPECT_NE(error_of(room, "open.map").find("is not enclosed: it reaches the edge of the map"),
+            std::string::npos);
+  EXPECT_EQ(error_of(room + "0 3000 0 x\n", "bad.map"),
+            ":7:10: expected a line x1 y1 x2 y2 in mm (a number), got 'x'");
+  EXPECT_EQ(error_of(room + "0 3000 0\n", "short.map"), ":7:9: expected a line x1 y1 x2 y2 in mm");
+  EXPECT_EQ(
+      error_of("2D-Map\nCairn: ForbiddenLine 0 0 0 \"\" ICON \"\" 1 2\nLINES\n0 0 1 1\n", "fl.map"),
+      ":2:42: expected the forbidden line's x1 y1 x2 y2 after its label");
+  ImportDef in_wall;
+  in_wall.start = Pose2{2.0, 0.0, 0.0};
+  EXPECT_NE(error_of(room + "0 3000 0 0\n", "wall.map", in_wall).find("is not in free space"),
+            std::string::npos);
+  EXPECT_NE(error_of("2D-Map\nLINES\n0 0 4000 0\n", "nohome.map").find("no start"),
+            std::string::npos);
+  EXPECT_EQ(error_of("hello: world\n", "neither.yaml"),
+            ":1:1: neither a MobileRobots map (its first line is 2D-Map) nor a ROS map_server "
+            "YAML (with image, resolution and origin)");
+  EXPECT_EQ(error_of("image: nowhere.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n", "noimg.yaml"),
+            ":1:8: the image " + scratch("nowhere.pgm").string() + " does not load (PGM or PNG)");
+  EXPECT_EQ(error_of("image: a.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "res.yaml"),
+            ":2:13: resolution must be positive (metres per pixel) and at most 10");
+}
+
+}  // namespace
+}  // namespace sectornav::tools

@@ -1,0 +1,80 @@
+#pragma once
+// Maps from the field: MobileRobots ArMap (.map) files and ROS map_server
+// maps read into a scenario's polygons, and scenarios written as ArMaps.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sectornav/core/geometry.hpp"
+#include "sectornav/core/scenario.hpp"
+
+namespace sectornav::tools {
+
+/// What a map file holds, in metres in the file's frame.
+struct MapSource {
+  std::string file;
+  std::string format;                        ///< "armap" or "ros".
+  std::vector<std::pair<Vec2, Vec2>> lines;  ///< LINES and ForbiddenLine cairns.
+  std::vector<Vec2> points;                  ///< DATA: scan points.
+  std::vector<Ring> filled;                  ///< ForbiddenArea cairns (rectangles).
+  std::vector<Ring> objects;                 ///< Sim.BoxObstacle cairns: the world's boxes.
+  std::optional<Pose2> home;                 ///< RobotHome, else Dock.
+  std::optional<Vec2> goal;                  ///< The first Goal or GoalWithHeading.
+  std::optional<double> goal_heading_rad;    ///< Of a GoalWithHeading.
+  // A ROS map: the occupancy image (row 0 at the top), 255 where occupied,
+  // 128 unknown, 0 free; `origin` is the lower-left corner of pixel
+  // (rows - 1, 0), `resolution_m` its side.
+  std::vector<unsigned char> cells;
+  int rows = 0, cols = 0;
+  double resolution_m = 0.0;
+  Vec2 origin;
+};
+
+/// Reads an ArMap (first line 2D-Map...) or a ROS map_server YAML, chosen by
+/// the content. Throws ScenarioError located at the file (and line, column).
+MapSource read_map_file(const std::string& path);
+
+/// How a map becomes a scenario (metres; the defaults are documented in
+/// docs/maps.md).
+struct ImportDef {
+  double resolution_m = 0.025;  ///< Raster cell of lines and points.
+  double close_m =
+      0.4;  ///< Gaps narrower than this are closed (the robot, 0.33 m wide, with room).
+  double simplify_m = 0.05;    ///< Douglas–Peucker tolerance.
+  double min_area_m2 = 0.02;   ///< Obstacles smaller than this are dropped (stray points).
+  std::optional<Pose2> start;  ///< Overrides the map's RobotHome / Dock.
+  std::optional<Vec2> goal;    ///< Overrides the map's Goal.
+};
+
+/// The polygons traced from a map, with what it took.
+struct ImportedMap {
+  Ring boundary;
+  std::vector<Ring> obstacles;
+  std::vector<Ring> objects;  ///< The map's boxes inside free space (world.unknown_obstacles).
+  Pose2 start;
+  Vec2 goal;
+  std::optional<double> goal_heading_rad;
+  bool goal_chosen = false;  ///< The goal was picked as the farthest reachable point.
+  int raster_cols = 0, raster_rows = 0;
+  std::size_t dropped_obstacles = 0;  ///< Smaller than min_area.
+  std::size_t dropped_objects = 0;    ///< Boxes outside free space.
+};
+
+/// Rasterizes, closes gaps, takes the free region that holds the start,
+/// traces and simplifies it. Throws ScenarioError (naming `src.file`) for a
+/// start outside free space, a free region that reaches the edge of the map,
+/// or no start at all.
+ImportedMap import_map(const MapSource& src, const ImportDef& def);
+
+/// The scenario text of an imported map, in `units`, with the sonar of the
+/// paper (5 in to 100 in, 15 degrees). `name` names it; `from` is a comment.
+std::string scenario_yaml(const ImportedMap& m, LengthUnit units, const std::string& name,
+                          const std::string& from);
+
+/// The scenario as an ArMap: every wall as a LINES entry in mm, RobotHome at
+/// the start, Goal (GoalWithHeading) at the goal; with `with_unknown` the
+/// world's obstacles as Sim.BoxObstacle boxes (their bounding boxes) that
+/// MobileSim and AMRISim simulate and a robot's map does not have.
+std::string armap_text(const Scenario& sc, bool with_unknown);
+
+}  // namespace sectornav::tools
