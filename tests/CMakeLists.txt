@@ -185,6 +185,23 @@ sectornav_cli_test(plan_bad_sampler 2 "bad_sampler.yaml:5:12: unknown planner.sa
 set(SECTORNAV_TEST_LIBS sectornav_tools_lib)
 sectornav_test(test_video test_video.cpp)
 sectornav_test(test_map_import test_map_import.cpp)
+# Maps from the field through the command line: export, import, refusals.
+sectornav_cli_test(export_map_lab 0 "export-map scenarios/paper_lab.yaml: 30 LINES \\(every wall\\), RobotHome, Goal, 1 Sim.BoxObstacle boxes"
+  "export-map;scenarios/paper_lab.yaml;--out;${CMAKE_CURRENT_BINARY_DIR}/lab_export.map;--with-unknown")
+sectornav_cli_test(import_map_lab 0 "boundary of 12 vertices, 4 obstacles .*walls 30, corners 9"
+  "import-map;${CMAKE_CURRENT_BINARY_DIR}/lab_export.map;--units;inch;--close;0.25;--out;${CMAKE_CURRENT_BINARY_DIR}/lab_import.yaml")
+set_tests_properties(cli.import_map_lab PROPERTIES DEPENDS cli.export_map_lab)
+sectornav_cli_test(sectors_imported_lab 0 "walls 30, corners 9"
+  "sectors;${CMAKE_CURRENT_BINARY_DIR}/lab_import.yaml")
+set_tests_properties(cli.sectors_imported_lab PROPERTIES DEPENDS cli.import_map_lab)
+sectornav_cli_test(import_map_leaky 2 "leaky_room.map: the free space around the start \\(1.00, 1.00\\) m is not enclosed"
+  "import-map;tests/data/leaky_room.map;--out;${CMAKE_CURRENT_BINARY_DIR}/never.yaml")
+sectornav_cli_test(import_map_bad_line 2 "bad_line.map:5:13: expected a line x1 y1 x2 y2 in mm \\(a number\\), got '3x00'"
+  "import-map;tests/data/bad_line.map;--out;${CMAKE_CURRENT_BINARY_DIR}/never.yaml")
+sectornav_cli_test(import_map_neither 2 "not_a_map.yaml:1:1: neither a MobileRobots map"
+  "import-map;tests/data/not_a_map.yaml;--out;${CMAKE_CURRENT_BINARY_DIR}/never.yaml")
+sectornav_cli_test(import_map_missing 2 "does_not_exist.map: cannot open the map file"
+  "import-map;tests/data/does_not_exist.map;--out;${CMAKE_CURRENT_BINARY_DIR}/never.yaml")
 sectornav_cli_test(run_video 0 "video .*lab_run.mp4: [0-9]+ frames"
   "run;scenarios/paper_lab.yaml;--video;${CMAKE_CURRENT_BINARY_DIR}/lab_run.mp4;--size;640x360;--png;${CMAKE_CURRENT_BINARY_DIR}/lab_run.png")
 sectornav_cli_test(run_bad_size 2 "--size must be WIDTHxHEIGHT"

@@ -77,13 +77,13 @@ int run_import_map(const ImportMapOptions& o) {
 int run_export_map(const ExportMapOptions& o) {
   const Scenario sc = load_scenario(o.scenario);
   write_text(o.out, armap_text(sc, o.with_unknown));
+  std::size_t lines = 0;
+  for (const Ring& r : sc.map.rings()) lines += r.size();
+  const std::size_t boxes = o.with_unknown ? sc.world.unknown_obstacles.size() : 0;
   std::printf(
-      "export-map %s: %zu walls, RobotHome and Goal%s; wrote %s\n", o.scenario.c_str(),
-      extract_features(sc.map).size(),
-      o.with_unknown && !sc.world.unknown_obstacles.empty()
-          ? (", " + std::to_string(sc.world.unknown_obstacles.size()) + " Sim.BoxObstacle boxes")
-                .c_str()
-          : "",
+      "export-map %s: %zu LINES (every wall), RobotHome, %s, %zu Sim.BoxObstacle boxes; wrote "
+      "%s\n",
+      o.scenario.c_str(), lines, sc.robot.goal_heading_rad ? "GoalWithHeading" : "Goal", boxes,
       o.out.c_str());
   return 0;
 }

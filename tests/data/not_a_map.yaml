@@ -1,0 +1,2 @@
+rooms:
+  - kitchen
