@@ -17,3 +17,6 @@ target_compile_definitions(bench_navigation PRIVATE SECTORNAV_SOURCE_DIR="${PROJ
 
 add_executable(bench_arcos bench_arcos.cpp)
 target_link_libraries(bench_arcos PRIVATE sectornav::sim benchmark::benchmark sectornav_warnings)
+
+add_executable(bench_maps bench_maps.cpp)
+target_link_libraries(bench_maps PRIVATE sectornav_tools_lib benchmark::benchmark sectornav_warnings)
