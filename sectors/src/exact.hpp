@@ -104,7 +104,8 @@ std::vector<std::vector<Cycle>> group_cycles(const Arr& arr, int group_count) {
 /// handled. Found on a scanned office map (docs/maps.md).
 inline std::vector<std::pair<Segment, std::size_t>> split_overlaps(const std::vector<Segment>& in) {
   // Candidates: segments of about one direction and offset (clusters chained
-  // at 1e-9 rad and 1e-7 m of their double approximations); then exact tests.
+  // at 1e-9 rad and 1e-7 m of their double approximations); then exact
+  // collinearity, and per line one sort of the ends.
   struct Key {
     double angle, offset;
     std::size_t i;
@@ -121,6 +122,24 @@ inline std::vector<std::pair<Segment, std::size_t>> split_overlaps(const std::ve
   }
   std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) { return x.angle < y.angle; });
   std::vector<std::vector<Point>> cuts(in.size());
+  // One line's segments: their ends sorted along it (lexicographic order is
+  // the order along a line), each segment cut at the ends strictly inside it.
+  const auto cut_line = [&](const std::vector<std::size_t>& line) {
+    std::vector<Point> ends;
+    for (const std::size_t i : line) ends.push_back(in[i].source()), ends.push_back(in[i].target());
+    const auto less = [](const Point& p, const Point& q) {
+      return CGAL::compare_xy(p, q) == CGAL::SMALLER;
+    };
+    std::sort(ends.begin(), ends.end(), less);
+    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+    for (const std::size_t i : line) {
+      const Point &p = in[i].source(), &q = in[i].target();
+      const bool forward = less(p, q);
+      auto lo = std::upper_bound(ends.begin(), ends.end(), forward ? p : q, less);
+      auto hi = std::lower_bound(ends.begin(), ends.end(), forward ? q : p, less);
+      for (auto it = lo; it < hi; ++it) cuts[i].push_back(*it);
+    }
+  };
   std::size_t lo = 0;
   while (lo < keys.size()) {
     std::size_t hi = lo + 1;
@@ -130,16 +149,23 @@ inline std::vector<std::pair<Segment, std::size_t>> split_overlaps(const std::ve
     for (std::size_t a = lo; a < hi;) {
       std::size_t b = a + 1;
       while (b < hi && keys[b].offset - keys[b - 1].offset < 1e-7) ++b;
-      for (std::size_t u = a; u < b; ++u)
-        for (std::size_t v = a; v < b; ++v) {
-          const Segment &s = in[keys[u].i], &t = in[keys[v].i];
-          if (keys[u].i == keys[v].i || !CGAL::collinear(s.source(), s.target(), t.source()) ||
-              !CGAL::collinear(s.source(), s.target(), t.target()))
-            continue;
-          for (const Point& p : {t.source(), t.target()})
-            if (CGAL::collinear_are_strictly_ordered_along_line(s.source(), p, s.target()))
-              cuts[keys[u].i].push_back(p);
-        }
+      // The candidates split into exactly collinear groups (almost always one).
+      std::vector<std::size_t> left;
+      for (std::size_t u = a; u < b; ++u) left.push_back(keys[u].i);
+      std::sort(left.begin(), left.end());
+      left.erase(std::unique(left.begin(), left.end()), left.end());
+      while (left.size() > 1) {
+        const Segment& ref = in[left.front()];
+        std::vector<std::size_t> line, rest;
+        for (const std::size_t i : left)
+          (CGAL::collinear(ref.source(), ref.target(), in[i].source()) &&
+                   CGAL::collinear(ref.source(), ref.target(), in[i].target())
+               ? line
+               : rest)
+              .push_back(i);
+        if (line.size() > 1) cut_line(line);
+        left = std::move(rest);
+      }
       a = b;
     }
     lo = hi;
@@ -152,12 +178,15 @@ inline std::vector<std::pair<Segment, std::size_t>> split_overlaps(const std::ve
       out.emplace_back(in[i], i);
       continue;
     }
-    const Point& a = in[i].source();
-    std::sort(c.begin(), c.end(), [&](const Point& p, const Point& q) {
-      return CGAL::compare_distance_to_point(a, p, q) == CGAL::SMALLER;
+    // In lexicographic order once each (a segment near the wrap of the
+    // direction is in two clusters), from the source on.
+    std::sort(c.begin(), c.end(), [](const Point& p, const Point& q) {
+      return CGAL::compare_xy(p, q) == CGAL::SMALLER;
     });
     c.erase(std::unique(c.begin(), c.end()), c.end());
-    Point from = a;
+    if (CGAL::compare_xy(in[i].source(), in[i].target()) == CGAL::LARGER)
+      std::reverse(c.begin(), c.end());
+    Point from = in[i].source();
     for (const Point& p : c) {
       out.emplace_back(Segment(from, p), i);
       from = p;

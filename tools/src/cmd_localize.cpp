@@ -8,12 +8,14 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/core/stats.hpp"
+#include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/robot/scan.hpp"
@@ -27,6 +29,72 @@ using nlohmann::json;
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+// What global localization came to after its scans.
+struct GlobalTrial {
+  nav::LocalizationKind kind = nav::LocalizationKind::Failed;
+  nav::Belief belief;
+  Pose2 truth;  // where the robot ended (the estimate is of this pose)
+  int scans = 0;
+  std::size_t hypotheses = 0;  // after the first scan
+  double compute_s = 0.0;      // proposals, confirmations and move choices
+};
+
+// Global localization of the simulated robot standing at `truth`: a scan,
+// then up to max_scans - 1 probe moves and scans until one hypothesis is
+// decided. A move is made by placing the robot at the moved pose, with the
+// slip a short move has (2 % of the distance, 1 degree); the localizer gets
+// the commanded move as odometry.
+GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& g, Pose2 truth,
+                              int max_scans, Rng& rng, const LocalizerDef& motion) {
+  GlobalTrial t;
+  robot.place(truth);
+  robot::Scan scan = robot::scan(robot);
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<nav::PoseHypothesis> h = g.propose(scan);
+  t.hypotheses = h.size();
+  t.scans = 1;
+  while (t.scans < max_scans && (h.empty() || !nav::GlobalLocalizer::decided(h))) {
+    // Nothing proposed: go where more can be heard and start again.
+    const bool lost = h.empty();
+    const std::vector<nav::ProbeMove> moves = lost ? g.explore(scan) : g.probes(h);
+    t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // The first move the robot can make (where the best hypothesis is wrong,
+    // its move may lead into a wall: the robot's bumper or sonar would stop
+    // it; here the next move is taken).
+    std::optional<nav::ProbeMove> made;
+    Pose2 next;
+    for (const nav::ProbeMove& move : moves) {
+      const double heading = wrap_angle(truth.heading_rad + move.turn_rad + kDeg * rng.normal());
+      const double forward = move.forward_m * (1.0 + 0.02 * rng.normal());
+      bool blocked = false;
+      for (double s = 0.0; s <= forward && !blocked; s += 0.05)
+        blocked = robot.world().collides(
+            {truth.x_m + s * std::cos(heading), truth.y_m + s * std::sin(heading), heading});
+      if (blocked) continue;
+      next = {truth.x_m + forward * std::cos(heading), truth.y_m + forward * std::sin(heading),
+              heading};
+      made = move;
+      break;
+    }
+    if (!made) break;
+    const nav::ProbeMove move = *made;
+    truth = next;
+    robot.place(truth);
+    scan = robot::scan(robot);
+    t0 = std::chrono::steady_clock::now();
+    h = lost ? g.propose(scan)
+             : g.confirm(h, nav::OdometryStep{move.turn_rad, move.forward_m, 0.0}, motion, scan);
+    ++t.scans;
+  }
+  t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t.truth = truth;
+  if (!h.empty()) {
+    t.kind = h.front().kind;
+    t.belief = h.front().belief;
+  }
+  return t;
+}
 
 }  // namespace
 
@@ -169,10 +237,15 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   nav::SectorLocalizerDef def;
   def.k = sc.localizer.sigma_k;
   const nav::SectorLocalizer localizer(sm, def);
+  const nav::GlobalLocalizer global(sm, sc.map, def);
+  if (o.global && o.scans < 1) throw UsageError("--scans must be at least 1");
   sim::SimRobot robot(sc);
   Rng rng = Rng(sc.sim.seed).stream(7);
   std::vector<MethodStats> stats;
-  for (const std::string& m : o.methods) {
+  const std::vector<std::string> methods =
+      o.global ? std::vector<std::string>{"global-sectors"} : o.methods;
+  int global_scans = 0;
+  for (const std::string& m : methods) {
     MethodStats st;
     st.method = m;
     stats.push_back(st);
@@ -229,21 +302,35 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
       md.seed = sc.sim.seed * 1000003ULL + static_cast<std::uint64_t>(done);
       md.beam_half_angle_rad = sc.sonar.beam_half_angle_rad;
       nav::Mcl mcl(sm, md);
-      const auto t0 = std::chrono::steady_clock::now();
-      const nav::Localization r = st.method == "ekf" ? localizer.localize_ekf(prior, scan)
-                                  : st.method.rfind("mcl", 0) == 0
-                                      ? mcl.localize(prior, scan)
-                                      : localizer.localize(prior, scan);
-      st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double pe = norm(r.belief.pose().position() - truth.position());
-      const double he = std::abs(wrap_angle(r.belief.mean.z() - truth.heading_rad));
+      nav::Localization r;
+      Pose2 at = truth;  // where the robot is when the estimate is made
+      if (st.method == "global-sectors") {
+        Rng moves = Rng(md.seed).stream(11);
+        const GlobalTrial g = localize_globally(robot, global, truth, o.scans, moves, sc.localizer);
+        r.kind = g.kind;
+        r.belief = g.belief;
+        at = g.truth;
+        st.time_s += g.compute_s;
+        global_scans += g.scans;
+      } else {
+        const auto t0 = std::chrono::steady_clock::now();
+        r = st.method == "ekf"               ? localizer.localize_ekf(prior, scan)
+            : st.method.rfind("mcl", 0) == 0 ? mcl.localize(prior, scan)
+                                             : localizer.localize(prior, scan);
+        st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+      const double pe = norm(r.belief.pose().position() - at.position());
+      const double he = std::abs(wrap_angle(r.belief.mean.z() - at.heading_rad));
       if (r.kind == nav::LocalizationKind::Precise) ++st.precise;
       if (r.kind == nav::LocalizationKind::Relaxed) ++st.relaxed;
       if (r.kind == nav::LocalizationKind::Failed) ++st.failed;
-      const bool inside = r.belief.ellipse(def.k).contains(truth.position());
+      const bool inside = r.belief.ellipse(def.k).contains(at.position());
       if (inside) ++st.inside;
-      // Success: localized, and the position error is below the prior's sigma.
-      if (r.kind != nav::LocalizationKind::Failed && pe < std::min(sxy, syy)) ++st.success;
+      // Success: localized, and the position error is below the prior's sigma
+      // (global: within 3 in and 3 degrees).
+      if (r.kind != nav::LocalizationKind::Failed &&
+          (o.global ? pe <= 3 * 0.0254 && he <= 3 * kDeg : pe < std::min(sxy, syy)))
+        ++st.success;
       st.pos_err.push_back(pe);
       st.head_err.push_back(he);
       if (!o.trials_csv.empty()) {
@@ -252,24 +339,34 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
           if (!ids.empty()) ids += ' ';
           ids += std::to_string(m.feature);
         }
-        trials_csv << done << "," << st.method << "," << truth.x_m / u << "," << truth.y_m / u
-                   << "," << truth.heading_rad / kDeg << "," << prior.mean.x() / u << ","
-                   << prior.mean.y() / u << "," << prior.mean.z() / kDeg << "," << *sector << ","
-                   << sm.sectors()[*sector].visibility_number() << "," << r.measured.size() << ","
-                   << nav::kind_name(r.kind) << "," << r.belief.mean.x() / u << ","
-                   << r.belief.mean.y() / u << "," << r.belief.mean.z() / kDeg << "," << pe / u
-                   << "," << he / kDeg << "," << inside << "," << r.hypotheses.size() << "," << ids
-                   << "\n";
+        trials_csv << done << "," << st.method << "," << at.x_m / u << "," << at.y_m / u << ","
+                   << at.heading_rad / kDeg << ",";
+        if (o.global)
+          trials_csv << ",,";  // no prior
+        else
+          trials_csv << prior.mean.x() / u << "," << prior.mean.y() / u << ","
+                     << prior.mean.z() / kDeg;
+        trials_csv << "," << *sector << "," << sm.sectors()[*sector].visibility_number() << ","
+                   << r.measured.size() << "," << nav::kind_name(r.kind) << ","
+                   << r.belief.mean.x() / u << "," << r.belief.mean.y() / u << ","
+                   << r.belief.mean.z() / kDeg << "," << pe / u << "," << he / kDeg << "," << inside
+                   << "," << r.hypotheses.size() << "," << ids << "\n";
       }
     }
     ++done;
     if (interrupted().load()) throw UsageError("interrupted");
   }
   std::ostringstream table;
-  table << "eval-localize " << sc.name << ": " << o.trials << " trials, seed " << sc.sim.seed
-        << ", belief sigma " << fixed(sxy / u, 2) << " x " << fixed(syy / u, 2) << " "
-        << unit_name(sc.units) << ", " << fixed(sh / kDeg, 1)
-        << " deg, visibility >= " << o.min_visibility
+  table << "eval-localize " << sc.name << ": " << o.trials << " trials, seed " << sc.sim.seed;
+  if (o.global)
+    table << ", global: no prior, up to " << o.scans << " scans (mean "
+          << fixed(static_cast<double>(global_scans) / o.trials, 2) << "), "
+          << fixed(1e3 * stats.front().time_s / std::max(1, global_scans), 2)
+          << " ms of computation per scan";
+  else
+    table << ", belief sigma " << fixed(sxy / u, 2) << " x " << fixed(syy / u, 2) << " "
+          << unit_name(sc.units) << ", " << fixed(sh / kDeg, 1) << " deg";
+  table << ", visibility >= " << o.min_visibility
         << (o.unknown_in_view ? ", an unknown obstacle in view" : "") << "\n";
   table << "method        success  precise  relaxed  failed  pos_med  pos_p95  head_med  head_p95  "
            "inside  ms/update\n";
@@ -307,8 +404,10 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
                     {"inside_rate", st.inside / n},
                     {"mean_time_s", st.time_s / n}});
   }
-  table << "(units: " << unit_name(sc.units) << " and degrees; success: localized with a position "
-        << "error below the belief's sigma)\n";
+  table << "(units: " << unit_name(sc.units) << " and degrees; success: "
+        << (o.global ? "within 3 in and 3 degrees of the true pose"
+                     : "localized with a position error below the belief's sigma")
+        << ")\n";
   (o.json == "-" ? std::cerr : std::cout) << table.str();
   if (!o.csv.empty()) write_text(o.csv, csv.str());
   if (!o.trials_csv.empty()) write_text(o.trials_csv, trials_csv.str());

@@ -115,6 +115,8 @@ struct EvalLocalizeOptions {
   std::optional<std::uint64_t> seed;
   std::string csv, json;
   std::string trials_csv;  // one row per trial and method
+  bool global = false;     // global localization (method global-sectors), no prior
+  int scans = 3;           // --global: scans at most, with probe moves between
 };
 int run_eval_localize(const EvalLocalizeOptions& o);
 

@@ -225,6 +225,11 @@ int main(int argc, char** argv) {
                    "Write one row per trial and method (poses, sector, kind, errors, matches)");
   eval->add_option("--json", eval_opt.json, "Write the table as JSON ('-': standard output)")
       ->check(output_file({}, true));
+  eval->add_flag("--global", eval_opt.global,
+                 "Global localization from no prior (method global-sectors): hypotheses from "
+                 "the sectors, confirmed by scans after probe moves");
+  eval->add_option("--scans", eval_opt.scans, "--global: scans at most per trial")
+      ->capture_default_str();
 
   PlanOptions plan_opt;
   CLI::App* plan = app.add_subcommand(

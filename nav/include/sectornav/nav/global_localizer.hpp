@@ -1,0 +1,107 @@
+#pragma once
+/// \file
+/// Global localization: the robot knows only that it is somewhere in free
+/// space (a start anywhere, a kidnapped robot).
+///
+/// 1. Proposals. Each of the scan's strongest regions of constant depth is
+///    taken for the echo of each wall, which gives the heading (a wall is
+///    heard along its normal) and a line of positions; each other region,
+///    taken for the echo of a wall the first is not parallel to (and heard
+///    along its normal) or of a concave corner, fixes the position. Poses in
+///    free space whose echo points lie on their features are kept, one per
+///    5 cm and 2 degrees.
+/// 2. Pre-scores. A proposal is scored by how well the map explains every
+///    region: the echo point of each region (range along its bearing) should
+///    lie on a wall; the distance, capped, summed over the regions.
+/// 3. Hypotheses. The best proposals are refined by the sector localizer
+///    (from a tight prior at the proposal) and merged, and ranked by how far
+///    the scan is from what the map predicts there: the features of the
+///    sector that holds the pose (those scannable there) against the
+///    regions — each region costs its squared normalised distance (8 cm,
+///    0.15 rad) to the nearest predicted echo, 9 if none is near (an unknown
+///    obstacle, a ghost), each feature that no region explains 6 (a dropout).
+/// 4. Confirmation. After a short move, every hypothesis is moved by the
+///    odometry and localized again from the new scan; those whose path meets
+///    a wall (the robot moved freely) or whose localization fails go, and
+///    each keeps the sum of its scans' costs. The move is chosen among a few
+///    turns and short drives, free of walls for the best hypothesis, to end
+///    in as many different sectors (feature sets) as possible: where the
+///    survivors would see different features, one scan tells them apart.
+/// 5. A scan that proposes nothing (a single wall or corner in range, or
+///    none): explore() moves away from the nearest echo, and the next scan
+///    proposes afresh.
+
+#include <vector>
+
+#include "sectornav/core/map.hpp"
+#include "sectornav/nav/sector_localizer.hpp"
+
+namespace sectornav::nav {
+
+struct GlobalLocalizerDef {
+  int anchors = 4;               ///< Regions taken for a wall's echo to propose poses.
+  int refine = 100;              ///< Best proposals refined by the sector localizer.
+  int keep = 16;                 ///< Hypotheses kept after a scan.
+  double bearing_tol_rad = 0.3;  ///< A wall is heard within this of its normal.
+  double score_cap_m = 0.15;     ///< Proposals: a region no wall explains costs this much.
+  double merge_m = 0.15;         ///< Hypotheses closer than this (and merge_rad) are one.
+  double merge_rad = 0.1;
+  double clearance_m = 0.2;  ///< Of a move's path, for every hypothesis.
+};
+
+/// One pose the robot may be at, with its evidence.
+struct PoseHypothesis {
+  Belief belief;
+  LocalizationKind kind = LocalizationKind::Failed;
+  double cost = 0.0;  ///< Sum over the scans of the scan-to-sector mismatch.
+  int scans = 0;      ///< Scans it survived.
+};
+
+/// A short move of a confirmation: turn, then drive straight.
+struct ProbeMove {
+  double turn_rad = 0.0;
+  double forward_m = 0.0;
+};
+
+class GlobalLocalizer {
+ public:
+  /// `sectors` and `map` must outlive the localizer.
+  GlobalLocalizer(const sectors::SectorMap& sectors, const Map& map, SectorLocalizerDef local = {},
+                  GlobalLocalizerDef def = {});
+
+  /// Hypotheses from one scan, best first (the scan's bearings are taken
+  /// relative to its start's odometry heading).
+  std::vector<PoseHypothesis> propose(const robot::Scan& scan) const;
+
+  /// The survivors after the odometry moved by `step` since the previous
+  /// scan and a new scan was taken, best first.
+  std::vector<PoseHypothesis> confirm(const std::vector<PoseHypothesis>& hypotheses,
+                                      const OdometryStep& step, const LocalizerDef& motion,
+                                      const robot::Scan& scan) const;
+
+  /// Moves that tell `hypotheses` apart, best first: among turns by
+  /// multiples of 45 degrees followed by 0.6 m or 1 m straight, those free
+  /// (with clearance) for some hypothesis, those free for the best one
+  /// first, then by how many different sectors the hypotheses would end in
+  /// (a hypothesis the move takes into a wall counts as its own) and for how
+  /// many it is free; the shorter first where equal.
+  std::vector<ProbeMove> probes(const std::vector<PoseHypothesis>& hypotheses) const;
+
+  /// Where to go when a scan proposes nothing (a single wall or corner in
+  /// range, or none): moves away from the nearest echo, then across it,
+  /// best first.
+  std::vector<ProbeMove> explore(const robot::Scan& scan) const;
+
+  /// Whether the best hypothesis is decided: the only one, or far better
+  /// than the next (by `margin` in cost) after at least two scans.
+  static bool decided(const std::vector<PoseHypothesis>& hypotheses, double margin = 20.0);
+
+ private:
+  std::vector<PoseHypothesis> refine_and_merge(std::vector<PoseHypothesis> h) const;
+  const sectors::SectorMap& sectors_;
+  const Map& map_;
+  SectorLocalizer local_;
+  GlobalLocalizerDef def_;
+};
+
+}  // namespace sectornav::nav

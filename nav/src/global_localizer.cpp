@@ -1,0 +1,260 @@
+#include "sectornav/nav/global_localizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_set>
+
+namespace sectornav::nav {
+
+namespace {
+
+Vec2 dir(double a) {
+  return {std::cos(a), std::sin(a)};
+}
+
+// Whether the foot of p on wall f lies on the wall (with a margin).
+bool foot_on_wall(const sectors::Feature& f, Vec2 p, double margin) {
+  const Vec2 u = f.b - f.a;
+  const double t = dot(p - f.a, u) / dot(u, u);
+  const double m = margin / norm(u);
+  return t >= -m && t <= 1 + m;
+}
+
+// How far the scan is from what the map predicts at pose p: the features
+// of the sector that holds p (those scannable there) against the regions of
+// constant depth. Each region goes to the feature whose predicted echo
+// (range and bearing) is nearest, costing its squared normalised distance
+// (8 cm, 0.15 rad); a region that none explains costs 9 (an unknown
+// obstacle, a ghost), a feature that no region explains 6 (a dropout).
+double mismatch(const sectors::SectorMap& sm, const Pose2& p,
+                const std::vector<MeasuredFeature>& measured, double odo) {
+  const auto sector = sm.locate(p.position());
+  if (!sector) return 1e6;
+  const std::vector<std::uint32_t>& ids = sm.sectors()[*sector].features;
+  std::vector<char> heard(ids.size(), 0);
+  double cost = 0.0;
+  for (const MeasuredFeature& m : measured) {
+    const double beta = p.heading_rad + (m.bearing_rad - odo);
+    double best = 9.0;
+    std::size_t at = ids.size();
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const sectors::Feature& f = sm.features()[ids[k]];
+      const Vec2 q = f.kind == FeatureKind::Wall
+                         ? p.position() - f.normal * dot(p.position() - f.a, f.normal)
+                         : f.a;
+      const double dr = (norm(q - p.position()) - m.range_m) / 0.08;
+      const double db = wrap_angle(bearing(q - p.position()) - beta) / 0.15;
+      const double d = dr * dr + db * db;
+      if (d < best) {
+        best = d;
+        at = k;
+      }
+    }
+    cost += best;
+    if (at < ids.size()) heard[at] = 1;
+  }
+  for (const char h : heard) cost += h ? 0.0 : 6.0;
+  return cost;
+}
+
+}  // namespace
+
+GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& map,
+                                 SectorLocalizerDef local, GlobalLocalizerDef def)
+    : sectors_(sectors), map_(map), local_(sectors, local), def_(def) {}
+
+std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) const {
+  const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
+  const double odo = scan.start.heading_rad;
+  std::vector<std::size_t> order(measured.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return measured[a].readings > measured[b].readings;
+  });
+  const auto& features = sectors_.features();
+  // Proposals, one per 5 cm and 2 degrees.
+  std::vector<Pose2> poses;
+  std::unordered_set<long long> seen;
+  const auto add = [&](Vec2 p, double heading) {
+    if (!map_.in_free_space(p)) return;
+    const long long key = (static_cast<long long>(std::floor(p.x / 0.05)) * 1000003LL +
+                           static_cast<long long>(std::floor(p.y / 0.05))) *
+                              181LL +
+                          static_cast<long long>(std::floor(wrap_angle(heading) / 0.035));
+    if (seen.insert(key).second) poses.push_back({p.x, p.y, wrap_angle(heading)});
+  };
+  const std::size_t anchors =
+      std::min<std::size_t>(order.size(), static_cast<std::size_t>(def_.anchors));
+  for (std::size_t ai = 0; ai < anchors; ++ai) {
+    const MeasuredFeature& m1 = measured[order[ai]];
+    for (const sectors::Feature& w : features) {
+      if (w.kind != FeatureKind::Wall) continue;
+      // Heard along the normal: the echo comes from -normal.
+      const double heading = bearing(-w.normal) - (m1.bearing_rad - odo);
+      for (std::size_t j = 0; j < measured.size(); ++j) {
+        if (j == order[ai]) continue;
+        const MeasuredFeature& m2 = measured[j];
+        const double b2 = heading + (m2.bearing_rad - odo);
+        for (const sectors::Feature& f : features) {
+          if (&f == &w) continue;
+          Vec2 p;
+          if (f.kind == FeatureKind::Wall) {
+            if (std::abs(wrap_angle(b2 - bearing(-f.normal))) > def_.bearing_tol_rad) continue;
+            // n_w . (p - w.a) = r1, n_f . (p - f.a) = r2.
+            const double det = cross(w.normal, f.normal);
+            if (std::abs(det) < 0.35) continue;
+            const double c1 = m1.range_m + dot(w.normal, w.a), c2 = m2.range_m + dot(f.normal, f.a);
+            p = {(c1 * f.normal.y - c2 * w.normal.y) / det,
+                 (w.normal.x * c2 - f.normal.x * c1) / det};
+            if (!foot_on_wall(f, p, 0.1)) continue;
+          } else {
+            p = f.a - dir(b2) * m2.range_m;
+            // The corner within its wedge as seen from p.
+            if (dot(p - f.a, f.normal) <= 0.0) continue;
+          }
+          if (!foot_on_wall(w, p, 0.1)) continue;
+          add(p, heading);
+        }
+      }
+    }
+  }
+  // Scores: each region's echo point should lie on the map's walls.
+  std::vector<std::pair<double, std::size_t>> scored;
+  scored.reserve(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    double cost = 0.0;
+    for (const MeasuredFeature& m : measured) {
+      const Vec2 q =
+          poses[i].position() + dir(poses[i].heading_rad + (m.bearing_rad - odo)) * m.range_m;
+      cost += std::min(map_.clearance(q), def_.score_cap_m);
+      if (cost > 1e300) break;
+    }
+    scored.push_back({cost, i});
+  }
+  const std::size_t n = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(def_.refine));
+  std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(n), scored.end());
+  std::vector<PoseHypothesis> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    PoseHypothesis h;
+    h.belief = Belief::at(poses[scored[i].second], 0.1, 5 * std::numbers::pi / 180);
+    const Localization l = local_.localize(h.belief, measured, odo);
+    if (l.kind == LocalizationKind::Failed) continue;
+    h.belief = l.belief;
+    h.kind = l.kind;
+    h.cost = mismatch(sectors_, h.belief.pose(), measured, odo);
+    h.scans = 1;
+    out.push_back(h);
+  }
+  return refine_and_merge(std::move(out));
+}
+
+std::vector<PoseHypothesis> GlobalLocalizer::refine_and_merge(std::vector<PoseHypothesis> h) const {
+  std::sort(h.begin(), h.end(),
+            [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.cost < b.cost; });
+  std::vector<PoseHypothesis> out;
+  for (const PoseHypothesis& x : h) {
+    bool same = false;
+    for (const PoseHypothesis& y : out)
+      same =
+          same || (norm(x.belief.pose().position() - y.belief.pose().position()) < def_.merge_m &&
+                   std::abs(wrap_angle(x.belief.mean.z() - y.belief.mean.z())) < def_.merge_rad);
+    if (!same) out.push_back(x);
+    if (static_cast<int>(out.size()) >= def_.keep) break;
+  }
+  return out;
+}
+
+std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypothesis>& hypotheses,
+                                                     const OdometryStep& step,
+                                                     const LocalizerDef& motion,
+                                                     const robot::Scan& scan) const {
+  std::vector<PoseHypothesis> out;
+  const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
+  for (PoseHypothesis h : hypotheses) {
+    // The robot moved freely: a hypothesis whose path meets a wall goes.
+    const Pose2 from = h.belief.pose();
+    const Vec2 d = dir(from.heading_rad + step.rot1_rad);
+    bool free = true;
+    for (double s = 0.0; s <= std::abs(step.trans_m) && free; s += 0.05)
+      free = map_.in_free_space(from.position() + d * (step.trans_m < 0 ? -s : s));
+    if (!free) continue;
+    propagate(h.belief, step, motion);
+    // A little room for the slip the motion model may not cover.
+    h.belief.cov += Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.03 * 0.03).asDiagonal();
+    if (!map_.in_free_space(h.belief.pose().position())) continue;
+    const Localization l = local_.localize(h.belief, scan);
+    if (l.kind == LocalizationKind::Failed) continue;
+    h.belief = l.belief;
+    h.kind = l.kind;
+    h.cost += mismatch(sectors_, h.belief.pose(), measured, scan.start.heading_rad);
+    ++h.scans;
+    out.push_back(h);
+  }
+  return refine_and_merge(std::move(out));
+}
+
+std::vector<ProbeMove> GlobalLocalizer::probes(
+    const std::vector<PoseHypothesis>& hypotheses) const {
+  struct Candidate {
+    ProbeMove move;
+    int value;
+  };
+  std::vector<Candidate> c;
+  for (const double turn_deg : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
+    for (const double forward : {0.6, 1.0}) {
+      const double turn = turn_deg * std::numbers::pi / 180;
+      std::vector<std::int64_t> ends;
+      bool best_free = true;
+      int free_count = 0;
+      for (std::size_t i = 0; i < hypotheses.size(); ++i) {
+        const Pose2 p = hypotheses[i].belief.pose();
+        const Vec2 d = dir(p.heading_rad + turn);
+        bool free = true;
+        for (double s = 0.0; s <= forward + 1e-9 && free; s += 0.1)
+          free = map_.in_free_space(p.position() + d * s) &&
+                 map_.clearance(p.position() + d * s) >= def_.clearance_m;
+        if (i == 0) best_free = free;
+        free_count += free;
+        // A hypothesis the move would take into a wall is told apart too.
+        const auto sec = free ? sectors_.locate(p.position() + d * forward) : std::nullopt;
+        ends.push_back(sec ? static_cast<std::int64_t>(*sec) : -1 - static_cast<std::int64_t>(i));
+      }
+      if (free_count == 0) continue;
+      std::sort(ends.begin(), ends.end());
+      const int distinct = static_cast<int>(std::unique(ends.begin(), ends.end()) - ends.begin());
+      // Free for the most likely pose first, then for as many as may be.
+      c.push_back({{turn, forward},
+                   1000 * best_free + 4 * distinct + 2 * free_count - (forward > 0.7 ? 1 : 0)});
+    }
+  }
+  std::stable_sort(c.begin(), c.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.value > b.value; });
+  std::vector<ProbeMove> out;
+  for (const Candidate& x : c) out.push_back(x.move);
+  return out;
+}
+
+std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan) const {
+  // Away from the nearest echo, then across it, a metre or less.
+  const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
+  double away = 0.0;
+  double nearest = 1e300;
+  for (const MeasuredFeature& m : measured)
+    if (m.range_m < nearest) {
+      nearest = m.range_m;
+      away = wrap_angle(m.bearing_rad - scan.start.heading_rad + std::numbers::pi);
+    }
+  std::vector<ProbeMove> out;
+  for (const double turn : {0.0, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi})
+    for (const double forward : {1.0, 0.6}) out.push_back({wrap_angle(away + turn), forward});
+  return out;
+}
+
+bool GlobalLocalizer::decided(const std::vector<PoseHypothesis>& h, double margin) {
+  if (h.size() == 1) return h.front().kind == LocalizationKind::Precise;
+  return h.size() > 1 && h.front().scans >= 2 && h.front().kind == LocalizationKind::Precise &&
+         h[1].cost - h.front().cost > margin;
+}
+
+}  // namespace sectornav::nav

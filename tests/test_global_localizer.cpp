@@ -1,0 +1,104 @@
+// Global localization (no prior) in the simulated lab, against the true
+// pose: the proposals of one scan hold the truth among the poses the scan
+// cannot tell apart (the lab's room corners look alike), and probe moves
+// with further scans single it out.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sectornav/core/rng.hpp"
+#include "sectornav/nav/global_localizer.hpp"
+#include "sectornav/robot/scan.hpp"
+#include "sectornav/sim/sim_robot.hpp"
+
+namespace sectornav::nav {
+namespace {
+
+constexpr double kIn = 0.0254, kDeg = std::numbers::pi / 180;
+
+bool near(const PoseHypothesis& h, const Pose2& truth) {
+  return norm(h.belief.pose().position() - truth.position()) <= 3 * kIn &&
+         std::abs(wrap_angle(h.belief.mean.z() - truth.heading_rad)) <= 3 * kDeg;
+}
+
+struct Lab {
+  Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
+  sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  SectorLocalizerDef def = [this] {
+    SectorLocalizerDef d;
+    d.k = sc.localizer.sigma_k;
+    return d;
+  }();
+  GlobalLocalizer g{sm, sc.map, def};
+  sim::SimRobot robot{sc};
+
+  // Scans at `truth`, then probe moves (placing the robot) and scans until
+  // decided or `scans` are taken; returns the best hypothesis and where the
+  // robot ended.
+  std::pair<std::optional<PoseHypothesis>, Pose2> localize(Pose2 truth, int scans) {
+    robot.place(truth);
+    robot::Scan scan = robot::scan(robot);
+    std::vector<PoseHypothesis> h = g.propose(scan);
+    for (int k = 1; k < scans && (h.empty() || !GlobalLocalizer::decided(h)); ++k) {
+      const bool lost = h.empty();
+      bool moved = false;
+      for (const ProbeMove& m : lost ? g.explore(scan) : g.probes(h)) {
+        const double heading = wrap_angle(truth.heading_rad + m.turn_rad);
+        bool blocked = false;
+        for (double s = 0.0; s <= m.forward_m && !blocked; s += 0.05)
+          blocked = robot.world().collides(
+              {truth.x_m + s * std::cos(heading), truth.y_m + s * std::sin(heading), heading});
+        if (blocked) continue;
+        truth = {truth.x_m + m.forward_m * std::cos(heading),
+                 truth.y_m + m.forward_m * std::sin(heading), heading};
+        robot.place(truth);
+        scan = robot::scan(robot);
+        h = lost ? g.propose(scan)
+                 : g.confirm(h, {m.turn_rad, m.forward_m, 0.0}, sc.localizer, scan);
+        moved = true;
+        break;
+      }
+      if (!moved) break;
+    }
+    if (h.empty()) return {std::nullopt, truth};
+    return {h.front(), truth};
+  }
+};
+
+TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTellThemApart) {
+  Lab lab;
+  const Pose2 truth{30 * kIn, 30 * kIn, 0.0};
+  lab.robot.place(truth);
+  const std::vector<PoseHypothesis> h = lab.g.propose(robot::scan(lab.robot));
+  ASSERT_GE(h.size(), 2u);  // two walls and their corner: other corners of the lab look alike
+  int found = 0;
+  for (const PoseHypothesis& x : h) found += near(x, truth);
+  EXPECT_EQ(found, 1) << "the truth is one of the hypotheses, once";
+  const auto [best, at] = lab.localize(truth, 4);
+  ASSERT_TRUE(best);
+  EXPECT_TRUE(near(*best, at)) << best->belief.mean.transpose() / kIn;
+}
+
+TEST(GlobalLocalizer, RandomFreePosesOfTheLab) {
+  // A floor under the 87 % measured over 100 poses (docs/localization.md).
+  Lab lab;
+  Rng rng(21);
+  const Box2 b = lab.sc.map.bounds();
+  int trials = 0, success = 0;
+  while (trials < 30) {
+    const Pose2 t{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                  b.min.y + rng.uniform() * (b.max.y - b.min.y),
+                  wrap_angle(2 * std::numbers::pi * rng.uniform())};
+    if (!lab.sc.map.in_free_space(t.position()) || lab.sc.map.clearance(t.position()) < 0.25 ||
+        lab.robot.world().collides(t))
+      continue;
+    ++trials;
+    const auto [best, at] = lab.localize(t, 3);
+    success += best && near(*best, at);
+  }
+  EXPECT_GE(success, 23) << success << " of " << trials;
+}
+
+}  // namespace
+}  // namespace sectornav::nav
