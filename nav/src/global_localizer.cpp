@@ -62,7 +62,18 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
 
 GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& map,
                                  SectorLocalizerDef local, GlobalLocalizerDef def)
-    : sectors_(sectors), map_(map), local_(sectors, local), def_(def) {}
+    : sectors_(sectors), map_(map), local_(sectors, local), def_(def) {
+  // Features that some sector sees together: the only pairs a scan can hold.
+  const std::size_t n = sectors.features().size();
+  std::vector<std::vector<char>> together(n, std::vector<char>(n, 0));
+  for (const sectors::Sector& sec : sectors.sectors())
+    for (const std::uint32_t a : sec.features)
+      for (const std::uint32_t b : sec.features) together[a][b] = 1;
+  seen_with_.resize(n);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b)
+      if (a != b && together[a][b]) seen_with_[a].push_back(static_cast<std::uint32_t>(b));
+}
 
 std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) const {
   const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
@@ -96,8 +107,8 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
         if (j == order[ai]) continue;
         const MeasuredFeature& m2 = measured[j];
         const double b2 = heading + (m2.bearing_rad - odo);
-        for (const sectors::Feature& f : features) {
-          if (&f == &w) continue;
+        for (const std::uint32_t fid : seen_with_[w.id]) {
+          const sectors::Feature& f = features[fid];
           Vec2 p;
           if (f.kind == FeatureKind::Wall) {
             if (std::abs(wrap_angle(b2 - bearing(-f.normal))) > def_.bearing_tol_rad) continue;

@@ -6,7 +6,8 @@
 /// 1. Proposals. Each of the scan's strongest regions of constant depth is
 ///    taken for the echo of each wall, which gives the heading (a wall is
 ///    heard along its normal) and a line of positions; each other region,
-///    taken for the echo of a wall the first is not parallel to (and heard
+///    taken for the echo of a wall that some sector sees together with the
+///    first, not parallel to it (and heard
 ///    along its normal) or of a concave corner, fixes the position. Poses in
 ///    free space whose echo points lie on their features are kept, one per
 ///    5 cm and 2 degrees.
@@ -100,6 +101,8 @@ class GlobalLocalizer {
   std::vector<PoseHypothesis> refine_and_merge(std::vector<PoseHypothesis> h) const;
   const sectors::SectorMap& sectors_;
   const Map& map_;
+  std::vector<std::vector<std::uint32_t>>
+      seen_with_;  // feature -> features some sector sees with it
   SectorLocalizer local_;
   GlobalLocalizerDef def_;
 };
