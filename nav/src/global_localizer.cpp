@@ -51,7 +51,8 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
         at = k;
       }
     }
-    cost += best;
+    // A region of few readings (a ghost, a glancing echo) counts for less.
+    cost += best * std::min(1.0, m.readings / 20.0);
     if (at < ids.size()) heard[at] = 1;
   }
   for (const char h : heard) cost += h ? 0.0 : 6.0;
@@ -103,6 +104,11 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
       if (w.kind != FeatureKind::Wall) continue;
       // Heard along the normal: the echo comes from -normal.
       const double heading = bearing(-w.normal) - (m1.bearing_rad - odo);
+      // Along the wall every 10 cm: where no second region fixes the
+      // position (a corridor's parallel walls, one wall in range).
+      const double len = norm(w.b - w.a);
+      for (double s = 0.05; s < len; s += 0.1)
+        add(w.a + (w.b - w.a) * (s / len) + w.normal * m1.range_m, heading);
       for (std::size_t j = 0; j < measured.size(); ++j) {
         if (j == order[ai]) continue;
         const MeasuredFeature& m2 = measured[j];
@@ -196,7 +202,21 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
     if (!map_.in_free_space(h.belief.pose().position())) continue;
     const Localization l = local_.localize(h.belief, scan);
     if (l.kind == LocalizationKind::Failed) continue;
-    h.belief = l.belief;
+    // A precise fix and the moved estimate of the scans before are two
+    // independent measurements of the pose: their product, where they agree.
+    Belief fused = l.belief;
+    if (l.kind == LocalizationKind::Precise) {
+      Eigen::Vector3d d = h.belief.mean - l.belief.mean;
+      d.z() = wrap_angle(d.z());
+      const Eigen::Matrix3d s = h.belief.cov + l.belief.cov;
+      if (d.dot(s.ldlt().solve(d)) < 11.34) {  // 99 % of chi-square with 3 degrees of freedom
+        const Eigen::Matrix3d gain = l.belief.cov * s.inverse();
+        fused.mean = l.belief.mean + gain * d;
+        fused.mean.z() = wrap_angle(fused.mean.z());
+        fused.cov = (Eigen::Matrix3d::Identity() - gain) * l.belief.cov;
+      }
+    }
+    h.belief = fused;
     h.kind = l.kind;
     h.cost += mismatch(sectors_, h.belief.pose(), measured, scan.start.heading_rad);
     ++h.scans;
