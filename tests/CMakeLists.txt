@@ -148,6 +148,12 @@ sectornav_test(test_belief test_belief.cpp)
 sectornav_test(test_scan_features test_scan_features.cpp)
 sectornav_test(test_sector_localizer test_sector_localizer.cpp)
 sectornav_test(test_global_localizer test_global_localizer.cpp)
+sectornav_cli_test(localize_global_lab 0 "localize --global in paper-lab .*within 3 in and 3 deg"
+  "localize;scenarios/paper_lab.yaml;--global;--true;30,30,0")
+sectornav_cli_test(localize_global_with_belief 2 "--global takes no --believed and no --sigma"
+  "localize;scenarios/paper_lab.yaml;--global;--true;30,30,0;--sigma;1,1,1")
+sectornav_cli_test(localize_needs_belief 2 "localize needs --believed X,Y,HEADING and --sigma"
+  "localize;scenarios/paper_lab.yaml;--true;30,30,0")
 sectornav_cli_test(eval_localize_global 0 "global: no prior, up to 3 scans.*global-sectors"
   "eval-localize;scenarios/paper_lab.yaml;--global;--trials;10;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval_global.csv")
 sectornav_test(test_roadmap test_roadmap.cpp)

@@ -98,7 +98,73 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
 
 }  // namespace
 
+namespace {
+
+// localize --global: the robot at --true, no belief; a scan, probe moves and
+// scans until decided or --scans are taken.
+int run_localize_global(const LocalizeOptions& o) {
+  if (!o.believed.empty() || !o.sigma.empty())
+    throw UsageError("--global takes no --believed and no --sigma (there is no prior)");
+  if (o.scans < 1) throw UsageError("--scans must be at least 1");
+  Scenario sc = load_scenario(o.scenario);
+  if (o.seed) sc.sim.seed = *o.seed;
+  const double u = sc.unit_m();
+  const Pose2 truth{o.truth[0] * u, o.truth[1] * u, wrap_angle(o.truth[2] * kDeg)};
+  if (!sc.map.in_free_space(truth.position()))
+    throw UsageError("--true lies outside the free space of " + sc.source);
+  sim::SimRobot robot(sc);
+  if (robot.world().collides(truth))
+    throw UsageError("--true: the robot's footprint there overlaps a wall or an obstacle of " +
+                     sc.source);
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  nav::SectorLocalizerDef def;
+  def.k = sc.localizer.sigma_k;
+  const nav::GlobalLocalizer global(sm, sc.map, def);
+  Rng moves = Rng(sc.sim.seed).stream(11);
+  const GlobalTrial g = localize_globally(robot, global, truth, o.scans, moves, sc.localizer);
+  const Pose2 est = g.belief.pose();
+  const double pos_err = norm(est.position() - g.truth.position());
+  const double head_err = wrap_angle(est.heading_rad - g.truth.heading_rad);
+  const bool success = g.kind != nav::LocalizationKind::Failed && pos_err <= 3 * 0.0254 &&
+                       std::abs(head_err) <= 3 * kDeg;
+  const char* unit = unit_name(sc.units);
+  std::ostringstream text;
+  text << "localize --global in " << sc.name << " (seed " << sc.sim.seed
+       << "): " << nav::kind_name(g.kind) << " after " << g.scans << " scan(s), " << g.hypotheses
+       << " hypotheses from the first\n";
+  text << "  robot now at " << fixed(g.truth.x_m / u, 2) << ", " << fixed(g.truth.y_m / u, 2) << " "
+       << unit << ", " << fixed(g.truth.heading_rad / kDeg, 1) << " deg; estimate "
+       << fixed(est.x_m / u, 2) << ", " << fixed(est.y_m / u, 2) << " " << unit << ", "
+       << fixed(est.heading_rad / kDeg, 1) << " deg; error " << fixed(pos_err / u, 2) << " " << unit
+       << ", " << fixed(head_err / kDeg, 2) << " deg (" << (success ? "within" : "not within")
+       << " 3 in and 3 deg)\n";
+  text << "  " << fixed(g.compute_s * 1e3, 2) << " ms of computation\n";
+  (o.json == "-" ? std::cerr : std::cout) << text.str();
+  if (!o.json.empty()) {
+    const json out = {{"method", "global-sectors"},
+                      {"seed", sc.sim.seed},
+                      {"true_start", {truth.x_m, truth.y_m, truth.heading_rad}},
+                      {"true", {g.truth.x_m, g.truth.y_m, g.truth.heading_rad}},
+                      {"kind", nav::kind_name(g.kind)},
+                      {"estimate", {est.x_m, est.y_m, est.heading_rad}},
+                      {"error", {{"position_m", pos_err}, {"heading_rad", head_err}}},
+                      {"success", success},
+                      {"scans", g.scans},
+                      {"hypotheses", g.hypotheses},
+                      {"time_s", g.compute_s}};
+    write_text(o.json, out.dump(1) + "\n");
+  }
+  return g.kind == nav::LocalizationKind::Failed ? 1 : 0;
+}
+
+}  // namespace
+
 int run_localize(const LocalizeOptions& o) {
+  if (o.global) return run_localize_global(o);
+  if (o.believed.size() != 3 || o.sigma.size() != 3)
+    throw UsageError(
+        "localize needs --believed X,Y,HEADING and --sigma SX,SY,SHEADING "
+        "(or --global)");
   Scenario sc = load_scenario(o.scenario);
   if (o.seed) sc.sim.seed = *o.seed;
   const double u = sc.unit_m();

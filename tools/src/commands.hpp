@@ -102,6 +102,8 @@ struct LocalizeOptions {
   std::string method = "sectors";
   std::optional<std::uint64_t> seed;
   std::string json;
+  bool global = false;  // no belief: global localization with probe moves
+  int scans = 3;        // --global: scans at most
 };
 int run_localize(const LocalizeOptions& o);
 

@@ -182,14 +182,18 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(3)
       ->required();
-  loc->add_option("--believed", loc_opt.believed, "X,Y,HEADING the robot believes")
+  loc->add_option("--believed", loc_opt.believed,
+                  "X,Y,HEADING the robot believes (required unless --global)")
       ->delimiter(',')
-      ->expected(3)
-      ->required();
-  loc->add_option("--sigma", loc_opt.sigma, "SX,SY,SHEADING of the belief (unit, unit, degrees)")
+      ->expected(3);
+  loc->add_option("--sigma", loc_opt.sigma,
+                  "SX,SY,SHEADING of the belief (unit, unit, degrees; required unless --global)")
       ->delimiter(',')
-      ->expected(3)
-      ->required();
+      ->expected(3);
+  loc->add_flag("--global", loc_opt.global,
+                "No belief: global localization from the sectors, confirmed by scans after "
+                "probe moves");
+  loc->add_option("--scans", loc_opt.scans, "--global: scans at most")->capture_default_str();
   loc->add_option("--method", loc_opt.method,
                   "sectors (the paper's localizer), mcl (particle filter, sector model), "
                   "mcl-raycast (particle filter, ray casting) or ekf")
