@@ -154,6 +154,10 @@ sectornav_cli_test(localize_global_with_belief 2 "--global takes no --believed a
   "localize;scenarios/paper_lab.yaml;--global;--true;30,30,0;--sigma;1,1,1")
 sectornav_cli_test(localize_needs_belief 2 "localize needs --believed X,Y,HEADING and --sigma"
   "localize;scenarios/paper_lab.yaml;--true;30,30,0")
+sectornav_cli_test(run_start_unknown 0 "start unknown: global localization took [1-3] scan.*reached: goal reached"
+  "run;scenarios/paper_lab.yaml;--start;unknown")
+sectornav_cli_test(run_start_bad 2 "--start takes 'unknown'"
+  "run;scenarios/paper_lab.yaml;--start;here")
 sectornav_cli_test(eval_localize_global 0 "global: no prior, up to 3 scans.*global-sectors"
   "eval-localize;scenarios/paper_lab.yaml;--global;--trials;10;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval_global.csv")
 sectornav_test(test_roadmap test_roadmap.cpp)

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 
+#include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/robot/motion.hpp"
 
@@ -450,6 +451,49 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
   return false;
 }
 
+bool Navigator::localize_anywhere(RunRecord& rec) {
+  const GlobalLocalizer g(sectors_, sc_.map, localizer_.def());
+  robot::ScanDef sd;
+  sd.steps = def_.scan_steps;
+  sd.progress = hooks_.scan_progress;
+  robot::MotionDef md;
+  md.max_speed_mps = std::min(0.2, def_.max_speed_mps);
+  robot::Scan scan = robot::scan(robot_, sd);
+  std::vector<PoseHypothesis> h = g.propose(scan);
+  rec.global_hypotheses = h.size();
+  rec.global_scans = 1;
+  while (rec.global_scans < global_scans_ && (h.empty() || !GlobalLocalizer::decided(h))) {
+    if (hooks_.interrupted && hooks_.interrupted()) return false;
+    const bool lost = h.empty();
+    const std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h);
+    if (moves.empty()) break;
+    // The best move; a bump ends it early, and the odometry says how far it went.
+    robot::turn_by(robot_, moves.front().turn_rad, md);
+    robot::drive_straight(robot_, moves.front().forward_m, md);
+    robot::stop_and_settle(robot_);
+    sample_trail(rec, robot_.odometry());
+    const Pose2 before = scan.start;
+    scan = robot::scan(robot_, sd);
+    ++rec.global_scans;
+    h = lost ? g.propose(scan)
+             : g.confirm(h, odometry_step(before, scan.start), sc_.localizer, scan);
+  }
+  if (h.empty()) return false;
+  // As after a localization at the last scan's start.
+  belief_ = h.front().belief;
+  (h.front().kind == LocalizationKind::Precise ? rec.precise : rec.relaxed)++;
+  ref_belief_ = belief_.pose();
+  ref_odometry_ = scan.start;
+  observe(scan);
+  tracker_->reset(scan.start);
+  const double turn = wrap_angle(scan.end.heading_rad - scan.start.heading_rad) +
+                      (scan.complete ? 2.0 * std::numbers::pi : 0.0);
+  tracker_->turned(belief_, turn, scan.end);
+  belief_ = with_mean(belief_, estimate(scan.end));
+  sample_trail(rec, robot_.odometry());
+  return true;
+}
+
 void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   robot::Odometry before = robot::stop_and_settle(robot_);
   // Backends hold a stall flag for a while after the motors last strained
@@ -523,13 +567,24 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   belief_ = Belief::at(sc_.robot.start, start_sigma_m, start_sigma_rad);
   tracker_.emplace(sc_.localizer, o0.pose);
   sample_trail(rec, o0);
+  bool lost_at_start = false;
+  if (global_scans_ > 0) {
+    try {
+      lost_at_start = !localize_anywhere(rec);
+    } catch (const robot::RobotError& e) {
+      rec.reason = std::string("robot link lost: ") + e.what();
+      lost_at_start = true;
+    }
+    if (lost_at_start && rec.reason.empty())
+      rec.reason = "global localization: no pose of the map explains the scans";
+  }
 
   const Vec2 goal = sc_.robot.goal;
   std::optional<Vec2> recovery;  // A place to localize after a failure.
   int no_progress = 0;           // Cycles since the remaining path last got shorter.
   double best_remaining = std::numeric_limits<double>::infinity();
   int goal_attempts = 0;  // Cycles that ended at the goal without meeting the criteria.
-  bool done = false;
+  bool done = lost_at_start;
   try {
     for (int i = 0; i < def_.max_iterations && !done; ++i) {
       if (hooks_.interrupted && hooks_.interrupted()) {

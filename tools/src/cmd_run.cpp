@@ -112,7 +112,7 @@ int run_plan(const PlanOptions& o) {
 }
 
 RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::ostream* log,
-                       bool want_record, const VideoOutput* video) {
+                       bool want_record, const VideoOutput* video, int global_scans) {
   RunOutcome r;
   const auto wall0 = std::chrono::steady_clock::now();
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
@@ -150,7 +150,11 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
   }
   hooks.interrupted = [] { return interrupted().load(); };
   nav::Navigator navigator(*robot, sc, sm, rm, hooks);
+  if (global_scans > 0) navigator.start_anywhere(global_scans);
   r.rec = navigator.run();
+  if (log && global_scans > 0)
+    *log << "start unknown: global localization took " << r.rec.global_scans << " scan(s) ("
+         << r.rec.global_hypotheses << " hypotheses from the first)\n";
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (video) {
     VideoOutput v = *video;
@@ -264,8 +268,11 @@ int run_run(const RunOptions& o) {
     throw UsageError("--video must name an .mp4 file, got '" + video.mp4 + "'");
   const bool want_video = !video.mp4.empty() || !video.png.empty();
   std::ostream& out = o.json == "-" ? std::cerr : std::cout;
-  const RunOutcome r =
-      execute_run(sc, o.backend, &out, !o.json.empty(), want_video ? &video : nullptr);
+  if (!o.start.empty() && o.start != "unknown")
+    throw UsageError("--start takes 'unknown' (the robot is somewhere in free space), got '" +
+                     o.start + "'");
+  const RunOutcome r = execute_run(sc, o.backend, &out, !o.json.empty(),
+                                   want_video ? &video : nullptr, o.start.empty() ? 0 : 3);
   const nav::RunRecord& rec = r.rec;
   const Vec2 final_believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
   out << (rec.reached ? "reached" : "not reached") << ": " << rec.reason << "\n";

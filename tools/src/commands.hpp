@@ -140,6 +140,7 @@ struct RunOptions {
   std::optional<double> fps, speed;  // override video.fps, video.speed
   std::string size;                  // WxH, overrides video.size
   bool no_sectors = false;           // video.sectors: false
+  std::string start;                 // "unknown": global localization first
 };
 int run_run(const RunOptions& o);
 

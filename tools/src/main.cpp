@@ -250,6 +250,9 @@ int main(int argc, char** argv) {
       "run", "One navigation run: plan, drive to localizable subgoals, scan, localize, repeat");
   run->add_option("scenario", run_opt.scenario, "Scenario file (YAML)")->required();
   run->add_option("--seed", run_opt.seed, "Override sim.seed");
+  run->add_option("--start", run_opt.start,
+                  "unknown: the navigator does not take robot.start; it localizes globally "
+                  "(up to 3 scans with probe moves) before it plans");
   run->add_option("--strategy", run_opt.strategy,
                   "sectors, fixed-interval or dead-reckoning (default: navigator.strategy)");
   run->add_flag("--no-noise", run_opt.no_noise, "No sonar noise or dropouts, no random slip");

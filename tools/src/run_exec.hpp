@@ -27,8 +27,10 @@ struct RunOutcome {
 /// Builds the sectors and roadmap of `sc` and runs the navigator on the
 /// backend; per-iteration lines go to `log` when given; `video` (optional)
 /// asks for a video and/or a final frame of the run.
+/// `global_scans` > 0: the robot's start is unknown to the navigator, which
+/// localizes globally with up to that many scans first (run --start unknown).
 RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::ostream* log,
-                       bool want_record, const VideoOutput* video = nullptr);
+                       bool want_record, const VideoOutput* video = nullptr, int global_scans = 0);
 /// The contact fields of a run record: `collisions_known`,
 /// `collisions_unknown`, `collisions_mover` (contacts begun), `contact_*_s`
 /// (time touching) and `max_penetration_*_m`; null where the backend cannot

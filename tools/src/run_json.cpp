@@ -146,6 +146,10 @@ json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap&
            rec.final_true ? json(norm(rec.final_true->position() - sc.robot.goal)) : json(nullptr)},
           {"final_believed_error_m", norm(believed - sc.robot.goal)},
           {"path_length_m", rec.travelled_m},
+          {"global_localization",
+           rec.global_scans > 0
+               ? json({{"scans", rec.global_scans}, {"hypotheses", rec.global_hypotheses}})
+               : json(nullptr)},
           {"localizations",
            {{"precise", rec.precise}, {"relaxed", rec.relaxed}, {"failed", rec.failed}}},
           {"sim_time_s", rec.robot_time_s},

@@ -78,6 +78,11 @@ struct RunRecord {
   long readings_unexplained = 0;             ///< Echoes the map could not explain.
   double robot_time_s = 0.0;                 ///< Robot-clock time of the run.
   double wall_time_s = 0.0;
+  /// A start anywhere (Navigator::start_anywhere): the scans global
+  /// localization took before the run went on, and the hypotheses of its
+  /// first scan; 0 when the start was given.
+  int global_scans = 0;
+  std::size_t global_hypotheses = 0;
 };
 
 /// What a backend may add: the true pose, an interrupt flag.
@@ -99,6 +104,12 @@ class Navigator {
   /// Runs from the robot's current odometry pose taken as the scenario's
   /// start (the belief: the start with `start_sigma_m` / `start_sigma_rad`).
   RunRecord run(double start_sigma_m = 0.01, double start_sigma_rad = 0.01);
+  /// The next run() does not take the scenario's start: the robot stands
+  /// somewhere in free space, and global localization (GlobalLocalizer:
+  /// proposals from a scan, probe moves and scans, up to `max_scans`) finds
+  /// it before the run goes on as usual; a run whose scans explain no pose
+  /// ends there.
+  void start_anywhere(int max_scans = 3) { global_scans_ = max_scans; }
 
  private:
   struct DriveOutcome;
@@ -108,6 +119,8 @@ class Navigator {
                       const std::vector<Vec2>& known);
   void sample_trail(RunRecord& rec, const robot::Odometry& o);
   bool localize_here(IterationRecord& it, RunRecord& rec);
+  /// Global localization for start_anywhere(); false when no pose is found.
+  bool localize_anywhere(RunRecord& rec);
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
   /// Something came within reach of the standing robot and may have pushed
@@ -138,6 +151,7 @@ class Navigator {
   Roadmap& roadmap_;
   NavigatorHooks hooks_;
   SectorLocalizer localizer_;
+  int global_scans_ = 0;  // start_anywhere(): scans at most; 0: the scenario's start
   NavigatorDef def_;
   SubgoalDef subgoal_def_;
 
