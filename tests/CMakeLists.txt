@@ -158,6 +158,10 @@ sectornav_cli_test(run_start_unknown 0 "start unknown: global localization took 
   "run;scenarios/paper_lab.yaml;--start;unknown")
 sectornav_cli_test(run_start_bad 2 "--start takes 'unknown'"
   "run;scenarios/paper_lab.yaml;--start;here")
+sectornav_cli_test(batch_start_unknown 0 "paper-lab +sectors +2 +100.0%"
+  "batch;scenarios/paper_lab.yaml;--seeds;2;--start;unknown;--out;${CMAKE_CURRENT_BINARY_DIR}/batch_start_unknown")
+sectornav_cli_test(batch_start_bad 2 "--start takes 'unknown'"
+  "batch;scenarios/paper_lab.yaml;--seeds;2;--start;here;--out;${CMAKE_CURRENT_BINARY_DIR}/never")
 sectornav_cli_test(eval_localize_global 0 "global: no prior, up to 3 scans.*global-sectors"
   "eval-localize;scenarios/paper_lab.yaml;--global;--trials;10;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval_global.csv")
 sectornav_test(test_roadmap test_roadmap.cpp)

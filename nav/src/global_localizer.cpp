@@ -254,9 +254,12 @@ std::vector<ProbeMove> GlobalLocalizer::probes(
       if (free_count == 0) continue;
       std::sort(ends.begin(), ends.end());
       const int distinct = static_cast<int>(std::unique(ends.begin(), ends.end()) - ends.begin());
-      // Free for the most likely pose first, then for as many as may be.
+      // Free for every hypothesis first (whichever is true, the robot
+      // touches nothing), then for the most likely, then telling apart.
+      const bool all_free = free_count == static_cast<int>(hypotheses.size());
       c.push_back({{turn, forward},
-                   1000 * best_free + 4 * distinct + 2 * free_count - (forward > 0.7 ? 1 : 0)});
+                   10000 * all_free + 1000 * best_free + 4 * distinct + 2 * free_count -
+                       (forward > 0.7 ? 1 : 0)});
     }
   }
   std::stable_sort(c.begin(), c.end(),

@@ -132,7 +132,8 @@ std::string record_path(const fs::path& dir, std::size_t index) {
 
 // Runs `tasks` one after the other in this process; reports each on `fd`.
 void work(const std::vector<Scenario>& scenarios, const std::vector<Variant>& variants,
-          const std::vector<Task>& tasks, const fs::path& dir, int video_every, int fd) {
+          const std::vector<Task>& tasks, const fs::path& dir, int video_every, int global_scans,
+          int fd) {
   for (const Task& t : tasks) {
     if (interrupted()) return;
     Scenario sc = scenarios[t.scenario];
@@ -152,8 +153,8 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Variant>& va
               strategy_name(sc.navigator.strategy) + "-" + std::to_string(t.seed) + ".mp4"))
                 .string();
       }
-      const RunOutcome r =
-          execute_run(sc, BackendOptions{}, nullptr, false, video ? &*video : nullptr);
+      const RunOutcome r = execute_run(sc, BackendOptions{}, nullptr, false,
+                                       video ? &*video : nullptr, global_scans);
       line = run_summary(sc, r);
       if (video) line["video"] = fs::relative(video->mp4, dir).string();
     } catch (const std::exception& e) {
@@ -211,6 +212,7 @@ json study_of(const BatchOptions& o) {
           {"command", o.command},
           {"scenarios", files},
           {"set", o.sets},
+          {"start", o.start},
           {"strategies", o.strategies},
           {"seeds", o.seeds},
           {"first_seed", o.first_seed},
@@ -240,6 +242,7 @@ BatchOptions resumed(const std::string& dir, int jobs) {
       o.scenarios.push_back(path);
     }
     o.sets = j.value("set", std::vector<std::string>{});
+    o.start = j.value("start", std::string());
     o.strategies = j.at("strategies").get<std::vector<std::string>>();
     o.seeds = j.at("seeds").get<int>();
     o.first_seed = j.at("first_seed").get<std::uint64_t>();
@@ -435,6 +438,7 @@ int write_job_script(const BatchOptions& o) {
     common += " --strategies " + shell_word(list);
   }
   for (const std::string& set : o.sets) common += " --set " + shell_word(set);
+  if (!o.start.empty()) common += " --start " + shell_word(o.start);
   if (o.video_every > 0) common += " --video-every " + std::to_string(o.video_every);
   char err[32];
   std::snprintf(err, sizeof err, "%.17g", o.success_error_m);
@@ -506,6 +510,9 @@ int run_batch(const BatchOptions& given) {
   if (o.jobs < 1) throw UsageError("--jobs must be at least 1");
   if (o.video_every < 0) throw UsageError("--video-every must be 0 (none) or positive");
   if (o.out.empty()) throw UsageError("--out DIR is required");
+  if (!o.start.empty() && o.start != "unknown")
+    throw UsageError("--start takes 'unknown' (every run localizes globally first), got '" +
+                     o.start + "'");
   int shard_k = 1, shard_m = 1;
   if (!o.shard.empty() && !parse_shard(o.shard, shard_k, shard_m))
     throw UsageError("--shard must be K/M with 1 <= K <= M, got '" + o.shard + "'");
@@ -578,7 +585,7 @@ int run_batch(const BatchOptions& given) {
       ::close(pipe_fd[0]);
       int status = 0;
       try {
-        work(scenarios, variants, share, dir, o.video_every, pipe_fd[1]);
+        work(scenarios, variants, share, dir, o.video_every, o.start.empty() ? 0 : 3, pipe_fd[1]);
       } catch (...) {
         status = 1;
       }

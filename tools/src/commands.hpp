@@ -182,6 +182,7 @@ struct BatchOptions {
   int video_every = 0;
   double success_error_m = 3 * 0.0254;
   std::vector<std::string> sets;     // KEY=V1,V2,...: each value its own group (every combination)
+  std::string start;                 // "unknown": every run localizes globally first
   std::vector<std::string> command;  // the command line, recorded in DIR/study.json
   std::string resume;                // a study folder: run only its tasks without a record
   // Instead of running: a job script of `shards` shards, each its own folder

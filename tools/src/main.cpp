@@ -294,6 +294,8 @@ int main(int argc, char** argv) {
       ->take_all()
       ->expected(1)
       ->allow_extra_args(false);
+  batch->add_option("--start", batch_opt.start,
+                    "unknown: every run localizes globally first (as run --start unknown)");
   batch->add_option("--out", batch_opt.out, "Output directory (required unless --resume)");
   batch
       ->add_option("--video-every", batch_opt.video_every,

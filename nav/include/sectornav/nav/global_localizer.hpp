@@ -47,7 +47,7 @@ struct GlobalLocalizerDef {
   double score_cap_m = 0.15;     ///< Proposals: a region no wall explains costs this much.
   double merge_m = 0.15;         ///< Hypotheses closer than this (and merge_rad) are one.
   double merge_rad = 0.1;
-  double clearance_m = 0.2;  ///< Of a move's path, for every hypothesis.
+  double clearance_m = 0.2;  ///< Of a move's path from the walls.
 };
 
 /// One pose the robot may be at, with its evidence.
