@@ -43,7 +43,7 @@ struct Lab {
     for (int k = 1; k < scans && (h.empty() || !GlobalLocalizer::decided(h)); ++k) {
       const bool lost = h.empty();
       bool moved = false;
-      for (const ProbeMove& m : lost ? g.explore(scan) : g.probes(h)) {
+      for (const ProbeMove& m : lost ? g.explore(scan) : g.probes(h, &scan)) {
         const double heading = wrap_angle(truth.heading_rad + m.turn_rad);
         bool blocked = false;
         for (double s = 0.0; s <= m.forward_m && !blocked; s += 0.05)

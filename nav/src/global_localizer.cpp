@@ -225,8 +225,26 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
   return refine_and_merge(std::move(out));
 }
 
-std::vector<ProbeMove> GlobalLocalizer::probes(
-    const std::vector<PoseHypothesis>& hypotheses) const {
+namespace {
+
+// Whether the scan heard something within `reach_m` of the robot's position
+// after it, within 25 degrees of the odometry direction `direction_rad`.
+bool heard_ahead(const robot::Scan& scan, double direction_rad, double reach_m) {
+  for (const robot::ScanReading& r : scan.readings) {
+    if (!r.reading.range_m) continue;
+    const Vec2 echo = r.origin + dir(r.bearing_rad) * *r.reading.range_m;
+    const Vec2 v = echo - scan.end.position();
+    if (norm(v) < reach_m &&
+        std::abs(wrap_angle(bearing(v) - direction_rad)) < 25.0 * std::numbers::pi / 180)
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>& hypotheses,
+                                               const robot::Scan* scan) const {
   struct Candidate {
     ProbeMove move;
     int value;
@@ -235,6 +253,7 @@ std::vector<ProbeMove> GlobalLocalizer::probes(
   for (const double turn_deg : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
     for (const double forward : {0.6, 1.0}) {
       const double turn = turn_deg * std::numbers::pi / 180;
+      if (scan && heard_ahead(*scan, scan->start.heading_rad + turn, forward + 0.35)) continue;
       std::vector<std::int64_t> ends;
       bool best_free = true;
       int free_count = 0;

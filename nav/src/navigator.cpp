@@ -465,7 +465,7 @@ bool Navigator::localize_anywhere(RunRecord& rec) {
   while (rec.global_scans < global_scans_ && (h.empty() || !GlobalLocalizer::decided(h))) {
     if (hooks_.interrupted && hooks_.interrupted()) return false;
     const bool lost = h.empty();
-    const std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h);
+    const std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
     if (moves.empty()) break;
     // The best move; a bump ends it early, and the odometry says how far it went.
     robot::turn_by(robot_, moves.front().turn_rad, md);

@@ -57,7 +57,7 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
   while (t.scans < max_scans && (h.empty() || !nav::GlobalLocalizer::decided(h))) {
     // Nothing proposed: go where more can be heard and start again.
     const bool lost = h.empty();
-    const std::vector<nav::ProbeMove> moves = lost ? g.explore(scan) : g.probes(h);
+    const std::vector<nav::ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
     t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // The first move the robot can make (where the best hypothesis is wrong,
     // its move may lead into a wall: the robot's bumper or sonar would stop

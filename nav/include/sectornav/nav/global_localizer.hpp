@@ -86,7 +86,11 @@ class GlobalLocalizer {
   /// first, then by how many different sectors the hypotheses would end in
   /// (a hypothesis the move takes into a wall counts as its own) and for how
   /// many it is free; the shorter first where equal.
-  std::vector<ProbeMove> probes(const std::vector<PoseHypothesis>& hypotheses) const;
+  /// With `scan` (the last one), a move toward an echo nearer than the move
+  /// and the robot's reach is left out: whichever hypothesis is true, a wall
+  /// heard there is there.
+  std::vector<ProbeMove> probes(const std::vector<PoseHypothesis>& hypotheses,
+                                const robot::Scan* scan = nullptr) const;
 
   /// Where to go when a scan proposes nothing (a single wall or corner in
   /// range, or none): moves away from the nearest echo, then across it,
