@@ -30,6 +30,22 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// --true must be where the robot can stand.
+void check_truth(const Scenario& sc, const sim::SimRobot& robot, const Pose2& truth) {
+  if (!sc.map.in_free_space(truth.position()))
+    throw UsageError("--true lies outside the free space of " + sc.source);
+  if (robot.world().collides(truth))
+    throw UsageError("--true: the robot's footprint there overlaps a wall or an obstacle of " +
+                     sc.source);
+}
+
+// The sector localizer's settings from the scenario.
+nav::SectorLocalizerDef localizer_def(const Scenario& sc) {
+  nav::SectorLocalizerDef def;
+  def.k = sc.localizer.sigma_k;
+  return def;
+}
+
 // What global localization came to after its scans.
 struct GlobalTrial {
   nav::LocalizationKind kind = nav::LocalizationKind::Failed;
@@ -110,15 +126,10 @@ int run_localize_global(const LocalizeOptions& o) {
   if (o.seed) sc.sim.seed = *o.seed;
   const double u = sc.unit_m();
   const Pose2 truth{o.truth[0] * u, o.truth[1] * u, wrap_angle(o.truth[2] * kDeg)};
-  if (!sc.map.in_free_space(truth.position()))
-    throw UsageError("--true lies outside the free space of " + sc.source);
   sim::SimRobot robot(sc);
-  if (robot.world().collides(truth))
-    throw UsageError("--true: the robot's footprint there overlaps a wall or an obstacle of " +
-                     sc.source);
+  check_truth(sc, robot, truth);
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  nav::SectorLocalizerDef def;
-  def.k = sc.localizer.sigma_k;
+  const nav::SectorLocalizerDef def = localizer_def(sc);
   const nav::GlobalLocalizer global(sm, sc.map, def);
   Rng moves = Rng(sc.sim.seed).stream(11);
   const GlobalTrial g = localize_globally(robot, global, truth, o.scans, moves, sc.localizer);
@@ -172,18 +183,13 @@ int run_localize(const LocalizeOptions& o) {
   const Pose2 believed{o.believed[0] * u, o.believed[1] * u, wrap_angle(o.believed[2] * kDeg)};
   if (!(o.sigma[0] > 0 && o.sigma[1] > 0 && o.sigma[2] > 0))
     throw UsageError("--sigma: every standard deviation must be positive");
-  if (!sc.map.in_free_space(truth.position()))
-    throw UsageError("--true lies outside the free space of " + sc.source);
   sim::SimRobot robot(sc);
-  if (robot.world().collides(truth))
-    throw UsageError("--true: the robot's footprint there overlaps a wall or an obstacle of " +
-                     sc.source);
+  check_truth(sc, robot, truth);
   robot.place(truth);
   const robot::Scan scan = robot::scan(robot);
 
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  nav::SectorLocalizerDef def;
-  def.k = sc.localizer.sigma_k;
+  const nav::SectorLocalizerDef def = localizer_def(sc);
   const nav::SectorLocalizer localizer(sm, def);
   nav::Belief prior;
   prior.mean = {believed.x_m, believed.y_m, believed.heading_rad};
@@ -300,8 +306,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     throw UsageError("--min-visibility " + std::to_string(o.min_visibility) +
                      " exceeds the largest visibility number of the map (" +
                      std::to_string(sm.max_visibility_number()) + ")");
-  nav::SectorLocalizerDef def;
-  def.k = sc.localizer.sigma_k;
+  const nav::SectorLocalizerDef def = localizer_def(sc);
   const nav::SectorLocalizer localizer(sm, def);
   const nav::GlobalLocalizer global(sm, sc.map, def);
   if (o.global && o.scans < 1) throw UsageError("--scans must be at least 1");
