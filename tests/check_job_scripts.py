@@ -74,7 +74,25 @@ assert "--time" in r.stderr, r.stderr
 r = run(exe, "batch", scenario, *study, "--slurm", "--out", d("bad"), code=2)
 assert "--shards" in r.stderr, r.stderr
 
-if shutil.which("sbatch"):
+def slurm_cluster():
+    """Why the cluster cannot take the array ("" when it can): sbatch must
+    exist, the controller must answer, and a node must be up."""
+    if not shutil.which("sbatch"):
+        return "sbatch not found (no Slurm here)"
+    try:
+        r = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, timeout=30)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return "sinfo did not answer (%s)" % e
+    if r.returncode != 0:
+        return "the Slurm controller does not answer (%s)" % r.stderr.strip()
+    usable = ("idle", "mixed", "allocated", "completing")
+    if not any(s.strip().rstrip("*~#").startswith(usable) for s in r.stdout.split()):
+        return "no Slurm node is up (sinfo: %s)" % " ".join(r.stdout.split())
+    return ""
+
+
+why_not = slurm_cluster()
+if not why_not:
     run(exe, "batch", scenario, *study, "--slurm", "--submit", "--shards", "2", "--cpus-per-task", "1",
         "--time", "00:10:00", "--out", d("cluster"))
     deadline = time.time() + 600
@@ -83,9 +101,16 @@ if shutil.which("sbatch"):
         if len(done) == 2:
             break
         time.sleep(2)
+    assert len(done) == 2, ("the array tasks did not finish in 10 min", os.listdir(d("cluster")))
     run(exe, "merge", d("cluster", "shard-1"), d("cluster", "shard-2"), "--out", d("cluster", "study"))
     assert records(d("cluster", "study", "runs.jsonl")) == once
     print("submitted to Slurm: 2 array tasks, merged = the study at once")
 else:
-    print("sbatch not found (no Slurm here): the end-to-end cluster test is skipped")
+    print(why_not + ": the end-to-end cluster test is skipped")
+    if shutil.which("sbatch"):
+        # The submission fails: an I/O error (exit 3) that says so; the script stays.
+        r = run(exe, "batch", scenario, *study, "--slurm", "--submit", "--shards", "2",
+                "--out", d("cluster"), code=3)
+        assert "not submitted" in r.stderr and "sbatch exited with status" in r.stderr, r.stderr
+        assert os.path.exists(d("cluster", "batch.sbatch"))
 print("job scripts: directives and shard arithmetic checked; shards merged = the study at once")

@@ -474,10 +474,13 @@ int write_job_script(const BatchOptions& o) {
                 m.c_str(), merge.c_str());
     if (o.submit) {
       std::fflush(stdout);
-      const std::string cmd = "sbatch " + shell_word(script.string());
-      const int rc = std::system(cmd.c_str());
+      const int rc = run_command({"sbatch", script.string()});
       if (rc != 0) {
-        std::fprintf(stderr, "batch: '%s' failed (status %d)\n", cmd.c_str(), rc);
+        const std::string why = rc == 127 ? "sbatch could not be started (is Slurm installed?)"
+                                : rc < 0  ? "sbatch was killed by a signal"
+                                          : "sbatch exited with status " + std::to_string(rc);
+        std::fprintf(stderr, "batch: the job array was not submitted: %s; the script is %s\n",
+                     why.c_str(), script.string().c_str());
         return kExitIo;
       }
     }

@@ -228,6 +228,10 @@ const char* source_name(robot::EchoSource s);
 /// system's python3, which has matplotlib); returns its exit status.
 int run_python(const std::string& script, const std::vector<std::string>& args);
 
+/// Runs a program (searched in PATH) without a shell; returns its exit
+/// status, 127 when it cannot be started, -1 when it was killed by a signal.
+int run_command(const std::vector<std::string>& argv);
+
 /// Set by SIGINT and SIGTERM; long-running commands stop cleanly when it is.
 std::atomic<bool>& interrupted();
 
