@@ -5,7 +5,7 @@ find_package(ompl REQUIRED)
 
 add_library(sectornav_nav src/belief.cpp src/scan_features.cpp src/sector_localizer.cpp src/mcl.cpp
             src/roadmap.cpp src/subgoal.cpp src/navigator.cpp src/obstacle_layer.cpp
-            src/local_controller.cpp src/global_localizer.cpp)
+            src/local_controller.cpp src/global_localizer.cpp src/likelihood_field.cpp)
 add_library(sectornav::nav ALIAS sectornav_nav)
 target_include_directories(sectornav_nav PUBLIC include)
 target_include_directories(sectornav_nav SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -96,15 +96,15 @@ sectornav_cli_test(localize_bad_sigma 2 "must be positive"
 sectornav_cli_test(localize_unknown_method 2 "method"
   "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,6,5;--method;magic")
 
-sectornav_cli_test(eval_localize 0 "sectors .*ekf"
-  "eval-localize;scenarios/paper_lab.yaml;--trials;5;--methods;sectors,ekf;--min-visibility;2;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval.csv;--trials-csv;${CMAKE_CURRENT_BINARY_DIR}/eval_trials.csv")
+sectornav_cli_test(eval_localize 0 "sectors .*ekf .*mcl-field"
+  "eval-localize;scenarios/paper_lab.yaml;--trials;5;--methods;sectors,ekf,mcl-field;--min-visibility;2;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval.csv;--trials-csv;${CMAKE_CURRENT_BINARY_DIR}/eval_trials.csv")
 add_test(NAME cli.eval_localize_trials_csv
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_eval_trials.py
                  ${CMAKE_CURRENT_BINARY_DIR}/eval_trials.csv ${CMAKE_CURRENT_BINARY_DIR}/eval.csv
                  5 2 0.0254)
 set_tests_properties(cli.eval_localize_trials_csv PROPERTIES DEPENDS cli.eval_localize)
 add_test(NAME cli.eval_localize_csv
-         COMMAND python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); assert [x['method'] for x in r]==['sectors','ekf']; assert all(int(x['trials'])==5 and 0<=float(x['inside_rate'])<=1 for x in r)"
+         COMMAND python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); assert [x['method'] for x in r]==['sectors','ekf','mcl-field']; assert all(int(x['trials'])==5 and 0<=float(x['inside_rate'])<=1 for x in r)"
                  ${CMAKE_CURRENT_BINARY_DIR}/eval.csv)
 set_tests_properties(cli.eval_localize_csv PROPERTIES DEPENDS cli.eval_localize)
 sectornav_cli_test(eval_localize_no_unknown 2 "has no world.unknown_obstacles"
@@ -164,6 +164,18 @@ sectornav_cli_test(batch_start_bad 2 "--start takes 'unknown'"
   "batch;scenarios/paper_lab.yaml;--seeds;2;--start;here;--out;${CMAKE_CURRENT_BINARY_DIR}/never")
 sectornav_cli_test(eval_localize_global 0 "global: no prior, up to 3 scans.*global-sectors"
   "eval-localize;scenarios/paper_lab.yaml;--global;--trials;10;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval_global.csv")
+# Both global methods on the same trials: the trials CSV adds up to the summary.
+sectornav_cli_test(eval_localize_global_mcl 0 "global-sectors .*global-mcl-field"
+  "eval-localize;scenarios/paper_lab.yaml;--global;--trials;5;--methods;global-sectors,global-mcl-field;--csv;${CMAKE_CURRENT_BINARY_DIR}/eval_global_mcl.csv;--trials-csv;${CMAKE_CURRENT_BINARY_DIR}/eval_global_mcl_trials.csv")
+add_test(NAME cli.eval_localize_global_mcl_trials
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_eval_trials.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/eval_global_mcl_trials.csv
+                 ${CMAKE_CURRENT_BINARY_DIR}/eval_global_mcl.csv 5 0 0.0254)
+set_tests_properties(cli.eval_localize_global_mcl_trials PROPERTIES DEPENDS cli.eval_localize_global_mcl)
+sectornav_cli_test(eval_localize_global_needs_flag 2 "a global method needs --global"
+  "eval-localize;scenarios/paper_lab.yaml;--trials;2;--methods;global-mcl-field")
+sectornav_cli_test(eval_localize_global_tracking_method 2 "--global takes the methods"
+  "eval-localize;scenarios/paper_lab.yaml;--global;--trials;2;--methods;sectors")
 sectornav_test(test_roadmap test_roadmap.cpp)
 sectornav_test(test_obstacle_layer test_obstacle_layer.cpp)
 sectornav_test(test_local_controller test_local_controller.cpp)

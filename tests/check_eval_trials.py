@@ -23,8 +23,9 @@ for method, s in summary.items():
     median = errors[int(0.5 * (trials - 1) + 0.5)]
     want = float(s["median_position_error_m"])
     assert abs(median - want) <= 1e-4 * max(want, 1e-6), (method, median, want)
-    # A precise result names at least two matched features.
-    for r in mine:
+    # A precise result of the sector localizer or the EKF names at least two
+    # matched features (particle filters and global methods match none).
+    for r in mine if method in ("sectors", "ekf") else []:
         if r["kind"] == "precise":
             assert len(r["matched_features"].split()) >= 2, r
 print("ok")

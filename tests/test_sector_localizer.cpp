@@ -181,7 +181,9 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
                          wrap_angle(truth.heading_rad + sh * rng.normal())};
     const Belief prior = Belief::at(believed, sxy, sh);
     MclDef md;
-    md.model = mcl == 1 ? MclDef::Model::RayCast : MclDef::Model::Sectors;
+    md.model = mcl == 1   ? MclDef::Model::RayCast
+               : mcl == 3 ? MclDef::Model::LikelihoodField
+                          : MclDef::Model::Sectors;
     md.seed = seed + static_cast<std::uint64_t>(st.trials);
     Mcl filter(sm, md);
     const Localization r = mcl   ? filter.localize(prior, scan)
@@ -203,6 +205,7 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
       "truth inside 3-sigma %.1f%%\n",
       mcl == 1   ? "MCL ray cast: "
       : mcl == 2 ? "MCL sectors: "
+      : mcl == 3 ? "MCL likelihood field: "
       : ekf      ? "EKF: "
                  : "",
       st.trials, with_trash_can ? " (trash can)" : "", st.precise, st.relaxed, st.failed,
@@ -258,6 +261,97 @@ TEST(SectorLocalizer, MclBaselinesOnTheLab) {
   EXPECT_LE(ray.median(ray.pos_err), 0.4 * kInch);
   EXPECT_LE(sec.median(sec.pos_err), 0.7 * kInch);
   EXPECT_LE(ours.median(ours.all_pos_err), 1.25 * ray.median(ray.all_pos_err));
+}
+
+// AMCL's model, the likelihood field, on the same trials: every trial
+// counts. Measured: median 1.2 in over all 60 trials (its end points lie
+// along the beam's axis, up to 15 degrees off the wall's normal that the
+// echo came along), where the sector localizer has 0.2 in.
+TEST(SectorLocalizer, LikelihoodFieldMclOnTheLab) {
+  const TrialStats field = lab_trials(60, 11, false, false, 3);
+  const TrialStats ours = lab_trials(60, 11, false);
+  std::printf("median position error over all 60 trials: sectors %.2f in, MCL field %.2f in\n",
+              ours.median(ours.all_pos_err) / kInch, field.median(field.all_pos_err) / kInch);
+  // The prior's sigma is 6 in: the filter must have narrowed it well.
+  EXPECT_LE(field.median(field.all_pos_err), 2.5 * kInch);
+  EXPECT_LE(ours.median(ours.all_pos_err), field.median(field.all_pos_err));
+}
+
+// The field against the brute-force distance to every wall of the lab, at
+// random points over its grid and beyond: equal within the distance from a
+// point to its cell's centre, and the cap beyond max_distance.
+TEST(LikelihoodField, HoldsTheDistanceToTheNearestWall) {
+  const Scenario sc = lab();
+  const std::vector<Feature> features = extract_features(sc.map);
+  const LikelihoodField field(sc.map, 0.02, 0.5, 1.0);
+  Rng rng(3);
+  const Box2 b = sc.map.bounds().inflated(1.5);
+  int near = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 p{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                 b.min.y + rng.uniform() * (b.max.y - b.min.y)};
+    double d = 1e300;
+    for (const Feature& f : features)
+      if (f.kind == FeatureKind::Wall) d = std::min(d, distance_to_segment(p, f.a, f.b));
+    const double got = field.distance(p);
+    if (d < 0.45) {
+      ++near;
+      ASSERT_NEAR(got, d, 0.02 * std::sqrt(0.5) + 1e-6) << p.x << ", " << p.y;
+    } else if (d > 0.52) {
+      ASSERT_EQ(got, field.max_distance_m()) << p.x << ", " << p.y;
+    }
+  }
+  EXPECT_GT(near, 2000);  // the points near walls were many
+}
+
+// Global localization from particles spread over a whole room (5000, as
+// AMCL's global initialisation), on a scan, a quarter turn and 0.4 m, and a
+// second scan, in a room without symmetry (the likelihood field cannot tell
+// a rectangular room from itself turned by 90 or 180 degrees: every end
+// point lies on some wall). Seeded: recorded 5 of 10 trials within 0.1 m,
+// all five 1 to 15 degrees off in heading (an end point along the beam's
+// axis stays near a wall heard at normal incidence for any axis within the
+// beam's half angle: the field barely constrains the heading).
+TEST(Mcl, GlobalLocalizationFromUniformParticles) {
+  Scenario sc = lab();
+  sc.world.unknown_obstacles.clear();
+  sc.map = Map({{0, 0}, {6, 0}, {6, 2.5}, {3.5, 4}, {0, 3}}, {{{1.5, 1}, {1.5, 1.4}, {1, 1.2}}});
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  sim::SimRobot robot(sc);
+  const LikelihoodField field(sm.features());
+  Rng rng(21);
+  const Box2 b = sc.map.bounds();
+  int found = 0, trials = 0;
+  while (trials < 10) {
+    const Pose2 truth{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                      b.min.y + rng.uniform() * (b.max.y - b.min.y), 6.283 * rng.uniform()};
+    if (!sc.map.in_free_space(truth.position()) || sc.map.clearance(truth.position()) < 0.6)
+      continue;
+    const double turn = 1.5708, forward = 0.4;
+    const double h = wrap_angle(truth.heading_rad + turn);
+    const Pose2 moved{truth.x_m + forward * std::cos(h), truth.y_m + forward * std::sin(h), h};
+    if (sc.map.clearance(moved.position()) < 0.25 || robot.world().collides(moved)) continue;
+    ++trials;
+    robot.place(truth);
+    const robot::Scan first = robot::scan(robot);
+    robot.place(moved);
+    const robot::Scan second = robot::scan(robot);
+    MclDef md;
+    md.model = MclDef::Model::LikelihoodField;
+    md.particles = 5000;
+    md.seed = 100 + static_cast<std::uint64_t>(trials);
+    Mcl filter(sm, md, &field);
+    const Localization r =
+        filter.localize_global(sc.map, {first, second}, {OdometryStep{turn, forward, 0.0}}, {});
+    const double pe = norm(r.belief.pose().position() - moved.position());
+    const double he = std::abs(wrap_angle(r.belief.mean.z() - moved.heading_rad));
+    std::printf("trial %d: %s, error %.3f m, %.2f deg\n", trials, kind_name(r.kind), pe, he / kDeg);
+    if (pe <= 0.1) {
+      ++found;
+      EXPECT_LE(he, 20 * kDeg);
+    }
+  }
+  EXPECT_GE(found, 4);
 }
 
 // The kind of a particle filter's result against hand-made covariances: the

@@ -8,7 +8,13 @@ namespace sectornav::nav {
 
 using sectors::FeatureKind;
 
-Mcl::Mcl(const sectors::SectorMap& map, MclDef def) : map_(map), def_(def), rng_(def.seed) {}
+Mcl::Mcl(const sectors::SectorMap& map, MclDef def, const LikelihoodField* field)
+    : map_(map), def_(def), field_(field), rng_(def.seed) {
+  if (def_.model == MclDef::Model::LikelihoodField && !field_) {
+    own_field_ = std::make_unique<LikelihoodField>(map.features());
+    field_ = own_field_.get();
+  }
+}
 
 double Mcl::expected_range(Vec2 o, double axis) const {
   const SonarDef& s = map_.sonar();
@@ -77,6 +83,42 @@ double Mcl::weight_raycast(const Eigen::Vector3d& x, const robot::Scan& scan,
   return log_w;
 }
 
+double Mcl::weight_field(const Eigen::Vector3d& x, const robot::Scan& scan,
+                         const std::vector<std::size_t>& beams) const {
+  const double max_r = map_.sonar().max_range_m;
+  const double s2 = 2.0 * def_.field_sigma_m * def_.field_sigma_m;
+  const double dth = x.z() - scan.start.heading_rad;
+  const double c = std::cos(dth), sn = std::sin(dth);
+  double log_w = 0.0;
+  for (const std::size_t i : beams) {
+    const robot::ScanReading& r = scan.readings[i];
+    if (!r.reading.range_m) continue;  // as AMCL leaves out max-range readings
+    const Vec2 o = r.origin - scan.start.position();
+    const Vec2 origin{x.x() + c * o.x - sn * o.y, x.y() + sn * o.x + c * o.y};
+    const double a = r.bearing_rad + dth;
+    const Vec2 end = origin + Vec2{std::cos(a), std::sin(a)} * *r.reading.range_m;
+    const double d = field_->distance(end);
+    const double p =
+        (1.0 - def_.random_weight) * std::exp(-d * d / s2) + def_.random_weight / max_r;
+    log_w += std::log(p);
+  }
+  return log_w;
+}
+
+double Mcl::weight(const Eigen::Vector3d& x, const robot::Scan& scan,
+                   const std::vector<std::size_t>& beams,
+                   const std::vector<MeasuredFeature>& measured) const {
+  switch (def_.model) {
+    case MclDef::Model::RayCast:
+      return weight_raycast(x, scan, beams);
+    case MclDef::Model::LikelihoodField:
+      return weight_field(x, scan, beams);
+    case MclDef::Model::Sectors:
+      break;
+  }
+  return weight_sectors(x, measured, scan.start.heading_rad);
+}
+
 double Mcl::weight_sectors(const Eigen::Vector3d& x, const std::vector<MeasuredFeature>& measured,
                            double odometry_heading) const {
   const auto sector = map_.locate({x.x(), x.y()});
@@ -117,6 +159,79 @@ LocalizationKind mcl_kind(const Eigen::Matrix3d& prior, const Eigen::Matrix3d& p
   return LocalizationKind::Failed;
 }
 
+namespace {
+
+// Low-variance resampling of `x` by the normalised weights `w`.
+std::vector<Eigen::Vector3d> resample(const std::vector<Eigen::Vector3d>& x,
+                                      const std::vector<double>& w, Rng& rng) {
+  const std::size_t n = x.size();
+  std::vector<Eigen::Vector3d> next(n);
+  const double r0 = rng.uniform() / n;
+  double c = w[0];
+  std::size_t k = 0;
+  for (std::size_t m = 0; m < n; ++m) {
+    const double u = r0 + static_cast<double>(m) / n;
+    while (u > c && k + 1 < n) c += w[++k];
+    next[m] = x[k];
+  }
+  return next;
+}
+
+// Weighted mean (circular for the heading) and covariance of particles
+// whose weights sum to 1.
+Belief weighted_belief(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& w) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double cs = 0, sn = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    mean.head<2>() += w[i] * x[i].head<2>();
+    cs += w[i] * std::cos(x[i].z());
+    sn += w[i] * std::sin(x[i].z());
+  }
+  mean.z() = std::atan2(sn, cs);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    Eigen::Vector3d d = x[i] - mean;
+    d.z() = wrap_angle(d.z());
+    cov += w[i] * d * d.transpose();
+  }
+  Belief b;
+  b.mean = mean;
+  b.cov = cov + 1e-8 * Eigen::Matrix3d::Identity();
+  return b;
+}
+
+}  // namespace
+
+void Mcl::update(std::vector<Eigen::Vector3d>& x, std::vector<double>& w, const robot::Scan& scan,
+                 Eigen::Matrix3d rough) {
+  std::vector<std::size_t> beams;
+  const std::size_t nr = scan.readings.size();
+  const std::size_t step = std::max<std::size_t>(1, nr / static_cast<std::size_t>(def_.beams));
+  for (std::size_t i = 0; i < nr; i += step) beams.push_back(i);
+  const std::vector<MeasuredFeature> measured = def_.model == MclDef::Model::Sectors
+                                                    ? extract_features(scan)
+                                                    : std::vector<MeasuredFeature>{};
+  const std::size_t n = x.size();
+  w.resize(n);
+  const int passes = std::max(1, def_.iterations);
+  for (int it = 0; it < passes; ++it) {
+    for (std::size_t i = 0; i < n; ++i) w[i] = weight(x[i], scan, beams, measured);
+    const double mx = *std::max_element(w.begin(), w.end());
+    double sum = 0.0;
+    for (double& v : w) sum += (v = std::exp(v - mx));
+    for (double& v : w) v /= sum;
+    if (it + 1 == passes) break;
+    // Resampling, then roughening shrinking with each pass.
+    x = resample(x, w, rng_);
+    rough *= 0.25;
+    const Eigen::Matrix3d lr = Eigen::LLT<Eigen::Matrix3d>(rough).matrixL();
+    for (auto& p : x) {
+      p += lr * Eigen::Vector3d(rng_.normal(), rng_.normal(), rng_.normal());
+      p.z() = wrap_angle(p.z());
+    }
+  }
+}
+
 Localization Mcl::localize(const Belief& prior, const robot::Scan& scan) {
   const int n = std::max(10, def_.particles);
   const Eigen::LLT<Eigen::Matrix3d> llt(prior.cov);
@@ -127,61 +242,72 @@ Localization Mcl::localize(const Belief& prior, const robot::Scan& scan) {
     p = prior.mean + l * z;
     p.z() = wrap_angle(p.z());
   }
-  std::vector<std::size_t> beams;
-  const std::size_t nr = scan.readings.size();
-  const std::size_t step = std::max<std::size_t>(1, nr / static_cast<std::size_t>(def_.beams));
-  for (std::size_t i = 0; i < nr; i += step) beams.push_back(i);
-  const std::vector<MeasuredFeature> measured = extract_features(scan);
-  std::vector<double> w(n);
-  Eigen::Matrix3d rough = prior.cov;
-  for (int it = 0; it < std::max(1, def_.iterations); ++it) {
-    for (int i = 0; i < n; ++i)
-      w[i] = def_.model == MclDef::Model::RayCast
-                 ? weight_raycast(x[i], scan, beams)
-                 : weight_sectors(x[i], measured, scan.start.heading_rad);
-    const double mx = *std::max_element(w.begin(), w.end());
-    double sum = 0.0;
-    for (double& v : w) sum += (v = std::exp(v - mx));
-    for (double& v : w) v /= sum;
-    if (it + 1 == std::max(1, def_.iterations)) break;
-    // Low-variance resampling, then roughening shrinking with each pass.
-    std::vector<Eigen::Vector3d> next(n);
-    const double r0 = rng_.uniform() / n;
-    double c = w[0];
-    int k = 0;
-    for (int m = 0; m < n; ++m) {
-      const double u = r0 + static_cast<double>(m) / n;
-      while (u > c && k + 1 < n) c += w[++k];
-      next[m] = x[k];
-    }
-    rough *= 0.25;
-    const Eigen::Matrix3d lr = Eigen::LLT<Eigen::Matrix3d>(rough).matrixL();
-    for (auto& p : next) {
-      p += lr * Eigen::Vector3d(rng_.normal(), rng_.normal(), rng_.normal());
-      p.z() = wrap_angle(p.z());
-    }
-    x.swap(next);
-  }
-  // Weighted mean (circular for the heading) and covariance.
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  double cs = 0, sn = 0;
-  for (int i = 0; i < n; ++i) {
-    mean.head<2>() += w[i] * x[i].head<2>();
-    cs += w[i] * std::cos(x[i].z());
-    sn += w[i] * std::sin(x[i].z());
-  }
-  mean.z() = std::atan2(sn, cs);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < n; ++i) {
-    Eigen::Vector3d d = x[i] - mean;
-    d.z() = wrap_angle(d.z());
-    cov += w[i] * d * d.transpose();
-  }
+  std::vector<double> w;
+  update(x, w, scan, prior.cov);
   Localization out;
-  out.measured = measured;
-  out.belief.mean = mean;
-  out.belief.cov = cov + 1e-8 * Eigen::Matrix3d::Identity();
+  out.measured = extract_features(scan);
+  out.belief = weighted_belief(x, w);
   out.kind = mcl_kind(prior.cov, out.belief.cov);
+  return out;
+}
+
+Localization Mcl::localize_global(const Map& free, const std::vector<robot::Scan>& scans,
+                                  const std::vector<OdometryStep>& steps,
+                                  const LocalizerDef& motion) {
+  const std::size_t n = static_cast<std::size_t>(std::max(10, def_.particles));
+  const Box2 b = free.bounds();
+  std::vector<Eigen::Vector3d> x;
+  x.reserve(n);
+  while (x.size() < n) {
+    const Vec2 p{b.min.x + rng_.uniform() * (b.max.x - b.min.x),
+                 b.min.y + rng_.uniform() * (b.max.y - b.min.y)};
+    const double h = wrap_angle(2 * std::numbers::pi * rng_.uniform());
+    if (free.in_free_space(p)) x.emplace_back(p.x, p.y, h);
+  }
+  // Roughening on a scan: a few centimetres and degrees, as the particles'
+  // spacing is far coarser than the sonar's accuracy.
+  const Eigen::Matrix3d rough = Eigen::Vector3d(0.1 * 0.1, 0.1 * 0.1, 0.1 * 0.1).asDiagonal();
+  std::vector<double> w;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    if (k > 0) {
+      // Sample the odometry motion model (Probabilistic Robotics, table 5.6).
+      x = resample(x, w, rng_);
+      const OdometryStep& s = steps[k - 1];
+      const double t2 = s.trans_m * s.trans_m;
+      const double sr1 = std::sqrt(motion.alpha1 * s.rot1_rad * s.rot1_rad + motion.alpha2 * t2);
+      const double st = std::sqrt(
+          motion.alpha3 * t2 + motion.alpha4 * (s.rot1_rad * s.rot1_rad + s.rot2_rad * s.rot2_rad));
+      const double sr2 = std::sqrt(motion.alpha1 * s.rot2_rad * s.rot2_rad + motion.alpha2 * t2);
+      for (auto& p : x) {
+        const double r1 = s.rot1_rad + sr1 * rng_.normal();
+        const double t = s.trans_m + st * rng_.normal();
+        const double r2 = s.rot2_rad + sr2 * rng_.normal();
+        p.x() += t * std::cos(p.z() + r1);
+        p.y() += t * std::sin(p.z() + r1);
+        p.z() = wrap_angle(p.z() + r1 + r2);
+      }
+    }
+    update(x, w, scans[k], rough);
+  }
+  // The best cluster: the particles near the heaviest one.
+  const std::size_t best =
+      static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin());
+  std::vector<Eigen::Vector3d> cluster;
+  std::vector<double> cw;
+  double share = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if ((x[i] - x[best]).head<2>().norm() <= def_.cluster_m &&
+        std::abs(wrap_angle(x[i].z() - x[best].z())) <= def_.cluster_rad) {
+      cluster.push_back(x[i]);
+      cw.push_back(w[i]);
+      share += w[i];
+    }
+  }
+  for (double& v : cw) v /= share;
+  Localization out;
+  out.measured = extract_features(scans.back());
+  out.belief = weighted_belief(cluster, cw);
+  out.kind = share >= def_.cluster_share ? LocalizationKind::Precise : LocalizationKind::Failed;
   return out;
 }
 

@@ -46,14 +46,23 @@ nav::SectorLocalizerDef localizer_def(const Scenario& sc) {
   return def;
 }
 
+// The particle filter's perceptual model named by a method (mcl, mcl-raycast,
+// mcl-field, global-mcl-field).
+nav::MclDef::Model mcl_model(const std::string& method) {
+  if (method.find("raycast") != std::string::npos) return nav::MclDef::Model::RayCast;
+  if (method.find("field") != std::string::npos) return nav::MclDef::Model::LikelihoodField;
+  return nav::MclDef::Model::Sectors;
+}
+
 // What global localization came to after its scans.
 struct GlobalTrial {
   nav::LocalizationKind kind = nav::LocalizationKind::Failed;
   nav::Belief belief;
-  Pose2 truth;  // where the robot ended (the estimate is of this pose)
-  int scans = 0;
-  std::size_t hypotheses = 0;  // after the first scan
-  double compute_s = 0.0;      // proposals, confirmations and move choices
+  Pose2 truth;                           // where the robot ended (the estimate is of this pose)
+  std::size_t hypotheses = 0;            // after the first scan
+  double compute_s = 0.0;                // proposals, confirmations and move choices
+  std::vector<robot::Scan> scans;        // as taken, for other methods on the same trial
+  std::vector<nav::OdometryStep> steps;  // the odometry between them
 };
 
 // Global localization of the simulated robot standing at `truth`: a scan,
@@ -66,11 +75,12 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
   GlobalTrial t;
   robot.place(truth);
   robot::Scan scan = robot::scan(robot);
+  t.scans.push_back(scan);
   auto t0 = std::chrono::steady_clock::now();
   std::vector<nav::PoseHypothesis> h = g.propose(scan);
   t.hypotheses = h.size();
-  t.scans = 1;
-  while (t.scans < max_scans && (h.empty() || !nav::GlobalLocalizer::decided(h))) {
+  while (static_cast<int>(t.scans.size()) < max_scans &&
+         (h.empty() || !nav::GlobalLocalizer::decided(h))) {
     // Nothing proposed: go where more can be heard and start again.
     const bool lost = h.empty();
     const std::vector<nav::ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
@@ -98,10 +108,10 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
     truth = next;
     robot.place(truth);
     scan = robot::scan(robot);
+    t.scans.push_back(scan);
+    t.steps.push_back(nav::OdometryStep{move.turn_rad, move.forward_m, 0.0});
     t0 = std::chrono::steady_clock::now();
-    h = lost ? g.propose(scan)
-             : g.confirm(h, nav::OdometryStep{move.turn_rad, move.forward_m, 0.0}, motion, scan);
-    ++t.scans;
+    h = lost ? g.propose(scan) : g.confirm(h, t.steps.back(), motion, scan);
   }
   t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.truth = truth;
@@ -141,8 +151,8 @@ int run_localize_global(const LocalizeOptions& o) {
   const char* unit = unit_name(sc.units);
   std::ostringstream text;
   text << "localize --global in " << sc.name << " (seed " << sc.sim.seed
-       << "): " << nav::kind_name(g.kind) << " after " << g.scans << " scan(s), " << g.hypotheses
-       << " hypotheses from the first\n";
+       << "): " << nav::kind_name(g.kind) << " after " << g.scans.size() << " scan(s), "
+       << g.hypotheses << " hypotheses from the first\n";
   text << "  robot now at " << fixed(g.truth.x_m / u, 2) << ", " << fixed(g.truth.y_m / u, 2) << " "
        << unit << ", " << fixed(g.truth.heading_rad / kDeg, 1) << " deg; estimate "
        << fixed(est.x_m / u, 2) << ", " << fixed(est.y_m / u, 2) << " " << unit << ", "
@@ -160,7 +170,7 @@ int run_localize_global(const LocalizeOptions& o) {
                       {"estimate", {est.x_m, est.y_m, est.heading_rad}},
                       {"error", {{"position_m", pos_err}, {"heading_rad", head_err}}},
                       {"success", success},
-                      {"scans", g.scans},
+                      {"scans", g.scans.size()},
                       {"hypotheses", g.hypotheses},
                       {"time_s", g.compute_s}};
     write_text(o.json, out.dump(1) + "\n");
@@ -198,8 +208,7 @@ int run_localize(const LocalizeOptions& o) {
                   .asDiagonal();
   const auto t0 = std::chrono::steady_clock::now();
   nav::MclDef mcl_def;
-  mcl_def.model =
-      o.method == "mcl-raycast" ? nav::MclDef::Model::RayCast : nav::MclDef::Model::Sectors;
+  mcl_def.model = mcl_model(o.method);
   mcl_def.seed = sc.sim.seed;
   mcl_def.beam_half_angle_rad = sc.sonar.beam_half_angle_rad;
   nav::Mcl mcl(sm, mcl_def);
@@ -314,7 +323,20 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   Rng rng = Rng(sc.sim.seed).stream(7);
   std::vector<MethodStats> stats;
   const std::vector<std::string> methods =
-      o.global ? std::vector<std::string>{"global-sectors"} : o.methods;
+      !o.methods.empty() ? o.methods
+      : o.global         ? std::vector<std::string>{"global-sectors"}
+                 : std::vector<std::string>{"sectors", "ekf", "mcl", "mcl-raycast", "mcl-field"};
+  for (const std::string& m : methods)
+    if ((m.rfind("global-", 0) == 0) != o.global)
+      throw UsageError("--methods " + m + ": " +
+                       (o.global ? "--global takes the methods global-sectors and global-mcl-field"
+                                 : "a global method needs --global"));
+  // The likelihood field, a precomputation like the sectors, shared by the
+  // trials (its build time is reported apart).
+  const auto f0 = std::chrono::steady_clock::now();
+  const nav::LikelihoodField field(sm.features());
+  const double field_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - f0).count();
   int global_scans = 0;
   for (const std::string& m : methods) {
     MethodStats st;
@@ -366,23 +388,34 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     prior.mean = {truth.x_m + sxy * rng.normal(), truth.y_m + syy * rng.normal(),
                   wrap_angle(truth.heading_rad + sh * rng.normal())};
     prior.cov = Eigen::Vector3d(sxy * sxy, syy * syy, sh * sh).asDiagonal();
+    const std::uint64_t trial_seed = sc.sim.seed * 1000003ULL + static_cast<std::uint64_t>(done);
+    // Global: the sector hypotheses choose the probe moves; every global
+    // method gets the same scans and odometry.
+    std::optional<GlobalTrial> g;
+    if (o.global) {
+      Rng moves = Rng(trial_seed).stream(11);
+      g = localize_globally(robot, global, truth, o.scans, moves, sc.localizer);
+      global_scans += static_cast<int>(g->scans.size());
+    }
     for (MethodStats& st : stats) {
       nav::MclDef md;
-      md.model =
-          st.method == "mcl-raycast" ? nav::MclDef::Model::RayCast : nav::MclDef::Model::Sectors;
-      md.seed = sc.sim.seed * 1000003ULL + static_cast<std::uint64_t>(done);
+      md.model = mcl_model(st.method);
+      md.seed = trial_seed;
       md.beam_half_angle_rad = sc.sonar.beam_half_angle_rad;
-      nav::Mcl mcl(sm, md);
+      if (st.method == "global-mcl-field") md.particles = 5000;
+      nav::Mcl mcl(sm, md, &field);
       nav::Localization r;
       Pose2 at = truth;  // where the robot is when the estimate is made
       if (st.method == "global-sectors") {
-        Rng moves = Rng(md.seed).stream(11);
-        const GlobalTrial g = localize_globally(robot, global, truth, o.scans, moves, sc.localizer);
-        r.kind = g.kind;
-        r.belief = g.belief;
-        at = g.truth;
-        st.time_s += g.compute_s;
-        global_scans += g.scans;
+        r.kind = g->kind;
+        r.belief = g->belief;
+        at = g->truth;
+        st.time_s += g->compute_s;
+      } else if (g) {
+        const auto t0 = std::chrono::steady_clock::now();
+        r = mcl.localize_global(sc.map, g->scans, g->steps, sc.localizer);
+        st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        at = g->truth;
       } else {
         const auto t0 = std::chrono::steady_clock::now();
         r = st.method == "ekf"               ? localizer.localize_ekf(prior, scan)
@@ -429,17 +462,25 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   }
   std::ostringstream table;
   table << "eval-localize " << sc.name << ": " << o.trials << " trials, seed " << sc.sim.seed;
-  if (o.global)
+  if (o.global) {
     table << ", global: no prior, up to " << o.scans << " scans (mean "
-          << fixed(static_cast<double>(global_scans) / o.trials, 2) << "), "
-          << fixed(1e3 * stats.front().time_s / std::max(1, global_scans), 2)
-          << " ms of computation per scan";
-  else
+          << fixed(static_cast<double>(global_scans) / o.trials, 2) << "), computation per scan:";
+    for (const MethodStats& st : stats)
+      table << (&st == &stats.front() ? " " : ", ") << st.method << " "
+            << fixed(1e3 * st.time_s / std::max(1, global_scans), 2) << " ms";
+  } else
     table << ", belief sigma " << fixed(sxy / u, 2) << " x " << fixed(syy / u, 2) << " "
           << unit_name(sc.units) << ", " << fixed(sh / kDeg, 1) << " deg";
   table << ", visibility >= " << o.min_visibility
         << (o.unknown_in_view ? ", an unknown obstacle in view" : "") << "\n";
-  table << "method        success  precise  relaxed  failed  pos_med  pos_p95  head_med  head_p95  "
+  if (std::any_of(methods.begin(), methods.end(), [](const std::string& m) {
+        return mcl_model(m) == nav::MclDef::Model::LikelihoodField;
+      }))
+    table << "(likelihood field: " << field.width() << " x " << field.height() << " cells of "
+          << fixed(100 * field.resolution_m(), 1) << " cm, built once in "
+          << fixed(1e3 * field_s, 1) << " ms, not counted per update)\n";
+  table << "method            success  precise  relaxed  failed  pos_med  pos_p95  head_med  "
+           "head_p95  "
            "inside  ms/update\n";
   std::ostringstream csv;
   csv << "method,trials,success_rate,precise,relaxed,failed,median_position_error_m,"
@@ -450,7 +491,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     const double n = o.trials;
     char line[256];
     std::snprintf(line, sizeof line,
-                  "%-12s  %6.1f%%  %7d  %7d  %6d  %7.2f  %7.2f  %8.2f  %8.2f  %5.1f%%  %9.3f\n",
+                  "%-16s  %6.1f%%  %7d  %7d  %6d  %7.2f  %7.2f  %8.2f  %8.2f  %5.1f%%  %9.3f\n",
                   st.method.c_str(), 100 * st.success / n, st.precise, st.relaxed, st.failed,
                   sample_quantile(st.pos_err, 0.5) / u, sample_quantile(st.pos_err, 0.95) / u,
                   sample_quantile(st.head_err, 0.5) / kDeg,

@@ -110,7 +110,7 @@ int run_localize(const LocalizeOptions& o);
 struct EvalLocalizeOptions {
   std::string scenario;
   int trials = 100;
-  std::vector<std::string> methods{"sectors", "ekf", "mcl", "mcl-raycast"};
+  std::vector<std::string> methods;  // none: all tracking methods, or global-sectors with --global
   std::vector<double> sigma;  // SX,SY,SHEADING (unit, unit, deg); default 0.15 m, 0.15 m, 5 deg
   int min_visibility = 0;
   bool unknown_in_view = false;  // only poses that see an unknown obstacle within range

@@ -196,8 +196,9 @@ int main(int argc, char** argv) {
   loc->add_option("--scans", loc_opt.scans, "--global: scans at most")->capture_default_str();
   loc->add_option("--method", loc_opt.method,
                   "sectors (the paper's localizer), mcl (particle filter, sector model), "
-                  "mcl-raycast (particle filter, ray casting) or ekf")
-      ->check(CLI::IsMember({"sectors", "mcl", "mcl-raycast", "ekf"}))
+                  "mcl-raycast (particle filter, ray casting), mcl-field (particle filter, "
+                  "likelihood field, as AMCL) or ekf")
+      ->check(CLI::IsMember({"sectors", "mcl", "mcl-raycast", "mcl-field", "ekf"}))
       ->capture_default_str();
   loc->add_option("--seed", loc_opt.seed, "Override sim.seed");
   loc->add_option("--json", loc_opt.json, "Write the result as JSON ('-': standard output)")
@@ -210,10 +211,13 @@ int main(int argc, char** argv) {
   eval->add_option("--trials", eval_opt.trials, "Number of random true poses")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  eval->add_option("--methods", eval_opt.methods, "Comma-separated: sectors, ekf, mcl, mcl-raycast")
+  eval->add_option("--methods", eval_opt.methods,
+                   "Comma-separated: sectors, ekf, mcl, mcl-raycast, mcl-field (default: all "
+                   "five); with --global: global-sectors (default), global-mcl-field (5000 "
+                   "particles uniform over the free space, on the same scans and moves)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"sectors", "mcl", "mcl-raycast", "ekf"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"sectors", "mcl", "mcl-raycast", "mcl-field", "ekf", "global-sectors",
+                             "global-mcl-field"}));
   eval->add_option("--sigma", eval_opt.sigma,
                    "SX,SY,SHEADING of the beliefs (scenario unit, degrees; default 0.15 m, 5 deg)")
       ->delimiter(',')

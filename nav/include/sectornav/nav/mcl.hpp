@@ -10,28 +10,44 @@
 ///   reading in a hit / random / no-echo mixture;
 /// - `Sectors`: the paper's fast model (section III-B, "the probability can
 ///   be obtained quickly"): the particle's precomputed sector and its
-///   expected features, against the regions of constant depth of the scan.
+///   expected features, against the regions of constant depth of the scan;
+/// - `LikelihoodField`: AMCL's default model (Thrun, Burgard and Fox,
+///   section 6.4): each reading's end point along its beam's axis is scored
+///   by its distance to the nearest wall in a precomputed distance map, a
+///   hit / random mixture; readings without an echo are left out, as AMCL
+///   leaves out max-range readings.
+/// Tracking refines a belief (`localize`); global localization
+/// (`localize_global`) starts from particles spread uniformly over the free
+/// space, as AMCL's global initialisation does, and follows a sequence of
+/// scans and odometry moves.
 /// Seeded, with low-variance resampling.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "sectornav/core/map.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/nav/belief.hpp"
+#include "sectornav/nav/likelihood_field.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 
 namespace sectornav::nav {
 
 struct MclDef {
-  enum class Model { RayCast, Sectors };
+  enum class Model { RayCast, Sectors, LikelihoodField };
   Model model = Model::RayCast;
   int particles = 1000;
   int beams = 60;    ///< Readings of the scan used by the ray-cast model.
   int fan_rays = 5;  ///< Rays per beam of the ray-cast model.
   double beam_half_angle_rad = 15.0 * 3.14159265358979323846 / 180.0;
-  double hit_sigma_m = 0.03;   ///< Range noise of the ray-cast model (plus 1 % of range).
-  double random_weight = 0.2;  ///< Share of unexplained readings (unknown obstacles, ghosts).
-  int iterations = 3;          ///< Measurement updates on the one scan (with roughening between).
+  double hit_sigma_m = 0.03;    ///< Range noise of the ray-cast model (plus 1 % of range).
+  double random_weight = 0.2;   ///< Share of unexplained readings (unknown obstacles, ghosts).
+  int iterations = 3;           ///< Measurement updates on the one scan (with roughening between).
+  double field_sigma_m = 0.05;  ///< Likelihood field: spread of an end point about the wall.
+  /// Global localization: the best cluster (particles within these of the
+  /// heaviest) must hold this share of the weight to count as localized.
+  double cluster_m = 0.25, cluster_rad = 0.26, cluster_share = 0.5;
   std::uint64_t seed = 1;
 };
 
@@ -49,13 +65,24 @@ LocalizationKind mcl_kind(const Eigen::Matrix3d& prior, const Eigen::Matrix3d& p
 
 class Mcl {
  public:
-  /// `map` (and its features) must outlive the filter.
-  Mcl(const sectors::SectorMap& map, MclDef def = {});
+  /// `map` (and its features) must outlive the filter, and `field` when
+  /// given; the likelihood-field model without one builds its own from the
+  /// sector map's walls (a precomputation best shared between filters).
+  Mcl(const sectors::SectorMap& map, MclDef def = {}, const LikelihoodField* field = nullptr);
 
   /// Draws particles from the prior, weighs them by the scan and returns the
   /// particles' mean and covariance, of the kind `mcl_kind` gives.
   /// Deterministic for a seed.
   Localization localize(const Belief& prior, const robot::Scan& scan);
+
+  /// Global localization from `scans` (at least one) with the odometry
+  /// `steps` between them (one fewer): particles uniform over the free space
+  /// of `free` (headings uniform), weighed by each scan, resampled, moved by
+  /// each step through the odometry motion model. The result is the best
+  /// cluster's mean and covariance; precise when the cluster holds
+  /// `cluster_share` of the weight, failed otherwise.
+  Localization localize_global(const Map& free, const std::vector<robot::Scan>& scans,
+                               const std::vector<OdometryStep>& steps, const LocalizerDef& motion);
 
   /// Expected first-echo range of a beam (ray-cast model), or a negative
   /// value when nothing echoes.
@@ -64,11 +91,22 @@ class Mcl {
  private:
   double weight_raycast(const Eigen::Vector3d& x, const robot::Scan& scan,
                         const std::vector<std::size_t>& beams) const;
+  double weight_field(const Eigen::Vector3d& x, const robot::Scan& scan,
+                      const std::vector<std::size_t>& beams) const;
+  double weight(const Eigen::Vector3d& x, const robot::Scan& scan,
+                const std::vector<std::size_t>& beams,
+                const std::vector<MeasuredFeature>& measured) const;
+  /// Weighs `x` by the scan (def_.iterations times, resampling and
+  /// roughening by `rough` shrinking between); leaves normalised weights.
+  void update(std::vector<Eigen::Vector3d>& x, std::vector<double>& w, const robot::Scan& scan,
+              Eigen::Matrix3d rough);
   double weight_sectors(const Eigen::Vector3d& x, const std::vector<MeasuredFeature>& measured,
                         double odometry_heading) const;
 
   const sectors::SectorMap& map_;
   MclDef def_;
+  std::unique_ptr<LikelihoodField> own_field_;
+  const LikelihoodField* field_ = nullptr;
   Rng rng_;
 };
 
