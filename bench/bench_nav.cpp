@@ -1,6 +1,8 @@
 // Localization speed (issue targets in docs/benchmarks.md): the sector
 // localizer <= 1 ms per scan on the lab, and >= 10x faster than MCL with
-// 1000 particles and ray casting.
+// 1000 particles (ray casting, or the likelihood field); global
+// localization <= 50 ms per scan, against likelihood-field MCL with 5000
+// particles.
 // Run: build/release/bench/bench_nav
 
 #include <benchmark/benchmark.h>
@@ -9,6 +11,7 @@
 
 #include "sectornav/core/rng.hpp"
 #include "sectornav/core/scenario.hpp"
+#include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/sim/sim_robot.hpp"
@@ -79,6 +82,78 @@ void BM_MclLab(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MclLab)->Arg(0)->Arg(1)->ArgName("sector_model")->Unit(benchmark::kMillisecond);
+
+// Likelihood-field MCL (AMCL's model) on the same cases: 1000 particles,
+// three updates; the field is built once, before timing.
+void BM_MclFieldLab(benchmark::State& state) {
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  nav::MclDef def;
+  def.model = nav::MclDef::Model::LikelihoodField;
+  const nav::LikelihoodField field(sm.features());
+  nav::Mcl mcl(sm, def, &field);
+  const std::vector<Case> cases = lab_cases(sc, 10);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Case& c = cases[k++ % cases.size()];
+    benchmark::DoNotOptimize(mcl.localize(c.prior, c.scan).belief.mean.data());
+  }
+}
+BENCHMARK(BM_MclFieldLab)->Unit(benchmark::kMillisecond);
+
+// Global localization on two scans of the lab: a scan at a random pose, a
+// quarter turn and 0.4 m, a second scan. Range 0: the sector-based global
+// localizer (proposals from the first scan, confirmation by the second);
+// range 1: likelihood-field MCL from 5000 particles uniform over the free
+// space. Per iteration: both scans (divide by 2 for per-scan figures).
+void BM_GlobalLab(benchmark::State& state) {
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const nav::GlobalLocalizer global(sm, sc.map);
+  const nav::LikelihoodField field(sm.features());
+  sim::SimRobot robot(sc);
+  Rng rng(9);
+  const Box2 b = sc.map.bounds();
+  struct Pair {
+    robot::Scan first, second;
+  };
+  std::vector<Pair> cases;
+  const nav::OdometryStep step{std::numbers::pi / 2, 0.4, 0.0};
+  while (cases.size() < 10) {
+    const Pose2 t{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                  b.min.y + rng.uniform() * (b.max.y - b.min.y), 6.283 * rng.uniform()};
+    const double h = t.heading_rad + step.rot1_rad;
+    const Pose2 m{t.x_m + step.trans_m * std::cos(h), t.y_m + step.trans_m * std::sin(h), h};
+    if (!sc.map.in_free_space(t.position()) || sc.map.clearance(t.position()) < 0.6 ||
+        sc.map.clearance(m.position()) < 0.25)
+      continue;
+    robot.place(t);
+    Pair p{robot::scan(robot), {}};
+    robot.place(m);
+    p.second = robot::scan(robot);
+    cases.push_back(std::move(p));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Pair& c = cases[k++ % cases.size()];
+    if (state.range(0) == 0) {
+      const auto h = global.propose(c.first);
+      benchmark::DoNotOptimize(global.confirm(h, step, sc.localizer, c.second).size());
+    } else {
+      nav::MclDef def;
+      def.model = nav::MclDef::Model::LikelihoodField;
+      def.particles = 5000;
+      def.seed = k;
+      nav::Mcl mcl(sm, def, &field);
+      benchmark::DoNotOptimize(
+          mcl.localize_global(sc.map, {c.first, c.second}, {step}, sc.localizer)
+              .belief.mean.data());
+    }
+  }
+}
+BENCHMARK(BM_GlobalLab)->Arg(0)->Arg(1)->ArgName("mcl")->Unit(benchmark::kMillisecond);
 
 void BM_ExtractFeaturesLab(benchmark::State& state) {
   const Scenario sc =

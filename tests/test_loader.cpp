@@ -364,6 +364,39 @@ TEST(LoaderErrors, Movers) {
                12, 24, "finite number");
 }
 
+// world.kidnap: read in scenario units and degrees; located errors.
+TEST(Loader, Kidnap) {
+  const std::string at = "    - polygon: [[50,200],[70,200],[70,220]]\n";
+  const Scenario sc = parse_scenario(
+      with(at, at + "  kidnap:\n    - {at: 20, to: [200, 100, 90]}\n    - {at: 35.5, to: [100, "
+                    "250, -180]}\n"),
+      "t.yaml");
+  ASSERT_EQ(sc.world.kidnaps.size(), 2u);
+  EXPECT_DOUBLE_EQ(sc.world.kidnaps[0].at_s, 20.0);
+  EXPECT_DOUBLE_EQ(sc.world.kidnaps[0].to.x_m, 2.0);
+  EXPECT_NEAR(sc.world.kidnaps[0].to.heading_rad, 1.5707963, 1e-6);
+  EXPECT_DOUBLE_EQ(sc.world.kidnaps[1].to.y_m, 2.5);
+}
+
+TEST(LoaderErrors, Kidnap) {
+  const std::string at = "    - polygon: [[50,200],[70,200],[70,220]]\n";
+  auto kidnap = [&](const std::string& body) { return with(at, at + "  kidnap:\n" + body); };
+  expect_error(kidnap("    - {at: 20}\n"), 12, 7, "missing required key 'to' in world.kidnap[0]");
+  expect_error(kidnap("    - {at: -1, to: [200, 100, 0]}\n"), 12, 12,
+               "world.kidnap[0].at must be a robot time >= 0 s");
+  expect_error(kidnap("    - {at: 1, to: [900, 100, 0]}\n"), 12, 19,
+               "world.kidnap[0].to lies outside free space");
+  expect_error(kidnap("    - {at: 5, to: [200, 100, 0]}\n    - {at: 4, to: [200, 100, 0]}\n"), 13,
+               12, "must not be earlier than the kidnap before it");
+  expect_error(kidnap("    - {at: 5, to: [200, 100, 0], when: 3}\n"), 12, 34, "unknown key 'when'");
+  expect_error(kidnap("    {at: 5}\n"), 12, 5, "world.kidnap must be a list");
+}
+
+TEST(LoaderErrors, RelocalizeAfter) {
+  expect_error(std::string(kValid) + "navigator:\n  relocalize_after: 1.5\n", 19, 21,
+               "navigator.relocalize_after must be a whole number from 0 to 1000");
+}
+
 }  // namespace
 }  // namespace sectornav
 

@@ -371,6 +371,37 @@ TEST(Scenarios, TheLocalControllerSteersRoundTheBoxesWithFewerReplans) {
   EXPECT_LT(replans_with, replans_without);
 }
 
+// The kidnapped robot: carried across the lab 20 s into the run (world.kidnap),
+// its odometry unaware. With relocalization it finds itself lost, localizes
+// globally and reaches the goal within 3 in; without (relocalize_after: 0)
+// the same seeds go on from the old belief, and most never get there.
+TEST(Scenarios, AKidnappedRobotFindsItselfLostAndRelocalizes) {
+  const Scenario with = scenario("kidnapped_lab.yaml");
+  ASSERT_EQ(with.world.kidnaps.size(), 1u);
+  Scenario without = with;
+  without.navigator.relocalize_after = 0;
+  int reached_with = 0, reached_without = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const SimRun a = run_seed(with, seed);
+    // The robot was carried: its true pose jumped by the kidnap's distance.
+    bool jumped = false;
+    for (std::size_t i = 1; i < a.rec.trail.size(); ++i)
+      jumped |= a.rec.trail[i].true_pose && a.rec.trail[i - 1].true_pose &&
+                norm(a.rec.trail[i].true_pose->position() -
+                     a.rec.trail[i - 1].true_pose->position()) > 1.0;
+    EXPECT_TRUE(jumped) << "seed " << seed;
+    EXPECT_GE(a.rec.relocalizations_found, 1) << "seed " << seed << ": " << a.rec.reason;
+    if (a.rec.reached && norm(a.truth.position() - with.robot.goal) <= 3 * kInch) ++reached_with;
+    const SimRun b = run_seed(without, seed);
+    EXPECT_EQ(b.rec.relocalizations, 0);
+    if (b.rec.reached && norm(b.truth.position() - with.robot.goal) <= 3 * kInch) ++reached_without;
+  }
+  std::printf("kidnapped lab, 6 seeds: reached within 3 in %d with relocalization, %d without\n",
+              reached_with, reached_without);
+  EXPECT_GE(reached_with, 5);
+  EXPECT_LT(reached_without, reached_with);
+}
+
 // Three people walk across the office floor, one across the planned way.
 TEST(Scenarios, OfficePeopleWalkAcrossTheWay) {
   const Scenario sc = scenario("office_people.yaml");

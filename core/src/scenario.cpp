@@ -519,7 +519,7 @@ NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) 
   r.expect_map(n, "navigator",
                {"strategy", "interval", "max_subgoal_distance", "goal_tolerance", "goal_ellipse",
                 "max_speed", "lookahead", "max_iterations", "max_time", "scan_steps", "backoff",
-                "blocked_radius", "local_controller"});
+                "blocked_radius", "local_controller", "relocalize_after"});
   NavigatorDef d;
   if (const YAML::Node s = n["local_controller"]) {
     const std::string t = r.text(s, "navigator.local_controller");
@@ -552,6 +552,8 @@ NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) 
   d.max_time_s = optional_number(r, n, "max_time", "navigator.max_time", d.max_time_s,
                                  Bounds{0, 1e9, true, false, "a positive time in seconds"});
   d.scan_steps = optional_int(r, n, "scan_steps", "navigator.scan_steps", d.scan_steps, 0, 3600);
+  d.relocalize_after = optional_int(r, n, "relocalize_after", "navigator.relocalize_after",
+                                    d.relocalize_after, 0, 1000);
   return d;
 }
 
@@ -637,7 +639,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
   sc.map = Map(std::move(boundary), std::move(obstacles));
 
   if (const YAML::Node world = root["world"]; world && !world.IsNull()) {
-    r.expect_map(world, "world", {"unknown_obstacles", "movers"});
+    r.expect_map(world, "world", {"unknown_obstacles", "movers", "kidnap"});
     if (const YAML::Node list = world["unknown_obstacles"]; list && !list.IsNull()) {
       if (!list.IsSequence()) r.fail(list, "world.unknown_obstacles must be a list");
       for (std::size_t k = 0; k < list.size(); ++k) {
@@ -675,6 +677,26 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
       if (!list.IsSequence()) r.fail(list, "world.movers must be a list");
       for (std::size_t k = 0; k < list.size(); ++k)
         sc.world.movers.push_back(read_mover(r, list[k], k, sc.map, scale));
+    }
+    if (const YAML::Node list = world["kidnap"]; list && !list.IsNull()) {
+      if (!list.IsSequence()) r.fail(list, "world.kidnap must be a list of {at, to}");
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const std::string what = "world.kidnap[" + std::to_string(k) + "]";
+        r.expect_map(list[k], what, {"at", "to"});
+        Kidnap kn;
+        const YAML::Node at = r.require(list[k], "at", what);
+        kn.at_s = r.number(at, what + ".at");
+        if (!(kn.at_s >= 0.0))
+          r.fail(at, what + ".at must be a robot time >= 0 s, got " + at.Scalar());
+        if (!sc.world.kidnaps.empty() && kn.at_s < sc.world.kidnaps.back().at_s)
+          r.fail(at, what + ".at must not be earlier than the kidnap before it");
+        const YAML::Node to = r.require(list[k], "to", what);
+        const auto p = r.numbers(to, what + ".to [x, y, heading]", 3, 3);
+        kn.to = {p[0] * scale, p[1] * scale, wrap_angle(p[2] * kDeg)};
+        if (!sc.map.in_free_space(kn.to.position()))
+          r.fail(to, what + ".to lies outside free space");
+        sc.world.kidnaps.push_back(kn);
+      }
     }
   }
 

@@ -27,6 +27,31 @@ bool foot_on_wall(const sectors::Feature& f, Vec2 p, double margin) {
 // (range and bearing) is nearest, costing its squared normalised distance
 // (8 cm, 0.15 rad); a region that none explains costs 9 (an unknown
 // obstacle, a ghost), a feature that no region explains 6 (a dropout).
+// The feature of `ids` whose predicted echo from p is nearest to region m
+// (heard along beta): its squared normalised distance (8 cm, 0.15 rad),
+// capped at kUnexplained, and its index (ids.size(): none below the cap).
+constexpr double kUnexplained = 9.0;
+std::pair<double, std::size_t> nearest_echo(const sectors::SectorMap& sm,
+                                            const std::vector<std::uint32_t>& ids, const Pose2& p,
+                                            const MeasuredFeature& m, double beta) {
+  double best = kUnexplained;
+  std::size_t at = ids.size();
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const sectors::Feature& f = sm.features()[ids[k]];
+    const Vec2 q = f.kind == FeatureKind::Wall
+                       ? p.position() - f.normal * dot(p.position() - f.a, f.normal)
+                       : f.a;
+    const double dr = (norm(q - p.position()) - m.range_m) / 0.08;
+    const double db = wrap_angle(bearing(q - p.position()) - beta) / 0.15;
+    const double d = dr * dr + db * db;
+    if (d < best) {
+      best = d;
+      at = k;
+    }
+  }
+  return {best, at};
+}
+
 double mismatch(const sectors::SectorMap& sm, const Pose2& p,
                 const std::vector<MeasuredFeature>& measured, double odo) {
   const auto sector = sm.locate(p.position());
@@ -35,22 +60,7 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
   std::vector<char> heard(ids.size(), 0);
   double cost = 0.0;
   for (const MeasuredFeature& m : measured) {
-    const double beta = p.heading_rad + (m.bearing_rad - odo);
-    double best = 9.0;
-    std::size_t at = ids.size();
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      const sectors::Feature& f = sm.features()[ids[k]];
-      const Vec2 q = f.kind == FeatureKind::Wall
-                         ? p.position() - f.normal * dot(p.position() - f.a, f.normal)
-                         : f.a;
-      const double dr = (norm(q - p.position()) - m.range_m) / 0.08;
-      const double db = wrap_angle(bearing(q - p.position()) - beta) / 0.15;
-      const double d = dr * dr + db * db;
-      if (d < best) {
-        best = d;
-        at = k;
-      }
-    }
+    const auto [best, at] = nearest_echo(sm, ids, p, m, p.heading_rad + (m.bearing_rad - odo));
     // A region of few readings (a ghost, a glancing echo) counts for less.
     cost += best * std::min(1.0, m.readings / 20.0);
     if (at < ids.size()) heard[at] = 1;
@@ -308,6 +318,20 @@ bool GlobalLocalizer::decided(const std::vector<PoseHypothesis>& h, double margi
   if (h.size() == 1) return h.front().kind == LocalizationKind::Precise;
   return h.size() > 1 && h.front().scans >= 2 && h.front().kind == LocalizationKind::Precise &&
          h[1].cost - h.front().cost > margin;
+}
+
+double explained_share(const sectors::SectorMap& sectors, const Pose2& pose,
+                       const std::vector<MeasuredFeature>& measured, double odometry_heading_rad) {
+  const auto sector = sectors.locate(pose.position());
+  if (!sector) return 0.0;
+  const std::vector<std::uint32_t>& ids = sectors.sectors()[*sector].features;
+  double all = 0.0, explained = 0.0;
+  for (const MeasuredFeature& m : measured) {
+    const double beta = pose.heading_rad + (m.bearing_rad - odometry_heading_rad);
+    all += m.readings;
+    if (nearest_echo(sectors, ids, pose, m, beta).second < ids.size()) explained += m.readings;
+  }
+  return all > 0.0 ? explained / all : 1.0;
 }
 
 }  // namespace sectornav::nav

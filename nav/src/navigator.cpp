@@ -60,6 +60,12 @@ constexpr double kYield_m = 0.5;
 // Something this near the body of a robot that stands may have pushed it:
 // the belief is widened by a push's reach (kPush_m, kPush_rad, one sigma).
 constexpr double kPushReach_m = 0.1;
+// A localization whose pose leaves more than this share of the scan's
+// readings unexplained by the map counts toward being lost, like a failed
+// one: measured, the lab, office, cluttered room and corridor with boxes
+// stay at 0.41 or more where the belief is right, a kidnapped robot's
+// localizations against the old belief fall to 0 to 0.27.
+constexpr double kLostShare = 0.3;
 constexpr double kPush_m = 0.12;
 constexpr double kPush_rad = 0.3;
 // The map's walls count in the local controller's histogram this near the
@@ -429,6 +435,8 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
     if (kind != LocalizationKind::Failed) {
       (kind == LocalizationKind::Precise ? rec.precise : rec.relaxed)++;
       belief_ = it.localization.belief;
+      it.explained = explained_share(sectors_, belief_.pose(), it.localization.measured,
+                                     it.scan.start.heading_rad);
       ref_belief_ = belief_.pose();
       ref_odometry_ = it.scan.start;
       // Localized: the scan's readings are placed well enough to tell what
@@ -451,7 +459,8 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
   return false;
 }
 
-bool Navigator::localize_anywhere(RunRecord& rec) {
+bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
+                                  std::size_t& hypotheses) {
   const GlobalLocalizer g(sectors_, sc_.map, localizer_.def());
   robot::ScanDef sd;
   sd.steps = def_.scan_steps;
@@ -460,9 +469,9 @@ bool Navigator::localize_anywhere(RunRecord& rec) {
   md.max_speed_mps = std::min(0.2, def_.max_speed_mps);
   robot::Scan scan = robot::scan(robot_, sd);
   std::vector<PoseHypothesis> h = g.propose(scan);
-  rec.global_hypotheses = h.size();
-  rec.global_scans = 1;
-  while (rec.global_scans < global_scans_ && (h.empty() || !GlobalLocalizer::decided(h))) {
+  hypotheses = h.size();
+  scans = 1;
+  while (scans < max_scans && (h.empty() || !GlobalLocalizer::decided(h))) {
     if (hooks_.interrupted && hooks_.interrupted()) return false;
     const bool lost = h.empty();
     const std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
@@ -474,7 +483,7 @@ bool Navigator::localize_anywhere(RunRecord& rec) {
     sample_trail(rec, robot_.odometry());
     const Pose2 before = scan.start;
     scan = robot::scan(robot_, sd);
-    ++rec.global_scans;
+    ++scans;
     h = lost ? g.propose(scan)
              : g.confirm(h, odometry_step(before, scan.start), sc_.localizer, scan);
   }
@@ -570,7 +579,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   bool lost_at_start = false;
   if (global_scans_ > 0) {
     try {
-      lost_at_start = !localize_anywhere(rec);
+      lost_at_start =
+          !localize_anywhere(rec, global_scans_, rec.global_scans, rec.global_hypotheses);
     } catch (const robot::RobotError& e) {
       rec.reason = std::string("robot link lost: ") + e.what();
       lost_at_start = true;
@@ -584,6 +594,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   int no_progress = 0;           // Cycles since the remaining path last got shorter.
   double best_remaining = std::numeric_limits<double>::infinity();
   int goal_attempts = 0;  // Cycles that ended at the goal without meeting the criteria.
+  int failed_in_row = 0;  // Cycles in a row whose localization failed.
   bool done = lost_at_start;
   try {
     for (int i = 0; i < def_.max_iterations && !done; ++i) {
@@ -744,7 +755,34 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
           belief_.ellipse(sc_.localizer.sigma_k).semi_major_m <= kRescanEllipse_m;
       if (skip_scan) it.note += "no scan (belief still tight); ";
       if (def_.strategy != NavigatorDef::Strategy::DeadReckoning && !skip_scan) {
-        if (!localize_here(it, rec)) {
+        const bool localized = localize_here(it, rec);
+        const bool unexplained = localized && it.explained < kLostShare;
+        if (unexplained) it.note += "the map explains little of the scan at the localized pose; ";
+        failed_in_row = localized && !unexplained ? 0 : failed_in_row + 1;
+        if (failed_in_row > 0 && def_.relocalize_after > 0 &&
+            failed_in_row >= def_.relocalize_after) {
+          // Lost (kidnapped, or the belief ran off): the scans no longer fit
+          // the map near the belief. Localize from nothing, as at an unknown
+          // start; what the obstacle layer holds was placed in the old frame.
+          ++rec.relocalizations;
+          int scans = 0;
+          std::size_t hypotheses = 0;
+          const int max_scans = std::max(3, global_scans_);
+          if (localize_anywhere(rec, max_scans, scans, hypotheses)) {
+            ++rec.relocalizations_found;
+            layer_.clear();
+            failed_in_row = 0;
+            recovery.reset();
+            best_remaining = std::numeric_limits<double>::infinity();
+            no_progress = 0;
+            it.note += "lost: localized globally (" + std::to_string(scans) + " scans); ";
+          } else {
+            it.note +=
+                "lost: global localization found no pose (" + std::to_string(scans) + " scans); ";
+          }
+          rec.relocalization_scans += scans;
+        }
+        if (!localized && failed_in_row > 0) {
           // Move to the nearest roadmap node where precise localization is
           // expected, at least 0.3 m away, and retry there.
           const Vec2 here{belief_.mean.x(), belief_.mean.y()};

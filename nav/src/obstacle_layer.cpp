@@ -163,6 +163,11 @@ void ObstacleLayer::add_contact(Vec2 p, double radius_m, double t_s) {
       }
 }
 
+void ObstacleLayer::clear() {
+  std::fill(cells_.begin(), cells_.end(), Cell{});
+  active_ = 0;
+}
+
 void ObstacleLayer::forget_unsupported(Vec2 center, double radius_m, double since_s, double t_s,
                                        bool contacts) {
   if (active_ == 0) return;

@@ -32,7 +32,8 @@ SimRobot::SimRobot(const Scenario& sc) : SimRobot(sc, robot::amigobot()) {}
 SimRobot::SimRobot(const Scenario& sc, robot::RobotDescription description)
     : desc_(with_cycle(std::move(description), sc.sonar)),
       world_(sc, desc_, Rng(sc.sim.seed)),
-      odom_(sc.robot.start) {
+      odom_(sc.robot.start),
+      kidnaps_(sc.world.kidnaps) {
   decel_ = {desc_.max_accel_mps2, desc_.max_rot_accel_radps2};
   order_ = sc.sonar.firing_order;
   if (order_.empty())
@@ -135,6 +136,14 @@ void SimRobot::step() {
   wheel_speed_ = {dl / dt, dr / dt};
   for (int i = 0; i < 2; ++i)
     if (world_.stalled()[i]) stall_until_s_[i] = t + kStallHold_s;
+
+  // Kidnapped: carried elsewhere and put down at rest; the firmware keeps its
+  // command, the odometry sees nothing.
+  while (next_kidnap_ < kidnaps_.size() && t >= kidnaps_[next_kidnap_].at_s) {
+    const std::array<double, 2> command = goal_;
+    teleport(kidnaps_[next_kidnap_++].to);
+    goal_ = command;
+  }
 
   fire_due_sonars();
 }

@@ -323,7 +323,9 @@ std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& l
                                       "contact_known_s",
                                       "contact_unknown_s",
                                       "max_penetration_known_m",
-                                      "max_penetration_unknown_m"};
+                                      "max_penetration_unknown_m",
+                                      "global_scans",
+                                      "relocalizations"};
   // Parameter values (batch --set) go in one column per key, after the rest.
   GroupedRuns groups;
   std::vector<json> records;

@@ -226,6 +226,7 @@ json run_summary(const Scenario& sc, const RunOutcome& r) {
        norm(Vec2{rec.final_belief.mean.x(), rec.final_belief.mean.y()} - sc.robot.goal)},
       {"path_length_m", rec.travelled_m},
       {"global_scans", rec.global_scans > 0 ? json(rec.global_scans) : json(nullptr)},
+      {"relocalizations", rec.relocalizations},
       {"iterations", rec.iterations.size()},
       {"localizations",
        {{"precise", rec.precise}, {"relaxed", rec.relaxed}, {"failed", rec.failed}}},

@@ -116,6 +116,7 @@ json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap&
       j["belief_at_scan"] = belief_json(it.belief_at_scan, k);
       j["scan_start_odometry"] = pose_json(it.scan.start);
       j["localization"] = localization_json(it.localization);
+      j["explained_share"] = it.explained;
       j["readings"] = readings_json(it.scan);
     }
     iterations.push_back(j);
@@ -150,6 +151,10 @@ json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap&
            rec.global_scans > 0
                ? json({{"scans", rec.global_scans}, {"hypotheses", rec.global_hypotheses}})
                : json(nullptr)},
+          {"relocalizations",
+           {{"tried", rec.relocalizations},
+            {"found", rec.relocalizations_found},
+            {"scans", rec.relocalization_scans}}},
           {"localizations",
            {{"precise", rec.precise}, {"relaxed", rec.relaxed}, {"failed", rec.failed}}},
           {"sim_time_s", rec.robot_time_s},

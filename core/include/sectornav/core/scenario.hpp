@@ -15,6 +15,7 @@
 /// | `map.obstacles`              | none           | known obstacle polygons |
 /// | `world.unknown_obstacles`    | none           | `circle: {center, radius}` or `polygon: [...]`; simulator only |
 /// | `world.movers`               | none           | `circle: {radius}` or `polygon: [...]` about its centre, `path: [[x, y], ...]`, `speed` (units/s), `loop`; simulator only |
+/// | `world.kidnap`               | none           | `[{at: T, to: [x, y, heading]}, ...]`: at robot time T (s) the robot is carried to the pose, odometry unchanged; simulator only |
 /// | `robot.model`                | amigobot       | built-in robot description |
 /// | `robot.subtype`              | as reported    | amigo or amigo-sh: ARCOS subtype (else the robot's SYNC2 subclass; the simulator: amigo) |
 /// | `robot.start`                | required       | [x, y, heading_deg] |
@@ -62,6 +63,7 @@
 /// | `navigator.backoff`          | 0.15 m         | distance backed off after a stall or bump |
 /// | `navigator.blocked_radius`   | 0.3 m          | diameter of a bump's spot in the record and the video (the obstacle itself goes into the navigator's obstacle layer) |
 /// | `navigator.local_controller` | vfh            | vfh (VFH+ steers around obstacle evidence between waypoints) or none (pure pursuit only, for comparison) |
+/// | `navigator.relocalize_after` | 2              | cycles in a row whose localization failed before the robot takes itself for lost (kidnapped) and localizes globally; 0: never |
 /// | `video.fps`                  | 30             | frames per second of a run's video |
 /// | `video.speed`                | 10             | simulated seconds per second of video |
 /// | `video.size`                 | [1280, 720]    | frame width and height in pixels |
@@ -184,6 +186,8 @@ struct NavigatorDef {
   double backoff_m = 0.15;                ///< Backed off after a stall.
   double blocked_radius_m = 0.3;          ///< A bump's spot in the record: twice its radius.
   bool local_controller = true;  ///< VFH+ around obstacle evidence (false: pure pursuit only).
+  /// Failed cycles in a row before global relocalization (0: never).
+  int relocalize_after = 2;
 };
 
 /// Videos of runs (tools/). Command-line options override these.
@@ -233,10 +237,18 @@ struct Mover {
   Ring polygon_at(double t_s) const;
 };
 
+/// The robot picked up and put down elsewhere (the kidnapped robot), at
+/// robot time `at_s`: its odometry does not see it.
+struct Kidnap {
+  double at_s = 0.0;
+  Pose2 to;  ///< Metres, radians.
+};
+
 /// What only the simulated world has.
 struct WorldDef {
   std::vector<UnknownObstacle> unknown_obstacles;
   std::vector<Mover> movers;
+  std::vector<Kidnap> kidnaps;  ///< In time order.
 };
 
 /// The robot and its task.

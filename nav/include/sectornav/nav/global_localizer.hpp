@@ -111,4 +111,12 @@ class GlobalLocalizer {
   GlobalLocalizerDef def_;
 };
 
+/// The share of the scan's readings (by region) that the map explains at
+/// `pose`: regions within 3 normalised units (8 cm, 0.15 rad) of the echo
+/// of a feature scannable there. Near 1 where the pose is right and the map
+/// true; low where the robot is elsewhere than the pose says (kidnapped).
+/// An empty scan: 1; a pose outside every sector: 0.
+double explained_share(const sectors::SectorMap& sectors, const Pose2& pose,
+                       const std::vector<MeasuredFeature>& measured, double odometry_heading_rad);
+
 }  // namespace sectornav::nav

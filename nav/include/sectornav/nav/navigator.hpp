@@ -54,9 +54,12 @@ struct IterationRecord {
   std::vector<Vec2> obstacles;
   double obstacle_radius_m = 0.0;
   bool scanned = false;
-  robot::Scan scan;                   ///< The scan at the subgoal (when scanned).
-  Belief belief_at_scan;              ///< Prior of the localization (at the scan's start).
-  Localization localization;          ///< Its result (kind Failed when not scanned).
+  robot::Scan scan;           ///< The scan at the subgoal (when scanned).
+  Belief belief_at_scan;      ///< Prior of the localization (at the scan's start).
+  Localization localization;  ///< Its result (kind Failed when not scanned).
+  /// The share of the scan's readings the map explains at the localized
+  /// pose (explained_share); 1 when not localized.
+  double explained = 1.0;
   Belief belief_after;                ///< At the end of the cycle.
   std::optional<Pose2> true_at_scan;  ///< True pose at the scan's start, when known.
   std::optional<Pose2> true_after;    ///< True pose at the cycle's end, when known.
@@ -83,6 +86,12 @@ struct RunRecord {
   /// first scan; 0 when the start was given.
   int global_scans = 0;
   std::size_t global_hypotheses = 0;
+  /// Lost on the way (navigator.relocalize_after failed cycles in a row: a
+  /// kidnapped robot): the global localizations tried, those that found a
+  /// pose, and the scans they took.
+  int relocalizations = 0;
+  int relocalizations_found = 0;
+  int relocalization_scans = 0;
 };
 
 /// What a backend may add: the true pose, an interrupt flag.
@@ -119,8 +128,10 @@ class Navigator {
                       const std::vector<Vec2>& known);
   void sample_trail(RunRecord& rec, const robot::Odometry& o);
   bool localize_here(IterationRecord& it, RunRecord& rec);
-  /// Global localization for start_anywhere(); false when no pose is found.
-  bool localize_anywhere(RunRecord& rec);
+  /// Global localization (start_anywhere(), or lost on the way) with up to
+  /// `max_scans` scans; false when no pose is found. Counts its scans and
+  /// its first scan's hypotheses.
+  bool localize_anywhere(RunRecord& rec, int max_scans, int& scans, std::size_t& hypotheses);
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
   /// Something came within reach of the standing robot and may have pushed

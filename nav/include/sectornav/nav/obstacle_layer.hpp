@@ -81,6 +81,11 @@ class ObstacleLayer {
   void forget_unsupported(Vec2 center, double radius_m, double since_s, double t_s,
                           bool contacts = false);
 
+  /// Forgets all evidence (sonar and contacts): after a relocalization that
+  /// moved the belief, what was placed in the old frame is wrong. The counts
+  /// of readings stay.
+  void clear();
+
   /// The cells whose evidence at `t_s` is at least `confirm`, in grid order.
   std::vector<ObstacleCell> confirmed(double t_s) const;
   /// The confirmed cells within `within_m` of p, in grid order.

@@ -91,6 +91,9 @@ class SimRobot final : public robot::Robot {
   double fire_interval_s_ = 0.0;
   long fired_ = 0;
   std::vector<robot::SonarReading> pending_;
+  // The scenario's kidnaps (world.kidnap), the next one first.
+  std::vector<Kidnap> kidnaps_;
+  std::size_t next_kidnap_ = 0;
 };
 
 }  // namespace sectornav::sim
