@@ -63,7 +63,7 @@
 /// | `navigator.backoff`          | 0.15 m         | distance backed off after a stall or bump |
 /// | `navigator.blocked_radius`   | 0.3 m          | diameter of a bump's spot in the record and the video (the obstacle itself goes into the navigator's obstacle layer) |
 /// | `navigator.local_controller` | vfh            | vfh (VFH+ steers around obstacle evidence between waypoints) or none (pure pursuit only, for comparison) |
-/// | `navigator.relocalize_after` | 2              | cycles in a row whose localization failed before the robot takes itself for lost (kidnapped) and localizes globally; 0: never |
+/// | `navigator.relocalize_after` | 1              | cycles in a row whose localization failed, or left most of the scan unexplained, before the robot takes itself for lost (kidnapped) and localizes globally; 0: never |
 /// | `video.fps`                  | 30             | frames per second of a run's video |
 /// | `video.speed`                | 10             | simulated seconds per second of video |
 /// | `video.size`                 | [1280, 720]    | frame width and height in pixels |
@@ -186,8 +186,8 @@ struct NavigatorDef {
   double backoff_m = 0.15;                ///< Backed off after a stall.
   double blocked_radius_m = 0.3;          ///< A bump's spot in the record: twice its radius.
   bool local_controller = true;  ///< VFH+ around obstacle evidence (false: pure pursuit only).
-  /// Failed cycles in a row before global relocalization (0: never).
-  int relocalize_after = 2;
+  /// Failed (or unexplained) cycles in a row before global relocalization (0: never).
+  int relocalize_after = 1;
 };
 
 /// Videos of runs (tools/). Command-line options override these.
