@@ -402,6 +402,39 @@ TEST(Scenarios, AKidnappedRobotFindsItselfLostAndRelocalizes) {
   EXPECT_LT(reached_without, reached_with);
 }
 
+// A start anywhere in the office floor's look-alike rooms: global
+// localization can take the wrong room, and its doorway is then where the
+// robot sees a wall; with no way to the goal it localizes globally again
+// from there (seeing the doorway now) and reaches the goal. Seeds whose
+// runs ended "no path" before; without relocalization they still do.
+TEST(Scenarios, ALookAlikeRoomIsLeftByRelocalizingWhenNoWayLeadsOut) {
+  const auto run = [](Scenario sc, std::uint64_t seed) {
+    sc.sim.seed = seed;
+    const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+    nav::Roadmap rm = roadmap_of(sc, sm);
+    sim::SimRobot robot(sc);
+    nav::NavigatorHooks hooks;
+    hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
+    nav::Navigator navigator(robot, sc, sm, rm, hooks);
+    navigator.start_anywhere(3);
+    SimRun r{navigator.run(), {}, {}};
+    r.truth = robot.true_pose();
+    return r;
+  };
+  const Scenario with = scenario("office_floor.yaml");
+  Scenario without = with;
+  without.navigator.relocalize_after = 0;
+  for (const std::uint64_t seed : {7, 11, 16}) {
+    const SimRun a = run(with, seed);
+    EXPECT_TRUE(a.rec.reached) << "seed " << seed << ": " << a.rec.reason;
+    EXPECT_LE(norm(a.truth.position() - with.robot.goal), 3 * kInch) << "seed " << seed;
+    EXPECT_GE(a.rec.relocalizations_found, 1) << "seed " << seed;
+    const SimRun b = run(without, seed);
+    EXPECT_FALSE(b.rec.reached) << "seed " << seed;
+    EXPECT_EQ(b.rec.reason.rfind("no path", 0), 0u) << "seed " << seed << ": " << b.rec.reason;
+  }
+}
+
 // Three people walk across the office floor, one across the planned way.
 TEST(Scenarios, OfficePeopleWalkAcrossTheWay) {
   const Scenario sc = scenario("office_people.yaml");

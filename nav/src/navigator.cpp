@@ -503,6 +503,24 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   return true;
 }
 
+bool Navigator::relocalize(IterationRecord& it, RunRecord& rec) {
+  // Localize from nothing, as at an unknown start; what the obstacle layer
+  // holds was placed in the old frame.
+  ++rec.relocalizations;
+  int scans = 0;
+  std::size_t hypotheses = 0;
+  const bool found = localize_anywhere(rec, std::max(3, global_scans_), scans, hypotheses);
+  rec.relocalization_scans += scans;
+  if (!found) {
+    it.note += "lost: global localization found no pose (" + std::to_string(scans) + " scans); ";
+    return false;
+  }
+  ++rec.relocalizations_found;
+  layer_.clear();
+  it.note += "lost: localized globally (" + std::to_string(scans) + " scans); ";
+  return true;
+}
+
 void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   robot::Odometry before = robot::stop_and_settle(robot_);
   // Backends hold a stall flag for a while after the motors last strained
@@ -595,6 +613,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   double best_remaining = std::numeric_limits<double>::infinity();
   int goal_attempts = 0;  // Cycles that ended at the goal without meeting the criteria.
   int failed_in_row = 0;  // Cycles in a row whose localization failed.
+  // Where the last relocalization for want of a path was tried.
+  std::optional<Vec2> relocalized_for_no_path;
   bool done = lost_at_start;
   try {
     for (int i = 0; i < def_.max_iterations && !done; ++i) {
@@ -667,6 +687,23 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         if (appeared >= kMovingCells) wait_limit = kWaitsMoving;
         path = roadmap_.plan_or_grow(from, goal);
         it.note += path ? "waited for the way to clear; " : "";
+      }
+      // No way where the map has one: what the robot sees may not be where
+      // it believes it is (a look-alike room whose doorway is elsewhere).
+      // Once per place, localize globally from here before giving up.
+      if (!path && def_.relocalize_after > 0 &&
+          def_.strategy != NavigatorDef::Strategy::DeadReckoning &&
+          (!relocalized_for_no_path || norm(from - *relocalized_for_no_path) > 1.0)) {
+        relocalized_for_no_path = from;
+        it.note += "no path: ";
+        if (relocalize(it, rec)) {
+          recovery.reset();
+          best_remaining = std::numeric_limits<double>::infinity();
+          no_progress = 0;
+          from = {belief_.mean.x(), belief_.mean.y()};
+          update_blocked(it);
+          path = roadmap_.plan_or_grow(from, goal);
+        }
       }
       if (!path) {
         rec.reason = "no path from " + point_text(from) + " to the goal " + point_text(goal);
@@ -762,25 +799,13 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         if (failed_in_row > 0 && def_.relocalize_after > 0 &&
             failed_in_row >= def_.relocalize_after) {
           // Lost (kidnapped, or the belief ran off): the scans no longer fit
-          // the map near the belief. Localize from nothing, as at an unknown
-          // start; what the obstacle layer holds was placed in the old frame.
-          ++rec.relocalizations;
-          int scans = 0;
-          std::size_t hypotheses = 0;
-          const int max_scans = std::max(3, global_scans_);
-          if (localize_anywhere(rec, max_scans, scans, hypotheses)) {
-            ++rec.relocalizations_found;
-            layer_.clear();
+          // the map near the belief.
+          if (relocalize(it, rec)) {
             failed_in_row = 0;
             recovery.reset();
             best_remaining = std::numeric_limits<double>::infinity();
             no_progress = 0;
-            it.note += "lost: localized globally (" + std::to_string(scans) + " scans); ";
-          } else {
-            it.note +=
-                "lost: global localization found no pose (" + std::to_string(scans) + " scans); ";
           }
-          rec.relocalization_scans += scans;
         }
         if (!localized && failed_in_row > 0) {
           // Move to the nearest roadmap node where precise localization is

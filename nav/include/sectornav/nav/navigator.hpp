@@ -132,6 +132,10 @@ class Navigator {
   /// `max_scans` scans; false when no pose is found. Counts its scans and
   /// its first scan's hypotheses.
   bool localize_anywhere(RunRecord& rec, int max_scans, int& scans, std::size_t& hypotheses);
+  /// Lost: global localization from where the robot stands; on success the
+  /// belief is replaced and the obstacle layer cleared. Notes and counts in
+  /// the records; true when a pose was found.
+  bool relocalize(IterationRecord& it, RunRecord& rec);
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
   /// Something came within reach of the standing robot and may have pushed
