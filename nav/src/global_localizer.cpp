@@ -251,6 +251,45 @@ bool heard_ahead(const robot::Scan& scan, double direction_rad, double reach_m) 
   return false;
 }
 
+// The echoes a scan at p would hear, in the robot's frame: range and
+// bearing relative to the heading of each feature scannable there (none
+// outside every sector).
+std::vector<std::pair<double, double>> predicted_echoes(const sectors::SectorMap& sm,
+                                                        const Pose2& p) {
+  std::vector<std::pair<double, double>> out;
+  const auto sector = sm.locate(p.position());
+  if (!sector) return out;
+  for (const std::uint32_t id : sm.sectors()[*sector].features) {
+    const sectors::Feature& f = sm.features()[id];
+    const Vec2 q = f.kind == FeatureKind::Wall
+                       ? p.position() - f.normal * dot(p.position() - f.a, f.normal)
+                       : f.a;
+    out.emplace_back(norm(q - p.position()), wrap_angle(bearing(q - p.position()) - p.heading_rad));
+  }
+  return out;
+}
+
+// How differently two poses would hear a scan: each predicted echo of one
+// against the nearest of the other (squared normalised distance, 8 cm and
+// 0.15 rad, capped at 9 as the mismatch caps a region), averaged over both.
+double echo_distance(const std::vector<std::pair<double, double>>& a,
+                     const std::vector<std::pair<double, double>>& b) {
+  if (a.empty() && b.empty()) return 0.0;
+  const auto one_way = [](const auto& from, const auto& to) {
+    double sum = 0.0;
+    for (const auto& [r, t] : from) {
+      double best = kUnexplained;
+      for (const auto& [r2, t2] : to) {
+        const double dr = (r - r2) / 0.08, db = wrap_angle(t - t2) / 0.15;
+        best = std::min(best, dr * dr + db * db);
+      }
+      sum += best;
+    }
+    return sum;
+  };
+  return (one_way(a, b) + one_way(b, a)) / static_cast<double>(a.size() + b.size());
+}
+
 }  // namespace
 
 std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>& hypotheses,
@@ -261,10 +300,10 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
   };
   std::vector<Candidate> c;
   for (const double turn_deg : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
-    for (const double forward : {0.6, 1.0}) {
+    for (const double forward : {0.6, 1.0, 1.5}) {
       const double turn = turn_deg * std::numbers::pi / 180;
       if (scan && heard_ahead(*scan, scan->start.heading_rad + turn, forward + 0.35)) continue;
-      std::vector<std::int64_t> ends;
+      std::vector<std::vector<std::pair<double, double>>> heard;
       bool best_free = true;
       int free_count = 0;
       for (std::size_t i = 0; i < hypotheses.size(); ++i) {
@@ -276,13 +315,25 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
                  map_.clearance(p.position() + d * s) >= def_.clearance_m;
         if (i == 0) best_free = free;
         free_count += free;
-        // A hypothesis the move would take into a wall is told apart too.
-        const auto sec = free ? sectors_.locate(p.position() + d * forward) : std::nullopt;
-        ends.push_back(sec ? static_cast<std::int64_t>(*sec) : -1 - static_cast<std::int64_t>(i));
+        // A hypothesis the move would take into a wall is told apart from
+        // every other (the robot moved freely, so it goes): it hears nothing.
+        if (free) {
+          const Vec2 end = p.position() + d * forward;
+          heard.push_back(predicted_echoes(sectors_, {end.x, end.y, p.heading_rad + turn}));
+        } else {
+          heard.emplace_back();
+        }
       }
       if (free_count == 0) continue;
-      std::sort(ends.begin(), ends.end());
-      const int distinct = static_cast<int>(std::unique(ends.begin(), ends.end()) - ends.begin());
+      // Pairs of hypotheses whose scans after the move would differ (by a
+      // mean normalised distance of more than 1 per echo): one scan tells
+      // them apart. Pairs with the best count double.
+      int distinct = 0;
+      for (std::size_t i = 0; i < heard.size(); ++i)
+        for (std::size_t j = i + 1; j < heard.size(); ++j) {
+          const bool into_wall = heard[i].empty() != heard[j].empty();
+          if (into_wall || echo_distance(heard[i], heard[j]) > 1.5) distinct += i == 0 ? 2 : 1;
+        }
       // Free for every hypothesis first (whichever is true, the robot
       // touches nothing), then for the most likely, then telling apart.
       const bool all_free = free_count == static_cast<int>(hypotheses.size());

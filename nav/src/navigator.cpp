@@ -66,6 +66,13 @@ constexpr double kPushReach_m = 0.1;
 // stay at 0.41 or more where the belief is right, a kidnapped robot's
 // localizations against the old belief fall to 0 to 0.27.
 constexpr double kLostShare = 0.3;
+// A global relocalization within these of the old belief found the robot
+// where it believed it was.
+constexpr double kSamePose_m = 0.5;
+constexpr double kSamePose_rad = 0.5236;
+// A pose elsewhere is taken when the map explains this much more of the scan
+// there than at the old belief.
+constexpr double kBetterShare = 0.15;
 constexpr double kPush_m = 0.12;
 constexpr double kPush_rad = 0.3;
 // The map's walls count in the local controller's histogram this near the
@@ -460,7 +467,7 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
 }
 
 bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
-                                  std::size_t& hypotheses) {
+                                  std::size_t& hypotheses, std::vector<robot::Scan>* taken) {
   const GlobalLocalizer g(sectors_, sc_.map, localizer_.def());
   robot::ScanDef sd;
   sd.steps = def_.scan_steps;
@@ -468,6 +475,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   robot::MotionDef md;
   md.max_speed_mps = std::min(0.2, def_.max_speed_mps);
   robot::Scan scan = robot::scan(robot_, sd);
+  if (taken) taken->push_back(scan);
   std::vector<PoseHypothesis> h = g.propose(scan);
   hypotheses = h.size();
   scans = 1;
@@ -483,6 +491,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     sample_trail(rec, robot_.odometry());
     const Pose2 before = scan.start;
     scan = robot::scan(robot_, sd);
+    if (taken) taken->push_back(scan);
     ++scans;
     h = lost ? g.propose(scan)
              : g.confirm(h, odometry_step(before, scan.start), sc_.localizer, scan);
@@ -503,22 +512,73 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   return true;
 }
 
-bool Navigator::relocalize(IterationRecord& it, RunRecord& rec) {
-  // Localize from nothing, as at an unknown start; what the obstacle layer
-  // holds was placed in the old frame.
+Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec) {
+  // Localize from nothing, as at an unknown start.
   ++rec.relocalizations;
   int scans = 0;
   std::size_t hypotheses = 0;
-  const bool found = localize_anywhere(rec, std::max(3, global_scans_), scans, hypotheses);
+  const Belief old = belief_;
+  const Pose2 old_belief = ref_belief_, old_odometry = ref_odometry_;
+  std::vector<robot::Scan> taken;
+  const bool found = localize_anywhere(rec, std::max(3, global_scans_), scans, hypotheses, &taken);
   rec.relocalization_scans += scans;
+  const std::string took = " (" + std::to_string(scans) + " scans); ";
   if (!found) {
-    it.note += "lost: global localization found no pose (" + std::to_string(scans) + " scans); ";
-    return false;
+    it.note += "lost: global localization found no pose" + took;
+    return Relocalized::NotFound;
   }
   ++rec.relocalizations_found;
+  // The old belief and the new one carried by the odometry to the last
+  // scan's start: near each other, the robot was where it believed.
+  const robot::Scan& last = taken.back();
+  const auto at = [&](const Pose2& ref, const Pose2& ref_odometry, const Pose2& odometry) {
+    return robot::compose(ref, robot::between(ref_odometry, odometry));
+  };
+  const Pose2 was = at(old_belief, old_odometry, last.start);
+  if (norm(ref_belief_.position() - was.position()) < kSamePose_m &&
+      std::abs(wrap_angle(ref_belief_.heading_rad - was.heading_rad)) < kSamePose_rad) {
+    it.note += "global localization agrees with the belief" + took;
+    return Relocalized::Same;
+  }
+  // Elsewhere: taken when the map explains one of the scans clearly better
+  // there than at the old belief and none worse (the scan where the robot
+  // found itself lost tells most; inside a look-alike room all agree).
+  double gain = 0.0, loss = 0.0, share_new = 0.0, share_old = 0.0;
+  for (const robot::Scan& sc : taken) {
+    const std::vector<MeasuredFeature> measured = extract_features(sc, localizer_.def().rcd);
+    const double n = explained_share(sectors_, at(ref_belief_, ref_odometry_, sc.start), measured,
+                                     sc.start.heading_rad);
+    const double o = explained_share(sectors_, at(old_belief, old_odometry, sc.start), measured,
+                                     sc.start.heading_rad);
+    if (n - o > gain) {
+      gain = n - o;
+      share_new = n;
+      share_old = o;
+    }
+    loss = std::max(loss, o - n);
+  }
+  if (gain < kBetterShare || loss >= kBetterShare) {
+    // No better: a look-alike place. The old belief stays, carried to where
+    // the robot stands now.
+    const Pose2 odometry = robot_.odometry().pose;
+    ref_belief_ = at(old_belief, old_odometry, odometry);
+    ref_odometry_ = odometry;
+    tracker_->reset(odometry);
+    belief_ = with_mean(old, estimate(odometry));
+    char shares[96];
+    std::snprintf(shares, sizeof shares, " (gain %.2f, loss %.2f of the scans explained)", gain,
+                  loss);
+    it.note +=
+        "global localization found a look-alike pose, not taken" + std::string(shares) + took;
+    return Relocalized::Kept;
+  }
+  char shares[96];
+  std::snprintf(shares, sizeof shares, " (the map explains %.2f of a scan there, %.2f here)",
+                share_new, share_old);
+  it.note += std::string("lost") + shares + ": ";
   layer_.clear();
-  it.note += "lost: localized globally (" + std::to_string(scans) + " scans); ";
-  return true;
+  it.note += "localized globally" + took;
+  return Relocalized::Moved;
 }
 
 void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
@@ -688,15 +748,16 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         path = roadmap_.plan_or_grow(from, goal);
         it.note += path ? "waited for the way to clear; " : "";
       }
-      // No way where the map has one: what the robot sees may not be where
-      // it believes it is (a look-alike room whose doorway is elsewhere).
-      // Once per place, localize globally from here before giving up.
-      if (!path && def_.relocalize_after > 0 &&
+      // No way, where the map has one and what the sonar found closes it:
+      // what the robot sees may not be where it believes it is (a look-alike
+      // room whose doorway is elsewhere). Once per place, localize globally
+      // from here before giving up; a pose found elsewhere is taken.
+      if (!path && !it.obstacles.empty() && def_.relocalize_after > 0 &&
           def_.strategy != NavigatorDef::Strategy::DeadReckoning &&
           (!relocalized_for_no_path || norm(from - *relocalized_for_no_path) > 1.0)) {
         relocalized_for_no_path = from;
         it.note += "no path: ";
-        if (relocalize(it, rec)) {
+        if (relocalize(it, rec) == Relocalized::Moved) {
           recovery.reset();
           best_remaining = std::numeric_limits<double>::infinity();
           no_progress = 0;
@@ -800,7 +861,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
             failed_in_row >= def_.relocalize_after) {
           // Lost (kidnapped, or the belief ran off): the scans no longer fit
           // the map near the belief.
-          if (relocalize(it, rec)) {
+          if (relocalize(it, rec) != Relocalized::NotFound) {
             failed_in_row = 0;
             recovery.reset();
             best_remaining = std::numeric_limits<double>::infinity();

@@ -131,11 +131,19 @@ class Navigator {
   /// Global localization (start_anywhere(), or lost on the way) with up to
   /// `max_scans` scans; false when no pose is found. Counts its scans and
   /// its first scan's hypotheses.
-  bool localize_anywhere(RunRecord& rec, int max_scans, int& scans, std::size_t& hypotheses);
-  /// Lost: global localization from where the robot stands; on success the
-  /// belief is replaced and the obstacle layer cleared. Notes and counts in
-  /// the records; true when a pose was found.
-  bool relocalize(IterationRecord& it, RunRecord& rec);
+  bool localize_anywhere(RunRecord& rec, int max_scans, int& scans, std::size_t& hypotheses,
+                         std::vector<robot::Scan>* taken = nullptr);
+  /// What a global relocalization came to.
+  enum class Relocalized { NotFound, Same, Kept, Moved };
+  /// Lost: global localization from where the robot stands. A pose found
+  /// near the old belief (0.5 m, 30 degrees) replaces it (Same); one
+  /// elsewhere that explains one of its scans better than the old belief
+  /// does (explained_share higher by 0.15) and none worse replaces it and
+  /// clears the obstacle
+  /// layer, whose evidence was placed in the old frame (Moved); one that
+  /// does not is not taken (Kept: a look-alike place). Notes and counts in
+  /// the records.
+  Relocalized relocalize(IterationRecord& it, RunRecord& rec);
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
   /// Something came within reach of the standing robot and may have pushed
