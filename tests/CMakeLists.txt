@@ -93,6 +93,9 @@ add_test(NAME cli.localize_json
 set_tests_properties(cli.localize_json PROPERTIES DEPENDS cli.localize_lab)
 sectornav_cli_test(localize_bad_sigma 2 "must be positive"
   "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,0,5")
+# AMCL's likelihood-field model: one localization from the belief, precise here.
+sectornav_cli_test(localize_mcl_field 0 "localize in paper-lab \\(mcl-field.*precise"
+  "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,6,5;--method;mcl-field")
 sectornav_cli_test(localize_unknown_method 2 "method"
   "localize;scenarios/paper_lab.yaml;--true;200,110,30;--believed;205,106,34;--sigma;6,6,5;--method;magic")
 

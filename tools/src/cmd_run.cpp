@@ -155,6 +155,10 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
   if (log && global_scans > 0)
     *log << "start unknown: global localization took " << r.rec.global_scans << " scan(s) ("
          << r.rec.global_hypotheses << " hypotheses from the first)\n";
+  if (log && r.rec.relocalizations > 0)
+    *log << "lost on the way: " << r.rec.relocalizations << " global relocalization(s), "
+         << r.rec.relocalizations_found << " found a pose (" << r.rec.relocalization_scans
+         << " scans)\n";
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (video) {
     VideoOutput v = *video;
