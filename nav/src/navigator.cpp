@@ -544,12 +544,12 @@ Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec
   // there than at the old belief and none worse (the scan where the robot
   // found itself lost tells most; inside a look-alike room all agree).
   double gain = 0.0, loss = 0.0, share_new = 0.0, share_old = 0.0;
-  for (const robot::Scan& sc : taken) {
-    const std::vector<MeasuredFeature> measured = extract_features(sc, localizer_.def().rcd);
-    const double n = explained_share(sectors_, at(ref_belief_, ref_odometry_, sc.start), measured,
-                                     sc.start.heading_rad);
-    const double o = explained_share(sectors_, at(old_belief, old_odometry, sc.start), measured,
-                                     sc.start.heading_rad);
+  for (const robot::Scan& scan : taken) {
+    const std::vector<MeasuredFeature> measured = extract_features(scan, localizer_.def().rcd);
+    const double n = explained_share(sectors_, at(ref_belief_, ref_odometry_, scan.start), measured,
+                                     scan.start.heading_rad);
+    const double o = explained_share(sectors_, at(old_belief, old_odometry, scan.start), measured,
+                                     scan.start.heading_rad);
     if (n - o > gain) {
       gain = n - o;
       share_new = n;
@@ -575,9 +575,8 @@ Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec
   char shares[96];
   std::snprintf(shares, sizeof shares, " (the map explains %.2f of a scan there, %.2f here)",
                 share_new, share_old);
-  it.note += std::string("lost") + shares + ": ";
   layer_.clear();
-  it.note += "localized globally" + took;
+  it.note += std::string("lost") + shares + ": localized globally" + took;
   return Relocalized::Moved;
 }
 
