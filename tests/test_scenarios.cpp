@@ -141,7 +141,8 @@ struct SimRun {
   Pose2 truth;
 };
 
-SimRun run_seed(Scenario sc, std::uint64_t seed) {
+// One seeded run; with `global_scans`, from an unknown start (start_anywhere).
+SimRun run_seed(Scenario sc, std::uint64_t seed, int global_scans = 0) {
   sc.sim.seed = seed;
   const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
   nav::Roadmap rm = roadmap_of(sc, sm);
@@ -149,6 +150,7 @@ SimRun run_seed(Scenario sc, std::uint64_t seed) {
   nav::NavigatorHooks hooks;
   hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
   nav::Navigator navigator(robot, sc, sm, rm, hooks);
+  if (global_scans > 0) navigator.start_anywhere(global_scans);
   SimRun r{navigator.run(), {}, {}};
   r.contacts = robot.world().contacts();
   r.truth = robot.true_pose();
@@ -408,28 +410,15 @@ TEST(Scenarios, AKidnappedRobotFindsItselfLostAndRelocalizes) {
 // from there (seeing the doorway now) and reaches the goal. Seeds whose
 // runs ended "no path" before; without relocalization they still do.
 TEST(Scenarios, ALookAlikeRoomIsLeftByRelocalizingWhenNoWayLeadsOut) {
-  const auto run = [](Scenario sc, std::uint64_t seed) {
-    sc.sim.seed = seed;
-    const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
-    nav::Roadmap rm = roadmap_of(sc, sm);
-    sim::SimRobot robot(sc);
-    nav::NavigatorHooks hooks;
-    hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
-    nav::Navigator navigator(robot, sc, sm, rm, hooks);
-    navigator.start_anywhere(3);
-    SimRun r{navigator.run(), {}, {}};
-    r.truth = robot.true_pose();
-    return r;
-  };
   const Scenario with = scenario("office_floor.yaml");
   Scenario without = with;
   without.navigator.relocalize_after = 0;
   for (const std::uint64_t seed : {3, 13, 16}) {
-    const SimRun a = run(with, seed);
+    const SimRun a = run_seed(with, seed, 3);
     EXPECT_TRUE(a.rec.reached) << "seed " << seed << ": " << a.rec.reason;
     EXPECT_LE(norm(a.truth.position() - with.robot.goal), 3 * kInch) << "seed " << seed;
     EXPECT_GE(a.rec.relocalizations_found, 1) << "seed " << seed;
-    const SimRun b = run(without, seed);
+    const SimRun b = run_seed(without, seed, 3);
     EXPECT_FALSE(b.rec.reached) << "seed " << seed;
     EXPECT_EQ(b.rec.reason.rfind("no path", 0), 0u) << "seed " << seed << ": " << b.rec.reason;
   }

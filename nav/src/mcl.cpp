@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace sectornav::nav {
 
@@ -203,14 +204,11 @@ Belief weighted_belief(const std::vector<Eigen::Vector3d>& x, const std::vector<
 }  // namespace
 
 void Mcl::update(std::vector<Eigen::Vector3d>& x, std::vector<double>& w, const robot::Scan& scan,
-                 Eigen::Matrix3d rough) {
+                 const std::vector<MeasuredFeature>& measured, Eigen::Matrix3d rough) {
   std::vector<std::size_t> beams;
   const std::size_t nr = scan.readings.size();
   const std::size_t step = std::max<std::size_t>(1, nr / static_cast<std::size_t>(def_.beams));
   for (std::size_t i = 0; i < nr; i += step) beams.push_back(i);
-  const std::vector<MeasuredFeature> measured = def_.model == MclDef::Model::Sectors
-                                                    ? extract_features(scan)
-                                                    : std::vector<MeasuredFeature>{};
   const std::size_t n = x.size();
   w.resize(n);
   const int passes = std::max(1, def_.iterations);
@@ -243,9 +241,9 @@ Localization Mcl::localize(const Belief& prior, const robot::Scan& scan) {
     p.z() = wrap_angle(p.z());
   }
   std::vector<double> w;
-  update(x, w, scan, prior.cov);
   Localization out;
   out.measured = extract_features(scan);
+  update(x, w, scan, out.measured, prior.cov);
   out.belief = weighted_belief(x, w);
   out.kind = mcl_kind(prior.cov, out.belief.cov);
   return out;
@@ -268,6 +266,7 @@ Localization Mcl::localize_global(const Map& free, const std::vector<robot::Scan
   // spacing is far coarser than the sonar's accuracy.
   const Eigen::Matrix3d rough = Eigen::Vector3d(0.1 * 0.1, 0.1 * 0.1, 0.1 * 0.1).asDiagonal();
   std::vector<double> w;
+  std::vector<MeasuredFeature> measured;
   for (std::size_t k = 0; k < scans.size(); ++k) {
     if (k > 0) {
       // Sample the odometry motion model (Probabilistic Robotics, table 5.6).
@@ -287,7 +286,8 @@ Localization Mcl::localize_global(const Map& free, const std::vector<robot::Scan
         p.z() = wrap_angle(p.z() + r1 + r2);
       }
     }
-    update(x, w, scans[k], rough);
+    measured = extract_features(scans[k]);
+    update(x, w, scans[k], measured, rough);
   }
   // The best cluster: the particles near the heaviest one.
   const std::size_t best =
@@ -305,7 +305,7 @@ Localization Mcl::localize_global(const Map& free, const std::vector<robot::Scan
   }
   for (double& v : cw) v /= share;
   Localization out;
-  out.measured = extract_features(scans.back());
+  out.measured = std::move(measured);
   out.belief = weighted_belief(cluster, cw);
   out.kind = share >= def_.cluster_share ? LocalizationKind::Precise : LocalizationKind::Failed;
   return out;

@@ -96,10 +96,11 @@ class Mcl {
   double weight(const Eigen::Vector3d& x, const robot::Scan& scan,
                 const std::vector<std::size_t>& beams,
                 const std::vector<MeasuredFeature>& measured) const;
-  /// Weighs `x` by the scan (def_.iterations times, resampling and
-  /// roughening by `rough` shrinking between); leaves normalised weights.
+  /// Weighs `x` by the scan and its regions `measured` (def_.iterations
+  /// times, resampling and roughening by `rough` shrinking between); leaves
+  /// normalised weights.
   void update(std::vector<Eigen::Vector3d>& x, std::vector<double>& w, const robot::Scan& scan,
-              Eigen::Matrix3d rough);
+              const std::vector<MeasuredFeature>& measured, Eigen::Matrix3d rough);
   double weight_sectors(const Eigen::Vector3d& x, const std::vector<MeasuredFeature>& measured,
                         double odometry_heading) const;
 
