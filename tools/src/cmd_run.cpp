@@ -13,6 +13,7 @@
 #include "opencv_canvas.hpp"
 #include "run_exec.hpp"
 #include "run_json.hpp"
+#include "sectornav/core/length_text.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/robot/description.hpp"
@@ -27,36 +28,11 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::string in_unit(double metres, const Scenario& sc, int precision = 2) {
-  return fixed(metres / sc.unit_m(), precision) + " " + unit_name(sc.units);
-}
-
-std::string point_in_unit(Vec2 p, const Scenario& sc) {
-  // Appended piece by piece: "(" + std::string trips g++ 12's -Wrestrict
-  // false positive at -O3.
-  std::string out = "(";
-  out += fixed(p.x / sc.unit_m(), 1);
-  out += ", ";
-  out += fixed(p.y / sc.unit_m(), 1);
-  out += ")";
-  return out;
-}
-
 }  // namespace
 
 nav::Roadmap build_roadmap(const Scenario& sc, const sectors::SectorMap& sm) {
   const robot::RobotDescription d = robot::amigobot();
   return nav::Roadmap::build(sc.map, sm, d.radius_m, sc.planner, sc.sim.seed);
-}
-
-void draw_roadmap(Canvas& c, const nav::Roadmap& rm, const nav::Path* path) {
-  for (const auto& [a, b] : rm.edges())
-    c.line({rm.nodes()[a].position, rm.nodes()[b].position}, false, Rgb{150, 150, 170}, 1.0);
-  for (const nav::RoadmapNode& n : rm.nodes())
-    c.circle(n.position, 2.0 / c.scale_px_per_m(), Rgb{70, 70, 110}, 0.0);
-  for (const nav::BlockedSpot& s : rm.free_space().blocked())
-    c.circle(s.center, s.radius_m, Rgb{200, 40, 40}, 2.0);
-  if (path) c.line(path->points, false, Rgb{20, 110, 220}, 3.0);
 }
 
 int run_plan(const PlanOptions& o) {
@@ -87,19 +63,18 @@ int run_plan(const PlanOptions& o) {
          << fixed(100.0 * area[k] / free, 1) << " %\n";
   int status = 0;
   if (path) {
-    text << "path from " << point_in_unit(sc.robot.start.position(), sc) << " to "
-         << point_in_unit(sc.robot.goal, sc) << ": " << path->points.size() << " waypoints, "
-         << in_unit(path->length_m(), sc) << "\n";
+    text << "path from " << format_point(sc.robot.start.position(), sc.units) << " to "
+         << format_point(sc.robot.goal, sc.units) << ": " << path->points.size() << " waypoints, "
+         << format_length(path->length_m(), sc.units) << "\n";
   } else {
-    text << "no path from " << point_in_unit(sc.robot.start.position(), sc) << " to "
-         << point_in_unit(sc.robot.goal, sc) << " " << unit_name(sc.units) << "\n";
+    text << "no path from " << format_point(sc.robot.start.position(), sc.units) << " to "
+         << format_point(sc.robot.goal, sc.units) << " " << unit_name(sc.units) << "\n";
     status = 1;
   }
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.png.empty()) {
-    OpenCvCanvas canvas(1300, 1000, sc.map.bounds(), 250);
-    draw_sector_scene(canvas, sc, sm, false);
-    draw_roadmap(canvas, rm, path ? &*path : nullptr);
+    OpenCvCanvas canvas(1300, 1000, sc.map.bounds(), 270, true, style::kTitlePx);
+    draw_plan_scene(canvas, sc, sm, rm, path ? &*path : nullptr);
     canvas.write_png(o.png);
   }
   if (!o.json.empty()) {
@@ -136,14 +111,14 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
     hooks.on_iteration = [&](const nav::IterationRecord& it) {
       end_progress();
       const Vec2 believed{it.belief_after.mean.x(), it.belief_after.mean.y()};
-      *log << "iter " << it.index << ": subgoal " << point_in_unit(it.subgoal.point, sc) << " ("
+      *log << "iter " << it.index << ": subgoal " << format_point(it.subgoal.point, sc.units) << " ("
            << nav::reason_name(it.subgoal.reason) << "), drive " << it.drive << ", "
            << (it.scanned ? std::string("localization ") + nav::kind_name(it.localization.kind) +
                                 " (" + std::to_string(it.localization.matches.size()) + " matches)"
                           : std::string("no scan"))
-           << ", believed " << in_unit(norm(believed - sc.robot.goal), sc) << " from the goal";
+           << ", believed " << format_length(norm(believed - sc.robot.goal), sc.units) << " from the goal";
       if (it.true_after)
-        *log << ", true error " << in_unit(norm(believed - it.true_after->position()), sc);
+        *log << ", true error " << format_length(norm(believed - it.true_after->position()), sc.units);
       if (!it.note.empty()) *log << "; " << it.note.substr(0, it.note.size() - 2);
       *log << "\n";
     };
@@ -283,11 +258,11 @@ int run_run(const RunOptions& o) {
   const Vec2 final_believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
   out << (rec.reached ? "reached" : "not reached") << ": " << rec.reason << "\n";
   if (rec.final_true)
-    out << "true final error " << in_unit(norm(rec.final_true->position() - sc.robot.goal), sc)
-        << " (believed " << in_unit(norm(final_believed - sc.robot.goal), sc) << ")";
+    out << "true final error " << format_length(norm(rec.final_true->position() - sc.robot.goal), sc.units)
+        << " (believed " << format_length(norm(final_believed - sc.robot.goal), sc.units) << ")";
   else
-    out << "believed final error " << in_unit(norm(final_believed - sc.robot.goal), sc);
-  out << ", path length " << in_unit(rec.travelled_m, sc) << ", " << rec.iterations.size()
+    out << "believed final error " << format_length(norm(final_believed - sc.robot.goal), sc.units);
+  out << ", path length " << format_length(rec.travelled_m, sc.units) << ", " << rec.iterations.size()
       << " iterations, localizations: " << rec.precise << " precise, " << rec.relaxed
       << " relaxed, " << rec.failed << " failed\n";
   out << (r.hardware ? "robot time " : "simulated time ") << fixed(rec.robot_time_s, 1)

@@ -4,85 +4,178 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sectornav/core/length_text.hpp"
+
 namespace sectornav::tools {
 
-Rgb visibility_color(std::size_t k, std::size_t max) {
-  if (k == 0) return {225, 225, 225};
-  // A perceptually ordered ramp (viridis-like) sampled at k / max.
-  static const Rgb ramp[] = {{68, 1, 84},    {72, 40, 120},  {62, 74, 137},  {49, 104, 142},
-                             {38, 130, 142}, {31, 158, 137}, {53, 183, 121}, {109, 205, 89},
-                             {180, 222, 44}, {253, 231, 37}};
-  const double t = max <= 1 ? 1.0 : double(k - 1) / double(max - 1);
-  const double x = t * 9.0;
-  const int i = std::min(8, int(x));
-  const double f = x - i;
-  const Rgb a = ramp[i], b = ramp[i + 1];
-  auto mix = [f](std::uint8_t u, std::uint8_t v) {
-    return std::uint8_t(std::lround(u + (v - u) * f));
-  };
-  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+namespace {
+
+// Pixels on the right of the map PNGs for the legend.
+std::vector<Ring> rings_of(const PolygonWithHoles& p) {
+  std::vector<Ring> rings{p.outer};
+  rings.insert(rings.end(), p.holes.begin(), p.holes.end());
+  return rings;
 }
 
-void draw_sector_scene(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm,
-                       bool feature_ids) {
-  const std::size_t vmax = std::max<std::size_t>(1, sm.max_visibility_number());
-  for (const sectors::Sector& s : sm.sectors()) {
-    std::vector<Ring> rings{s.polygon.outer};
-    rings.insert(rings.end(), s.polygon.holes.begin(), s.polygon.holes.end());
-    c.fill(rings, visibility_color(s.visibility_number(), vmax), 1.0);
+void draw_unknown(Canvas& c, const UnknownObstacle& u) {
+  if (u.shape == UnknownObstacle::Shape::Circle) {
+    c.circle(u.center, u.radius_m, style::kUnknownFill, 0);
+    c.circle(u.center, u.radius_m, style::kEchoUnknown, 1.5);
+  } else {
+    c.fill({u.polygon}, style::kUnknownFill, 1.0);
+    c.line(u.polygon, true, style::kEchoUnknown, 1.5);
   }
-  for (const sectors::Sector& s : sm.sectors()) {
-    c.line(s.polygon.outer, true, {255, 255, 255}, 1);
-    for (const Ring& h : s.polygon.holes) c.line(h, true, {255, 255, 255}, 1);
-  }
-  for (std::size_t k = 0; k < sc.map.obstacle_count(); ++k)
-    c.fill({sc.map.obstacle(k)}, {90, 90, 90}, 1.0);
-  for (const Ring& r : sc.map.rings()) c.line(r, true, {0, 0, 0}, 2);
-  for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
-    if (u.shape == UnknownObstacle::Shape::Circle)
-      c.circle(u.center, u.radius_m, {200, 40, 40}, 2);
-    else
-      c.line(u.polygon, true, {200, 40, 40}, 2);
-  }
-  if (feature_ids) {
-    for (const sectors::Feature& f : sm.features()) {
-      const Vec2 at = f.kind == sectors::FeatureKind::Wall
-                          ? (f.a + f.b) * 0.5 + f.normal * (9.0 / c.scale_px_per_m())
-                          : f.a + f.normal * (9.0 / c.scale_px_per_m());
-      c.text(at, std::to_string(f.id),
-             f.kind == sectors::FeatureKind::Wall ? Rgb{0, 0, 160} : Rgb{160, 0, 0}, 12);
-    }
-  }
-  const double mark = 6.0 / c.scale_px_per_m();
-  c.circle(sc.robot.start.position(), mark, {0, 140, 0}, 0);
-  c.circle(sc.robot.goal, mark, {220, 120, 0}, 0);
+}
 
-  // Legend: one swatch per visibility number present, then the scale bar.
-  const double x0 = c.width_px() - 230, y0 = 34;
-  c.screen_text(x0, y0 - 22, "visibility number", {0, 0, 0}, 14);
-  const auto hist = sm.visibility_histogram();
-  double y = y0;
-  for (std::size_t k = 0; k < hist.size(); ++k) {
-    if (hist[k] == 0) continue;
-    c.screen_rect(x0, y, 18, 14, visibility_color(k, vmax));
-    c.screen_text(x0 + 26, y, std::to_string(k) + "  (" + std::to_string(hist[k]) + ")", {0, 0, 0},
-                  12);
-    y += 20;
+std::string title_of(const Scenario& sc, const std::string& what) {
+  return sc.name + ": " + what;
+}
+
+}  // namespace
+
+void draw_map(Canvas& c, const Scenario& sc, bool unknown) {
+  for (std::size_t k = 0; k < sc.map.obstacle_count(); ++k)
+    c.fill({sc.map.obstacle(k)}, style::kKnownObstacle, 1.0);
+  for (const Ring& r : sc.map.rings()) c.line(r, true, style::kWall, 2);
+  if (unknown)
+    for (const UnknownObstacle& u : sc.world.unknown_obstacles) draw_unknown(c, u);
+}
+
+void draw_sectors(Canvas& c, const sectors::SectorMap& sm, bool tint) {
+  for (const sectors::Sector& s : sm.sectors()) {
+    const std::size_t k = s.visibility_number();
+    c.fill(rings_of(s.polygon), tint ? style::visibility_tint(k) : style::visibility(k), 1.0);
   }
-  y += 10;
-  c.screen_text(x0, y, "walls: blue ids", {0, 0, 160}, 12);
-  c.screen_text(x0, y + 18, "corners: red ids", {160, 0, 0}, 12);
-  c.screen_text(x0, y + 36, "start: green, goal: orange", {0, 0, 0}, 12);
-  // Scale bar of a round length in the scenario's unit.
+}
+
+double draw_scale_bar(Canvas& c, const Scenario& sc, double x0, double y, const style::Layout& l) {
   const double unit = sc.unit_m();
   double len_units = 1.0;
   while (len_units * unit * c.scale_px_per_m() < 40) len_units *= 10;
   while (len_units * unit * c.scale_px_per_m() > 120) len_units /= 2;
   const double px = len_units * unit * c.scale_px_per_m();
-  c.screen_rect(x0, y + 66, px, 4, {0, 0, 0});
+  c.screen_rect(x0, y, px, 4, style::kText);
   char buf[64];
   std::snprintf(buf, sizeof buf, "%g %s", len_units, unit_name(sc.units));
-  c.screen_text(x0, y + 74, buf, {0, 0, 0}, 12);
+  c.screen_text(x0, y + 8, buf, style::kText, l.text_px);
+  return y + 8 + l.row_px;
+}
+
+std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
+                                                  const sectors::SectorMap& sm, bool feature_ids) {
+  using style::Glyph;
+  const style::Layout l = style::Layout::for_height(c.height_px());
+  draw_sectors(c, sm, false);
+  for (const sectors::Sector& s : sm.sectors())
+    for (const Ring& r : rings_of(s.polygon)) c.line(r, true, style::kPaper, 1);
+  draw_map(c, sc, true);
+  constexpr Rgb kWallId{0, 60, 140}, kCornerId{150, 20, 20};
+  if (feature_ids) {
+    // Beside the feature, on the free side: a wall's id off its middle, a
+    // corner's off its vertex along the bisector, each on a white halo.
+    const double off = 1.1 * l.text_px / c.scale_px_per_m();
+    for (const sectors::Feature& f : sm.features()) {
+      const bool wall = f.kind == sectors::FeatureKind::Wall;
+      const Vec2 at = (wall ? (f.a + f.b) * 0.5 : f.a) + f.normal * (wall ? off : 1.7 * off);
+      style::halo_text(c, at, std::to_string(f.id), wall ? kWallId : kCornerId, l.text_px * 0.9);
+    }
+  }
+  const double mark = l.row_px * 1.1;
+  style::draw_start(c, sc.robot.start, mark);
+  style::draw_goal(c, sc.robot.goal, sc.robot.goal_heading_rad, mark);
+
+  std::size_t walls = 0, corners = 0;
+  for (const auto& f : sm.features()) (f.kind == sectors::FeatureKind::Wall ? walls : corners)++;
+  const double legend_w = c.width_px() - (c.to_screen(sc.map.bounds().max).x + 24);
+  style::draw_title(c,
+                    title_of(sc, std::to_string(sm.sectors().size()) + " sectors; " +
+                                     std::to_string(walls) + " walls, " +
+                                     std::to_string(corners) + " concave corners"),
+                    c.width_px() - 30, l);
+  const double x0 = c.width_px() - std::max(200.0, legend_w) + 12;
+  double y = style::kTitlePx + 8;
+  c.screen_text(x0, y, "sectors by visibility number", style::kText, l.text_px);
+  y += l.row_px;
+  // The fixed scale, one row per number, with the sectors of each.
+  const auto hist = sm.visibility_histogram();
+  for (std::size_t k = 0; k <= style::kMaxVisibility; ++k) {
+    std::size_t n = 0;
+    for (std::size_t j = k; j < hist.size() && (j == k || k == style::kMaxVisibility); ++j)
+      n += hist[j];
+    c.screen_rect(x0, y + 2, l.row_px, l.row_px - 4, style::visibility(k));
+    c.screen_text(x0 + l.row_px + 8, y + (l.row_px - l.text_px) / 2,
+                  std::to_string(k) + (k == style::kMaxVisibility ? "+" : "") +
+                      (n ? "  (" + std::to_string(n) + " sectors)" : ""),
+                  n ? style::kText : Rgb{160, 160, 160}, l.text_px);
+    y += l.row_px;
+  }
+  y += l.row_px * 0.5;
+  std::vector<style::LegendEntry> entries{{"wall", style::kWall, Glyph::ThickLine}};
+  if (sc.map.obstacle_count() > 0)
+    entries.push_back({"obstacle of the map", style::kKnownObstacle, Glyph::Swatch});
+  if (!sc.world.unknown_obstacles.empty())
+    entries.push_back({"object the map lacks (world only)", style::kUnknownFill, Glyph::Swatch});
+  entries.push_back({"start (heading)", style::kStart, Glyph::Start});
+  entries.push_back({"goal", style::kGoal, Glyph::Goal});
+  y = style::draw_legend(c, x0, y, entries, l, c.width_px() - x0 - 6);
+  if (feature_ids) {
+    c.screen_text(x0, y + 2, "12  wall id", kWallId, l.text_px);
+    c.screen_text(x0, y + 2 + l.row_px, "7  corner id", kCornerId, l.text_px);
+    y += 2 * l.row_px;
+  }
+  draw_scale_bar(c, sc, x0, y + l.row_px * 0.5, l);
+  return entries;
+}
+
+std::vector<style::LegendEntry> draw_plan_scene(Canvas& c, const Scenario& sc,
+                                                const sectors::SectorMap& sm,
+                                                const nav::Roadmap& rm, const nav::Path* path) {
+  using style::Glyph;
+  const style::Layout l = style::Layout::for_height(c.height_px());
+  draw_sectors(c, sm, true);
+  for (const auto& [a, b] : rm.edges())
+    c.line({rm.nodes()[a].position, rm.nodes()[b].position}, false, style::kRoadmap, 1.0);
+  draw_map(c, sc, true);
+  const double node_r = 2.6 / c.scale_px_per_m();
+  for (const nav::RoadmapNode& n : rm.nodes()) {
+    const std::size_t k = n.visibility < 0 ? 0 : static_cast<std::size_t>(n.visibility);
+    c.circle(n.position, node_r, style::visibility(k), 0.0);
+  }
+  for (const nav::BlockedSpot& s : rm.free_space().blocked())
+    c.circle(s.center, s.radius_m, style::kBump, 2.0);
+  if (path) c.line(path->points, false, style::kPath, 3.0);
+  const double mark = l.row_px * 1.1;
+  style::draw_start(c, sc.robot.start, mark);
+  style::draw_goal(c, sc.robot.goal, sc.robot.goal_heading_rad, mark);
+
+  std::string what = "roadmap of " + std::to_string(rm.nodes().size()) + " nodes, " +
+                     std::to_string(rm.edges().size()) + " edges; ";
+  what += path ? "path " + format_length(path->length_m(), sc.units, -1) : std::string("no path");
+  style::draw_title(c, title_of(sc, what), c.width_px() - 30, l);
+  const double legend_w = c.width_px() - (c.to_screen(sc.map.bounds().max).x + 24);
+  const double x0 = c.width_px() - std::max(200.0, legend_w) + 12;
+  double y = style::kTitlePx + 8;
+  std::vector<style::LegendEntry> entries{{"wall", style::kWall, Glyph::ThickLine}};
+  if (sc.map.obstacle_count() > 0)
+    entries.push_back({"obstacle of the map", style::kKnownObstacle, Glyph::Swatch});
+  if (!sc.world.unknown_obstacles.empty())
+    entries.push_back({"object the map lacks (world only)", style::kUnknownFill, Glyph::Swatch});
+  entries.push_back({"roadmap edge", style::kRoadmap, Glyph::Line});
+  if (path) entries.push_back({"path", style::kPath, Glyph::ThickLine});
+  if (!rm.free_space().blocked().empty())
+    entries.push_back({"blocked spot", style::kBump, Glyph::Ring});
+  entries.push_back({"start (heading)", style::kStart, Glyph::Start});
+  entries.push_back({"goal", style::kGoal, Glyph::Goal});
+  y = style::draw_legend(c, x0, y, entries, l, c.width_px() - x0 - 6);
+  y += l.row_px * 0.5;
+  c.screen_text(x0, y, "nodes and sectors (faint)", style::kText, l.text_px);
+  y += l.row_px;
+  c.screen_text(x0, y, "by visibility number", style::kText, l.text_px);
+  y += l.row_px;
+  const auto hist = sm.visibility_histogram();
+  y = style::draw_visibility_scale(c, x0, y, std::max(180.0, legend_w) - 24, false, &hist, l);
+  draw_scale_bar(c, sc, x0, y + l.row_px * 0.5, l);
+  return entries;
 }
 
 }  // namespace sectornav::tools

@@ -18,17 +18,18 @@ cv::Point fixed(cv::Point2d p) {
 }  // namespace
 
 OpenCvCanvas::OpenCvCanvas(int width, int height, const Box2& world, int legend_px,
-                           bool keep_aspect)
+                           bool keep_aspect, int top_px)
     : image_(height, width, CV_8UC3, cv::Scalar(255, 255, 255)) {
   const double margin = 24.0;
   const double w = std::max(world.max.x - world.min.x, 1e-9);
   const double h = std::max(world.max.y - world.min.y, 1e-9);
-  const double sx = (width - legend_px - 2 * margin) / w, sy = (height - 2 * margin) / h;
+  const double room_y = height - 2 * margin - top_px;
+  const double sx = (width - legend_px - 2 * margin) / w, sy = room_y / h;
   scale_ = keep_aspect ? std::min(sx, sy) : sx;
   scale_y_ = keep_aspect ? scale_ : sy;
   origin_ = world.min;
   offset_x_ = margin;
-  offset_y_ = margin + ((height - 2 * margin) - h * scale_y_) / 2.0;
+  offset_y_ = margin + (room_y - h * scale_y_) / 2.0;
 }
 
 cv::Point2d OpenCvCanvas::to_px(Vec2 p) const {
@@ -89,6 +90,24 @@ void OpenCvCanvas::screen_text(double x, double y, const std::string& s, Rgb col
   const cv::Size size = cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, font_scale, 1, &base);
   cv::putText(image_, s, cv::Point(int(x), int(y + size.height)), cv::FONT_HERSHEY_SIMPLEX,
               font_scale, bgr(color), 1, cv::LINE_AA);
+}
+
+void OpenCvCanvas::screen_polygon(const std::vector<Vec2>& points, Rgb color, double width_px) {
+  if (points.size() < 2) return;
+  std::vector<cv::Point> c;
+  for (Vec2 p : points) c.push_back(fixed({p.x, p.y}));
+  if (width_px <= 0)
+    cv::fillPoly(image_, std::vector<std::vector<cv::Point>>{c}, bgr(color), cv::LINE_AA, kShift);
+  else
+    cv::polylines(image_, c, true, bgr(color), std::max(1, int(std::lround(width_px))),
+                  cv::LINE_AA, kShift);
+}
+
+void OpenCvCanvas::screen_circle(double x, double y, double radius_px, Rgb color,
+                                 double width_px) {
+  cv::circle(image_, fixed({x, y}), std::max(1, int(std::lround(radius_px * (1 << kShift)))),
+             bgr(color), width_px > 0 ? std::max(1, int(std::lround(width_px))) : cv::FILLED,
+             cv::LINE_AA, kShift);
 }
 
 double OpenCvCanvas::screen_text_width_px(const std::string& s, double height_px) const {

@@ -12,7 +12,9 @@ class OpenCvCanvas final : public Canvas {
   /// An image of width x height pixels showing `world` with a margin, leaving
   /// `legend_px` pixels free on the right for screen-space drawing. With
   /// `keep_aspect` false, x and y scale independently (charts).
-  OpenCvCanvas(int width, int height, const Box2& world, int legend_px, bool keep_aspect = true);
+  /// `top_px` more pixels are left free above the map (a title line).
+  OpenCvCanvas(int width, int height, const Box2& world, int legend_px, bool keep_aspect = true,
+               int top_px = 0);
 
   void fill(const std::vector<Ring>& rings, Rgb color, double opacity) override;
   void line(const std::vector<Vec2>& points, bool closed, Rgb color, double width_px) override;
@@ -20,6 +22,12 @@ class OpenCvCanvas final : public Canvas {
   void text(Vec2 at, const std::string& s, Rgb color, double height_px) override;
   void screen_rect(double x, double y, double w, double h, Rgb color) override;
   void screen_text(double x, double y, const std::string& s, Rgb color, double height_px) override;
+  void screen_polygon(const std::vector<Vec2>& points_px, Rgb color, double width_px) override;
+  void screen_circle(double x, double y, double radius_px, Rgb color, double width_px) override;
+  Vec2 to_screen(Vec2 world) const override {
+    const cv::Point2d p = to_px(world);
+    return {p.x, p.y};
+  }
   double screen_text_width_px(const std::string& s, double height_px) const override;
   double width_px() const override { return image_.cols; }
   double height_px() const override { return image_.rows; }

@@ -6,33 +6,13 @@
 #include <set>
 
 #include "draw.hpp"
+#include "sectornav/core/length_text.hpp"
+#include "sectornav/core/ray_cast.hpp"
 #include "sectornav/robot/description.hpp"
 
 namespace sectornav::tools {
 
 namespace {
-
-constexpr Rgb kTruth{0, 120, 0};
-
-// The legend's column: what the frame leaves right of the map (drawn from a
-// 24-pixel margin), at least kRunLegendPx.
-double legend_px(const Canvas& c, const Scenario& sc) {
-  const Box2 b = sc.map.bounds();
-  const double map_px = 48.0 + (b.max.x - b.min.x) * c.scale_px_per_m();
-  return std::max(kRunLegendPx, c.width_px() - map_px);
-}
-constexpr Rgb kOdometry{130, 130, 130};
-constexpr Rgb kBelief{230, 110, 0};
-constexpr Rgb kPath{20, 110, 220};
-constexpr Rgb kSubgoal{190, 0, 190};
-constexpr Rgb kMatched{0, 170, 60};
-constexpr Rgb kUnmatched{40, 70, 200};
-constexpr Rgb kUnknown{220, 40, 40};
-constexpr Rgb kGhost{200, 0, 200};
-constexpr Rgb kNoEcho{200, 200, 200};
-constexpr Rgb kEcho{20, 20, 20};
-constexpr Rgb kMover{250, 190, 120};   // a moving obstacle, filled (outlined like the unknown ones)
-constexpr Rgb kEvidence{150, 90, 40};  // the obstacle layer's confirmed cells
 
 Pose2 lerp(const Pose2& a, const Pose2& b, double f) {
   return {a.x_m + (b.x_m - a.x_m) * f, a.y_m + (b.y_m - a.y_m) * f,
@@ -48,12 +28,6 @@ Ring placed(const Ring& footprint, const Pose2& p) {
 // A small arrow for a pose: a triangle pointing along the heading.
 Ring arrow(const Pose2& p, double size_m) {
   return placed({{size_m, 0.0}, {-0.6 * size_m, 0.5 * size_m}, {-0.6 * size_m, -0.5 * size_m}}, p);
-}
-
-std::string in_unit(double m, const Scenario& sc, int precision = 1) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f %s", precision, m / sc.unit_m(), unit_name(sc.units));
-  return buf;
 }
 
 }  // namespace
@@ -113,138 +87,177 @@ int RunTimeline::iteration_at(double t) const {
   return k;
 }
 
-void draw_scale_bar(Canvas& c, const Scenario& sc, double x0, double y) {
-  const double unit = sc.unit_m();
-  double len_units = 1.0;
-  while (len_units * unit * c.scale_px_per_m() < 40) len_units *= 10;
-  while (len_units * unit * c.scale_px_per_m() > 120) len_units /= 2;
-  const double px = len_units * unit * c.scale_px_per_m();
-  c.screen_rect(x0, y, px, 4, {0, 0, 0});
+namespace {
+
+// Which echo class a reading falls in (the simulator's labels; none on hardware).
+enum class EchoClass { Matched, Unmatched, Unknown, Ghost, None, Unlabelled };
+
+EchoClass echo_class(const robot::ScanReading& r, const std::set<int>& matched) {
+  if (!r.reading.range_m) return EchoClass::None;
+  if (!r.reading.truth) return EchoClass::Unlabelled;
+  switch (r.reading.truth->source) {
+    case robot::EchoSource::Wall:
+    case robot::EchoSource::Corner:
+      return matched.count(r.reading.truth->feature_id) ? EchoClass::Matched : EchoClass::Unmatched;
+    case robot::EchoSource::UnknownObstacle:
+      return EchoClass::Unknown;
+    case robot::EchoSource::Ghost:
+      return EchoClass::Ghost;
+    case robot::EchoSource::None:
+      return EchoClass::Unlabelled;
+  }
+  return EchoClass::Unlabelled;
+}
+
+Rgb echo_colour(EchoClass e) {
+  switch (e) {
+    case EchoClass::Matched:
+      return style::kEchoMatched;
+    case EchoClass::Unmatched:
+      return style::kEchoUnmatched;
+    case EchoClass::Unknown:
+      return style::kEchoUnknown;
+    case EchoClass::Ghost:
+      return style::kEchoGhost;
+    case EchoClass::None:
+      return style::kNoEcho;
+    case EchoClass::Unlabelled:
+      return style::kEcho;
+  }
+  return style::kEcho;
+}
+
+std::set<int> matched_features(const nav::IterationRecord& it) {
+  std::set<int> out;
+  for (const nav::Match& m : it.localization.matches) out.insert(static_cast<int>(m.feature));
+  return out;
+}
+
+// The frame in which a scan's beams are drawn: its localization, else its prior.
+Pose2 scan_frame(const nav::IterationRecord& it) {
+  return it.localization.kind != nav::LocalizationKind::Failed ? it.localization.belief.pose()
+                                                               : it.belief_at_scan.pose();
+}
+
+}  // namespace
+
+std::vector<style::LegendEntry> run_legend(const Scenario& sc, const nav::RunRecord& rec,
+                                           const SceneOptions& o) {
+  using style::Glyph;
+  std::vector<style::LegendEntry> e;
+  if (o.truth) {
+    e.push_back({"true footprint and trail", style::kTruth, Glyph::Line});
+    e.push_back({"odometry pose and trail", style::kOdometry, Glyph::Line});
+  }
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%g %s", len_units, unit_name(sc.units));
-  c.screen_text(x0, y + 8, buf, {0, 0, 0}, 12);
+  std::snprintf(buf, sizeof buf, "belief, %g-sigma ellipse", sc.localizer.sigma_k);
+  e.push_back({buf, style::kBelief, Glyph::Ring});
+  bool path = false;
+  std::set<EchoClass> echoes;
+  bool evidence = false;
+  for (const nav::IterationRecord& it : rec.iterations) {
+    path = path || !it.path.points.empty();
+    evidence = evidence || !it.obstacles.empty();
+    if (!it.scanned) continue;
+    const std::set<int> matched = matched_features(it);
+    for (const robot::ScanReading& r : it.scan.readings) echoes.insert(echo_class(r, matched));
+  }
+  if (path) {
+    e.push_back({"path", style::kPath, Glyph::ThickLine});
+    e.push_back({"subgoal", style::kSubgoal, Glyph::Subgoal});
+  }
+  e.push_back({"start (heading)", style::kStart, Glyph::Start});
+  e.push_back({"goal", style::kGoal, Glyph::Goal});
+  const std::pair<EchoClass, const char*> names[] = {
+      {EchoClass::Matched, "echo: matched feature"},
+      {EchoClass::Unmatched, "echo: feature, not matched"},
+      {EchoClass::Unknown, "echo: object the map lacks"},
+      {EchoClass::Ghost, "echo: ghost (multipath)"},
+      {EchoClass::Unlabelled, "echo"},
+      {EchoClass::None, "beam without an echo"}};
+  for (const auto& [cls, name] : names)
+    if (echoes.count(cls))
+      e.push_back(
+          {name, echo_colour(cls),
+           cls == EchoClass::None ? Glyph::Tick : Glyph::Dot});
+  if (!o.hardware && !sc.world.unknown_obstacles.empty())
+    e.push_back({"object the map lacks", style::kUnknownFill, Glyph::Swatch});
+  if (!o.hardware && !sc.world.movers.empty())
+    e.push_back({"moving obstacle", style::kMoverFill, Glyph::Swatch});
+  if (!rec.blocked.empty()) e.push_back({"bumped, blocked spot", style::kBump, Glyph::Ring});
+  if (evidence) e.push_back({"obstacle evidence (sonar)", style::kEvidence, Glyph::Square});
+  return e;
+}
+
+double run_legend_x(const Canvas& c, const Scenario& sc) {
+  const double map_right = c.to_screen({sc.map.bounds().max.x, sc.map.bounds().min.y}).x;
+  return std::min(c.width_px() - kRunLegendPx, map_right + 24) + 12;
 }
 
 void draw_run_background(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm,
                          const nav::Roadmap& rm, const SceneOptions& o) {
-  const std::size_t vmax = std::max<std::size_t>(1, sm.max_visibility_number());
-  if (o.sectors) {
-    for (const sectors::Sector& s : sm.sectors()) {
-      std::vector<Ring> rings{s.polygon.outer};
-      rings.insert(rings.end(), s.polygon.holes.begin(), s.polygon.holes.end());
-      const Rgb v = visibility_color(s.visibility_number(), vmax);
-      // Pale tints, so that the run stays readable on top.
-      c.fill(rings,
-             {std::uint8_t(155 + v.r * 100 / 255), std::uint8_t(155 + v.g * 100 / 255),
-              std::uint8_t(155 + v.b * 100 / 255)},
-             1.0);
-    }
-  }
+  if (o.sectors) draw_sectors(c, sm, true);
   if (o.roadmap)
     for (const auto& [a, b] : rm.edges())
-      c.line({rm.nodes()[a].position, rm.nodes()[b].position}, false, {222, 222, 230}, 1.0);
-  for (std::size_t k = 0; k < sc.map.obstacle_count(); ++k)
-    c.fill({sc.map.obstacle(k)}, {90, 90, 90}, 1.0);
-  for (const Ring& r : sc.map.rings()) c.line(r, true, {0, 0, 0}, 2);
-  if (!o.hardware)
-    for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
-      if (u.shape == UnknownObstacle::Shape::Circle)
-        c.circle(u.center, u.radius_m, {235, 160, 160}, 0);
-      else
-        c.fill({u.polygon}, {235, 160, 160}, 1.0);
-    }
-  const double mark = 6.0 / c.scale_px_per_m();
-  c.circle(sc.robot.start.position(), mark, {0, 140, 0}, 2);
-  c.circle(sc.robot.goal, mark * 1.4, {220, 120, 0}, 2);
-  c.circle(sc.robot.goal, mark * 0.4, {220, 120, 0}, 0);
+      c.line({rm.nodes()[a].position, rm.nodes()[b].position}, false,
+             style::mix(style::kRoadmap, style::kPaper, 0.4), 1.0);
+  draw_map(c, sc, !o.hardware);
+  const style::Layout l = style::Layout::for_height(c.height_px());
+  style::draw_start(c, sc.robot.start, l.row_px);
+  style::draw_goal(c, sc.robot.goal, sc.robot.goal_heading_rad, l.row_px);
 }
 
-void draw_run_legend(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm,
-                     const SceneOptions& o) {
-  const std::size_t vmax = std::max<std::size_t>(1, sm.max_visibility_number());
-  // The column is cleared first: beams and ghosts may reach past the map.
-  c.screen_rect(c.width_px() - legend_px(c, sc) + 4, 0, legend_px(c, sc) - 4, c.height_px(),
-                {255, 255, 255});
-  const double x0 = c.width_px() - legend_px(c, sc) + 12;
-  double y = 16.0 * 7 + 14;
-  const auto item = [&](Rgb col, const std::string& s, bool swatch = false) {
-    if (swatch)
-      c.screen_rect(x0, y + 2, 16, 10, col);
-    else
-      c.screen_rect(x0, y + 6, 16, 3, col);
-    c.screen_text(x0 + 24, y, s, {0, 0, 0}, 12);
-    y += 17;
-  };
-  if (o.truth) {
-    item(kTruth, "true footprint and trail");
-    item(kOdometry, "odometry pose and trail");
-  }
-  item(kBelief, "belief, 3-sigma ellipse");
-  item(kPath, "path");
-  item(kSubgoal, "subgoal");
-  item(kMatched, "echo: matched feature");
-  if (!o.hardware) {
-    item(kUnmatched, "echo: feature, unmatched");
-    item(kUnknown, "echo: unknown obstacle");
-    item(kGhost, "echo: ghost");
-  } else {
-    item(kEcho, "echo");
-  }
-  item(kNoEcho, "no echo");
-  if (!o.hardware) item({235, 160, 160}, "unknown obstacle", true);
-  if (!o.hardware && !sc.world.movers.empty()) item(kMover, "moving obstacle", true);
-  item({200, 40, 40}, "bump");
-  item(kEvidence, "obstacle evidence (sonar)", true);
+namespace {
+
+void draw_run_legend(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
+                     const sectors::SectorMap& sm, const SceneOptions& o, double y) {
+  const style::Layout l = style::Layout::for_height(c.height_px());
+  const double x0 = run_legend_x(c, sc);
+  y = style::draw_legend(c, x0, y, run_legend(sc, rec, o), l, c.width_px() - x0 - 6);
   if (o.sectors) {
-    y += 6;
-    c.screen_text(x0, y, "sectors by visibility number", {0, 0, 0}, 12);
-    y += 17;
+    y += l.row_px * 0.4;
+    c.screen_text(x0, y, "sectors by visibility number", style::kText, l.text_px);
+    y += l.row_px;
     const auto hist = sm.visibility_histogram();
-    double x = x0;
-    for (std::size_t k = 0; k < hist.size(); ++k) {
-      if (hist[k] == 0) continue;
-      const Rgb v = visibility_color(k, vmax);
-      c.screen_rect(x, y, 16, 12,
-                    {std::uint8_t(155 + v.r * 100 / 255), std::uint8_t(155 + v.g * 100 / 255),
-                     std::uint8_t(155 + v.b * 100 / 255)});
-      c.screen_text(x + 3, y + 14, std::to_string(k), {0, 0, 0}, 10);
-      x += 19;
-    }
-    y += 34;
+    y = style::draw_visibility_scale(c, x0, y, c.width_px() - x0 - 8, true, &hist, l);
   }
-  draw_scale_bar(c, sc, x0, y + 6);
+  draw_scale_bar(c, sc, x0, y + l.row_px * 0.3, l);
 }
+
+}  // namespace
 
 void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, const RunTimeline& tl,
                     double t, const Ring& footprint, const SceneOptions& o) {
+  const style::Layout l = style::Layout::for_height(c.height_px());
   const RunTimeline::Sample now = tl.at(t);
   const int k = tl.iteration_at(t);
   const nav::IterationRecord* it = k >= 0 ? &rec.iterations[static_cast<std::size_t>(k)] : nullptr;
 
   for (const nav::BlockedSpot& s : rec.blocked)
-    if (s.t_s <= t && t < s.forgotten_s) c.circle(s.center, s.radius_m, {200, 40, 40}, 2);
+    if (s.t_s <= t && t < s.forgotten_s) c.circle(s.center, s.radius_m, style::kBump, 2);
 
-  // What the obstacle layer held when the current cycle planned.
+  // What the obstacle layer held when the current cycle planned: small squares.
   if (it)
-    for (const Vec2& cell : it->obstacles) c.circle(cell, it->obstacle_radius_m, kEvidence, 0);
+    for (const Vec2& cell : it->obstacles) {
+      const double h = it->obstacle_radius_m * 0.7;
+      c.fill({{cell + Vec2{-h, -h}, cell + Vec2{h, -h}, cell + Vec2{h, h}, cell + Vec2{-h, h}}},
+             style::kEvidence, 1.0);
+    }
 
   // Movers where their paths put them at t (their motion is a function of
   // time: kinematic bodies that nothing pushes).
   if (!o.hardware)
     for (const Mover& m : sc.world.movers) {
       if (m.shape == UnknownObstacle::Shape::Circle) {
-        c.circle(m.position_at(t), m.radius_m, kMover, 0);
-        c.circle(m.position_at(t), m.radius_m, {200, 40, 40}, 2);
+        c.circle(m.position_at(t), m.radius_m, style::kMoverFill, 0);
+        c.circle(m.position_at(t), m.radius_m, style::kEchoUnknown, 1.5);
       } else {
-        c.fill({m.polygon_at(t)}, kMover, 1.0);
-        c.line(m.polygon_at(t), true, {200, 40, 40}, 2);
+        c.fill({m.polygon_at(t)}, style::kMoverFill, 1.0);
+        c.line(m.polygon_at(t), true, style::kEchoUnknown, 1.5);
       }
     }
 
-  if (it && !it->path.points.empty()) {
-    c.line(it->path.points, false, kPath, 2);
-    c.circle(it->subgoal.point, 5.0 / c.scale_px_per_m(), kSubgoal, 0);
-  }
+  if (it && !it->path.points.empty()) c.line(it->path.points, false, style::kPath, 2);
 
   // Trails.
   std::vector<Vec2> truth, odo, believed;
@@ -255,22 +268,23 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   }
   if (o.truth) {
     truth.push_back(now.truth ? now.truth->position() : now.believed.position());
-    c.line(odo, false, kOdometry, 1);
-    c.line(truth, false, kTruth, 2);
+    c.line(odo, false, style::kOdometry, 1);
+    c.line(truth, false, style::kTruth, 2);
   }
-  c.line(believed, false, kBelief, 1);
+  c.line(believed, false, style::kBelief, 1);
 
-  // The current scan's beams, in the frame of its localization (or prior).
+  // The current scan's beams, in the frame of its localization (or prior),
+  // each cut at its echo and at the first wall of the map: an echo that the
+  // frame puts behind a wall is drawn only up to the wall, without its dot.
   std::string status =
       it ? "driving to subgoal (" + std::string(nav::reason_name(it->subgoal.reason)) + ")"
          : "starting";
+  const Box2 box = sc.map.bounds();
   if (it && it->scanned && !it->scan.readings.empty() &&
       it->scan.readings.front().reading.t_s <= t) {
-    const bool ok = it->localization.kind != nav::LocalizationKind::Failed;
-    const Pose2 frame = ok ? it->localization.belief.pose() : it->belief_at_scan.pose();
-    std::set<int> matched;
-    for (const nav::Match& m : it->localization.matches)
-      matched.insert(static_cast<int>(m.feature));
+    const Pose2 frame = scan_frame(*it);
+    const std::set<int> matched = matched_features(*it);
+    const double dot = 2.6 / c.scale_px_per_m();
     bool done = true;
     for (const robot::ScanReading& r : it->scan.readings) {
       if (r.reading.t_s > t) {
@@ -280,32 +294,23 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
       const Pose2 o_pose = robot::compose(
           frame, robot::between(it->scan.start, {r.origin.x, r.origin.y, r.bearing_rad}));
       const Vec2 from = o_pose.position();
+      if (!box.contains(from)) continue;
       const Vec2 dir{std::cos(o_pose.heading_rad), std::sin(o_pose.heading_rad)};
-      Rgb col = kEcho;
-      if (r.reading.truth) {
-        switch (r.reading.truth->source) {
-          case robot::EchoSource::Wall:
-          case robot::EchoSource::Corner:
-            col = matched.count(r.reading.truth->feature_id) ? kMatched : kUnmatched;
-            break;
-          case robot::EchoSource::UnknownObstacle:
-            col = kUnknown;
-            break;
-          case robot::EchoSource::Ghost:
-            col = kGhost;
-            break;
-          case robot::EchoSource::None:
-            col = kNoEcho;
-            break;
-        }
-      }
+      const EchoClass cls = echo_class(r, matched);
+      const Rgb col = echo_colour(cls);
+      const double reach = r.reading.range_m ? *r.reading.range_m : sc.sonar.max_range_m;
+      const std::optional<double> wall = ray_cast(sc.map.rings(), from, dir, reach);
       if (r.reading.range_m) {
-        const Vec2 hit = from + dir * *r.reading.range_m;
-        c.line({from, hit}, false, col, 1);
-        c.circle(hit, 2.5 / c.scale_px_per_m(), col, 0);
+        const double end = wall ? std::min(*wall, reach) : reach;
+        c.line({from, from + dir * end}, false, style::mix(col, style::kPaper, 0.55), 1);
+        if (!wall || *wall >= reach - 1e-3) {
+          c.circle(from + dir * reach, dot, col, 0);
+          if (cls == EchoClass::Ghost) c.circle(from + dir * reach, dot, {60, 60, 60}, 1);
+        }
       } else {
-        // No echo: a faint mark where the beam's range ends.
-        c.circle(from + dir * sc.sonar.max_range_m, 2.0 / c.scale_px_per_m(), kNoEcho, 0);
+        // No echo: a faint short tick along the beam, inside the free space.
+        const double len = std::min(0.18, wall ? *wall : 0.18);
+        if (len > 0.03) c.line({from + dir * 0.03, from + dir * len}, false, col, 1);
       }
     }
     if (!done)
@@ -318,43 +323,53 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   // Robot: true footprint, odometry arrow, belief and its ellipse.
   const double arrow_m = 12.0 / c.scale_px_per_m();
   if (o.truth && now.truth) {
-    c.fill({placed(footprint, *now.truth)}, {170, 215, 170}, 1.0);
-    c.line(placed(footprint, *now.truth), true, kTruth, 2);
-    c.fill({arrow(*now.truth, arrow_m)}, kTruth, 1.0);
-    c.fill({arrow(now.odometry, arrow_m * 0.8)}, kOdometry, 1.0);
+    c.fill({placed(footprint, *now.truth)}, style::kTruthFill, 1.0);
+    c.line(placed(footprint, *now.truth), true, style::kTruth, 2);
+    c.fill({arrow(*now.truth, arrow_m)}, style::kTruth, 1.0);
+    c.fill({arrow(now.odometry, arrow_m * 0.8)}, style::kOdometry, 1.0);
   }
-  c.line(now.ellipse.outer_polygon(48), true, kBelief, 2);
-  c.fill({arrow(now.believed, arrow_m)}, kBelief, 1.0);
+  c.line(now.ellipse.outer_polygon(48), true, style::kBelief, 2);
+  c.fill({arrow(now.believed, arrow_m)}, style::kBelief, 1.0);
+  // The subgoal on top of the robot and the path, so that it is always seen.
+  if (it && !it->path.points.empty()) style::draw_subgoal(c, it->subgoal.point, l.row_px * 0.85);
 
-  draw_run_legend(c, sc, *o.sectors_map, o);
+  // The right-hand column (cleared first: what reached past the map stops
+  // at its edge), the title above the map.
+  const double x0 = run_legend_x(c, sc);
+  c.screen_rect(x0 - 8, 0, c.width_px() - x0 + 8, c.height_px(), style::kPaper);
+  c.screen_rect(0, 0, c.width_px(), style::kTitlePx, style::kPaper);
+  if (!o.title.empty()) style::draw_title(c, o.title, c.width_px() - 30, l);
 
   // Heads-up lines.
   char buf[256];
   const double to_goal = norm(now.believed.position() - sc.robot.goal);
   std::vector<std::pair<std::string, Rgb>> lines;
   std::snprintf(buf, sizeof buf, "t %.1f s, iteration %d of %zu", t, k + 1, rec.iterations.size());
-  lines.emplace_back(buf, Rgb{0, 0, 0});
-  lines.emplace_back(status, Rgb{0, 0, 0});
-  lines.emplace_back("believed " + in_unit(to_goal, sc) + " from the goal", Rgb{0, 0, 0});
+  lines.emplace_back(buf, style::kText);
+  lines.emplace_back(status, style::kText);
+  lines.emplace_back("believed " + format_length(to_goal, sc.units, -1) + " from the goal",
+                     style::kText);
   if (now.truth)
-    lines.emplace_back("true error of the belief " +
-                           in_unit(norm(now.believed.position() - now.truth->position()), sc, 2),
-                       Rgb{0, 0, 0});
+    lines.emplace_back(
+        "true error of the belief " +
+            format_length(norm(now.believed.position() - now.truth->position()), sc.units),
+        style::kText);
   if (t >= tl.end_s() - 1e-9)
     lines.emplace_back(std::string(rec.reached ? "reached: " : "not reached: ") + rec.reason,
-                       rec.reached ? Rgb{0, 120, 0} : Rgb{190, 0, 0});
+                       rec.reached ? Rgb{0, 110, 60} : Rgb{170, 0, 0});
   // Each line wrapped to the column, as measured by the canvas; seven at most.
   constexpr std::size_t kLines = 7;
-  const double x0 = c.width_px() - legend_px(c, sc) + 12;
-  const double column = c.width_px() - 6 - x0;
-  c.screen_rect(x0 - 6, 4, legend_px(c, sc) - 8, 16.0 * kLines + 4, {255, 255, 255});
+  const double column = c.width_px() - 8 - x0;
+  double y = style::kTitlePx + 4;
   std::size_t row = 0;
-  for (const auto& [text, colour] : lines) {
-    for (const std::string& part : wrap_text(c, text, column, 12)) {
-      if (row == kLines) return;
-      c.screen_text(x0, 6 + 16.0 * static_cast<double>(row++), part, colour, 12);
-    }
-  }
+  for (const auto& [text, colour] : lines)
+    for (const std::string& part : wrap_text(c, text, column, l.text_px))
+      if (row < kLines) {
+        c.screen_text(x0, y, part, colour, l.text_px);
+        y += l.text_px * 1.3;
+        ++row;
+      }
+  draw_run_legend(c, sc, rec, *o.sectors_map, o, y + l.row_px * 0.5);
 }
 
 std::vector<std::string> wrap_text(const Canvas& c, const std::string& text, double width_px,

@@ -11,6 +11,7 @@
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/sectors/sector_map.hpp"
+#include "style.hpp"
 
 namespace sectornav::tools {
 
@@ -47,15 +48,25 @@ constexpr double kRunLegendPx = 330;
 /// What a frame shows.
 struct SceneOptions {
   bool sectors = true;    ///< Tint the sectors by visibility number.
-  bool roadmap = true;    ///< Draw the roadmap's edges.
+  bool roadmap = false;   ///< Draw the roadmap's edges (the plan PNG shows them).
   bool hardware = false;  ///< A robot outside our simulator: no echo labels, no unknown obstacles.
   bool truth = true;      ///< Draw the true footprint and trail (hardware: only from an ARCOS
                           ///< simulator's SIMSTAT).
   const sectors::SectorMap* sectors_map = nullptr;  ///< For the legend's visibility swatches.
+  std::string title;  ///< The title line above the map (scenario, strategy, seed).
 };
 
-/// The static part: sectors (optional), map, unknown obstacles, roadmap,
-/// start and goal.
+/// The legend of a run's frames: one entry for each thing the run's frames
+/// draw (an echo class only if some scan heard one, blocked spots only if
+/// the run bumped, ...), each with its own colour.
+std::vector<style::LegendEntry> run_legend(const Scenario& sc, const nav::RunRecord& rec,
+                                           const SceneOptions& o);
+/// The left edge of a frame's right-hand column (heads-up lines, legend):
+/// beside the map, at most kRunLegendPx from the frame's right edge.
+double run_legend_x(const Canvas& c, const Scenario& sc);
+
+/// The static part: sectors (optional, tinted), the roadmap faintly, the
+/// map, unknown obstacles (not on hardware), start and goal markers.
 void draw_run_background(Canvas& c, const Scenario& sc, const sectors::SectorMap& sm,
                          const nav::Roadmap& rm, const SceneOptions& o);
 
@@ -74,7 +85,5 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
 std::vector<std::string> wrap_text(const Canvas& c, const std::string& text, double width_px,
                                    double height_px);
 
-/// A round scale bar at screen position (x, y) in the scenario's unit.
-void draw_scale_bar(Canvas& c, const Scenario& sc, double x_px, double y_px);
 
 }  // namespace sectornav::tools

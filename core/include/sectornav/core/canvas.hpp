@@ -34,6 +34,14 @@ class Canvas {
   /// Screen-space text with its top-left corner at (x, y).
   virtual void screen_text(double x_px, double y_px, const std::string& s, Rgb color,
                            double height_px) = 0;
+  /// A screen-space polygon (points in pixels): filled with width_px <= 0,
+  /// outlined otherwise. For legend glyphs and markers of a fixed size.
+  virtual void screen_polygon(const std::vector<Vec2>& points_px, Rgb color, double width_px) = 0;
+  /// A screen-space circle: filled with width_px <= 0, outlined otherwise.
+  virtual void screen_circle(double x_px, double y_px, double radius_px, Rgb color,
+                             double width_px) = 0;
+  /// Where a world point lands, in pixels from the top-left corner.
+  virtual Vec2 to_screen(Vec2 world) const = 0;
   /// How wide screen_text draws `s` at that height, in pixels.
   virtual double screen_text_width_px(const std::string& s, double height_px) const = 0;
   virtual double width_px() const = 0;
