@@ -216,6 +216,7 @@ sectornav_cli_test(plan_bad_sampler 2 "bad_sampler.yaml:5:12: unknown planner.sa
 # Videos of runs (tools/, OpenCV).
 set(SECTORNAV_TEST_LIBS sectornav_tools_lib)
 sectornav_test(test_video test_video.cpp)
+sectornav_test(test_pictures test_pictures.cpp)
 sectornav_test(test_map_import test_map_import.cpp)
 # Maps from the field through the command line: export, import, refusals.
 sectornav_cli_test(export_map_lab 0 "export-map scenarios/paper_lab.yaml: 30 LINES \\(every wall\\), RobotHome, Goal, 1 Sim.BoxObstacle boxes"

@@ -13,7 +13,7 @@ std::optional<double> ray_cast(const std::vector<Ring>& rings, Vec2 from, Vec2 d
       const double den = cross(dir, e);
       if (std::abs(den) < 1e-15) continue;  // parallel: a grazing ray meets the next edge
       const Vec2 w = a - from;
-      const double t = cross(w, e) / den;  // along the ray
+      const double t = cross(w, e) / den;    // along the ray
       const double u = cross(w, dir) / den;  // along the edge, 0..1
       if (t < 0.0 || t > max_m || u < 0.0 || u > 1.0) continue;
       if (!best || t < *best) best = t;

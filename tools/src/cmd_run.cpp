@@ -111,14 +111,16 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
     hooks.on_iteration = [&](const nav::IterationRecord& it) {
       end_progress();
       const Vec2 believed{it.belief_after.mean.x(), it.belief_after.mean.y()};
-      *log << "iter " << it.index << ": subgoal " << format_point(it.subgoal.point, sc.units) << " ("
-           << nav::reason_name(it.subgoal.reason) << "), drive " << it.drive << ", "
+      *log << "iter " << it.index << ": subgoal " << format_point(it.subgoal.point, sc.units)
+           << " (" << nav::reason_name(it.subgoal.reason) << "), drive " << it.drive << ", "
            << (it.scanned ? std::string("localization ") + nav::kind_name(it.localization.kind) +
                                 " (" + std::to_string(it.localization.matches.size()) + " matches)"
                           : std::string("no scan"))
-           << ", believed " << format_length(norm(believed - sc.robot.goal), sc.units) << " from the goal";
+           << ", believed " << format_length(norm(believed - sc.robot.goal), sc.units)
+           << " from the goal";
       if (it.true_after)
-        *log << ", true error " << format_length(norm(believed - it.true_after->position()), sc.units);
+        *log << ", true error "
+             << format_length(norm(believed - it.true_after->position()), sc.units);
       if (!it.note.empty()) *log << "; " << it.note.substr(0, it.note.size() - 2);
       *log << "\n";
     };
@@ -258,13 +260,14 @@ int run_run(const RunOptions& o) {
   const Vec2 final_believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
   out << (rec.reached ? "reached" : "not reached") << ": " << rec.reason << "\n";
   if (rec.final_true)
-    out << "true final error " << format_length(norm(rec.final_true->position() - sc.robot.goal), sc.units)
+    out << "true final error "
+        << format_length(norm(rec.final_true->position() - sc.robot.goal), sc.units)
         << " (believed " << format_length(norm(final_believed - sc.robot.goal), sc.units) << ")";
   else
     out << "believed final error " << format_length(norm(final_believed - sc.robot.goal), sc.units);
-  out << ", path length " << format_length(rec.travelled_m, sc.units) << ", " << rec.iterations.size()
-      << " iterations, localizations: " << rec.precise << " precise, " << rec.relaxed
-      << " relaxed, " << rec.failed << " failed\n";
+  out << ", path length " << format_length(rec.travelled_m, sc.units) << ", "
+      << rec.iterations.size() << " iterations, localizations: " << rec.precise << " precise, "
+      << rec.relaxed << " relaxed, " << rec.failed << " failed\n";
   out << (r.hardware ? "robot time " : "simulated time ") << fixed(rec.robot_time_s, 1)
       << " s, wall time " << fixed(r.wall_s, 2) << " s";
   if (r.contacts) {

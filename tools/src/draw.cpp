@@ -20,10 +20,10 @@ std::vector<Ring> rings_of(const PolygonWithHoles& p) {
 void draw_unknown(Canvas& c, const UnknownObstacle& u) {
   if (u.shape == UnknownObstacle::Shape::Circle) {
     c.circle(u.center, u.radius_m, style::kUnknownFill, 0);
-    c.circle(u.center, u.radius_m, style::kEchoUnknown, 1.5);
+    c.circle(u.center, u.radius_m, style::kUnknownEdge, 1.5);
   } else {
     c.fill({u.polygon}, style::kUnknownFill, 1.0);
-    c.line(u.polygon, true, style::kEchoUnknown, 1.5);
+    c.line(u.polygon, true, style::kUnknownEdge, 1.5);
   }
 }
 
@@ -87,14 +87,15 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
   std::size_t walls = 0, corners = 0;
   for (const auto& f : sm.features()) (f.kind == sectors::FeatureKind::Wall ? walls : corners)++;
   const double legend_w = c.width_px() - (c.to_screen(sc.map.bounds().max).x + 24);
-  style::draw_title(c,
-                    title_of(sc, std::to_string(sm.sectors().size()) + " sectors; " +
-                                     std::to_string(walls) + " walls, " +
-                                     std::to_string(corners) + " concave corners"),
-                    c.width_px() - 30, l);
+  style::draw_title(
+      c,
+      title_of(sc, std::to_string(sm.sectors().size()) + " sectors; " + std::to_string(walls) +
+                       " walls, " + std::to_string(corners) + " concave corners"),
+      c.width_px() - 30, l);
   const double x0 = c.width_px() - std::max(200.0, legend_w) + 12;
   double y = style::kTitlePx + 8;
-  c.screen_text(x0, y, "sectors by visibility number", style::kText, l.text_px);
+  const double column = c.width_px() - x0 - 6;
+  style::column_text(c, x0, y, "sectors by visibility number", style::kText, column, l.text_px);
   y += l.row_px;
   // The fixed scale, one row per number, with the sectors of each.
   const auto hist = sm.visibility_histogram();
@@ -103,10 +104,10 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
     for (std::size_t j = k; j < hist.size() && (j == k || k == style::kMaxVisibility); ++j)
       n += hist[j];
     c.screen_rect(x0, y + 2, l.row_px, l.row_px - 4, style::visibility(k));
-    c.screen_text(x0 + l.row_px + 8, y + (l.row_px - l.text_px) / 2,
-                  std::to_string(k) + (k == style::kMaxVisibility ? "+" : "") +
-                      (n ? "  (" + std::to_string(n) + " sectors)" : ""),
-                  n ? style::kText : Rgb{160, 160, 160}, l.text_px);
+    style::column_text(c, x0 + l.row_px + 8, y + (l.row_px - l.text_px) / 2,
+                       std::to_string(k) + (k == style::kMaxVisibility ? "+" : "") +
+                           (n ? "  (" + std::to_string(n) + " sectors)" : ""),
+                       n ? style::kText : Rgb{160, 160, 160}, column - l.row_px - 8, l.text_px);
     y += l.row_px;
   }
   y += l.row_px * 0.5;
@@ -119,8 +120,8 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
   entries.push_back({"goal", style::kGoal, Glyph::Goal});
   y = style::draw_legend(c, x0, y, entries, l, c.width_px() - x0 - 6);
   if (feature_ids) {
-    c.screen_text(x0, y + 2, "12  wall id", kWallId, l.text_px);
-    c.screen_text(x0, y + 2 + l.row_px, "7  corner id", kCornerId, l.text_px);
+    style::column_text(c, x0, y + 2, "12  wall id", kWallId, column, l.text_px);
+    style::column_text(c, x0, y + 2 + l.row_px, "7  corner id", kCornerId, column, l.text_px);
     y += 2 * l.row_px;
   }
   draw_scale_bar(c, sc, x0, y + l.row_px * 0.5, l);
@@ -168,12 +169,13 @@ std::vector<style::LegendEntry> draw_plan_scene(Canvas& c, const Scenario& sc,
   entries.push_back({"goal", style::kGoal, Glyph::Goal});
   y = style::draw_legend(c, x0, y, entries, l, c.width_px() - x0 - 6);
   y += l.row_px * 0.5;
-  c.screen_text(x0, y, "nodes and sectors (faint)", style::kText, l.text_px);
+  const double column = c.width_px() - x0 - 6;
+  style::column_text(c, x0, y, "nodes and sectors (faint)", style::kText, column, l.text_px);
   y += l.row_px;
-  c.screen_text(x0, y, "by visibility number", style::kText, l.text_px);
+  style::column_text(c, x0, y, "by visibility number", style::kText, column, l.text_px);
   y += l.row_px;
   const auto hist = sm.visibility_histogram();
-  y = style::draw_visibility_scale(c, x0, y, std::max(180.0, legend_w) - 24, false, &hist, l);
+  y = style::draw_visibility_scale(c, x0, y, column, false, &hist, l);
   draw_scale_bar(c, sc, x0, y + l.row_px * 0.5, l);
   return entries;
 }

@@ -44,6 +44,8 @@ std::vector<style::LegendEntry> draw_plan_scene(Canvas& c, const Scenario& sc,
 
 /// The legend column's left edge for a picture drawn with `legend_px`
 /// pixels on the right.
-inline double legend_x(const Canvas& c, double legend_px) { return c.width_px() - legend_px + 12; }
+inline double legend_x(const Canvas& c, double legend_px) {
+  return c.width_px() - legend_px + 12;
+}
 
 }  // namespace sectornav::tools

@@ -99,12 +99,11 @@ void OpenCvCanvas::screen_polygon(const std::vector<Vec2>& points, Rgb color, do
   if (width_px <= 0)
     cv::fillPoly(image_, std::vector<std::vector<cv::Point>>{c}, bgr(color), cv::LINE_AA, kShift);
   else
-    cv::polylines(image_, c, true, bgr(color), std::max(1, int(std::lround(width_px))),
-                  cv::LINE_AA, kShift);
+    cv::polylines(image_, c, true, bgr(color), std::max(1, int(std::lround(width_px))), cv::LINE_AA,
+                  kShift);
 }
 
-void OpenCvCanvas::screen_circle(double x, double y, double radius_px, Rgb color,
-                                 double width_px) {
+void OpenCvCanvas::screen_circle(double x, double y, double radius_px, Rgb color, double width_px) {
   cv::circle(image_, fixed({x, y}), std::max(1, int(std::lround(radius_px * (1 << kShift)))),
              bgr(color), width_px > 0 ? std::max(1, int(std::lround(width_px))) : cv::FILLED,
              cv::LINE_AA, kShift);

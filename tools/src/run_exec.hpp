@@ -10,6 +10,8 @@
 #include "run_video.hpp"
 #include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
+#include "sectornav/nav/roadmap.hpp"
+#include "sectornav/sectors/sector_map.hpp"
 #include "sectornav/sim/world.hpp"
 
 namespace sectornav::tools {
@@ -23,6 +25,9 @@ struct RunOutcome {
   nlohmann::json record;  ///< The full run record (when asked for).
   VideoStats video;       ///< When a video or final frame was asked for.
 };
+
+/// The roadmap of `sc` for the AmigoBot, as `run`, `plan` and `batch` build it.
+nav::Roadmap build_roadmap(const Scenario& sc, const sectors::SectorMap& sm);
 
 /// Builds the sectors and roadmap of `sc` and runs the navigator on the
 /// backend; per-iteration lines go to `log` when given; `video` (optional)

@@ -177,9 +177,7 @@ std::vector<style::LegendEntry> run_legend(const Scenario& sc, const nav::RunRec
       {EchoClass::None, "beam without an echo"}};
   for (const auto& [cls, name] : names)
     if (echoes.count(cls))
-      e.push_back(
-          {name, echo_colour(cls),
-           cls == EchoClass::None ? Glyph::Tick : Glyph::Dot});
+      e.push_back({name, echo_colour(cls), cls == EchoClass::None ? Glyph::Tick : Glyph::Dot});
   if (!o.hardware && !sc.world.unknown_obstacles.empty())
     e.push_back({"object the map lacks", style::kUnknownFill, Glyph::Swatch});
   if (!o.hardware && !sc.world.movers.empty())
@@ -209,14 +207,22 @@ void draw_run_background(Canvas& c, const Scenario& sc, const sectors::SectorMap
 
 namespace {
 
-void draw_run_legend(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
-                     const sectors::SectorMap& sm, const SceneOptions& o, double y) {
-  const style::Layout l = style::Layout::for_height(c.height_px());
+// The height the legend below the heads-up lines takes with layout `l`.
+double legend_height(std::size_t entries, bool sectors, const style::Layout& l) {
+  double h = l.row_px * 0.5 + static_cast<double>(entries) * l.row_px;
+  if (sectors) h += l.row_px * 0.4 + l.row_px + l.row_px * 0.8 + l.text_px + 6;
+  return h + l.row_px * 0.3 + 8 + l.text_px + 4;
+}
+
+void draw_run_legend(Canvas& c, const Scenario& sc, const std::vector<style::LegendEntry>& legend,
+                     const sectors::SectorMap& sm, const SceneOptions& o, double y,
+                     const style::Layout& l) {
   const double x0 = run_legend_x(c, sc);
-  y = style::draw_legend(c, x0, y, run_legend(sc, rec, o), l, c.width_px() - x0 - 6);
+  y = style::draw_legend(c, x0, y, legend, l, c.width_px() - x0 - 6);
   if (o.sectors) {
     y += l.row_px * 0.4;
-    c.screen_text(x0, y, "sectors by visibility number", style::kText, l.text_px);
+    style::column_text(c, x0, y, "sectors by visibility number", style::kText,
+                       c.width_px() - x0 - 6, l.text_px);
     y += l.row_px;
     const auto hist = sm.visibility_histogram();
     y = style::draw_visibility_scale(c, x0, y, c.width_px() - x0 - 8, true, &hist, l);
@@ -228,7 +234,7 @@ void draw_run_legend(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
 
 void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, const RunTimeline& tl,
                     double t, const Ring& footprint, const SceneOptions& o) {
-  const style::Layout l = style::Layout::for_height(c.height_px());
+  const style::Layout big = style::Layout::for_height(c.height_px());
   const RunTimeline::Sample now = tl.at(t);
   const int k = tl.iteration_at(t);
   const nav::IterationRecord* it = k >= 0 ? &rec.iterations[static_cast<std::size_t>(k)] : nullptr;
@@ -250,10 +256,10 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
     for (const Mover& m : sc.world.movers) {
       if (m.shape == UnknownObstacle::Shape::Circle) {
         c.circle(m.position_at(t), m.radius_m, style::kMoverFill, 0);
-        c.circle(m.position_at(t), m.radius_m, style::kEchoUnknown, 1.5);
+        c.circle(m.position_at(t), m.radius_m, style::kMoverEdge, 1.5);
       } else {
         c.fill({m.polygon_at(t)}, style::kMoverFill, 1.0);
-        c.line(m.polygon_at(t), true, style::kEchoUnknown, 1.5);
+        c.line(m.polygon_at(t), true, style::kMoverEdge, 1.5);
       }
     }
 
@@ -275,7 +281,8 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
 
   // The current scan's beams, in the frame of its localization (or prior),
   // each cut at its echo and at the first wall of the map: an echo that the
-  // frame puts behind a wall is drawn only up to the wall, without its dot.
+  // frame puts more than 5 cm behind a wall is drawn only up to the wall,
+  // without its dot.
   std::string status =
       it ? "driving to subgoal (" + std::string(nav::reason_name(it->subgoal.reason)) + ")"
          : "starting";
@@ -300,17 +307,20 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
       const Rgb col = echo_colour(cls);
       const double reach = r.reading.range_m ? *r.reading.range_m : sc.sonar.max_range_m;
       const std::optional<double> wall = ray_cast(sc.map.rings(), from, dir, reach);
+      // An echo at most this far behind the wall is the wall's, heard with
+      // range noise from a pose a little off: its dot is drawn.
+      constexpr double kBehindWallM = 0.05;
       if (r.reading.range_m) {
         const double end = wall ? std::min(*wall, reach) : reach;
         c.line({from, from + dir * end}, false, style::mix(col, style::kPaper, 0.55), 1);
-        if (!wall || *wall >= reach - 1e-3) {
+        if (!wall || *wall >= reach - kBehindWallM) {
           c.circle(from + dir * reach, dot, col, 0);
           if (cls == EchoClass::Ghost) c.circle(from + dir * reach, dot, {60, 60, 60}, 1);
         }
       } else {
         // No echo: a faint short tick along the beam, inside the free space.
         const double len = std::min(0.18, wall ? *wall : 0.18);
-        if (len > 0.03) c.line({from + dir * 0.03, from + dir * len}, false, col, 1);
+        if (len > 0.03) c.line({from + dir * 0.03, from + dir * len}, false, col, 2);
       }
     }
     if (!done)
@@ -331,14 +341,14 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   c.line(now.ellipse.outer_polygon(48), true, style::kBelief, 2);
   c.fill({arrow(now.believed, arrow_m)}, style::kBelief, 1.0);
   // The subgoal on top of the robot and the path, so that it is always seen.
-  if (it && !it->path.points.empty()) style::draw_subgoal(c, it->subgoal.point, l.row_px * 0.85);
+  if (it && !it->path.points.empty()) style::draw_subgoal(c, it->subgoal.point, big.row_px * 0.85);
 
   // The right-hand column (cleared first: what reached past the map stops
   // at its edge), the title above the map.
   const double x0 = run_legend_x(c, sc);
   c.screen_rect(x0 - 8, 0, c.width_px() - x0 + 8, c.height_px(), style::kPaper);
   c.screen_rect(0, 0, c.width_px(), style::kTitlePx, style::kPaper);
-  if (!o.title.empty()) style::draw_title(c, o.title, c.width_px() - 30, l);
+  if (!o.title.empty()) style::draw_title(c, o.title, c.width_px() - 30, big);
 
   // Heads-up lines.
   char buf[256];
@@ -358,18 +368,28 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
     lines.emplace_back(std::string(rec.reached ? "reached: " : "not reached: ") + rec.reason,
                        rec.reached ? Rgb{0, 110, 60} : Rgb{170, 0, 0});
   // Each line wrapped to the column, as measured by the canvas; seven at most.
+  // The column's text is made smaller where the frame is too low for it.
   constexpr std::size_t kLines = 7;
   const double column = c.width_px() - 8 - x0;
+  const auto wrapped = [&](const style::Layout& l) {
+    std::vector<std::pair<std::string, Rgb>> out;
+    for (const auto& [text, colour] : lines)
+      for (const std::string& part : wrap_text(c, text, column, l.text_px))
+        if (out.size() < kLines) out.emplace_back(part, colour);
+    return out;
+  };
+  const std::vector<style::LegendEntry> legend = run_legend(sc, rec, o);
+  const style::Layout l = style::fitting_layout(
+      c.height_px(), c.height_px() - style::kTitlePx - 4, [&](const style::Layout& f) {
+        return static_cast<double>(wrapped(f).size()) * f.text_px * 1.3 +
+               legend_height(legend.size(), o.sectors, f);
+      });
   double y = style::kTitlePx + 4;
-  std::size_t row = 0;
-  for (const auto& [text, colour] : lines)
-    for (const std::string& part : wrap_text(c, text, column, l.text_px))
-      if (row < kLines) {
-        c.screen_text(x0, y, part, colour, l.text_px);
-        y += l.text_px * 1.3;
-        ++row;
-      }
-  draw_run_legend(c, sc, rec, *o.sectors_map, o, y + l.row_px * 0.5);
+  for (const auto& [part, colour] : wrapped(l)) {
+    c.screen_text(x0, y, part, colour, l.text_px);
+    y += l.text_px * 1.3;
+  }
+  draw_run_legend(c, sc, legend, *o.sectors_map, o, y + l.row_px * 0.5, l);
 }
 
 std::vector<std::string> wrap_text(const Canvas& c, const std::string& text, double width_px,

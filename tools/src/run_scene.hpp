@@ -85,5 +85,4 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
 std::vector<std::string> wrap_text(const Canvas& c, const std::string& text, double width_px,
                                    double height_px);
 
-
 }  // namespace sectornav::tools

@@ -26,8 +26,7 @@ VideoStats write_run_video(const Scenario& sc, const sectors::SectorMap& sm, con
   so.sectors_map = &sm;
   so.title = sc.name + ", " + strategy_name(sc.navigator.strategy) + " strategy, " +
              (out.hardware ? std::string("ARCOS robot") : "seed " + std::to_string(sc.sim.seed));
-  OpenCvCanvas canvas(w, h, sc.map.bounds(), static_cast<int>(kRunLegendPx), true,
-                      style::kTitlePx);
+  OpenCvCanvas canvas(w, h, sc.map.bounds(), static_cast<int>(kRunLegendPx), true, style::kTitlePx);
   draw_run_background(canvas, sc, sm, rm, so);
   const cv::Mat background = canvas.image().clone();
   const RunTimeline timeline(rec, sc.localizer.sigma_k);

@@ -30,7 +30,9 @@ Rgb visibility(std::size_t k) {
   return kViridis[std::min(k, kMaxVisibility) - 1];
 }
 
-Rgb visibility_tint(std::size_t k) { return mix(visibility(k), kPaper, k == 0 ? 0.3 : 0.5); }
+Rgb visibility_tint(std::size_t k) {
+  return mix(visibility(k), kPaper, k == 0 ? 0.3 : 0.5);
+}
 
 Rgb mix(Rgb a, Rgb b, double f) {
   const auto m = [f](std::uint8_t u, std::uint8_t v) {
@@ -120,11 +122,20 @@ void halo_text(Canvas& c, Vec2 at, const std::string& s, Rgb colour, double heig
 }
 
 Layout Layout::for_height(double height_px) {
+  return with_text(std::clamp(height_px / 46.0, 11.0, 18.0));
+}
+
+Layout Layout::with_text(double text_px) {
   Layout l;
-  l.text_px = std::clamp(height_px / 46.0, 11.0, 18.0);
-  l.row_px = std::round(l.text_px * 1.5);
-  l.title_px = std::round(l.text_px * 1.2);
+  l.text_px = text_px;
+  l.row_px = std::round(text_px * 1.5);
+  l.title_px = std::min(16.0, std::round(text_px * 1.2));
   return l;
+}
+
+void column_text(Canvas& c, double x, double y, const std::string& s, Rgb colour, double width_px,
+                 double text_px) {
+  c.screen_text(x, y, s, colour, fitting_text_px(c, {s}, width_px, text_px));
 }
 
 double fitting_text_px(const Canvas& c, const std::vector<std::string>& lines, double width_px,
@@ -163,8 +174,8 @@ double draw_visibility_scale(Canvas& c, double x, double y, double width_px, boo
     const bool here = !present || (k < present->size() && (*present)[k] > 0);
     const std::string label = std::to_string(k) + (k == kMaxVisibility ? "+" : "");
     const double text = fitting_text_px(c, {"12+"}, w - 3, l.text_px * 0.8);
-    c.screen_text(at + (w - 2 - c.screen_text_width_px(label, text)) / 2, y + l.row_px * 0.8,
-                  label, here ? kText : Rgb{170, 170, 170}, text);
+    c.screen_text(at + (w - 2 - c.screen_text_width_px(label, text)) / 2, y + l.row_px * 0.8, label,
+                  here ? kText : Rgb{170, 170, 170}, text);
   }
   return y + l.row_px * 0.8 + l.text_px + 6;
 }

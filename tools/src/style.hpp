@@ -7,6 +7,9 @@
 // eight ("Color Universal Design", 2008) for the main meanings and Paul Tol's
 // "muted" scheme (SRON, 2021) for the second rank; where two meanings still
 // come close for some viewer, they differ in shape (dot, ring, square, line).
+// Every pair of legend colours stays at least 7 CIELAB units apart for normal
+// vision and for simulated deuteranopia, protanopia and tritanopia (Machado
+// et al. 2009, full severity); tests/test_pictures.cpp checks it.
 // The sector scale is viridis (perceptually uniform, readable in grey),
 // sampled at the visibility numbers 1 ... 12 once for all scenarios.
 #include <cstddef>
@@ -31,16 +34,18 @@ inline constexpr Rgb kStart{86, 180, 233};          ///< Okabe-Ito sky blue.
 inline constexpr Rgb kGoal{213, 94, 0};             ///< Okabe-Ito vermillion.
 inline constexpr Rgb kEchoMatched{51, 34, 136};     ///< Tol indigo.
 inline constexpr Rgb kEchoUnmatched{153, 153, 51};  ///< Tol olive.
-inline constexpr Rgb kEchoUnknown{204, 102, 119};   ///< Tol rose.
+inline constexpr Rgb kEchoUnknown{150, 0, 240};     ///< Violet.
 inline constexpr Rgb kEchoGhost{240, 228, 66};      ///< Okabe-Ito yellow, dark-edged dots.
 inline constexpr Rgb kEcho{34, 34, 34};             ///< An echo without a label (hardware).
-inline constexpr Rgb kNoEcho{187, 187, 187};        ///< Faint short ticks.
-inline constexpr Rgb kUnknownFill{238, 196, 204};   ///< Objects the map lacks (the world's).
+inline constexpr Rgb kNoEcho{200, 200, 200};        ///< Faint short ticks.
+inline constexpr Rgb kUnknownFill{225, 200, 245};   ///< Objects the map lacks (the world's).
 inline constexpr Rgb kMoverFill{221, 204, 119};     ///< Tol sand: moving obstacles.
-inline constexpr Rgb kBump{136, 34, 85};            ///< Tol wine: a bumped, blocked spot.
-inline constexpr Rgb kEvidence{140, 81, 10};        ///< The sonar obstacle layer's cells.
-inline constexpr Rgb kRoadmap{200, 200, 212};       ///< Roadmap edges, faint.
-inline constexpr Rgb kFeatureId{0, 0, 0};           ///< Wall and corner ids, on a halo.
+inline constexpr Rgb kUnknownEdge{135, 120, 147};   ///< Their outlines: the fills darkened.
+inline constexpr Rgb kMoverEdge{133, 122, 71};
+inline constexpr Rgb kBump{136, 34, 85};       ///< Tol wine: a bumped, blocked spot.
+inline constexpr Rgb kEvidence{140, 81, 10};   ///< The sonar obstacle layer's cells.
+inline constexpr Rgb kRoadmap{172, 172, 208};  ///< Roadmap edges, faint.
+inline constexpr Rgb kFeatureId{0, 0, 0};      ///< Wall and corner ids, on a halo.
 inline constexpr Rgb kText{0, 0, 0};
 inline constexpr Rgb kPaper{255, 255, 255};
 
@@ -84,7 +89,22 @@ struct Layout {
   double title_px = 16.0;
   /// For a picture `height_px` tall (text 11-18 px).
   static Layout for_height(double height_px);
+  /// The same proportions at text `text_px`.
+  static Layout with_text(double text_px);
 };
+
+/// The largest layout up to for_height(height_px), text down to 8 px, whose
+/// `needed` height (of a column drawn with it) is at most `available_px`.
+template <class Needed>
+Layout fitting_layout(double height_px, double available_px, Needed needed) {
+  Layout l = Layout::for_height(height_px);
+  while (l.text_px > 8.0 && needed(l) > available_px) l = Layout::with_text(l.text_px - 0.5);
+  return l;
+}
+
+/// screen_text made smaller (to 8 px) where it would reach past `width_px`.
+void column_text(Canvas& c, double x, double y, const std::string& s, Rgb colour, double width_px,
+                 double text_px);
 
 /// Legend rows from (x, y): glyph then label, the text made smaller (to 8
 /// px) where a label would reach past `width_px`; returns the y below the last.
