@@ -275,6 +275,11 @@ add_test(NAME cli.batch_and_report
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_batch.py $<TARGET_FILE:sectornav>
                  scenarios/paper_lab.yaml ${CMAKE_CURRENT_BINARY_DIR}/batch_check
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The report as a researcher reads it: failure videos, sections, embedded PNGs, replay commands.
+add_test(NAME cli.batch_report_failures
+         COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py $<TARGET_FILE:sectornav>
+                 ${CMAKE_CURRENT_BINARY_DIR}/report_check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # Job scripts (--slurm, --parallel): directives, shard arithmetic, run and merged = the study
 # at once; submitted to Slurm where sbatch exists (skipped, saying so, otherwise).
 add_test(NAME cli.batch_job_scripts

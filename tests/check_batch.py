@@ -49,7 +49,8 @@ assert sum(1 for f in os.listdir(f"{work}/j2/videos") if f.endswith(".mp4")) == 
 r = subprocess.run([exe, "report", f"{work}/j2", "--out", f"{work}/report.html"], capture_output=True, text=True)
 assert r.returncode == 0, (r.stdout, r.stderr)
 html = open(f"{work}/report.html").read()
-assert html.count("data:image/png;base64,") == 3, "plots not embedded"
+# Three plots and one trajectory map per group (2 strategies).
+assert html.count("data:image/png;base64,") == 3 + 2, "plots not embedded"
 assert "dead-reckoning" in html and "sectors" in html and "videos/" in html
 # A bad record is located by file and line.
 with open(f"{work}/j2/runs.jsonl", "a") as f:

@@ -13,6 +13,7 @@
 #include "opencv_canvas.hpp"
 #include "run_exec.hpp"
 #include "run_scene.hpp"
+#include "run_stats.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 #include "style.hpp"
@@ -362,6 +363,35 @@ TEST(Pictures, TheSectorScaleIsFixedAndOrdered) {
               4.0);
   }
   EXPECT_TRUE(same(style::visibility(40), style::visibility(style::kMaxVisibility)));
+}
+
+}  // namespace
+}  // namespace sectornav::tools
+
+namespace sectornav::tools {
+namespace {
+
+// Wilson intervals against values worked out by hand from the score formula,
+// McNemar's exact test against the binomial sums written out.
+TEST(ReportStats, WilsonIntervalsAndMcNemarsExactTest) {
+  const auto [lo0, hi0] = wilson_interval(0, 6);
+  EXPECT_NEAR(lo0, 0.0, 1e-12);
+  EXPECT_NEAR(hi0, 0.390, 5e-4);  // 3.8415 / (6 + 3.8415)
+  const auto [lo6, hi6] = wilson_interval(6, 6);
+  EXPECT_NEAR(lo6, 0.610, 5e-4);
+  EXPECT_NEAR(hi6, 1.0, 1e-12);
+  const auto [lo, hi] = wilson_interval(95, 100);  // 0.8882 ... 0.9785
+  EXPECT_NEAR(lo, 0.8882, 5e-4);
+  EXPECT_NEAR(hi, 0.9785, 5e-4);
+  EXPECT_TRUE(std::isnan(wilson_interval(0, 0).first));
+
+  EXPECT_DOUBLE_EQ(mcnemar_exact_p(0, 0), 1.0);
+  EXPECT_NEAR(mcnemar_exact_p(0, 6), 2.0 / 64.0, 1e-12);
+  EXPECT_NEAR(mcnemar_exact_p(9, 1), 2.0 * (1 + 10) / 1024.0, 1e-12);
+  EXPECT_NEAR(mcnemar_exact_p(5, 5), 1.0, 1e-12);
+  // Large counts stay finite: 400 vs 600 discordant pairs is far from even.
+  EXPECT_LT(mcnemar_exact_p(400, 600), 1e-9);
+  EXPECT_GT(mcnemar_exact_p(400, 600), 0.0);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ add_custom_target(sectornav_version
 
 add_library(sectornav_tools_lib STATIC ${SECTORNAV_VERSION_CPP} src/opencv_canvas.cpp src/style.cpp src/draw.cpp src/geojson.cpp src/cmd_sectors.cpp
             src/cmd_sim.cpp src/cmd_localize.cpp src/cmd_run.cpp src/run_json.cpp src/cmd_batch.cpp
-            src/run_scene.cpp src/run_video.cpp src/cmd_report.cpp src/run_stats.cpp
+            src/run_scene.cpp src/run_video.cpp src/cmd_report.cpp src/run_stats.cpp src/report_tracks.cpp
             src/map_io.cpp src/cmd_map.cpp)
 target_include_directories(sectornav_tools_lib PUBLIC src)
 add_dependencies(sectornav_tools_lib sectornav_version)

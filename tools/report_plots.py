@@ -13,7 +13,9 @@ tools/src/run_stats.hpp: reached, no contact with a known wall, at most one
 contact with an unknown obstacle of at most BRIEF_CONTACT_S, true final error
 at most SUCCESS_ERROR_M.
 
-Usage: report_plots.py RUNS_JSONL OUT_DIR [SUCCESS_ERROR_M [BRIEF_CONTACT_S]]
+Lengths are drawn in UNIT (metres per unit: PER_UNIT), the study's unit.
+
+Usage: report_plots.py RUNS_JSONL OUT_DIR [SUCCESS_ERROR_M [BRIEF_CONTACT_S [UNIT PER_UNIT]]]
 Needs matplotlib (Debian: python3-matplotlib)."""
 import json
 import sys
@@ -23,6 +25,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 
 def load(path):
@@ -89,7 +92,7 @@ def values_plot(runs, success, out):
             xs = [c[0] if numeric else ticks.index(c[0]) for c in cells]
             ys = [100.0 * c[1] / c[2] for c in cells]
             lo_hi = [wilson(c[1], c[2]) for c in cells]
-            err = [[y - lo for y, (lo, hi) in zip(ys, lo_hi)], [hi - y for y, (lo, hi) in zip(ys, lo_hi)]]
+            err = [[max(0.0, y - lo) for y, (lo, hi) in zip(ys, lo_hi)], [max(0.0, hi - y) for y, (lo, hi) in zip(ys, lo_hi)]]
             ax.errorbar(xs, ys, yerr=err, marker="o", capsize=3, label=f"{scenario}, {strategy}")
         if not numeric:
             ax.set_xticks(range(len(ticks)))
@@ -104,16 +107,44 @@ def values_plot(runs, success, out):
     plt.close(fig)
 
 
+def wrap_label(text, width=14):
+    """A tick label in lines of about `width` characters, broken at - , and spaces."""
+    lines, cur = [], ""
+    for part in text.replace("-", "-\0").replace(" ", " \0").split("\0"):
+        if cur and len(cur) + len(part) > width:
+            lines.append(cur.rstrip())
+            cur = ""
+        cur += part
+    if cur:
+        lines.append(cur.rstrip())
+    return "\n".join(lines)
+
+
+def group_axes(n, height=3.8):
+    """A figure sized to the number of groups: about 1.1 inch per group."""
+    fig, ax = plt.subplots(figsize=(min(16, max(5.5, 1.1 * n + 1.5)), height))
+    return fig, ax
+
+
+def label_ticks(ax, labels):
+    ax.set_xticks(range(len(labels)))
+    size = 9 if len(labels) <= 8 else 8 if len(labels) <= 14 else 7
+    ax.set_xticklabels(labels, fontsize=size, rotation=0 if len(labels) <= 8 else 35,
+                       ha="center" if len(labels) <= 8 else "right")
+
+
 def main():
     runs_path, out = sys.argv[1], sys.argv[2]
     ok_m = float(sys.argv[3]) if len(sys.argv) > 3 else 3 * 0.0254
     brief_s = float(sys.argv[4]) if len(sys.argv) > 4 else 1.0
+    unit = sys.argv[5] if len(sys.argv) > 5 else "m"
+    per_unit = float(sys.argv[6]) if len(sys.argv) > 6 else 1.0
     runs = load(runs_path)
     groups = OrderedDict()
     # Scenario, then strategy, then the values in the order of the records.
     for r in sorted(runs, key=lambda r: (r.get("scenario", ""), r.get("strategy", ""))):
         groups.setdefault((r.get("scenario", "?"), r.get("strategy", "?"), set_label(r)), []).append(r)
-    labels = [f"{s}\n{m}" + (f"\n{v}" if v else "") for s, m, v in groups]
+    labels = [wrap_label(f"{s}, {m}" + (f", {v}" if v else "")) for s, m, v in groups]
 
     def success(r):
         e = r.get("final_true_error_m")
@@ -124,50 +155,63 @@ def main():
     if any(r.get("set") for r in runs):
         values_plot(runs, success, out)
 
-    fig, ax = plt.subplots(figsize=(max(5, 1.4 * len(groups)), 3.6))
+    # Success and reach, with 95 % Wilson intervals; the legend above the axes.
+    fig, ax = group_axes(len(groups), 4.2)
     x = range(len(groups))
-    reach = [100.0 * sum(bool(r.get("reached")) for r in g) / len(g) for g in groups.values()]
-    succ = [100.0 * sum(success(r) for r in g) / len(g) for g in groups.values()]
-    ax.bar([i - 0.2 for i in x], reach, 0.4, label="reached the goal (belief)", color="#9ecae1")
-    ax.bar([i + 0.2 for i in x], succ, 0.4, label=f"success (true error <= {ok_m * 100:.1f} cm, no contact)",
-           color="#3182bd")
-    ax.set_xticks(list(x))
-    ax.set_xticklabels(labels, fontsize=8)
-    ax.set_ylabel("% of runs")
+    n = [len(g) for g in groups.values()]
+    n_reach = [sum(bool(r.get("reached")) for r in g) for g in groups.values()]
+    n_succ = [sum(success(r) for r in g) for g in groups.values()]
+    for k, (counts, offset, colour, name) in enumerate([
+            (n_reach, -0.2, "#9ecae1", "reached the goal (belief)"),
+            (n_succ, 0.2, "#0072b2", f"success (true error <= {ok_m / per_unit:.{2 if unit != 'mm' else 0}f} {unit}, "
+                                     "no contact)")]):
+        ys = [100.0 * c / t for c, t in zip(counts, n)]
+        lo_hi = [wilson(c, t) for c, t in zip(counts, n)]
+        err = [[max(0.0, y - lo) for y, (lo, hi) in zip(ys, lo_hi)], [max(0.0, hi - y) for y, (lo, hi) in zip(ys, lo_hi)]]
+        ax.bar([i + offset for i in x], ys, 0.4, label=name, color=colour, yerr=err, capsize=3,
+               error_kw={"elinewidth": 1, "ecolor": "#333333"})
+    label_ticks(ax, labels)
+    ax.set_ylabel("% of runs (95 % Wilson interval)")
     ax.set_ylim(0, 105)
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False)
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(f"{out}/success.png", dpi=110)
+    fig.savefig(f"{out}/success.png", dpi=100)
     plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(max(5, 1.4 * len(groups)), 3.6))
-    data = [[100.0 * r["final_true_error_m"] for r in g if r.get("final_true_error_m") is not None]
+    # True final error, in the study's unit, on a log axis with plain numbers.
+    fig, ax = group_axes(len(groups), 4.0)
+    data = [[r["final_true_error_m"] / per_unit for r in g if r.get("final_true_error_m") is not None]
             for g in groups.values()]
-    ax.boxplot([d if d else [float("nan")] for d in data], labels=labels, showfliers=True)
-    ax.axhline(100.0 * ok_m, color="#d62728", lw=1, ls="--", label="success threshold")
+    ax.boxplot([d if d else [float("nan")] for d in data], positions=list(x), showfliers=True,
+               widths=0.5)
+    ax.axhline(ok_m / per_unit, color="#cc3311", lw=1, ls="--", label="success threshold")
     ax.set_yscale("log")
-    ax.set_ylabel("true final error (cm, log)")
-    ax.tick_params(axis="x", labelsize=8)
-    ax.legend(fontsize=8)
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.FuncFormatter(
+        lambda v, _: f"{v:g}" if str(f"{v:g}")[0] in "25" else ""))
+    ax.tick_params(axis="y", which="minor", labelsize=7)
+    ax.set_ylabel(f"true final error ({unit}, log scale)")
+    label_ticks(ax, labels)
+    ax.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
     ax.grid(axis="y", alpha=0.3, which="both")
     fig.tight_layout()
-    fig.savefig(f"{out}/errors.png", dpi=110)
+    fig.savefig(f"{out}/errors.png", dpi=100)
     plt.close(fig)
 
-    fig, axes = plt.subplots(1, 2, figsize=(max(7, 2.4 * len(groups)), 3.4))
+    fig, axes = plt.subplots(2, 1, figsize=(min(16, max(5.5, 1.1 * len(groups) + 1.5)), 6.4))
     locs = [[(r.get("localizations") or {}).get("precise", 0) + (r.get("localizations") or {}).get("relaxed", 0)
              for r in g] for g in groups.values()]
     sim = [[r.get("sim_time_s", 0.0) for r in g] for g in groups.values()]
-    axes[0].boxplot(locs, labels=labels)
+    axes[0].boxplot(locs, positions=list(x), widths=0.5)
     axes[0].set_ylabel("localizations per run")
-    axes[1].boxplot(sim, labels=labels)
+    axes[1].boxplot(sim, positions=list(x), widths=0.5)
     axes[1].set_ylabel("simulated time per run (s)")
     for a in axes:
-        a.tick_params(axis="x", labelsize=7)
+        label_ticks(a, labels)
         a.grid(axis="y", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(f"{out}/effort.png", dpi=110)
+    fig.savefig(f"{out}/effort.png", dpi=100)
     plt.close(fig)
 
 

@@ -23,11 +23,22 @@
 #include "commands.hpp"
 #include "run_exec.hpp"
 #include "run_stats.hpp"
+#include "sectornav/core/length_text.hpp"
 
 namespace sectornav::tools {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
+
+// A word for the shell, in single quotes where it needs them.
+std::string shell_word(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./:=,+@%") == std::string::npos)
+    return w;
+  std::string out = "'";
+  for (const char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
 
 namespace {
 
@@ -131,9 +142,24 @@ std::string record_path(const fs::path& dir, std::size_t index) {
 }
 
 // Runs `tasks` one after the other in this process; reports each on `fd`.
+// What a worker needs besides its tasks.
+struct WorkDef {
+  fs::path dir;
+  int video_every = 0;
+  bool video_failures = false;
+  double success_error_m = 0.0;
+  int global_scans = 0;
+};
+
+// The record without what differs between two runs of one seed (wall time).
+json comparable(json record) {
+  record.erase("wall_time_s");
+  record.erase("video");
+  return record;
+}
+
 void work(const std::vector<Scenario>& scenarios, const std::vector<Variant>& variants,
-          const std::vector<Task>& tasks, const fs::path& dir, int video_every, int global_scans,
-          int fd) {
+          const std::vector<Task>& tasks, const WorkDef& w, int fd) {
   for (const Task& t : tasks) {
     if (interrupted()) return;
     Scenario sc = scenarios[t.scenario];
@@ -141,22 +167,29 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Variant>& va
     json line;
     try {
       apply_strategy(sc, t.strategy);
+      VideoOutput video;
+      video.def = sc.video;
+      const std::string& tag = variants[t.variant].tag;
+      video.mp4 = (w.dir / "videos" /
+                   (sc.name + (tag.empty() ? "" : "-" + tag) + "-" +
+                    strategy_name(sc.navigator.strategy) + "-" + std::to_string(t.seed) + ".mp4"))
+                      .string();
       // Every video_every-th seed of each scenario and strategy gets a video.
-      std::optional<VideoOutput> video;
-      if (video_every > 0 && t.seed_index % static_cast<std::size_t>(video_every) == 0) {
-        video.emplace();
-        video->def = sc.video;
-        const std::string& tag = variants[t.variant].tag;
-        video->mp4 =
-            (dir / "videos" /
-             (sc.name + (tag.empty() ? "" : "-" + tag) + "-" +
-              strategy_name(sc.navigator.strategy) + "-" + std::to_string(t.seed) + ".mp4"))
-                .string();
-      }
+      const bool every =
+          w.video_every > 0 && t.seed_index % static_cast<std::size_t>(w.video_every) == 0;
       const RunOutcome r = execute_run(sc, BackendOptions{}, nullptr, false,
-                                       video ? &*video : nullptr, global_scans);
+                                       every ? &video : nullptr, w.global_scans);
       line = run_summary(sc, r);
-      if (video) line["video"] = fs::relative(video->mp4, dir).string();
+      if (every) {
+        line["video"] = fs::relative(video.mp4, w.dir).string();
+      } else if (w.video_failures && !run_succeeded(line, w.success_error_m) && !interrupted()) {
+        // Run again from its seed, now with a video: the same run, bit for
+        // bit (the record says so if it ever were not).
+        const RunOutcome again =
+            execute_run(sc, BackendOptions{}, nullptr, false, &video, w.global_scans);
+        line["video"] = fs::relative(video.mp4, w.dir).string();
+        if (comparable(run_summary(sc, again)) != comparable(line)) line["video_differs"] = true;
+      }
     } catch (const std::exception& e) {
       line = {{"scenario", sc.name},
               {"file", sc.source},
@@ -170,7 +203,7 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Variant>& va
     if (interrupted()) return;
     if (!variants[t.variant].set.empty()) line["set"] = variants[t.variant].values;
     line["task"] = t.index;
-    const std::string path = record_path(dir, t.index);
+    const std::string path = record_path(w.dir, t.index);
     {
       std::ofstream out(path + ".part");
       out << line.dump() << "\n";
@@ -218,6 +251,7 @@ json study_of(const BatchOptions& o) {
           {"first_seed", o.first_seed},
           {"shard", o.shard},
           {"video_every", o.video_every},
+          {"video_failures", o.video_failures},
           {"success_error_m", o.success_error_m}};
 }
 
@@ -248,6 +282,7 @@ BatchOptions resumed(const std::string& dir, int jobs) {
     o.first_seed = j.at("first_seed").get<std::uint64_t>();
     o.shard = j.at("shard").get<std::string>();
     o.video_every = j.at("video_every").get<int>();
+    o.video_failures = j.value("video_failures", false);
     o.success_error_m = j.at("success_error_m").get<double>();
     const std::string made_by = j.value("version", std::string("an unknown version"));
     if (made_by != program_version())
@@ -367,21 +402,33 @@ std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& l
   for (const GroupedRuns::Group& gr : groups.groups())
     if (!gr.set.empty()) set_width = std::max(set_width, static_cast<int>(gr.set.size()) + 1);
   if (set_width > 0) set_width = std::max(set_width, 7);
+  // Lengths in the scenarios' unit (metres when they differ).
+  const LengthUnit unit = study_unit(records);
+  const std::string median_head = std::string("median_err_") + unit_name(unit);
+  const std::string p95_head = std::string("p95_err_") + unit_name(unit);
+  const int err_width = std::max(11, length_decimals(unit) + 7);
   if (!quiet)
-    std::printf("%-16s %-15s %-*s%5s %8s %8s %8s %10s %10s %8s %8s\n", "scenario", "strategy",
-                set_width, set_width ? "values" : "", "runs", "reached", "success", "collided",
-                "median_err", "p95_err", "locs", "sim_s");
+    std::printf("%-16s %-15s %-*s%5s %8s %8s %-14s %8s %*s %*s %8s %8s\n", "scenario", "strategy",
+                set_width, set_width ? "values" : "", "runs", "reached", "success", "(95% Wilson)",
+                "collided", err_width, median_head.c_str(), err_width, p95_head.c_str(), "locs",
+                "sim_s");
   for (const std::size_t i : groups.order()) {
     const GroupedRuns::Group& gr = groups.groups()[i];
     const RunGroup& g = gr.stats;
     const double max_err =
         g.error_m.empty() ? std::nan("") : *std::max_element(g.error_m.begin(), g.error_m.end());
-    if (!quiet)
-      std::printf("%-16s %-15s %-*s%5d %7.1f%% %7.1f%% %8d %8.4f m %8.4f m %8.1f %8.1f\n",
+    if (!quiet) {
+      const auto [lo, hi] = wilson_interval(g.succeeded, g.runs);
+      char ci[32];
+      std::snprintf(ci, sizeof ci, "[%.1f, %.1f]", 100 * lo, 100 * hi);
+      const int d = length_decimals(unit);
+      std::printf("%-16s %-15s %-*s%5d %7.1f%% %7.1f%% %-14s %8d %*.*f %*.*f %8.1f %8.1f\n",
                   gr.scenario.c_str(), gr.strategy.c_str(), set_width, gr.set.c_str(), g.runs,
-                  100.0 * g.reached / g.runs, 100.0 * g.succeeded / g.runs, g.collided,
-                  sample_quantile(g.error_m, 0.5), sample_quantile(g.error_m, 0.95),
-                  mean(g.localizations), mean(g.sim_s));
+                  100.0 * g.reached / g.runs, 100.0 * g.succeeded / g.runs, ci, g.collided,
+                  err_width, d + 1, sample_quantile(g.error_m, 0.5) / metres_per(unit), err_width,
+                  d + 1, sample_quantile(g.error_m, 0.95) / metres_per(unit), mean(g.localizations),
+                  mean(g.sim_s));
+    }
     agg << gr.scenario << "," << gr.strategy << "," << g.runs << "," << g.reached << ","
         << g.succeeded << "," << g.collided << "," << sample_quantile(g.error_m, 0.5) << ","
         << sample_quantile(g.error_m, 0.95) << "," << max_err << "," << mean(g.localizations) << ","
@@ -393,20 +440,10 @@ std::size_t write_outputs(const fs::path& dir, const std::vector<std::string>& l
   if (!quiet)
     std::printf(
         "success: reached, no contact with a known wall, at most one contact with an unknown "
-        "obstacle of at most %.1f s, true final error <= %.4f m\n",
-        kBriefContactS, success_error_m);
+        "obstacle of at most %.1f s, true final error <= %s\n",
+        kBriefContactS, format_length(success_error_m, unit).c_str());
   if (!jsonl || !csv || !agg) throw IoError("cannot write the outputs in " + dir.string());
   return not_reached;
-}
-
-// A word for the shell, in single quotes where it needs them.
-std::string shell_word(const std::string& w) {
-  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789_-./:=,+@%") == std::string::npos)
-    return w;
-  std::string out = "'";
-  for (const char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
 }
 
 // The job script of --slurm or --parallel: the batch's own command, one
@@ -442,6 +479,7 @@ int write_job_script(const BatchOptions& o) {
   for (const std::string& set : o.sets) common += " --set " + shell_word(set);
   if (!o.start.empty()) common += " --start " + shell_word(o.start);
   if (o.video_every > 0) common += " --video-every " + std::to_string(o.video_every);
+  if (o.video_failures) common += " --video-failures";
   char err[32];
   std::snprintf(err, sizeof err, "%.17g", o.success_error_m);
   common += std::string(" --success-error ") + err;
@@ -549,7 +587,7 @@ int run_batch(const BatchOptions& given) {
   const fs::path dir(o.out);
   std::error_code ec;
   fs::create_directories(dir / "runs", ec);
-  if (!ec && o.video_every > 0) fs::create_directories(dir / "videos", ec);
+  if (!ec && (o.video_every > 0 || o.video_failures)) fs::create_directories(dir / "videos", ec);
   if (ec) throw UsageError("cannot create " + (dir / "runs").string() + ": " + ec.message());
   // A new study starts clean; a resumed one keeps every whole record and
   // runs only the tasks without one.
@@ -590,7 +628,10 @@ int run_batch(const BatchOptions& given) {
       ::close(pipe_fd[0]);
       int status = 0;
       try {
-        work(scenarios, variants, share, dir, o.video_every, o.start.empty() ? 0 : 3, pipe_fd[1]);
+        work(scenarios, variants, share,
+             WorkDef{dir, o.video_every, o.video_failures, o.success_error_m,
+                     o.start.empty() ? 0 : 3},
+             pipe_fd[1]);
       } catch (...) {
         status = 1;
       }

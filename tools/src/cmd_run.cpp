@@ -212,9 +212,28 @@ json run_summary(const Scenario& sc, const RunOutcome& r) {
       {"localizations",
        {{"precise", rec.precise}, {"relaxed", rec.relaxed}, {"failed", rec.failed}}},
       {"sim_time_s", rec.robot_time_s},
-      {"wall_time_s", r.wall_s}};
+      {"wall_time_s", r.wall_s},
+      {"units", unit_name(sc.units)},
+      {"track", track_json(rec)}};
   summary.update(contact_fields(r.contacts));
   return summary;
+}
+
+json track_json(const nav::RunRecord& rec) {
+  // The true positions where known (the simulator, an ARCOS simulator's
+  // SIMSTAT), else the believed ones; a point every 10 cm, in millimetres.
+  json track = json::array();
+  Vec2 last{1e300, 1e300};
+  const auto add = [&](Vec2 p) {
+    track.push_back({std::lround(p.x * 1000.0), std::lround(p.y * 1000.0)});
+    last = p;
+  };
+  for (std::size_t i = 0; i < rec.trail.size(); ++i) {
+    const nav::TrailPoint& t = rec.trail[i];
+    const Vec2 p = t.true_pose ? t.true_pose->position() : t.believed.position();
+    if (norm(p - last) >= 0.1 || i + 1 == rec.trail.size()) add(p);
+  }
+  return track;
 }
 
 void apply_strategy(Scenario& sc, const std::string& strategy) {
@@ -225,7 +244,7 @@ void apply_strategy(Scenario& sc, const std::string& strategy) {
 }
 
 int run_run(const RunOptions& o) {
-  Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
+  Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed, o.sets);
   apply_strategy(sc, o.strategy);
   VideoOutput video;
   video.mp4 = o.video;

@@ -58,8 +58,17 @@ void silence(Scenario& sc) {
 
 }  // namespace
 
-Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std::uint64_t> seed) {
-  Scenario sc = load_scenario(path);
+Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std::uint64_t> seed,
+                      const std::vector<std::string>& sets) {
+  std::vector<ScenarioOverride> overrides;
+  for (const std::string& s : sets) {
+    const std::size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == s.size())
+      throw UsageError(
+          "--set must be KEY=VALUE (a scenario key path such as slip.friction), got '" + s + "'");
+    overrides.push_back({s.substr(0, eq), s.substr(eq + 1)});
+  }
+  Scenario sc = load_scenario(path, overrides);
   if (no_noise) silence(sc);
   if (seed) sc.sim.seed = *seed;
   return sc;

@@ -141,6 +141,7 @@ struct RunOptions {
   std::string size;                  // WxH, overrides video.size
   bool no_sectors = false;           // video.sectors: false
   std::string start;                 // "unknown": global localization first
+  std::vector<std::string> sets;     // KEY=VALUE: scenario keys from the command line
 };
 int run_run(const RunOptions& o);
 
@@ -180,6 +181,7 @@ struct BatchOptions {
   std::vector<std::string> strategies;  // empty: each scenario's navigator.strategy
   std::string out;
   int video_every = 0;
+  bool video_failures = false;  // a video of every run that did not succeed
   double success_error_m = 3 * 0.0254;
   std::vector<std::string> sets;     // KEY=V1,V2,...: each value its own group (every combination)
   std::string start;                 // "unknown": every run localizes globally first
@@ -216,7 +218,10 @@ int run_report(const ReportOptions& o);
 
 /// Loads a scenario for the simulator: `no_noise` switches off every random
 /// part (the systematic errors stay), `seed` overrides sim.seed.
-Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std::uint64_t> seed);
+/// `sets`: "KEY=VALUE" scenario keys applied by the loader (run --set);
+/// throws UsageError for one without "=".
+Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std::uint64_t> seed,
+                      const std::vector<std::string>& sets = {});
 /// The robot a command drives: the in-process simulator placed at `start`,
 /// or an ARCOS robot whose odometry starts at `start`. Throws UsageError.
 std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOptions& b,
@@ -237,6 +242,8 @@ std::atomic<bool>& interrupted();
 
 /// A number with `precision` digits after the point, for text meant for people.
 std::string fixed(double v, int precision);
+/// A word for the shell, in single quotes where it needs them.
+std::string shell_word(const std::string& w);
 
 /// Writes text to a file, or to standard output for "-". Throws UsageError.
 void write_text(const std::string& path, const std::string& text);

@@ -273,6 +273,9 @@ int main(int argc, char** argv) {
   run->add_option("--png", run_opt.png, "Write the final frame as PNG")
       ->check(output_file({".png"}));
   run->add_flag("--no-sectors", run_opt.no_sectors, "Do not tint the sectors in the video");
+  run->add_option("--set", run_opt.sets,
+                  "KEY=VALUE: a scenario key from the command line, as batch --set with one "
+                  "value (repeatable; replays a run of a parameter study)");
   BatchOptions batch_opt;
   CLI::App* batch = app.add_subcommand(
       "batch", "Every scenario x strategy x seed run in parallel worker processes, with records");
@@ -305,6 +308,8 @@ int main(int argc, char** argv) {
       ->add_option("--video-every", batch_opt.video_every,
                    "Write a video of every N-th seed of each scenario and strategy (0: none)")
       ->capture_default_str();
+  batch->add_flag("--video-failures", batch_opt.video_failures,
+                  "Write a video of every run that did not succeed (run again from its seed)");
   batch->add_option("--success-error", batch_opt.success_error_m,
                     "A run succeeds within this true final error, metres (default 3 in)");
   batch->add_flag(

@@ -114,6 +114,12 @@ double OpenCvCanvas::screen_text_width_px(const std::string& s, double height_px
   return cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, height_px / 22.0, 1, &base).width;
 }
 
+std::string OpenCvCanvas::png_bytes() const {
+  std::vector<unsigned char> buf;
+  cv::imencode(".png", image_, buf);
+  return std::string(buf.begin(), buf.end());
+}
+
 void OpenCvCanvas::write_png(const std::string& path) const {
   bool ok = false;
   try {

@@ -37,6 +37,8 @@ class OpenCvCanvas final : public Canvas {
   /// Replaces the pixels with `image` (same size; a pre-drawn background),
   /// keeping the world transform.
   void set_image(const cv::Mat& image) { image.copyTo(image_); }
+  /// The image as PNG bytes.
+  std::string png_bytes() const;
   /// Writes the image; throws std::runtime_error naming the file on failure.
   void write_png(const std::string& path) const;
   /// Where a world point lands on the image, in pixels.

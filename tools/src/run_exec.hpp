@@ -43,7 +43,11 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
 nlohmann::json contact_fields(const std::optional<sim::Contacts>& contacts);
 /// Every contact's start: `with` (known, unknown, mover), `t_s`, `point`.
 nlohmann::json contact_events_json(const sim::Contacts& contacts);
-/// The one-line record of a run (batch JSON Lines).
+/// The path a run took, for overlays: `[[x_mm, y_mm], ...]`, a point every
+/// 10 cm of the true trail (the believed one on a robot without ground truth).
+nlohmann::json track_json(const nav::RunRecord& rec);
+/// The one-line record of a run (batch JSON Lines), with `units` (the
+/// scenario's) and `track`.
 nlohmann::json run_summary(const Scenario& sc, const RunOutcome& r);
 /// Applies --strategy (empty: keep the scenario's). Throws UsageError.
 void apply_strategy(Scenario& sc, const std::string& strategy);

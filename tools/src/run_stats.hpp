@@ -6,8 +6,10 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
+#include "sectornav/core/scenario.hpp"
 #include "sectornav/core/stats.hpp"
 
 namespace sectornav::tools {
@@ -19,6 +21,26 @@ double mean(const std::vector<double>& v);
 /// have (one, at most): a bump that the navigator backs off from.
 inline constexpr double kBriefContactS = 1.0;
 
+/// Whether a run record (runs.jsonl line) is a success: it reached the goal,
+/// touched no known wall, had at most one contact with an unknown obstacle
+/// lasting at most kBriefContactS, and its true final error is at most
+/// `success_error_m`. Records without contact fields (hardware) count as
+/// without contacts; without a true final error, as no success.
+bool run_succeeded(const nlohmann::json& record, double success_error_m);
+
+/// The 95 % Wilson score interval of `successes` in `n` trials, as fractions
+/// (Wilson 1927); {NaN, NaN} for n = 0.
+std::pair<double, double> wilson_interval(int successes, int n);
+
+/// The two-sided exact McNemar test of paired outcomes: `only_a` pairs where
+/// only A succeeded, `only_b` where only B did; the binomial probability of
+/// a split at least this uneven if both were equally likely (1 for none).
+double mcnemar_exact_p(int only_a, int only_b);
+
+/// The unit to print a study's lengths in: the scenarios' own when every
+/// record names the same (`units`), metres otherwise.
+LengthUnit study_unit(const std::vector<nlohmann::json>& records);
+
 /// What a group of batch records (runs.jsonl lines) adds up to.
 struct RunGroup {
   int runs = 0, reached = 0, succeeded = 0;
@@ -29,11 +51,7 @@ struct RunGroup {
   std::vector<double> error_m;                             ///< True final errors, where known.
   std::vector<double> localizations;                       ///< Precise + relaxed per run.
   std::vector<double> sim_s;                               ///< Simulated time per run.
-  /// Adds one record. A run succeeds when it reached the goal, touched no
-  /// known wall, had at most one contact with an unknown obstacle lasting at
-  /// most kBriefContactS, and its true final error is at most
-  /// `success_error_m`. Records without contact fields (hardware) count as
-  /// without contacts.
+  /// Adds one record; success as run_succeeded() says.
   void add(const nlohmann::json& record, double success_error_m);
 };
 

@@ -42,10 +42,11 @@ inline constexpr Rgb kUnknownFill{225, 200, 245};   ///< Objects the map lacks (
 inline constexpr Rgb kMoverFill{221, 204, 119};     ///< Tol sand: moving obstacles.
 inline constexpr Rgb kUnknownEdge{135, 120, 147};   ///< Their outlines: the fills darkened.
 inline constexpr Rgb kMoverEdge{133, 122, 71};
-inline constexpr Rgb kBump{136, 34, 85};       ///< Tol wine: a bumped, blocked spot.
-inline constexpr Rgb kEvidence{140, 81, 10};   ///< The sonar obstacle layer's cells.
-inline constexpr Rgb kRoadmap{172, 172, 208};  ///< Roadmap edges, faint.
-inline constexpr Rgb kFeatureId{0, 0, 0};      ///< Wall and corner ids, on a halo.
+inline constexpr Rgb kBump{136, 34, 85};         ///< Tol wine: a bumped, blocked spot.
+inline constexpr Rgb kEvidence{140, 81, 10};     ///< The sonar obstacle layer's cells.
+inline constexpr Rgb kTrackFailed{204, 51, 17};  ///< The way a failed run took (report).
+inline constexpr Rgb kRoadmap{172, 172, 208};    ///< Roadmap edges, faint.
+inline constexpr Rgb kFeatureId{0, 0, 0};        ///< Wall and corner ids, on a halo.
 inline constexpr Rgb kText{0, 0, 0};
 inline constexpr Rgb kPaper{255, 255, 255};
 
