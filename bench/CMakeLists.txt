@@ -20,3 +20,7 @@ target_link_libraries(bench_arcos PRIVATE sectornav::sim benchmark::benchmark se
 
 add_executable(bench_maps bench_maps.cpp)
 target_link_libraries(bench_maps PRIVATE sectornav_tools_lib benchmark::benchmark sectornav_warnings)
+
+add_executable(bench_pictures bench_pictures.cpp)
+target_link_libraries(bench_pictures PRIVATE sectornav_tools_lib benchmark::benchmark sectornav_warnings)
+target_compile_definitions(bench_pictures PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

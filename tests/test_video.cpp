@@ -15,6 +15,7 @@
 #include "run_video.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
+#include "style.hpp"
 
 namespace sectornav::tools {
 namespace {
@@ -114,7 +115,8 @@ sonar: {min_range: 0.1, max_range: 3, max_incidence: 15}
     const cv::Point2d px = c.to_px(p);
     return c.image().at<cv::Vec3b>(static_cast<int>(px.y), static_cast<int>(px.x));
   };
-  const cv::Vec3b mover(120, 190, 250);  // BGR of the moving obstacles' fill
+  const cv::Vec3b mover(style::kMoverFill.b, style::kMoverFill.g,
+                        style::kMoverFill.r);  // BGR of the moving obstacles' fill
   EXPECT_EQ(color_at(sc.world.movers[0].position_at(4.0)), mover);  // at (7, 3)
   EXPECT_NE(color_at({5, 3}), mover);                               // where it started
 }

@@ -288,7 +288,8 @@ std::string run_tables(const GroupedRuns& groups,
     const RunGroup& st = g.stats;
     h << "<details><summary>" << html_escape(g.scenario + ", " + g.strategy)
       << (g.set.empty() ? "" : ", " + html_escape(g.set)) << ": " << st.succeeded << " of "
-      << st.runs << " succeeded</summary>\n<table><tr><th>seed</th><th class=l>outcome</th>"
+      << st.runs
+      << " succeeded</summary>\n<div class=scroll><table><tr><th>seed</th><th class=l>outcome</th>"
       << "<th class=l>reason</th><th>true error (" << unit_name(unit) << ")</th><th>believed ("
       << unit_name(unit) << ")</th><th>contacts known / unknown</th><th>localizations "
       << "precise / relaxed / failed</th><th>path (" << unit_name(unit)
@@ -322,7 +323,7 @@ std::string run_tables(const GroupedRuns& groups,
         << "</td><td class=l><code>" << html_escape(replay_command(*r, study))
         << "</code></td></tr>\n";
     }
-    h << "</table></details>\n";
+    h << "</table></div></details>\n";
   }
   return h.str();
 }
@@ -413,7 +414,8 @@ int run_report(const ReportOptions& o) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>sectornav report: "
     << html_escape(o.dir) << "</title>\n<style>body{font-family:sans-serif;max-width:1200px;"
-    << "margin:2em auto;color:#222;padding:0 1em}table{border-collapse:collapse;margin:0.5em 0}"
+    << "margin:2em auto;color:#222;padding:0 1em}table{border-collapse:collapse;margin:0.5em 0;"
+    << "font-size:13px}.scroll{overflow-x:auto}"
     << "td,th{border:1px solid #ccc;padding:3px 7px;text-align:right}th{background:#f3f3f3}"
     << "td.l,th.l{text-align:left}td.ok{color:#00704a}td.no{color:#b3330f}img{max-width:100%}"
     << "code{font-size:90%}details{margin:0.4em 0}summary{cursor:pointer;font-weight:bold}"
@@ -433,14 +435,14 @@ int run_report(const ReportOptions& o) {
     << "<a href=\"#provenance\">How the study was made</a></nav>\n";
 
   // Summary.
-  h << "<h2 id=\"summary\">Summary</h2>\n<table><tr><th class=l>scenario</th><th "
+  h << "<h2 id=\"summary\">Summary</h2>\n<div class=scroll><table><tr><th class=l>scenario</th><th "
        "class=l>strategy</th>"
     << (with_values ? "<th class=l>values (--set)</th>" : "") << "<th>runs</th>"
     << "<th>reached</th><th>success</th><th>95 % interval</th><th>runs touching a known "
-       "wall</th><th>runs touching an unknown obstacle</th><th>time touching (s per run: known, "
+       "wall</th><th>... an unknown obstacle</th><th>s touching per run (known, "
        "unknown)</th><th>median error ("
     << uname << ")</th><th>95th percentile (" << uname << ")</th><th>max (" << uname
-    << ")</th><th>localizations per run</th><th>simulated time per run (s)</th></tr>\n";
+    << ")</th><th>localizations per run</th><th>sim. time per run (s)</th></tr>\n";
   for (const std::size_t i : groups.order()) {
     const GroupedRuns::Group& gr = groups.groups()[i];
     const RunGroup& g = gr.stats;
@@ -459,7 +461,7 @@ int run_report(const ReportOptions& o) {
       << "</td><td>" << num(mean(g.localizations), 1) << "</td><td>" << num(mean(g.sim_s), 1)
       << "</td></tr>\n";
   }
-  h << "</table>\n";
+  h << "</table></div>\n";
 
   // Figures.
   std::vector<std::pair<std::string, std::string>> figures{
