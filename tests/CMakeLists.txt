@@ -206,6 +206,13 @@ add_test(NAME cli.run_record
 set_tests_properties(cli.run_record PROPERTIES DEPENDS cli.run_lab)
 sectornav_cli_test(run_blocked 1 "not reached: no path from"
   "run;tests/data/office_blocked.yaml")
+# run --set: a scenario key from the command line (a replayed parameter-study run).
+sectornav_cli_test(run_set 0 "reached: goal reached"
+  "run;scenarios/paper_lab.yaml;--set;slip.slip_noise=0.01;--seed;2")
+sectornav_cli_test(run_set_bad_value 2 "paper_lab.yaml: --set slip.friction=-3: slip.friction must be a friction coefficient"
+  "run;scenarios/paper_lab.yaml;--set;slip.friction=-3")
+sectornav_cli_test(run_set_no_value 2 "--set must be KEY=VALUE"
+  "run;scenarios/paper_lab.yaml;--set;slip")
 sectornav_cli_test(run_bad_strategy 2 "--strategy must be"
   "run;scenarios/paper_lab.yaml;--strategy;teleport")
 sectornav_cli_test(plan_lab 0 "path from .30.0, 30.0. to .220.0, 240.0.: [0-9]+ waypoints"
