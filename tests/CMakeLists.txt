@@ -12,6 +12,7 @@ set(SECTORNAV_TEST_LIBS sectornav::core)
 sectornav_test(test_loader test_loader.cpp)
 sectornav_test(test_stats test_stats.cpp)
 sectornav_test(test_simplify test_simplify.cpp)
+sectornav_test(test_ray_text test_ray_text.cpp)
 
 set(SECTORNAV_TEST_LIBS sectornav::sectors)
 sectornav_test(test_features test_features.cpp)
