@@ -266,9 +266,7 @@ TEST(Pictures, BeamsEndAtTheirEchoAndAtTheWalls) {
   const Rgb echo[] = {style::kEchoMatched, style::kEchoUnmatched, style::kEchoUnknown,
                       style::kEchoGhost, style::kEcho};
   const auto is_beam = [&](Rgb col) {
-    if (same(col, style::kNoEcho)) return true;
-    return std::any_of(std::begin(echo), std::end(echo),
-                       [&](Rgb e) { return same(col, style::mix(e, style::kPaper, 0.55)); });
+    return same(col, style::kNoEcho) || same(col, style::kBeam);
   };
   const Box2 box = sc.map.bounds();
   int beams = 0, ticks = 0;

@@ -279,8 +279,9 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   }
   c.line(believed, false, style::kBelief, 1);
 
-  // The current scan's beams, in the frame of its localization (or prior),
-  // each cut at its echo and at the first wall of the map: an echo that the
+  // The current scan's beams (thin, neutral; the dot at the echo carries
+  // its class), in the frame of its localization (or prior), each cut at its
+  // echo and at the first wall of the map: an echo that the
   // frame puts more than 5 cm behind a wall is drawn only up to the wall,
   // without its dot.
   std::string status =
@@ -312,7 +313,7 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
       constexpr double kBehindWallM = 0.05;
       if (r.reading.range_m) {
         const double end = wall ? std::min(*wall, reach) : reach;
-        c.line({from, from + dir * end}, false, style::mix(col, style::kPaper, 0.55), 1);
+        c.line({from, from + dir * end}, false, style::kBeam, 1);
         if (!wall || *wall >= reach - kBehindWallM) {
           c.circle(from + dir * reach, dot, col, 0);
           if (cls == EchoClass::Ghost) c.circle(from + dir * reach, dot, {60, 60, 60}, 1);
@@ -354,14 +355,14 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   char buf[256];
   const double to_goal = norm(now.believed.position() - sc.robot.goal);
   std::vector<std::pair<std::string, Rgb>> lines;
-  std::snprintf(buf, sizeof buf, "t %.1f s, iteration %d of %zu", t, k + 1, rec.iterations.size());
+  std::snprintf(buf, sizeof buf, "t %.1f s, iteration %d/%zu", t, k + 1, rec.iterations.size());
   lines.emplace_back(buf, style::kText);
   lines.emplace_back(status, style::kText);
-  lines.emplace_back("believed " + format_length(to_goal, sc.units, -1) + " from the goal",
+  lines.emplace_back("goal " + format_length(to_goal, sc.units, -1) + " away (belief)",
                      style::kText);
   if (now.truth)
     lines.emplace_back(
-        "true error of the belief " +
+        "belief's true error " +
             format_length(norm(now.believed.position() - now.truth->position()), sc.units),
         style::kText);
   if (t >= tl.end_s() - 1e-9)

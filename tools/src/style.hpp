@@ -38,6 +38,7 @@ inline constexpr Rgb kEchoUnknown{150, 0, 240};     ///< Violet.
 inline constexpr Rgb kEchoGhost{240, 228, 66};      ///< Okabe-Ito yellow, dark-edged dots.
 inline constexpr Rgb kEcho{34, 34, 34};             ///< An echo without a label (hardware).
 inline constexpr Rgb kNoEcho{200, 200, 200};        ///< Faint short ticks.
+inline constexpr Rgb kBeam{160, 160, 160};          ///< A beam up to its echo (1 px).
 inline constexpr Rgb kUnknownFill{225, 200, 245};   ///< Objects the map lacks (the world's).
 inline constexpr Rgb kMoverFill{221, 204, 119};     ///< Tol sand: moving obstacles.
 inline constexpr Rgb kUnknownEdge{135, 120, 147};   ///< Their outlines: the fills darkened.
