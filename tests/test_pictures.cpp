@@ -77,6 +77,10 @@ class RecordingCanvas final : public Canvas {
     c_.screen_circle(x, y, r, color, width_px);
   }
   Vec2 to_screen(Vec2 p) const override { return c_.to_screen(p); }
+  std::vector<bool> colours_present(const std::vector<Rgb>& colours, double x0, double y0,
+                                    double x1, double y1) const override {
+    return c_.colours_present(colours, x0, y0, x1, y1);
+  }
   double screen_text_width_px(const std::string& s, double h) const override {
     return c_.screen_text_width_px(s, h);
   }
@@ -190,9 +194,12 @@ TEST(Pictures, LegendColoursDifferAlsoForColourBlindViewers) {
       }
 }
 
-// Every legend entry of a run is drawn in the map part of some of its frames
-// (exact colour: every glyph has a filled part or a stroke of 2 px).
-TEST(Pictures, EveryLegendEntryIsDrawnInTheFrames) {
+// A frame's legend shows exactly what can be seen of the run in it: every
+// entry it shows has its exact colour in the frame's map part (every glyph
+// has a filled part or a stroke of 2 px), the legend column has the glyphs of
+// those entries and of no other, and every entry of the run's legend is shown
+// by some frame (the start hidden under the robot at t = 0 is not).
+TEST(Pictures, EveryLegendEntryIsDrawnInItsFrame) {
   const BoxRun& b = box_run();
   SceneOptions o;
   o.sectors_map = &b.sm;
@@ -204,30 +211,52 @@ TEST(Pictures, EveryLegendEntryIsDrawnInTheFrames) {
   const nav::Roadmap rm = build_roadmap(b.sc, b.sm);
   draw_run_background(c, b.sc, b.sm, rm, o);
   const cv::Mat background = c.image().clone();
-  // Times: the start, the middle and end of every scan, the end of the run.
+  // Times: the start, the middle and end of every scan, mid-drive, the end.
   std::vector<double> times{tl.start_s(), tl.end_s()};
-  for (const nav::IterationRecord& it : b.r.rec.iterations)
+  for (const nav::IterationRecord& it : b.r.rec.iterations) {
+    times.push_back(it.t_start_s + 2.0);
     if (it.scanned && !it.scan.readings.empty()) {
       times.push_back(it.scan.readings[it.scan.readings.size() / 2].reading.t_s);
       times.push_back(it.scan.readings.back().reading.t_s);
     }
+  }
   const double map_right = run_legend_x(c, b.sc) - 8;
-  std::vector<bool> found(legend.size(), false);
+  std::set<std::string> ever;
   for (const double t : times) {
     c.set_image(background);
-    draw_run_frame(c, b.sc, b.r.rec, tl, t, robot::amigobot().footprint, o);
+    const auto shown = draw_run_frame(c, b.sc, b.r.rec, tl, t, robot::amigobot().footprint, o);
     const cv::Mat& img = c.image();
+    std::vector<bool> found(shown.size(), false);
     for (int y = style::kTitlePx; y < img.rows; ++y)
       for (int x = 0; x < static_cast<int>(map_right); ++x) {
         const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
-        for (std::size_t i = 0; i < legend.size(); ++i)
-          if (!found[i] && p[2] == legend[i].colour.r && p[1] == legend[i].colour.g &&
-              p[0] == legend[i].colour.b)
+        for (std::size_t i = 0; i < shown.size(); ++i)
+          if (!found[i] && p[2] == shown[i].colour.r && p[1] == shown[i].colour.g &&
+              p[0] == shown[i].colour.b)
             found[i] = true;
       }
+    for (std::size_t i = 0; i < shown.size(); ++i) {
+      EXPECT_TRUE(found[i]) << "the frame at t = " << t << " s shows '" << shown[i].label
+                            << "' in its legend and draws none";
+      ever.insert(shown[i].label);
+    }
+    // The legend column has the glyph of exactly the entries shown; the
+    // others' rows are empty. (Neutral greys left out: the column's
+    // anti-aliased text has every grey.)
+    for (const auto& e : legend) {
+      if (e.colour.r == e.colour.g && e.colour.g == e.colour.b) continue;
+      bool in_column = false;
+      for (int y = style::kTitlePx; y < img.rows && !in_column; ++y)
+        for (int x = static_cast<int>(map_right) + 8; x < img.cols && !in_column; ++x) {
+          const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+          in_column = p[2] == e.colour.r && p[1] == e.colour.g && p[0] == e.colour.b;
+        }
+      const bool is_shown = std::any_of(shown.begin(), shown.end(),
+                                        [&](const auto& x) { return x.label == e.label; });
+      EXPECT_EQ(in_column, is_shown) << "t = " << t << " s: '" << e.label << "'";
+    }
   }
-  for (std::size_t i = 0; i < legend.size(); ++i)
-    EXPECT_TRUE(found[i]) << "legend entry '" << legend[i].label << "' is drawn in no frame";
+  for (const auto& e : legend) EXPECT_TRUE(ever.count(e.label)) << e.label << ": in no frame";
   // The run had what the test is about: echoes off the boxes, sonar evidence.
   const auto has = [&](const std::string& label) {
     return std::any_of(legend.begin(), legend.end(),

@@ -109,6 +109,29 @@ void OpenCvCanvas::screen_circle(double x, double y, double radius_px, Rgb color
              cv::LINE_AA, kShift);
 }
 
+std::vector<bool> OpenCvCanvas::colours_present(const std::vector<Rgb>& colours, double x0,
+                                                double y0, double x1, double y1) const {
+  // One pass over the rectangle against a small table of the wanted colours.
+  std::vector<std::uint32_t> wanted;
+  for (const Rgb c : colours) wanted.push_back(std::uint32_t(c.b) << 16 | c.g << 8 | c.r);
+  std::vector<bool> found(colours.size(), false);
+  const int xa = std::clamp(int(x0), 0, image_.cols), xb = std::clamp(int(x1), 0, image_.cols);
+  const int ya = std::clamp(int(y0), 0, image_.rows), yb = std::clamp(int(y1), 0, image_.rows);
+  std::size_t left = colours.size();
+  for (int y = ya; y < yb && left > 0; ++y) {
+    const cv::Vec3b* row = image_.ptr<cv::Vec3b>(y);
+    for (int x = xa; x < xb; ++x) {
+      const std::uint32_t key = std::uint32_t(row[x][0]) << 16 | row[x][1] << 8 | row[x][2];
+      for (std::size_t i = 0; i < wanted.size(); ++i)
+        if (key == wanted[i] && !found[i]) {
+          found[i] = true;
+          --left;
+        }
+    }
+  }
+  return found;
+}
+
 double OpenCvCanvas::screen_text_width_px(const std::string& s, double height_px) const {
   int base = 0;
   return cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, height_px / 22.0, 1, &base).width;

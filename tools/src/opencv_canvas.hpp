@@ -28,6 +28,8 @@ class OpenCvCanvas final : public Canvas {
     const cv::Point2d p = to_px(world);
     return {p.x, p.y};
   }
+  std::vector<bool> colours_present(const std::vector<Rgb>& colours, double x0, double y0,
+                                    double x1, double y1) const override;
   double screen_text_width_px(const std::string& s, double height_px) const override;
   double width_px() const override { return image_.cols; }
   double height_px() const override { return image_.rows; }

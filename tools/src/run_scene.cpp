@@ -215,10 +215,10 @@ double legend_height(std::size_t entries, bool sectors, const style::Layout& l) 
 }
 
 void draw_run_legend(Canvas& c, const Scenario& sc, const std::vector<style::LegendEntry>& legend,
-                     const sectors::SectorMap& sm, const SceneOptions& o, double y,
-                     const style::Layout& l) {
+                     const std::vector<bool>& shown, const sectors::SectorMap& sm,
+                     const SceneOptions& o, double y, const style::Layout& l) {
   const double x0 = run_legend_x(c, sc);
-  y = style::draw_legend(c, x0, y, legend, l, c.width_px() - x0 - 6);
+  y = style::draw_legend(c, x0, y, legend, l, c.width_px() - x0 - 6, &shown);
   if (o.sectors) {
     y += l.row_px * 0.4;
     style::column_text(c, x0, y, "sectors by visibility number", style::kText,
@@ -232,17 +232,28 @@ void draw_run_legend(Canvas& c, const Scenario& sc, const std::vector<style::Leg
 
 }  // namespace
 
-void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, const RunTimeline& tl,
-                    double t, const Ring& footprint, const SceneOptions& o) {
+std::vector<style::LegendEntry> draw_run_frame(Canvas& c, const Scenario& sc,
+                                               const nav::RunRecord& rec, const RunTimeline& tl,
+                                               double t, const Ring& footprint,
+                                               const SceneOptions& o) {
   const style::Layout big = style::Layout::for_height(c.height_px());
   const RunTimeline::Sample now = tl.at(t);
   const int k = tl.iteration_at(t);
   const nav::IterationRecord* it = k >= 0 ? &rec.iterations[static_cast<std::size_t>(k)] : nullptr;
+  // The meanings this frame draws, by their colour (one per legend entry):
+  // the legend shows those and leaves the others' rows empty.
+  std::vector<Rgb> drawn{style::kBelief, style::kStart, style::kGoal};
+  const auto mark = [&](Rgb col) { drawn.push_back(col); };
+  if (!o.hardware && !sc.world.unknown_obstacles.empty()) mark(style::kUnknownFill);
 
   for (const nav::BlockedSpot& s : rec.blocked)
-    if (s.t_s <= t && t < s.forgotten_s) c.circle(s.center, s.radius_m, style::kBump, 2);
+    if (s.t_s <= t && t < s.forgotten_s) {
+      c.circle(s.center, s.radius_m, style::kBump, 2);
+      mark(style::kBump);
+    }
 
   // What the obstacle layer held when the current cycle planned: small squares.
+  if (it && !it->obstacles.empty()) mark(style::kEvidence);
   if (it)
     for (const Vec2& cell : it->obstacles) {
       const double h = it->obstacle_radius_m * 0.7;
@@ -254,6 +265,7 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   // time: kinematic bodies that nothing pushes).
   if (!o.hardware)
     for (const Mover& m : sc.world.movers) {
+      mark(style::kMoverFill);
       if (m.shape == UnknownObstacle::Shape::Circle) {
         c.circle(m.position_at(t), m.radius_m, style::kMoverFill, 0);
         c.circle(m.position_at(t), m.radius_m, style::kMoverEdge, 1.5);
@@ -263,7 +275,12 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
       }
     }
 
-  if (it && !it->path.points.empty()) c.line(it->path.points, false, style::kPath, 2);
+  if (it && !it->path.points.empty()) {
+    // Wider than the trails drawn over it, so that it shows beside them.
+    c.line(it->path.points, false, style::kPath, 4);
+    mark(style::kPath);
+    mark(style::kSubgoal);
+  }
 
   // Trails.
   std::vector<Vec2> truth, odo, believed;
@@ -273,6 +290,7 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
     believed.push_back(s->believed.position());
   }
   if (o.truth) {
+    mark(style::kOdometry);
     truth.push_back(now.truth ? now.truth->position() : now.believed.position());
     c.line(odo, false, style::kOdometry, 1);
     c.line(truth, false, style::kTruth, 2);
@@ -316,12 +334,16 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
         c.line({from, from + dir * end}, false, style::kBeam, 1);
         if (!wall || *wall >= reach - kBehindWallM) {
           c.circle(from + dir * reach, dot, col, 0);
+          mark(col);
           if (cls == EchoClass::Ghost) c.circle(from + dir * reach, dot, {60, 60, 60}, 1);
         }
       } else {
         // No echo: a faint short tick along the beam, inside the free space.
         const double len = std::min(0.18, wall ? *wall : 0.18);
-        if (len > 0.03) c.line({from + dir * 0.03, from + dir * len}, false, col, 2);
+        if (len > 0.03) {
+          c.line({from + dir * 0.03, from + dir * len}, false, col, 2);
+          mark(col);
+        }
       }
     }
     if (!done)
@@ -334,13 +356,16 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
   // Robot: true footprint, odometry arrow, belief and its ellipse.
   const double arrow_m = 12.0 / c.scale_px_per_m();
   if (o.truth && now.truth) {
+    mark(style::kTruth);
     c.fill({placed(footprint, *now.truth)}, style::kTruthFill, 1.0);
     c.line(placed(footprint, *now.truth), true, style::kTruth, 2);
     c.fill({arrow(*now.truth, arrow_m)}, style::kTruth, 1.0);
-    c.fill({arrow(now.odometry, arrow_m * 0.8)}, style::kOdometry, 1.0);
   }
   c.line(now.ellipse.outer_polygon(48), true, style::kBelief, 2);
   c.fill({arrow(now.believed, arrow_m)}, style::kBelief, 1.0);
+  // Odometry's arrow smaller, on top: until the first localization it is
+  // where the belief is.
+  if (o.truth) c.fill({arrow(now.odometry, arrow_m * 0.55)}, style::kOdometry, 1.0);
   // The subgoal on top of the robot and the path, so that it is always seen.
   if (it && !it->path.points.empty()) style::draw_subgoal(c, it->subgoal.point, big.row_px * 0.85);
 
@@ -390,7 +415,24 @@ void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec, co
     c.screen_text(x0, y, part, colour, l.text_px);
     y += l.text_px * 1.3;
   }
-  draw_run_legend(c, sc, legend, *o.sectors_map, o, y + l.row_px * 0.5, l);
+  // A row for what the frame drew and what can still be seen of it (the
+  // robot standing on the start hides it, the goal at the end).
+  std::vector<Rgb> colours;
+  for (const style::LegendEntry& e : legend) colours.push_back(e.colour);
+  const std::vector<bool> visible =
+      c.colours_present(colours, 0, style::kTitlePx, x0 - 8, c.height_px());
+  std::vector<bool> shown;
+  std::vector<style::LegendEntry> out;
+  for (std::size_t i = 0; i < legend.size(); ++i) {
+    const Rgb e = legend[i].colour;
+    const bool here = visible[i] && std::any_of(drawn.begin(), drawn.end(), [&](Rgb d) {
+                        return d.r == e.r && d.g == e.g && d.b == e.b;
+                      });
+    shown.push_back(here);
+    if (here) out.push_back(legend[i]);
+  }
+  draw_run_legend(c, sc, legend, shown, *o.sectors_map, o, y + l.row_px * 0.5, l);
+  return out;
 }
 
 std::vector<std::string> wrap_text(const Canvas& c, const std::string& text, double width_px,

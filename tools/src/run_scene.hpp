@@ -56,9 +56,10 @@ struct SceneOptions {
   std::string title;  ///< The title line above the map (scenario, strategy, seed).
 };
 
-/// The legend of a run's frames: one entry for each thing the run's frames
-/// draw (an echo class only if some scan heard one, blocked spots only if
-/// the run bumped, ...), each with its own colour.
+/// The legend of a run's frames: one row for each thing some frame of the
+/// run draws (an echo class only if some scan heard one, blocked spots only
+/// if the run bumped, ...), each with its own colour. A frame fills the rows
+/// of what it draws and leaves the others empty, so that rows never move.
 std::vector<style::LegendEntry> run_legend(const Scenario& sc, const nav::RunRecord& rec,
                                            const SceneOptions& o);
 /// The left edge of a frame's right-hand column (heads-up lines, legend):
@@ -76,9 +77,11 @@ void draw_run_background(Canvas& c, const Scenario& sc, const sectors::SectorMap
 /// line with time, iteration, localization status and errors, the legend
 /// and the scale bar (drawn last, over anything that reached past the map).
 /// `o.sectors_map` must be set.
-void draw_run_frame(Canvas& c, const Scenario& sc, const nav::RunRecord& rec,
-                    const RunTimeline& timeline, double t_s, const Ring& footprint,
-                    const SceneOptions& o);
+/// Returns the legend entries the frame shows: exactly what it draws.
+std::vector<style::LegendEntry> draw_run_frame(Canvas& c, const Scenario& sc,
+                                               const nav::RunRecord& rec,
+                                               const RunTimeline& timeline, double t_s,
+                                               const Ring& footprint, const SceneOptions& o);
 
 /// `text` in lines no wider than `width_px` as the canvas draws them at
 /// `height_px`: broken at spaces, or inside a word longer than the width.

@@ -151,12 +151,17 @@ double fitting_text_px(const Canvas& c, const std::vector<std::string>& lines, d
 }
 
 double draw_legend(Canvas& c, double x, double y, const std::vector<LegendEntry>& entries,
-                   const Layout& l, double width_px) {
+                   const Layout& l, double width_px, const std::vector<bool>* shown) {
   const double glyph = l.row_px * 0.95;
   std::vector<std::string> labels;
   for (const LegendEntry& e : entries) labels.push_back(e.label);
   const double text = fitting_text_px(c, labels, width_px - glyph - 8, l.text_px);
-  for (const LegendEntry& e : entries) {
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const LegendEntry& e = entries[i];
+    if (shown && !(*shown)[i]) {
+      y += l.row_px;
+      continue;
+    }
     draw_glyph(c, e.glyph, {x + glyph / 2, y + l.row_px / 2}, e.colour, glyph);
     c.screen_text(x + glyph + 8, y + (l.row_px - text) / 2, e.label, kText, text);
     y += l.row_px;

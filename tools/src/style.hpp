@@ -110,8 +110,10 @@ void column_text(Canvas& c, double x, double y, const std::string& s, Rgb colour
 
 /// Legend rows from (x, y): glyph then label, the text made smaller (to 8
 /// px) where a label would reach past `width_px`; returns the y below the last.
+/// With `shown`, only the entries it marks are drawn; the others' rows stay
+/// empty.
 double draw_legend(Canvas& c, double x, double y, const std::vector<LegendEntry>& entries,
-                   const Layout& l, double width_px);
+                   const Layout& l, double width_px, const std::vector<bool>* shown = nullptr);
 
 /// The largest text height up to `text_px` (down to 8 px) at which every
 /// line is at most `width_px` wide.

@@ -42,6 +42,10 @@ class Canvas {
                              double width_px) = 0;
   /// Where a world point lands, in pixels from the top-left corner.
   virtual Vec2 to_screen(Vec2 world) const = 0;
+  /// For each colour, whether some pixel of the screen rectangle [x0, x1) x
+  /// [y0, y1) has exactly that colour (what of a drawing can still be seen).
+  virtual std::vector<bool> colours_present(const std::vector<Rgb>& colours, double x0_px,
+                                            double y0_px, double x1_px, double y1_px) const = 0;
   /// How wide screen_text draws `s` at that height, in pixels.
   virtual double screen_text_width_px(const std::string& s, double height_px) const = 0;
   virtual double width_px() const = 0;
