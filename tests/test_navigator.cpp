@@ -96,7 +96,7 @@ sonar: {min_range: 0.1, max_range: 2, max_incidence: 15}
                                "narrow_door.yaml");
   const Outcome o = navigate(sc, 1);
   EXPECT_FALSE(o.rec.reached);
-  EXPECT_NE(o.rec.reason.find("no path from (1.000, 1.500) m to the goal (5.000, 1.500) m"),
+  EXPECT_NE(o.rec.reason.find("no path from (1.00, 1.50) m to the goal (5.00, 1.50) m"),
             std::string::npos)
       << o.rec.reason;
   EXPECT_EQ(o.rec.iterations.size(), 1u);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 
+#include "sectornav/core/length_text.hpp"
 #include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/robot/motion.hpp"
@@ -15,10 +16,9 @@ namespace sectornav::nav {
 
 namespace {
 
-std::string point_text(Vec2 p) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m", p.x, p.y);
-  return buf;
+// A point for notes and reasons, in the scenario's unit: "(30.0, 240.0) inch".
+std::string point_text(Vec2 p, LengthUnit unit) {
+  return format_point(p, unit) + " " + unit_name(unit);
 }
 
 // A cycle makes progress when the remaining path to the goal is this much
@@ -618,7 +618,7 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
     }
     const Vec2 at = contact + heading * (0.5 * layer_.cell_m());
     blocked_history_.push_back({at, 0.5 * def_.blocked_radius_m, robot_.now()});
-    it.note += "marked the front of " + point_text(est.position()) + " blocked; ";
+    it.note += "marked the front of " + point_text(est.position(), sc_.units) + " blocked; ";
   }
   robot::MotionDef md;
   md.max_speed_mps = std::min(0.15, def_.max_speed_mps);
@@ -766,7 +766,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         }
       }
       if (!path) {
-        rec.reason = "no path from " + point_text(from) + " to the goal " + point_text(goal);
+        rec.reason = "no path from " + point_text(from, sc_.units) + " to the goal " +
+                     point_text(goal, sc_.units);
         it.t_end_s = robot_.now();
         it.belief_after = belief_;
         rec.iterations.push_back(std::move(it));
@@ -882,8 +883,9 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
               recovery = n.position;
             }
           }
-          it.note += recovery ? "localization failed: moving to " + point_text(*recovery) + "; "
-                              : "localization failed, no better place nearby; ";
+          it.note +=
+              recovery ? "localization failed: moving to " + point_text(*recovery, sc_.units) + "; "
+                       : "localization failed, no better place nearby; ";
         }
       }
       it.belief_after = belief_;
