@@ -73,7 +73,7 @@ int run_plan(const PlanOptions& o) {
   }
   (o.json == "-" ? std::cerr : std::cout) << text.str();
   if (!o.png.empty()) {
-    OpenCvCanvas canvas(1300, 1000, sc.map.bounds(), 270, true, style::kTitlePx);
+    OpenCvCanvas canvas(1300, 1000, sc.map.bounds(), 330, true, style::kTitlePx);
     draw_plan_scene(canvas, sc, sm, rm, path ? &*path : nullptr);
     canvas.write_png(o.png);
   }

@@ -96,7 +96,7 @@ int run_sectors(const SectorsOptions& o) {
 
   if (!o.geojson.empty()) write_text(o.geojson, sectors_geojson(sm).dump() + "\n");
   if (!o.png.empty()) {
-    OpenCvCanvas canvas(1300, 1000, sc.map.bounds(), 270, true, style::kTitlePx);
+    OpenCvCanvas canvas(1300, 1000, sc.map.bounds(), 330, true, style::kTitlePx);
     draw_sector_scene(canvas, sc, sm);
     canvas.write_png(o.png);
   }

@@ -95,36 +95,43 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
   const double x0 = c.width_px() - std::max(200.0, legend_w) + 12;
   double y = style::kTitlePx + 8;
   const double column = c.width_px() - x0 - 6;
-  style::column_text(c, x0, y, "sectors by visibility number", style::kText, column, l.text_px);
-  y += l.row_px;
-  // The fixed scale, one row per number, with the sectors of each.
+  // One text size for the whole column: the largest at which all of it fits.
   const auto hist = sm.visibility_histogram();
+  std::vector<std::string> all{"sectors by visibility number", "object the map lacks",
+                               "obstacle of the map", "12  wall id", "7  corner id"};
+  for (std::size_t k = 0; k < hist.size(); ++k)
+    all.push_back(std::to_string(k) + "  (" + std::to_string(hist[k]) + " sectors)");
+  const style::Layout cl =
+      style::Layout::with_text(style::fitting_text_px(c, all, column - l.row_px - 8, l.text_px));
+  style::column_text(c, x0, y, "sectors by visibility number", style::kText, column, cl.text_px);
+  y += cl.row_px;
+  // The fixed scale, one row per number, with the sectors of each.
   for (std::size_t k = 0; k <= style::kMaxVisibility; ++k) {
     std::size_t n = 0;
     for (std::size_t j = k; j < hist.size() && (j == k || k == style::kMaxVisibility); ++j)
       n += hist[j];
-    c.screen_rect(x0, y + 2, l.row_px, l.row_px - 4, style::visibility(k));
-    style::column_text(c, x0 + l.row_px + 8, y + (l.row_px - l.text_px) / 2,
+    c.screen_rect(x0, y + 2, cl.row_px, cl.row_px - 4, style::visibility(k));
+    style::column_text(c, x0 + cl.row_px + 8, y + (cl.row_px - cl.text_px) / 2,
                        std::to_string(k) + (k == style::kMaxVisibility ? "+" : "") +
                            (n ? "  (" + std::to_string(n) + " sectors)" : ""),
-                       n ? style::kText : Rgb{160, 160, 160}, column - l.row_px - 8, l.text_px);
-    y += l.row_px;
+                       n ? style::kText : Rgb{160, 160, 160}, column - cl.row_px - 8, cl.text_px);
+    y += cl.row_px;
   }
-  y += l.row_px * 0.5;
+  y += cl.row_px * 0.5;
   std::vector<style::LegendEntry> entries{{"wall", style::kWall, Glyph::ThickLine}};
   if (sc.map.obstacle_count() > 0)
     entries.push_back({"obstacle of the map", style::kKnownObstacle, Glyph::Swatch});
   if (!sc.world.unknown_obstacles.empty())
-    entries.push_back({"object the map lacks (world only)", style::kUnknownFill, Glyph::Swatch});
+    entries.push_back({"object the map lacks", style::kUnknownFill, Glyph::Swatch});
   entries.push_back({"start (heading)", style::kStart, Glyph::Start});
   entries.push_back({"goal", style::kGoal, Glyph::Goal});
-  y = style::draw_legend(c, x0, y, entries, l, c.width_px() - x0 - 6);
+  y = style::draw_legend(c, x0, y, entries, cl, c.width_px() - x0 - 6);
   if (feature_ids) {
-    style::column_text(c, x0, y + 2, "12  wall id", kWallId, column, l.text_px);
-    style::column_text(c, x0, y + 2 + l.row_px, "7  corner id", kCornerId, column, l.text_px);
-    y += 2 * l.row_px;
+    style::column_text(c, x0, y + 2, "12  wall id", kWallId, column, cl.text_px);
+    style::column_text(c, x0, y + 2 + cl.row_px, "7  corner id", kCornerId, column, cl.text_px);
+    y += 2 * cl.row_px;
   }
-  draw_scale_bar(c, sc, x0, y + l.row_px * 0.5, l);
+  draw_scale_bar(c, sc, x0, y + cl.row_px * 0.5, cl);
   return entries;
 }
 
@@ -156,27 +163,31 @@ std::vector<style::LegendEntry> draw_plan_scene(Canvas& c, const Scenario& sc,
   const double legend_w = c.width_px() - (c.to_screen(sc.map.bounds().max).x + 24);
   const double x0 = c.width_px() - std::max(200.0, legend_w) + 12;
   double y = style::kTitlePx + 8;
+  // One text size for the whole column: the largest at which all of it fits.
+  const style::Layout cl = style::Layout::with_text(style::fitting_text_px(
+      c, {"object the map lacks", "nodes and sectors (faint)", "by visibility number"},
+      c.width_px() - x0 - 6 - l.row_px - 8, l.text_px));
   std::vector<style::LegendEntry> entries{{"wall", style::kWall, Glyph::ThickLine}};
   if (sc.map.obstacle_count() > 0)
     entries.push_back({"obstacle of the map", style::kKnownObstacle, Glyph::Swatch});
   if (!sc.world.unknown_obstacles.empty())
-    entries.push_back({"object the map lacks (world only)", style::kUnknownFill, Glyph::Swatch});
+    entries.push_back({"object the map lacks", style::kUnknownFill, Glyph::Swatch});
   entries.push_back({"roadmap edge", style::kRoadmap, Glyph::Line});
   if (path) entries.push_back({"path", style::kPath, Glyph::ThickLine});
   if (!rm.free_space().blocked().empty())
     entries.push_back({"blocked spot", style::kBump, Glyph::Ring});
   entries.push_back({"start (heading)", style::kStart, Glyph::Start});
   entries.push_back({"goal", style::kGoal, Glyph::Goal});
-  y = style::draw_legend(c, x0, y, entries, l, c.width_px() - x0 - 6);
-  y += l.row_px * 0.5;
+  y = style::draw_legend(c, x0, y, entries, cl, c.width_px() - x0 - 6);
+  y += cl.row_px * 0.5;
   const double column = c.width_px() - x0 - 6;
-  style::column_text(c, x0, y, "nodes and sectors (faint)", style::kText, column, l.text_px);
-  y += l.row_px;
-  style::column_text(c, x0, y, "by visibility number", style::kText, column, l.text_px);
-  y += l.row_px;
+  style::column_text(c, x0, y, "nodes and sectors (faint)", style::kText, column, cl.text_px);
+  y += cl.row_px;
+  style::column_text(c, x0, y, "by visibility number", style::kText, column, cl.text_px);
+  y += cl.row_px;
   const auto hist = sm.visibility_histogram();
-  y = style::draw_visibility_scale(c, x0, y, column, false, &hist, l);
-  draw_scale_bar(c, sc, x0, y + l.row_px * 0.5, l);
+  y = style::draw_visibility_scale(c, x0, y, column, false, &hist, cl);
+  draw_scale_bar(c, sc, x0, y + cl.row_px * 0.5, cl);
   return entries;
 }
 
