@@ -214,6 +214,13 @@ sectornav_cli_test(run_set_bad_value 2 "paper_lab.yaml: --set slip.friction=-3: 
   "run;scenarios/paper_lab.yaml;--set;slip.friction=-3")
 sectornav_cli_test(run_set_no_value 2 "--set must be KEY=VALUE"
   "run;scenarios/paper_lab.yaml;--set;slip")
+# run --png-at: one frame of the run at a chosen time, as the video shows it then.
+sectornav_cli_test(run_png_at 0 "frame at t 60.0 s .*lab_t60.png"
+  "run;scenarios/paper_lab.yaml;--png;${CMAKE_CURRENT_BINARY_DIR}/lab_t60.png;--png-at;60")
+sectornav_cli_test(run_png_at_negative 2 "--png-at must be a robot time >= 0 s"
+  "run;scenarios/paper_lab.yaml;--png;x.png;--png-at;-1")
+sectornav_cli_test(run_png_at_needs_png 2 "--png-at needs --png FILE"
+  "run;scenarios/paper_lab.yaml;--png-at;5")
 sectornav_cli_test(run_bad_strategy 2 "--strategy must be"
   "run;scenarios/paper_lab.yaml;--strategy;teleport")
 sectornav_cli_test(plan_lab 0 "path from .30.0, 30.0. to .220.0, 240.0.: [0-9]+ waypoints"

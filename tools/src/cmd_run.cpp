@@ -249,6 +249,11 @@ int run_run(const RunOptions& o) {
   VideoOutput video;
   video.mp4 = o.video;
   video.png = o.png;
+  if (o.png_at) {
+    if (!(*o.png_at >= 0.0)) throw UsageError("--png-at must be a robot time >= 0 s");
+    if (o.png.empty()) throw UsageError("--png-at needs --png FILE");
+    video.png_at_s = o.png_at;
+  }
   video.def = sc.video;
   if (o.fps) video.def.fps = *o.fps;
   if (o.speed) video.def.speed = *o.speed;
@@ -301,7 +306,9 @@ int run_run(const RunOptions& o) {
     out << "video " << video.mp4 << ": " << r.video.frames << " frames, "
         << fixed(r.video.seconds, 1) << " s at " << fixed(video.def.fps, 0) << " fps, "
         << fixed(video.def.speed, 1) << "x, rendered in " << fixed(r.video.render_s, 2) << " s\n";
-  if (!video.png.empty()) out << "final frame " << video.png << "\n";
+  if (!video.png.empty())
+    out << (video.png_at_s ? "frame at t " + fixed(*video.png_at_s, 1) + " s " : "final frame ")
+        << video.png << "\n";
   if (!o.json.empty()) write_text(o.json, r.record.dump() + "\n");
   return rec.reached ? 0 : 1;
 }

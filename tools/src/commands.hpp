@@ -137,6 +137,7 @@ struct RunOptions {
   bool no_noise = false;
   std::string json;
   std::string video, png;            // MP4 of the run, PNG of its final frame
+  std::optional<double> png_at;      // ...or of the frame at this robot time, s
   std::optional<double> fps, speed;  // override video.fps, video.speed
   std::string size;                  // WxH, overrides video.size
   bool no_sectors = false;           // video.sectors: false

@@ -272,6 +272,8 @@ int main(int argc, char** argv) {
                   "WIDTHxHEIGHT of the video (default video.size, 1280x720)");
   run->add_option("--png", run_opt.png, "Write the final frame as PNG")
       ->check(output_file({".png"}));
+  run->add_option("--png-at", run_opt.png_at,
+                  "With --png: write the frame at this robot time (s, as the frames' t) instead");
   run->add_flag("--no-sectors", run_opt.no_sectors, "Do not tint the sectors in the video");
   run->add_option("--set", run_opt.sets,
                   "KEY=VALUE: a scenario key from the command line, as batch --set with one "

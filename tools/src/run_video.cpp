@@ -2,6 +2,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -59,7 +60,8 @@ VideoStats write_run_video(const Scenario& sc, const sectors::SectorMap& sm, con
     stats.seconds = stats.frames / d.fps;
   }
   if (!out.png.empty()) {
-    frame_at(timeline.end_s());
+    frame_at(out.png_at_s ? std::clamp(*out.png_at_s, timeline.start_s(), timeline.end_s())
+                          : timeline.end_s());
     canvas.write_png(out.png);
   }
   stats.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

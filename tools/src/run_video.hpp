@@ -1,5 +1,6 @@
 #pragma once
 // Videos and final frames of navigation runs (OpenCV: H.264 through FFmpeg).
+#include <optional>
 #include <string>
 
 #include "sectornav/core/scenario.hpp"
@@ -12,7 +13,9 @@ namespace sectornav::tools {
 struct VideoOutput {
   std::string mp4;  ///< Video file; empty: none.
   std::string png;  ///< Final frame; empty: none.
-  VideoDef def;     ///< Frame rate, speed-up, size, sector tint.
+  std::optional<double>
+      png_at_s;  ///< The PNG's robot time (the frames' t), clamped to the run; none: the end.
+  VideoDef def;  ///< Frame rate, speed-up, size, sector tint.
   bool hardware = false;
 };
 
