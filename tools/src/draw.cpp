@@ -27,6 +27,23 @@ void draw_unknown(Canvas& c, const UnknownObstacle& u) {
   }
 }
 
+// The legend rows of what draw_map() draws with its unknown objects.
+std::vector<style::LegendEntry> map_legend(const Scenario& sc) {
+  std::vector<style::LegendEntry> entries{{"wall", style::kWall, style::Glyph::ThickLine}};
+  if (sc.map.obstacle_count() > 0)
+    entries.push_back({"obstacle of the map", style::kKnownObstacle, style::Glyph::Swatch});
+  if (!sc.world.unknown_obstacles.empty())
+    entries.push_back({"object the map lacks", style::kUnknownFill, style::Glyph::Swatch});
+  return entries;
+}
+
+// The legend column's left edge in the map PNGs: beside the map, at least
+// 200 px from the picture's right edge.
+double column_x(const Canvas& c, const Scenario& sc) {
+  const double legend_w = c.width_px() - (c.to_screen(sc.map.bounds().max).x + 24);
+  return c.width_px() - std::max(200.0, legend_w) + 12;
+}
+
 std::string title_of(const Scenario& sc, const std::string& what) {
   return sc.name + ": " + what;
 }
@@ -86,13 +103,12 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
 
   std::size_t walls = 0, corners = 0;
   for (const auto& f : sm.features()) (f.kind == sectors::FeatureKind::Wall ? walls : corners)++;
-  const double legend_w = c.width_px() - (c.to_screen(sc.map.bounds().max).x + 24);
   style::draw_title(
       c,
       title_of(sc, std::to_string(sm.sectors().size()) + " sectors; " + std::to_string(walls) +
                        " walls, " + std::to_string(corners) + " concave corners"),
       c.width_px() - 30, l);
-  const double x0 = c.width_px() - std::max(200.0, legend_w) + 12;
+  const double x0 = column_x(c, sc);
   double y = style::kTitlePx + 8;
   const double column = c.width_px() - x0 - 6;
   // One text size for the whole column: the largest at which all of it fits.
@@ -118,11 +134,7 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
     y += cl.row_px;
   }
   y += cl.row_px * 0.5;
-  std::vector<style::LegendEntry> entries{{"wall", style::kWall, Glyph::ThickLine}};
-  if (sc.map.obstacle_count() > 0)
-    entries.push_back({"obstacle of the map", style::kKnownObstacle, Glyph::Swatch});
-  if (!sc.world.unknown_obstacles.empty())
-    entries.push_back({"object the map lacks", style::kUnknownFill, Glyph::Swatch});
+  std::vector<style::LegendEntry> entries = map_legend(sc);
   entries.push_back({"start (heading)", style::kStart, Glyph::Start});
   entries.push_back({"goal", style::kGoal, Glyph::Goal});
   y = style::draw_legend(c, x0, y, entries, cl, c.width_px() - x0 - 6);
@@ -160,18 +172,13 @@ std::vector<style::LegendEntry> draw_plan_scene(Canvas& c, const Scenario& sc,
                      std::to_string(rm.edges().size()) + " edges; ";
   what += path ? "path " + format_length(path->length_m(), sc.units, -1) : std::string("no path");
   style::draw_title(c, title_of(sc, what), c.width_px() - 30, l);
-  const double legend_w = c.width_px() - (c.to_screen(sc.map.bounds().max).x + 24);
-  const double x0 = c.width_px() - std::max(200.0, legend_w) + 12;
+  const double x0 = column_x(c, sc);
   double y = style::kTitlePx + 8;
   // One text size for the whole column: the largest at which all of it fits.
   const style::Layout cl = style::Layout::with_text(style::fitting_text_px(
       c, {"object the map lacks", "nodes and sectors (faint)", "by visibility number"},
       c.width_px() - x0 - 6 - l.row_px - 8, l.text_px));
-  std::vector<style::LegendEntry> entries{{"wall", style::kWall, Glyph::ThickLine}};
-  if (sc.map.obstacle_count() > 0)
-    entries.push_back({"obstacle of the map", style::kKnownObstacle, Glyph::Swatch});
-  if (!sc.world.unknown_obstacles.empty())
-    entries.push_back({"object the map lacks", style::kUnknownFill, Glyph::Swatch});
+  std::vector<style::LegendEntry> entries = map_legend(sc);
   entries.push_back({"roadmap edge", style::kRoadmap, Glyph::Line});
   if (path) entries.push_back({"path", style::kPath, Glyph::ThickLine});
   if (!rm.free_space().blocked().empty())

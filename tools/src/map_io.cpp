@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "sectornav/core/length_text.hpp"
 #include "sectornav/core/map.hpp"
 #include "sectornav/core/simplify.hpp"
 
@@ -330,22 +331,6 @@ Ring simplified(const Ring& raw, double tol, double close_m, double res, double 
   return simplify_ring(raw, 0.0);
 }
 
-int decimals(LengthUnit u) {
-  switch (u) {
-    case LengthUnit::Metre:
-      return 3;
-    case LengthUnit::Centimetre:
-      return 1;
-    case LengthUnit::Millimetre:
-      return 0;
-    case LengthUnit::Inch:
-      return 2;
-    case LengthUnit::Foot:
-      return 3;
-  }
-  return 3;
-}
-
 }  // namespace
 
 MapSource read_map_file(const std::string& path) {
@@ -601,7 +586,7 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
 std::string scenario_yaml(const ImportedMap& m, LengthUnit units, const std::string& name,
                           const std::string& from) {
   const double per = metres_per(units);
-  const int dec = decimals(units);
+  const int dec = length_decimals(units);
   const auto num = [&](double metres) {
     std::string s = fixed(metres / per, dec);
     if (s == "-0" || s.find_first_not_of("-0.") == std::string::npos) s = fixed(0.0, dec);
