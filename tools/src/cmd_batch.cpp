@@ -141,7 +141,6 @@ std::string record_path(const fs::path& dir, std::size_t index) {
   return (dir / "runs" / name).string();
 }
 
-// Runs `tasks` one after the other in this process; reports each on `fd`.
 // What a worker needs besides its tasks.
 struct WorkDef {
   fs::path dir;
@@ -158,6 +157,7 @@ json comparable(json record) {
   return record;
 }
 
+// Runs `tasks` one after the other in this process; reports each on `fd`.
 void work(const std::vector<Scenario>& scenarios, const std::vector<Variant>& variants,
           const std::vector<Task>& tasks, const WorkDef& w, int fd) {
   for (const Task& t : tasks) {
