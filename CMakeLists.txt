@@ -43,16 +43,18 @@ find_package(yaml-cpp REQUIRED)
 add_subdirectory(core)
 add_subdirectory(sectors)
 add_subdirectory(robot)
+add_subdirectory(arcos)
 add_subdirectory(sim)
 add_subdirectory(nav)
 add_subdirectory(tools)
 
-# nav/ never links sim/ or Box2D (docs/design.md): walk its link closure.
+# nav/ never links sim/, Box2D or the ARCOS backend (docs/design.md): it sees
+# a robot only through the Robot interface. Walk its link closure.
 function(sectornav_check_no_sim target)
   get_target_property(libs ${target} LINK_LIBRARIES)
   foreach(lib IN LISTS libs)
-    if(lib MATCHES "sectornav(::|_)sim|box2d")
-      message(FATAL_ERROR "sectornav::nav links ${lib} through ${target}; nav must not use sim")
+    if(lib MATCHES "sectornav(::|_)(sim|arcos)|box2d")
+      message(FATAL_ERROR "sectornav::nav links ${lib} through ${target}; nav may use only the Robot interface")
     endif()
     if(TARGET ${lib} AND lib MATCHES "^sectornav")
       sectornav_check_no_sim(${lib})

@@ -17,8 +17,8 @@
 #include <numbers>
 #include <thread>
 
-#include "sectornav/core/scenario.hpp"
-#include "sectornav/robot/arcos_robot.hpp"
+#include "scenario/scenario.hpp"
+#include "sectornav/arcos/arcos_robot.hpp"
 #include "sectornav/robot/scan.hpp"
 #include "sectornav/sim/arcos_server.hpp"
 
@@ -42,7 +42,8 @@ int scans_to_run() {
 // serve-arcos's server with realistic timing, in a thread, on loopback.
 class Server {
  public:
-  explicit Server(const Scenario& sc) : robot_(sc, robot::amigobot()), server_(robot_, def()) {
+  explicit Server(const Scenario& sc)
+      : robot_(sim_robot_def(sc), robot::amigobot()), server_(robot_, def()) {
     thread_ = std::thread([this] {
       while (!stop_) {
         auto c = listener_.accept(0.05);

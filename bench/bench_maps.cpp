@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "map_io.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/core/features.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 

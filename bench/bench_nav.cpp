@@ -9,8 +9,8 @@
 
 #include <numbers>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
@@ -28,7 +28,7 @@ struct Case {
 // Scans of the simulated AmigoBot at random poses of the lab, with beliefs
 // drawn at sigma 6 in and 5 degrees.
 std::vector<Case> lab_cases(const Scenario& sc, int n) {
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   Rng rng(5);
   const Box2 b = sc.map.bounds();
   std::vector<Case> out;
@@ -113,7 +113,7 @@ void BM_GlobalLab(benchmark::State& state) {
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
   const nav::GlobalLocalizer global(sm, sc.map);
   const nav::LikelihoodField field(sm.features());
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   Rng rng(9);
   const Box2 b = sc.map.bounds();
   struct Pair {
@@ -140,7 +140,7 @@ void BM_GlobalLab(benchmark::State& state) {
     const Pair& c = cases[k++ % cases.size()];
     if (state.range(0) == 0) {
       const auto h = global.propose(c.first);
-      benchmark::DoNotOptimize(global.confirm(h, step, sc.localizer, c.second).size());
+      benchmark::DoNotOptimize(global.confirm(h, step, sc.motion, c.second).size());
     } else {
       nav::MclDef def;
       def.model = nav::MclDef::Model::LikelihoodField;
@@ -148,8 +148,7 @@ void BM_GlobalLab(benchmark::State& state) {
       def.seed = k;
       nav::Mcl mcl(sm, def, &field);
       benchmark::DoNotOptimize(
-          mcl.localize_global(sc.map, {c.first, c.second}, {step}, sc.localizer)
-              .belief.mean.data());
+          mcl.localize_global(sc.map, {c.first, c.second}, {step}, sc.motion).belief.mean.data());
     }
   }
 }

@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/nav/local_controller.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/obstacle_layer.hpp"
@@ -23,10 +23,10 @@ Scenario scenario(const char* file) {
 }
 
 // Roadmap construction for the lab (sectors built once outside the loop).
-void BM_RoadmapBuild(benchmark::State& state, const char* file, PlannerDef::Sampler sampler) {
+void BM_RoadmapBuild(benchmark::State& state, const char* file, nav::PlannerDef::Sampler sampler) {
   const Scenario sc = scenario(file);
   const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  PlannerDef def = sc.planner;
+  nav::PlannerDef def = sc.planner;
   def.sampler = sampler;
   std::uint64_t seed = 1;
   std::size_t nodes = 0;
@@ -39,15 +39,15 @@ void BM_RoadmapBuild(benchmark::State& state, const char* file, PlannerDef::Samp
   state.counters["nodes"] = static_cast<double>(nodes);
 }
 BENCHMARK_CAPTURE(BM_RoadmapBuild, lab_medial_axis, "paper_lab.yaml",
-                  PlannerDef::Sampler::MedialAxis)
+                  nav::PlannerDef::Sampler::MedialAxis)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_RoadmapBuild, lab_uniform, "paper_lab.yaml", PlannerDef::Sampler::Uniform)
+BENCHMARK_CAPTURE(BM_RoadmapBuild, lab_uniform, "paper_lab.yaml", nav::PlannerDef::Sampler::Uniform)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RoadmapBuild, lab_max_clearance, "paper_lab.yaml",
-                  PlannerDef::Sampler::MaxClearance)
+                  nav::PlannerDef::Sampler::MaxClearance)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RoadmapBuild, office_medial_axis, "office_floor.yaml",
-                  PlannerDef::Sampler::MedialAxis)
+                  nav::PlannerDef::Sampler::MedialAxis)
     ->Unit(benchmark::kMillisecond);
 
 // One query on the lab's roadmap, start to goal.
@@ -67,8 +67,8 @@ nav::RunRecord simulate(Scenario sc, std::uint64_t seed) {
   const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
   nav::Roadmap rm =
       nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, sc.sim.seed);
-  sim::SimRobot robot(sc);
-  nav::Navigator navigator(robot, sc, sm, rm);
+  sim::SimRobot robot(sim_robot_def(sc));
+  nav::Navigator navigator(robot, sc.map, navigator_setup(sc), sm, rm);
   return navigator.run();
 }
 
@@ -99,7 +99,7 @@ BENCHMARK_CAPTURE(BM_Run, cluttered_room, "cluttered_room.yaml")
 // cluttered room, fed in order with the evidence of what came before.
 void BM_ObstacleLayerPerSipCycle(benchmark::State& state) {
   Scenario sc = scenario("cluttered_room.yaml");
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   robot.command_velocity(0.25, 0.05);
   std::vector<robot::SonarReading> readings;
   while (readings.size() < 8000) {
@@ -110,7 +110,7 @@ void BM_ObstacleLayerPerSipCycle(benchmark::State& state) {
     else
       robot.command_velocity(0.25, 0.05);
   }
-  nav::ObstacleLayer layer(sc.map);
+  nav::ObstacleLayer layer(sc.map, sc.sonar);
   const auto& mounts = robot.description().sonars;
   std::size_t i = 0;
   for (auto _ : state) {
@@ -133,7 +133,7 @@ BENCHMARK(BM_ObstacleLayerPerSipCycle)->Unit(benchmark::kMicrosecond);
 // face confirmed in the layer and the corridor's lower wall 0.5 m away.
 void BM_LocalControllerDecision(benchmark::State& state) {
   const Scenario sc = scenario("corridor_boxes.yaml");
-  nav::ObstacleLayer layer(sc.map);
+  nav::ObstacleLayer layer(sc.map, sc.sonar);
   for (int k = -2; k <= 2; ++k) layer.add_region({2.7, 0.5}, 0.12 * k, 0.6, 0.0, 0.0);
   nav::VfhPlus vfh(robot::amigobot().radius_m);
   const Pose2 pose{2.7, 0.5, 0.0};

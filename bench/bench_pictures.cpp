@@ -11,6 +11,7 @@
 #include "report_tracks.hpp"
 #include "run_exec.hpp"
 #include "run_scene.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/robot/description.hpp"
 
 namespace {
@@ -56,7 +57,7 @@ void BM_RunFrame(benchmark::State& state) {
   OpenCvCanvas c(1280, 720, sc.map.bounds(), static_cast<int>(kRunLegendPx), true, style::kTitlePx);
   draw_run_background(c, sc, sm, rm, o);
   const cv::Mat background = c.image().clone();
-  const RunTimeline tl(r.rec, sc.localizer.sigma_k);
+  const RunTimeline tl(r.rec, sc.localizer.k);
   double t = tl.end_s();
   for (const nav::IterationRecord& it : r.rec.iterations)
     if (it.scanned && !it.scan.readings.empty()) t = it.scan.readings.back().reading.t_s;

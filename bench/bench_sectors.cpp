@@ -8,8 +8,8 @@
 #include <numbers>
 #include <random>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/floorplan.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 
 namespace {

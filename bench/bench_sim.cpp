@@ -7,7 +7,7 @@
 
 #include <numbers>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
 namespace {
@@ -37,7 +37,7 @@ Vec2 roomiest_point(const Map& map) {
 void BM_LabRealTimeFactor(benchmark::State& state) {
   const bool sonar = state.range(0) != 0;
   const Scenario sc = lab();
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   const Vec2 c = roomiest_point(sc.map);
   const double radius = 0.4, v = 0.3;
   robot.place({c.x, c.y - radius, 0.0});
@@ -70,7 +70,7 @@ BENCHMARK(BM_LabRealTimeFactor)
 // One firing of the front sonar from points along the same circle.
 void BM_LabFiring(benchmark::State& state) {
   const Scenario sc = lab();
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   const Vec2 c = roomiest_point(sc.map);
   int k = 0;
   for (auto _ : state) {

@@ -3,7 +3,7 @@
 # and OMPL — never sim (tests/CMakeLists.txt checks the link line).
 find_package(ompl REQUIRED)
 
-add_library(sectornav_nav src/belief.cpp src/scan_features.cpp src/sector_localizer.cpp src/mcl.cpp
+add_library(sectornav_nav src/def_names.cpp src/belief.cpp src/scan_features.cpp src/localizer.cpp src/sector_localizer.cpp src/ekf_localizer.cpp src/mcl.cpp
             src/roadmap.cpp src/subgoal.cpp src/navigator.cpp src/obstacle_layer.cpp
             src/local_controller.cpp src/global_localizer.cpp src/likelihood_field.cpp)
 add_library(sectornav::nav ALIAS sectornav_nav)

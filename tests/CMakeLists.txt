@@ -3,7 +3,8 @@ include(GoogleTest)
 
 function(sectornav_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main sectornav_warnings ${SECTORNAV_TEST_LIBS})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main sectornav_warnings ${SECTORNAV_TEST_LIBS}
+                        sectornav::scenario)
   target_compile_definitions(${name} PRIVATE SECTORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
 endfunction()
@@ -134,7 +135,7 @@ sectornav_test(test_sim_sectors test_sim_sectors.cpp)
 set(SECTORNAV_TEST_LIBS sectornav::sim)
 sectornav_test(test_sim_determinism test_sim_determinism.cpp)
 sectornav_test(test_robot_conformance test_robot_conformance.cpp)
-set(SECTORNAV_TEST_LIBS sectornav::robot)
+set(SECTORNAV_TEST_LIBS sectornav::arcos)
 sectornav_test(test_arcos_codec test_arcos_codec.cpp)
 set(SECTORNAV_TEST_LIBS sectornav::sim)
 sectornav_test(test_arcos_link test_arcos_link.cpp)
@@ -187,9 +188,26 @@ sectornav_test(test_subgoal test_subgoal.cpp)
 sectornav_test(test_navigator test_navigator.cpp)
 sectornav_test(test_scenarios test_scenarios.cpp)
 
-# nav/ includes nothing of sim/ or Box2D (the link closure is checked when configuring).
+# nav/ includes nothing of sim/, Box2D, the ARCOS backend or the scenario file
+# (the link closure is checked when configuring); the layers below see no
+# module above them and no scenario (docs/design.md).
 add_test(NAME design.nav_does_not_use_sim
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/nav -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_sim.cmake)
+add_test(NAME design.sectors_sees_only_core
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/sectors
+                 "-DFORBID=sectornav/(robot|arcos|sim|nav)/|scenario/|box2d/"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_sim.cmake)
+add_test(NAME design.core_sees_nothing_above
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/core
+                 "-DFORBID=sectornav/(sectors|robot|arcos|sim|nav)/|scenario/|CGAL/|box2d/"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_sim.cmake)
+add_test(NAME design.sim_sees_no_scenario
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/sim
+                 "-DFORBID=sectornav/nav/|scenario/" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_sim.cmake)
+add_test(NAME design.robot_interface_sees_no_backend
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/robot
+                 "-DFORBID=sectornav/(arcos|sim|nav|sectors)/|scenario/"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_sim.cmake)
 
 # The sector build's speed depends on tcmalloc (sectors/CMakeLists.txt):
 # the programs must really load it.

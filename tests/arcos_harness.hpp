@@ -13,9 +13,9 @@
 #include <random>
 #include <thread>
 
-#include "sectornav/core/scenario.hpp"
-#include "sectornav/robot/arcos_robot.hpp"
-#include "sectornav/robot/transport.hpp"
+#include "scenario/scenario.hpp"
+#include "sectornav/arcos/arcos_robot.hpp"
+#include "sectornav/arcos/transport.hpp"
 #include "sectornav/sim/arcos_server.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
@@ -39,7 +39,7 @@ class ServedSim {
   enum class Link { Tcp, Pty };
   explicit ServedSim(Link link = Link::Tcp, sim::ArcosServerDef def = {},
                      const Scenario& sc = open_room())
-      : robot_(sc, robot::amigobot(def.subtype)), server_(robot_, def) {
+      : robot_(sim_robot_def(sc), robot::amigobot(def.subtype)), server_(robot_, def) {
     if (link == Link::Tcp) {
       listener_ = std::make_unique<robot::TcpListener>("127.0.0.1", 0);
       endpoint_ = "tcp:127.0.0.1:" + std::to_string(listener_->port());

@@ -4,15 +4,17 @@
 find_program(CLANGXX NAMES clang++ clang++-14 REQUIRED)
 set(exe ${BINARY}/fuzz_${FUZZ})
 set(flags -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-          -I${SOURCE}/robot/include -I${SOURCE}/core/include -isystem /usr/include/eigen3)
+          -I${SOURCE}/robot/include -I${SOURCE}/arcos/include -I${SOURCE}/core/include -I${SOURCE}/sectors/include
+          -I${SOURCE}/sim/include -I${SOURCE}/nav/include -I${SOURCE}/tools -isystem /usr/include/eigen3)
 if(FUZZ STREQUAL "arcos")
-  set(sources ${SOURCE}/tests/fuzz/fuzz_arcos.cpp ${SOURCE}/robot/src/arcos.cpp)
+  set(sources ${SOURCE}/tests/fuzz/fuzz_arcos.cpp ${SOURCE}/arcos/src/codec.cpp)
   set(libs)
   set(corpus ${SOURCE}/tests/fuzz/corpus)
   set(max_len 512)
 elseif(FUZZ STREQUAL "scenario")
   file(GLOB core_sources ${SOURCE}/core/src/*.cpp)
-  set(sources ${SOURCE}/tests/fuzz/fuzz_scenario.cpp ${core_sources})
+  set(sources ${SOURCE}/tests/fuzz/fuzz_scenario.cpp ${core_sources} ${SOURCE}/tools/scenario/scenario.cpp
+              ${SOURCE}/sim/src/world_def.cpp ${SOURCE}/nav/src/def_names.cpp)
   set(libs -lyaml-cpp)
   set(corpus ${SOURCE}/scenarios ${SOURCE}/tests/data ${SOURCE}/tests/fuzz/scenario_corpus)
   set(max_len 4096)

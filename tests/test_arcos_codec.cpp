@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "sectornav/robot/arcos.hpp"
+#include "sectornav/arcos/codec.hpp"
 
 namespace sectornav::robot::arcos {
 namespace {

@@ -12,6 +12,7 @@
 
 #include "arcos_harness.hpp"
 #include "robot_conformance.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/core/stats.hpp"
 
 namespace sectornav {
@@ -108,7 +109,7 @@ TEST(ArcosLink, SubtypeFromTheRobotOrForced) {
 TEST(ArcosLink, SameMotionSameOdometryAsInProcess) {
   ServedSim served;
   ArcosRobot remote(robot::parse_endpoint(served.endpoint()), quick_def());
-  sim::SimRobot local(testing::open_room());
+  sim::SimRobot local(sim_robot_def(testing::open_room()));
   for (robot::Robot* r :
        {static_cast<robot::Robot*>(&remote), static_cast<robot::Robot*>(&local)}) {
     ASSERT_TRUE(robot::drive_straight(*r, 0.6).ok());

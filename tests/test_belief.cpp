@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/nav/belief.hpp"
 #include "sectornav/sim/sim_robot.hpp"
@@ -35,7 +36,7 @@ TEST(Belief, EllipseOfACovariance) {
 TEST(Belief, MeanFollowsTheOdometryIncrementExactly) {
   const Pose2 a{1.0, 2.0, 0.3}, b{1.7, 2.9, -2.5};
   Belief x = Belief::at({5.0, -1.0, 1.2}, 0.1, 0.05);
-  propagate(x, odometry_step(a, b), LocalizerDef{});
+  propagate(x, odometry_step(a, b), MotionModelDef{});
   // The same increment in the belief's frame.
   const Vec2 d = rotated(b.position() - a.position(), 1.2 - 0.3);
   EXPECT_NEAR(x.mean.x(), 5.0 + d.x, 1e-12);
@@ -56,7 +57,7 @@ TEST(Belief, JacobiansMatchFiniteDifferences) {
   auto f = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& u) {
     Belief b;
     b.mean = x;
-    propagate(b, {u(0), u(1), u(2)}, LocalizerDef{0, 0, 0, 0, 3});
+    propagate(b, {u(0), u(1), u(2)}, MotionModelDef{0, 0, 0, 0});
     return b.mean;
   };
   const Eigen::Vector3d x0(1.0, -2.0, 0.7), u0(s.rot1_rad, s.trans_m, s.rot2_rad);
@@ -64,7 +65,7 @@ TEST(Belief, JacobiansMatchFiniteDifferences) {
   Belief b;
   b.mean = x0;
   b.cov = Eigen::Matrix3d::Identity();
-  propagate(b, s, LocalizerDef{0, 0, 0, 0, 3});
+  propagate(b, s, MotionModelDef{0, 0, 0, 0});
   Eigen::Matrix3d g, v;
   const double h = 1e-6;
   for (int k = 0; k < 3; ++k) {
@@ -82,7 +83,7 @@ TEST(Belief, JacobiansMatchFiniteDifferences) {
   // Choose alphas so that M = I: a1 r^2 + a2 t^2 = 1 for both rotations needs r1 = r2;
   const OdometryStep sym{0.3, 0.8, 0.3};
   const double r2 = 0.09;
-  LocalizerDef m{1.0 / (2 * r2), 1.0 / (2 * t2), 1.0 / (2 * t2), 1.0 / (4 * r2), 3};
+  MotionModelDef m{1.0 / (2 * r2), 1.0 / (2 * t2), 1.0 / (2 * t2), 1.0 / (4 * r2)};
   propagate(c, sym, m);
   const Eigen::Vector3d u1(sym.rot1_rad, sym.trans_m, sym.rot2_rad);
   for (int k = 0; k < 3; ++k) {
@@ -108,10 +109,10 @@ sonar: {min_range: 0.1, max_range: 3, max_incidence: 15}
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     Scenario s = sc;
     s.sim.seed = seed;
-    sim::SimRobot robot(s);
+    sim::SimRobot robot(sim_robot_def(s));
     Rng rng(100 + seed);
     Belief b = Belief::at(s.robot.start, 0.001, 0.001);
-    MotionTracker tracker(s.localizer, robot.odometry().pose);
+    MotionTracker tracker(s.motion, robot.odometry().pose);
     double v = 0, w = 0;
     for (int k = 0; k < 300 * 20; ++k) {  // 300 s at 20 Hz
       if (k % 40 == 0) {                  // a new random command every 2 s

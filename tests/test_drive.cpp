@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/robot/motion.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
@@ -33,7 +33,7 @@ double odometry_distance(SimRobot& r, const Pose2& from) {
 // On a normal floor without random slip, odometry follows the truth to
 // within a millimetre over 4 m.
 TEST(Drive, OdometryIsExactOnAGrippyFloorWithoutNoise) {
-  SimRobot r(hall("slip: {slip_noise: 0}\n"));
+  SimRobot r(sim_robot_def(hall("slip: {slip_noise: 0}\n")));
   const Pose2 start = r.true_pose();
   r.command_velocity(0.5, 0.0);
   r.wait_until(8.0);
@@ -49,12 +49,12 @@ TEST(Drive, OdometryIsExactOnAGrippyFloorWithoutNoise) {
 // more distance than the robot covered; the same drive on the normal floor
 // does not.
 TEST(Drive, FullThrottleOnALowFrictionPatchOverestimatesDistance) {
-  SimRobot icy(hall(R"(slip:
+  SimRobot icy(sim_robot_def(hall(R"(slip:
   slip_noise: 0
   floor_patches:
     - {polygon: [[0,0],[20,0],[20,6],[0,6]], friction: 0.02}
-)"));
-  SimRobot dry(hall("slip: {slip_noise: 0}\n"));
+)")));
+  SimRobot dry(sim_robot_def(hall("slip: {slip_noise: 0}\n")));
   for (SimRobot* r : {&icy, &dry}) {
     r->command_wheels(1.0, 1.0);
     r->wait_until(2.0);
@@ -75,7 +75,7 @@ TEST(Drive, FullThrottleOnALowFrictionPatchOverestimatesDistance) {
 // path to the left by (r_R - r_L) / r * s / b, while odometry says straight.
 TEST(Drive, WheelDiameterErrorCurvesTheTruePath) {
   const double ed = 1.01;
-  SimRobot r(hall("slip: {slip_noise: 0, wheel_diameter_ratio: 1.01}\n"));
+  SimRobot r(sim_robot_def(hall("slip: {slip_noise: 0, wheel_diameter_ratio: 1.01}\n")));
   r.command_wheels(0.4, 0.4);
   r.wait_until(10.0);
   r.stop();
@@ -92,7 +92,7 @@ TEST(Drive, WheelDiameterErrorCurvesTheTruePath) {
 
 // Eb != 1: odometry's turns are off by the wheelbase ratio.
 TEST(Drive, WheelbaseErrorScalesTurns) {
-  SimRobot r(hall("slip: {slip_noise: 0, wheelbase_ratio: 1.05}\n"));
+  SimRobot r(sim_robot_def(hall("slip: {slip_noise: 0, wheelbase_ratio: 1.05}\n")));
   const robot::MotionResult m = robot::turn_by(r, 90 * kDeg);
   ASSERT_TRUE(m.ok());
   EXPECT_NEAR(r.odometry().pose.heading_rad, 90 * kDeg, 0.005);
@@ -103,7 +103,7 @@ TEST(Drive, WheelbaseErrorScalesTurns) {
 // robot reports it; the wheels do not tunnel through.
 TEST(Drive, CollisionStopsTheRobotAndSetsTheStallFlag) {
   Scenario sc = hall("slip: {slip_noise: 0}\n");
-  SimRobot r(sc);
+  SimRobot r(sim_robot_def(sc));
   r.place({18.0, 3.0, 0.0});
   r.command_velocity(0.3, 0.0);
   bool stalled = false;
@@ -134,7 +134,7 @@ TEST(Drive, CollisionStopsTheRobotAndSetsTheStallFlag) {
 // arc that odometry integrates.
 TEST(Drive, FastTurnOnASlipperyFloorSkids) {
   auto run = [](const std::string& slip) {
-    SimRobot r(hall(slip));
+    SimRobot r(sim_robot_def(hall(slip)));
     r.command_velocity(1.0, 3.0);
     r.wait_until(3.0);
     return norm(r.true_pose().position() - r.odometry().pose.position());

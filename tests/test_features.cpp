@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/sectors/features.hpp"
 
 namespace sectornav::sectors {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/robot/scan.hpp"
@@ -25,13 +26,8 @@ bool near(const PoseHypothesis& h, const Pose2& truth) {
 struct Lab {
   Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
   sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  SectorLocalizerDef def = [this] {
-    SectorLocalizerDef d;
-    d.k = sc.localizer.sigma_k;
-    return d;
-  }();
-  GlobalLocalizer g{sm, sc.map, def};
-  sim::SimRobot robot{sc};
+  GlobalLocalizer g{sm, sc.map, sc.localizer};
+  sim::SimRobot robot{sim_robot_def(sc)};
 
   // Scans at `truth`, then probe moves (placing the robot) and scans until
   // decided or `scans` are taken; returns the best hypothesis and where the
@@ -54,8 +50,7 @@ struct Lab {
                  truth.y_m + m.forward_m * std::sin(heading), heading};
         robot.place(truth);
         scan = robot::scan(robot);
-        h = lost ? g.propose(scan)
-                 : g.confirm(h, {m.turn_rad, m.forward_m, 0.0}, sc.localizer, scan);
+        h = lost ? g.propose(scan) : g.confirm(h, {m.turn_rad, m.forward_m, 0.0}, sc.motion, scan);
         moved = true;
         break;
       }

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace sectornav {
 namespace {
@@ -224,7 +224,7 @@ TEST(LoaderErrors, NonFiniteAndHugeNumbers) {
 // The simulator's sections: units, degrees and defaults.
 TEST(Loader, SimulatorSections) {
   const Scenario d = parse_scenario(kValid, "room.yaml");
-  EXPECT_DOUBLE_EQ(d.slip.friction, SlipDef{}.friction);
+  EXPECT_DOUBLE_EQ(d.slip.friction, sim::SlipDef{}.friction);
   EXPECT_EQ(d.sim.seed, 1u);
   EXPECT_DOUBLE_EQ(d.sim.time_step_s, 0.01);
   EXPECT_EQ(d.sonar.fan_rays, 9);
@@ -272,19 +272,26 @@ sim: {seed: 42, time_step: 0.005}
 // file's unit (here centimetres).
 TEST(Loader, LocalizerSection) {
   const Scenario d = parse_scenario(kValid, "room.yaml");
-  EXPECT_DOUBLE_EQ(d.localizer.sigma_k, 3.0);
+  EXPECT_DOUBLE_EQ(d.localizer.k, 3.0);
   const Scenario sc = parse_scenario(
       std::string(kValid) +
           "localizer: {alpha1: 0.01, alpha2: 2, alpha3: 0.03, alpha4: 1, sigma_k: 2}\n",
       "room.yaml");
-  EXPECT_DOUBLE_EQ(sc.localizer.alpha1, 0.01);
-  EXPECT_NEAR(sc.localizer.alpha2, 2.0 / (0.01 * 0.01), 1e-9);
-  EXPECT_DOUBLE_EQ(sc.localizer.alpha3, 0.03);
-  EXPECT_NEAR(sc.localizer.alpha4, 1.0 * 0.01 * 0.01, 1e-15);
-  EXPECT_DOUBLE_EQ(sc.localizer.sigma_k, 2.0);
+  EXPECT_DOUBLE_EQ(sc.motion.alpha1, 0.01);
+  EXPECT_NEAR(sc.motion.alpha2, 2.0 / (0.01 * 0.01), 1e-9);
+  EXPECT_DOUBLE_EQ(sc.motion.alpha3, 0.03);
+  EXPECT_NEAR(sc.motion.alpha4, 1.0 * 0.01 * 0.01, 1e-15);
+  EXPECT_DOUBLE_EQ(sc.localizer.k, 2.0);
   expect_error(std::string(kValid) + "localizer: {sigma_k: 0}\n", 18, 22,
                "positive number of sigmas");
   expect_error(std::string(kValid) + "localizer: {alpha5: 1}\n", 18, 13, "unknown key 'alpha5'");
+  EXPECT_EQ(d.localizer.method, "sectors");
+  EXPECT_EQ(parse_scenario(std::string(kValid) + "localizer: {method: mcl-field}\n", "room.yaml")
+                .localizer.method,
+            "mcl-field");
+  expect_error(std::string(kValid) + "localizer: {method: magic}\n", 18, 21,
+               "unknown localizer.method 'magic' (expected sectors, ekf, mcl, mcl-raycast, "
+               "mcl-field)");
 }
 
 TEST(Loader, RobotSubtype) {
@@ -329,8 +336,8 @@ TEST(Loader, Movers) {
                                           "      speed: 0\n"),
                                      "t.yaml");
   ASSERT_EQ(sc.world.movers.size(), 2u);
-  const Mover& m = sc.world.movers[0];
-  EXPECT_EQ(m.shape, UnknownObstacle::Shape::Circle);
+  const sim::Mover& m = sc.world.movers[0];
+  EXPECT_EQ(m.shape, sim::UnknownObstacle::Shape::Circle);
   EXPECT_DOUBLE_EQ(m.radius_m, 0.25);
   EXPECT_DOUBLE_EQ(m.speed_mps, 0.5);
   EXPECT_TRUE(m.loop);

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "map_io.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/core/features.hpp"
-#include "sectornav/core/scenario.hpp"
 
 namespace sectornav::tools {
 namespace {

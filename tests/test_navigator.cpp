@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "free_space_connectivity.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
@@ -28,10 +29,10 @@ Outcome navigate(Scenario sc, std::uint64_t seed) {
   sc.sim.seed = seed;
   const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
   Roadmap rm = Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, seed);
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   NavigatorHooks hooks;
   hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
-  Navigator nav(robot, sc, sm, rm, hooks);
+  Navigator nav(robot, sc.map, navigator_setup(sc), sm, rm, hooks);
   Outcome o{nav.run(), robot.true_pose(), rm.free_space().blocked().size()};
   return o;
 }
@@ -133,7 +134,7 @@ TEST(Navigator, ADoorwayBlockedByAnUnknownObstacleEndsWithATrueNoPath) {
 TEST(Navigator, TheIterationLimitEndsARunThatCannotFinish) {
   Scenario sc = load_scenario(path_of("scenarios/paper_lab.yaml"));
   sc.navigator.max_iterations = 1;
-  sc.navigator.max_subgoal_distance_m = 0.5;
+  sc.navigator.subgoal.max_distance_m = 0.5;
   const Outcome o = navigate(sc, 1);
   EXPECT_FALSE(o.rec.reached);
   EXPECT_EQ(o.rec.reason, "iteration limit of 1 reached");
@@ -141,7 +142,7 @@ TEST(Navigator, TheIterationLimitEndsARunThatCannotFinish) {
 
 TEST(Navigator, DeadReckoningNeverScans) {
   Scenario sc = load_scenario(path_of("scenarios/paper_lab.yaml"));
-  sc.navigator.strategy = NavigatorDef::Strategy::DeadReckoning;
+  sc.navigator.strategy = nav::NavigatorDef::Strategy::DeadReckoning;
   const Outcome o = navigate(sc, 1);
   for (const auto& it : o.rec.iterations) EXPECT_FALSE(it.scanned);
   EXPECT_EQ(o.rec.precise + o.rec.relaxed + o.rec.failed, 0);

@@ -25,13 +25,19 @@ const Map& room() {
   return m;
 }
 
+// A sonar with the AmigoBot's 15-degree beam (the cone of a reading) and
+// range enough for the room: the layer's own max_range_m is the limit.
+SonarDef sonar() {
+  return SonarDef::limits(0.1, 5.0, 15 * kDeg);
+}
+
 // A reading from `from` along `axis` that ends at `range`.
 bool read(ObstacleLayer& l, Vec2 from, double axis, double range, double t) {
   return l.add_reading({from.x, from.y, axis}, range, t, 0.0);
 }
 
 TEST(ObstacleLayer, AWallTheMapHasGivesNoEvidence) {
-  ObstacleLayer l(room());
+  ObstacleLayer l(room(), sonar());
   // The wall at x = 6 is 2 m from (4, 2): explained.
   for (int i = 0; i < 20; ++i) EXPECT_FALSE(read(l, {4, 2}, 0.0, 2.0, 0.1 * i));
   EXPECT_TRUE(l.confirmed(2.0).empty());
@@ -41,7 +47,7 @@ TEST(ObstacleLayer, AWallTheMapHasGivesNoEvidence) {
 // An object at (3, 2): readings from three places meet on it; the cells
 // there are confirmed, and every confirmed cell lies near it.
 TEST(ObstacleLayer, ArcsFromSeveralPlacesMeetOnTheObject) {
-  ObstacleLayer l(room());
+  ObstacleLayer l(room(), sonar());
   const Vec2 object{3.0, 2.0};
   double t = 0.0;
   for (const Vec2 from : {Vec2{1.5, 2.0}, Vec2{1.7, 1.3}, Vec2{1.7, 2.7}})
@@ -58,13 +64,13 @@ TEST(ObstacleLayer, ArcsFromSeveralPlacesMeetOnTheObject) {
 TEST(ObstacleLayer, EvidenceDecaysAndEchoesClearIt) {
   ObstacleLayerDef d;
   d.max_range_m = 5.0;  // the wall at x = 6 is 4.5 m away
-  ObstacleLayer l(room(), d);
+  ObstacleLayer l(room(), sonar(), d);
   for (int i = 0; i < 6; ++i) read(l, {1.5, 2.0}, 0.0, 1.5, 0.1 * i);
   ASSERT_FALSE(l.confirmed(0.6).empty());
   // Three half-lives later it no longer blocks.
   EXPECT_TRUE(l.confirmed(0.6 + 3 * d.half_life_s).empty());
   // Or at once: echoes from farther along the same line (the object left).
-  ObstacleLayer m(room(), d);
+  ObstacleLayer m(room(), sonar(), d);
   for (int i = 0; i < 6; ++i) read(m, {1.5, 2.0}, 0.0, 1.5, 0.1 * i);
   for (int i = 0; i < 20; ++i) read(m, {1.5, 2.0}, 0.0, 4.5, 1.0 + 0.1 * i);
   EXPECT_TRUE(m.confirmed(3.0).empty());
@@ -73,9 +79,9 @@ TEST(ObstacleLayer, EvidenceDecaysAndEchoesClearIt) {
 TEST(ObstacleLayer, ContactsStayWhenEchoesPassThrough) {
   ObstacleLayerDef d;
   d.max_range_m = 5.0;
-  ObstacleLayer l(room(), d);
+  ObstacleLayer l(room(), sonar(), d);
   // The same echoes clear sonar evidence at that place...
-  ObstacleLayer m(room(), d);
+  ObstacleLayer m(room(), sonar(), d);
   for (int i = 0; i < 6; ++i) read(m, {1.5, 2.0}, 0.0, 1.5, 0.1 * i);
   for (int i = 0; i < 40; ++i) read(m, {1.5, 2.0}, 0.0, 4.5, 1.0 + 0.1 * i);
   EXPECT_TRUE(m.confirmed(5.0).empty());
@@ -90,7 +96,7 @@ TEST(ObstacleLayer, ContactsStayWhenEchoesPassThrough) {
 // What the robot watched and no longer heard is forgotten, within the
 // radius only; what echoes still support stays, and so do contacts.
 TEST(ObstacleLayer, WhatNoEchoSupportsAnyMoreIsForgotten) {
-  ObstacleLayer l(room());
+  ObstacleLayer l(room(), sonar());
   // A person's trail at (3, 2), last heard at t = 1; a box at (3, 3) heard
   // until t = 10; a contact at (3, 1); another trail far off at (5.5, 3.5).
   ASSERT_TRUE(l.add_region({2, 2}, 0.0, 1.0, 1.0, 0.0));
@@ -112,7 +118,7 @@ TEST(ObstacleLayer, WhatNoEchoSupportsAnyMoreIsForgotten) {
 // A region of constant depth the map cannot explain is one object at its
 // centre bearing; one the map explains is nothing.
 TEST(ObstacleLayer, ARegionOfAScanMarksOnePlace) {
-  ObstacleLayer l(room());
+  ObstacleLayer l(room(), sonar());
   EXPECT_TRUE(l.add_region({2, 2}, 30 * kDeg, 1.0, 0.0, 0.0));
   const Vec2 expect = Vec2{2, 2} + Vec2{std::cos(30 * kDeg), std::sin(30 * kDeg)};
   const auto cells = l.confirmed(0.0);
@@ -126,7 +132,7 @@ TEST(ObstacleLayer, ARegionOfAScanMarksOnePlace) {
 TEST(ObstacleLayer, MapRangeInTheConeAgreesWithAFanOfRays) {
   const Map m({{0, 0}, {6, 0}, {6, 4}, {3, 4}, {3, 3}, {2, 3}, {2, 4}, {0, 4}},
               {{{4, 1}, {4.5, 1}, {4.5, 1.5}, {4, 1.5}}});
-  ObstacleLayer l(m);
+  ObstacleLayer l(m, sonar());
   for (const Vec2 o : {Vec2{1, 1}, Vec2{3.5, 2.0}, Vec2{5, 3}})
     for (int k = 0; k < 24; ++k) {
       const double axis = k * 15 * kDeg, half = 15 * kDeg;
@@ -157,7 +163,7 @@ TEST(Roadmap, TheGridFindsTheWayAroundBlockedSpotsThatTheRoadmapLacks) {
   const Map corridor({{0, 0}, {10, 0}, {10, 2}, {0, 2}}, {});
   const sectors::SectorMap sm =
       sectors::SectorMap::build(corridor, SonarDef::limits(0.15, 2.5, 15 * kDeg));
-  PlannerDef def;
+  nav::PlannerDef def;
   const double radius = robot::amigobot().radius_m;
   Roadmap rm = Roadmap::build(corridor, sm, radius, def, 3);
   std::vector<BlockedSpot> wall;

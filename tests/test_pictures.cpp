@@ -14,6 +14,7 @@
 #include "run_exec.hpp"
 #include "run_scene.hpp"
 #include "run_stats.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 #include "style.hpp"
@@ -204,7 +205,7 @@ TEST(Pictures, EveryLegendEntryIsDrawnInItsFrame) {
   SceneOptions o;
   o.sectors_map = &b.sm;
   o.sectors = true;
-  const RunTimeline tl(b.r.rec, b.sc.localizer.sigma_k);
+  const RunTimeline tl(b.r.rec, b.sc.localizer.k);
   const auto legend = run_legend(b.sc, b.r.rec, o);
   OpenCvCanvas c(1280, 720, b.sc.map.bounds(), static_cast<int>(kRunLegendPx), true,
                  style::kTitlePx);
@@ -289,7 +290,7 @@ TEST(Pictures, BeamsEndAtTheirEchoAndAtTheWalls) {
   RecordingCanvas c(inner);
   SceneOptions o;
   o.sectors_map = &sm;
-  const RunTimeline tl(r.rec, sc.localizer.sigma_k);
+  const RunTimeline tl(r.rec, sc.localizer.k);
   draw_run_frame(c, sc, r.rec, tl, t, robot::amigobot().footprint, o);
 
   const Rgb echo[] = {style::kEchoMatched, style::kEchoUnmatched, style::kEchoUnknown,
@@ -355,7 +356,7 @@ TEST(Pictures, TextStaysInsideThePicture) {
   const std::pair<const Scenario*, const RunOutcome*> runs[] = {{&b.sc, &b.r}, {&office, &ro}};
   for (const auto& [sc, r] : runs) {
     const sectors::SectorMap& sm = sc == &b.sc ? b.sm : office_sm;
-    const RunTimeline tl(r->rec, sc->localizer.sigma_k);
+    const RunTimeline tl(r->rec, sc->localizer.k);
     for (const auto& [w, h] : {std::pair{640, 360}, {1280, 720}, {1920, 1080}, {800, 800}}) {
       OpenCvCanvas inner(w, h, sc->map.bounds(), static_cast<int>(kRunLegendPx), true,
                          style::kTitlePx);

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 
@@ -160,23 +160,24 @@ Scenario* LabRoadmap::sc_ = nullptr;
 sectors::SectorMap* LabRoadmap::sm_ = nullptr;
 
 TEST_F(LabRoadmap, NodesAndEdgesAreValidAndTheGraphConnected) {
-  for (const auto sampler : {PlannerDef::Sampler::MedialAxis, PlannerDef::Sampler::Uniform,
-                             PlannerDef::Sampler::MaxClearance}) {
-    PlannerDef def;
+  for (const auto sampler :
+       {nav::PlannerDef::Sampler::MedialAxis, nav::PlannerDef::Sampler::Uniform,
+        nav::PlannerDef::Sampler::MaxClearance}) {
+    nav::PlannerDef def;
     def.sampler = sampler;
     def.nodes = 200;
     const Roadmap rm = Roadmap::build(sc_->map, *sm_, 0.18, def, 3);
-    ASSERT_EQ(rm.nodes().size(), 200u) << sampler_name(sampler);
+    ASSERT_EQ(rm.nodes().size(), 200u) << nav::sampler_name(sampler);
     for (const RoadmapNode& n : rm.nodes()) EXPECT_TRUE(rm.free_space().valid(n.position));
     for (const auto& [a, b] : rm.edges())
       EXPECT_TRUE(rm.free_space().segment_valid(rm.nodes()[a].position, rm.nodes()[b].position));
-    EXPECT_EQ(rm.stats().components, 1u) << sampler_name(sampler);
+    EXPECT_EQ(rm.stats().components, 1u) << nav::sampler_name(sampler);
     EXPECT_NEAR(rm.free_space().radius_m(), 0.18 + def.margin_m, 1e-12);
   }
 }
 
 TEST_F(LabRoadmap, SameSeedSameRoadmapOtherSeedOtherRoadmap) {
-  PlannerDef def;
+  nav::PlannerDef def;
   const Roadmap a = Roadmap::build(sc_->map, *sm_, 0.18, def, 5);
   const Roadmap b = Roadmap::build(sc_->map, *sm_, 0.18, def, 5);
   const Roadmap c = Roadmap::build(sc_->map, *sm_, 0.18, def, 6);
@@ -194,24 +195,24 @@ TEST_F(LabRoadmap, SameSeedSameRoadmapOtherSeedOtherRoadmap) {
 }
 
 TEST_F(LabRoadmap, MedialAxisNodesKeepMoreClearanceThanUniformOnes) {
-  PlannerDef def;
+  nav::PlannerDef def;
   def.sector_weight = 0.0;
-  const auto mean_clearance = [&](PlannerDef::Sampler s) {
+  const auto mean_clearance = [&](nav::PlannerDef::Sampler s) {
     def.sampler = s;
     const Roadmap rm = Roadmap::build(sc_->map, *sm_, 0.18, def, 1);
     double sum = 0.0;
     for (const auto& n : rm.nodes()) sum += n.clearance_m;
     return sum / static_cast<double>(rm.nodes().size());
   };
-  EXPECT_GT(mean_clearance(PlannerDef::Sampler::MedialAxis),
-            1.2 * mean_clearance(PlannerDef::Sampler::Uniform));
+  EXPECT_GT(mean_clearance(nav::PlannerDef::Sampler::MedialAxis),
+            1.2 * mean_clearance(nav::PlannerDef::Sampler::Uniform));
 }
 
 TEST_F(LabRoadmap, SectorWeightingPutsMoreNodesWhereVisibilityIsHigh) {
   const auto mean_visibility = [&](double w) {
-    PlannerDef def;
+    nav::PlannerDef def;
     def.sector_weight = w;
-    def.sampler = PlannerDef::Sampler::Uniform;
+    def.sampler = nav::PlannerDef::Sampler::Uniform;
     def.nodes = 600;
     const Roadmap rm = Roadmap::build(sc_->map, *sm_, 0.18, def, 2);
     double sum = 0.0;
@@ -233,7 +234,7 @@ TEST_F(LabRoadmap, SectorWeightingPutsMoreNodesWhereVisibilityIsHigh) {
 }
 
 TEST_F(LabRoadmap, PlansAValidPathAndRoutesAroundBlockedSpots) {
-  Roadmap rm = Roadmap::build(sc_->map, *sm_, 0.18, PlannerDef{}, 1);
+  Roadmap rm = Roadmap::build(sc_->map, *sm_, 0.18, nav::PlannerDef{}, 1);
   const Vec2 from = sc_->robot.start.position(), to = sc_->robot.goal;
   const auto p = rm.plan(from, to);
   ASSERT_TRUE(p);
@@ -275,11 +276,11 @@ TEST(Roadmap, NoPathThroughADoorwayNarrowerThanTheRobot) {
                  {0, 3}},
                 {});
   const auto sm = sectors::SectorMap::build(map, SonarDef::limits(0.1, 2.0, 0.26));
-  Roadmap rm = Roadmap::build(map, sm, 0.18, PlannerDef{}, 1);
+  Roadmap rm = Roadmap::build(map, sm, 0.18, nav::PlannerDef{}, 1);
   EXPECT_FALSE(rm.plan({1, 1.5}, {5, 1.5}));
   EXPECT_TRUE(rm.plan({1, 1.5}, {1.5, 2.5}));
   // A smaller robot passes.
-  Roadmap small = Roadmap::build(map, sm, 0.1, PlannerDef{}, 1);
+  Roadmap small = Roadmap::build(map, sm, 0.1, nav::PlannerDef{}, 1);
   EXPECT_TRUE(small.plan({1, 1.5}, {5, 1.5}));
 }
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "robot_conformance.hpp"
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
 namespace sectornav::robot::testing {
@@ -69,7 +69,7 @@ robot: {start: [4, 4, 0], goal: [6, 6]}
 sonar: {min_range: 0.1, max_range: 3, max_incidence: 15}
 )",
                                      "open_room.yaml");
-  return std::make_unique<sim::SimRobot>(sc);
+  return std::make_unique<sim::SimRobot>(sim_robot_def(sc));
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/nav/scan_features.hpp"
 #include "sectornav/robot/scan.hpp"
 #include "sectornav/sim/sim_robot.hpp"
@@ -161,7 +162,7 @@ sonar: {min_range: 0.1, max_range: 3, max_incidence: 15, dropout: 0, range_noise
 slip: {slip_noise: 0}
 )",
                                      "room.yaml");
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   const robot::Scan scan = robot::scan(robot);
   ASSERT_TRUE(scan.complete);
   const auto f = extract_features(scan);

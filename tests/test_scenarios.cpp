@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "free_space_connectivity.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/robot/motion.hpp"
@@ -48,8 +49,8 @@ TEST(Scenarios, EveryFileLoadsPlansAndRunsTwoCycles) {
         nav::Roadmap::build(sc.map, sm, robot::amigobot().radius_m, sc.planner, sc.sim.seed);
     EXPECT_TRUE(rm.plan(sc.robot.start.position(), sc.robot.goal).has_value());
     sc.navigator.max_iterations = 2;
-    sim::SimRobot robot(sc);
-    nav::Navigator navigator(robot, sc, sm, rm);
+    sim::SimRobot robot(sim_robot_def(sc));
+    nav::Navigator navigator(robot, sc.map, navigator_setup(sc), sm, rm);
     const nav::RunRecord rec = navigator.run();
     EXPECT_GE(rec.iterations.size(), 1u);
     EXPECT_FALSE(rec.reason.empty());
@@ -120,10 +121,10 @@ TEST(Scenarios, ClutteredRoomHasUnknownObjectsBesideThePlannedPath) {
   ASSERT_TRUE(path.has_value());
   ASSERT_EQ(sc.world.unknown_obstacles.size(), 6u);
   int near = 0;
-  for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
+  for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) {
     Vec2 c = u.center;
     double r = u.radius_m;
-    if (u.shape == UnknownObstacle::Shape::Polygon) {
+    if (u.shape == sim::UnknownObstacle::Shape::Polygon) {
       c = {0, 0};
       for (const Vec2& v : u.polygon) c = c + v * (1.0 / static_cast<double>(u.polygon.size()));
       r = 0;
@@ -146,10 +147,10 @@ SimRun run_seed(Scenario sc, std::uint64_t seed, int global_scans = 0) {
   sc.sim.seed = seed;
   const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
   nav::Roadmap rm = roadmap_of(sc, sm);
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   nav::NavigatorHooks hooks;
   hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
-  nav::Navigator navigator(robot, sc, sm, rm, hooks);
+  nav::Navigator navigator(robot, sc.map, navigator_setup(sc), sm, rm, hooks);
   if (global_scans > 0) navigator.start_anywhere(global_scans);
   SimRun r{navigator.run(), {}, {}};
   r.contacts = robot.world().contacts();
@@ -162,7 +163,7 @@ SimRun run_seed(Scenario sc, std::uint64_t seed, int global_scans = 0) {
 // localization brings it within a fraction of that.
 TEST(Scenarios, LabUncalibratedIsInchesOffAtTheFirstScanAndLocalizesThere) {
   Scenario sc = scenario("lab_uncalibrated.yaml");
-  EXPECT_EQ(sc.navigator.strategy, NavigatorDef::Strategy::FixedInterval);
+  EXPECT_EQ(sc.navigator.strategy, nav::NavigatorDef::Strategy::FixedInterval);
   EXPECT_GT(sc.slip.wheel_diameter_ratio, 1.01);
   sc.navigator.max_iterations = 1;
   const nav::RunRecord rec = run_seed(sc, sc.sim.seed).rec;
@@ -226,7 +227,7 @@ TEST(Scenarios, OfficeFloorPlansThroughDoorways) {
 TEST(Scenarios, SlipperyFloorHasItsStripAcrossThePath) {
   const Scenario sc = scenario("slippery_floor.yaml");
   ASSERT_FALSE(sc.slip.floor_patches.empty());
-  const FloorPatch& strip = sc.slip.floor_patches[0];
+  const sim::FloorPatch& strip = sc.slip.floor_patches[0];
   EXPECT_LT(strip.friction, 0.1);
   const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
   const auto path = roadmap_of(sc, sm).plan(sc.robot.start.position(), sc.robot.goal);
@@ -264,7 +265,7 @@ TEST(Scenarios, UmbmarkHallSeparatesTheWheelbaseAndDiameterErrors) {
   sc.slip.floor_patches.clear();  // the polished patch is for the drive command's own tests
   double residual[2] = {0, 0};
   for (int dir = 0; dir < 2; ++dir) {
-    sim::SimRobot robot(sc);
+    sim::SimRobot robot(sim_robot_def(sc));
     const double turn = (dir == 0 ? 1 : -1) * 90 * kDeg;
     double odometry_turned = 0, true_turned = 0;
     double last_true = robot.true_pose().heading_rad, last_odo = robot.odometry().pose.heading_rad;
@@ -301,8 +302,8 @@ double planner_radius(const Scenario& sc) {
 // The outlines of the world's unknown obstacles, for the flooded geometry.
 void world_obstacles(const Scenario& sc, std::vector<Ring>& polygons,
                      std::vector<testing::Disc>& discs) {
-  for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
-    if (u.shape == UnknownObstacle::Shape::Circle)
+  for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) {
+    if (u.shape == sim::UnknownObstacle::Shape::Circle)
       discs.push_back({u.center, u.radius_m});
     else
       polygons.push_back(u.polygon);
@@ -432,7 +433,7 @@ TEST(Scenarios, OfficePeopleWalkAcrossTheWay) {
   const auto path = roadmap_of(sc, sm).plan(sc.robot.start.position(), sc.robot.goal);
   ASSERT_TRUE(path.has_value());
   int crossing = 0;
-  for (const Mover& m : sc.world.movers) {
+  for (const sim::Mover& m : sc.world.movers) {
     EXPECT_TRUE(m.loop);
     bool crosses = false;
     for (std::size_t i = 0; i + 1 < m.path.size(); ++i)

@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <numbers>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/core/stats.hpp"
+#include "sectornav/nav/localizer.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/sim/sim_robot.hpp"
@@ -153,16 +155,17 @@ struct TrialStats {
 
 // Random true poses of the lab in sectors of visibility >= 2, beliefs drawn
 // with sigma 6 in and 5 degrees, one simulated scan with 1% range noise.
-TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf = false,
-                      int mcl = 0) {
+// `method` is made by name, as the command line and the navigator make it.
+TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can,
+                      const std::string& method = "sectors") {
+  const bool mcl = method.rfind("mcl", 0) == 0;
   Scenario sc = lab();
   if (!with_trash_can) sc.world.unknown_obstacles.clear();
   sc.sonar.range_noise_m = 0.0;
   sc.sonar.range_noise_fraction = 0.01;
   sc.sim.seed = seed;
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  SectorLocalizer loc(sm);
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   Rng rng(seed);
   const Box2 b = sc.map.bounds();
   TrialStats st;
@@ -181,14 +184,10 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
                          wrap_angle(truth.heading_rad + sh * rng.normal())};
     const Belief prior = Belief::at(believed, sxy, sh);
     MclDef md;
-    md.model = mcl == 1   ? MclDef::Model::RayCast
-               : mcl == 3 ? MclDef::Model::LikelihoodField
-                          : MclDef::Model::Sectors;
     md.seed = seed + static_cast<std::uint64_t>(st.trials);
-    Mcl filter(sm, md);
-    const Localization r = mcl   ? filter.localize(prior, scan)
-                           : ekf ? loc.localize_ekf(prior, scan)
-                                 : loc.localize(prior, scan);
+    const auto localizer = make_localizer(method, sm, LocalizerDef{}, md);
+    EXPECT_EQ(localizer->name(), method);
+    const Localization r = localizer->localize(prior, scan);
     ++st.trials;
     if (r.kind == LocalizationKind::Precise) ++st.precise;
     if (r.kind == LocalizationKind::Relaxed) ++st.relaxed;
@@ -201,15 +200,11 @@ TrialStats lab_trials(int n, std::uint64_t seed, bool with_trash_can, bool ekf =
     }
   }
   std::printf(
-      "%s%d trials%s: precise %d, relaxed %d, failed %d; median error %.2f in, %.2f deg; "
+      "%s: %d trials%s: precise %d, relaxed %d, failed %d; median error %.2f in, %.2f deg; "
       "truth inside 3-sigma %.1f%%\n",
-      mcl == 1   ? "MCL ray cast: "
-      : mcl == 2 ? "MCL sectors: "
-      : mcl == 3 ? "MCL likelihood field: "
-      : ekf      ? "EKF: "
-                 : "",
-      st.trials, with_trash_can ? " (trash can)" : "", st.precise, st.relaxed, st.failed,
-      st.median(st.pos_err) / kInch, st.median(st.head_err) / kDeg, 100.0 * st.inside / st.trials);
+      method.c_str(), st.trials, with_trash_can ? " (trash can)" : "", st.precise, st.relaxed,
+      st.failed, st.median(st.pos_err) / kInch, st.median(st.head_err) / kDeg,
+      100.0 * st.inside / st.trials);
   return st;
 }
 
@@ -238,7 +233,7 @@ TEST(SectorLocalizer, LabTrialsWithTheTrashCan) {
 // The EKF baseline with the same data association, on the same trials
 // (recorded: 90% precise, 0.32 in, 97% inside).
 TEST(SectorLocalizer, EkfBaselineOnTheLab) {
-  const TrialStats st = lab_trials(200, 11, false, true);
+  const TrialStats st = lab_trials(200, 11, false, "ekf");
   EXPECT_GE(st.precise, 170);
   EXPECT_LE(st.median(st.pos_err), 1.0 * kInch);
   EXPECT_GE(st.inside, 190);
@@ -248,8 +243,8 @@ TEST(SectorLocalizer, EkfBaselineOnTheLab) {
 // sector localizer on the same scans and beliefs: every trial counts, relaxed
 // results too.
 TEST(SectorLocalizer, MclBaselinesOnTheLab) {
-  const TrialStats ray = lab_trials(60, 11, false, false, 1);
-  const TrialStats sec = lab_trials(60, 11, false, false, 2);
+  const TrialStats ray = lab_trials(60, 11, false, "mcl-raycast");
+  const TrialStats sec = lab_trials(60, 11, false, "mcl");
   const TrialStats ours = lab_trials(60, 11, false);
   std::printf(
       "median position error over all 60 trials: sectors %.2f in, MCL ray cast %.2f in, "
@@ -268,7 +263,7 @@ TEST(SectorLocalizer, MclBaselinesOnTheLab) {
 // along the beam's axis, up to 15 degrees off the wall's normal that the
 // echo came along), where the sector localizer has 0.2 in.
 TEST(SectorLocalizer, LikelihoodFieldMclOnTheLab) {
-  const TrialStats field = lab_trials(60, 11, false, false, 3);
+  const TrialStats field = lab_trials(60, 11, false, "mcl-field");
   const TrialStats ours = lab_trials(60, 11, false);
   std::printf("median position error over all 60 trials: sectors %.2f in, MCL field %.2f in\n",
               ours.median(ours.all_pos_err) / kInch, field.median(field.all_pos_err) / kInch);
@@ -317,7 +312,7 @@ TEST(Mcl, GlobalLocalizationFromUniformParticles) {
   sc.world.unknown_obstacles.clear();
   sc.map = Map({{0, 0}, {6, 0}, {6, 2.5}, {3.5, 4}, {0, 3}}, {{{1.5, 1}, {1.5, 1.4}, {1, 1.2}}});
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   const LikelihoodField field(sm.features());
   Rng rng(21);
   const Box2 b = sc.map.bounds();
@@ -384,7 +379,7 @@ TEST(Mcl, TwoParallelWallsGiveARelaxedResultAndAnAlcoveAPreciseOne) {
   Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/long_corridor.yaml");
   sc.sim.seed = 5;
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   SectorLocalizer loc(sm);
   for (const auto& [truth, expected] :
        {std::pair{Pose2{8.0, 0.7, 0.3}, LocalizationKind::Relaxed},
@@ -440,4 +435,23 @@ TEST(SectorLocalizer, AStripThatMissesThePriorsEllipseIsDropped) {
 }
 
 }  // namespace
+// The factory knows exactly the listed methods, each under its own name, and
+// names the known ones when it is asked for another.
+TEST(Localizer, TheFactoryMakesEveryListedMethodByName) {
+  const Scenario sc = lab();
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  ASSERT_EQ(localizer_names().size(), 5u);
+  for (const std::string& name : localizer_names())
+    EXPECT_EQ(make_localizer(name, sm, LocalizerDef{}, MclDef{})->name(), name);
+  try {
+    make_localizer("magic", sm, LocalizerDef{}, MclDef{});
+    ADD_FAILURE() << "an unknown method was made";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("'magic' (expected sectors, ekf, mcl, mcl-raycast, mcl-field)"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace sectornav::nav

@@ -11,7 +11,7 @@
 #include <random>
 
 #include "random_maps.hpp"
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 
 namespace sectornav::sectors {

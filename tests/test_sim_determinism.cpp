@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/robot/scan.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
@@ -41,7 +41,7 @@ std::uint64_t run(std::uint64_t seed) {
   Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
   sc.sim.seed = seed;
   sc.slip.slip_noise = 0.02;
-  SimRobot robot(sc);
+  SimRobot robot(sim_robot_def(sc));
   Fnv1a h;
   auto record = [&](const std::vector<robot::SonarReading>& readings) {
     for (const robot::SonarReading& r : readings) {

@@ -12,8 +12,8 @@
 #include <set>
 
 #include "random_maps.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/robot/scan.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 #include "sectornav/sim/sim_robot.hpp"
@@ -41,7 +41,7 @@ Agreement agreement(const Scenario& scenario, int points, std::uint64_t seed, in
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
   robot::RobotDescription d = robot::amigobot();
   d.sonars = {Pose2{0.0, 0.0, 0.0}};
-  SimRobot robot(sc, d);
+  SimRobot robot(sim_robot_def(sc), d);
   Rng rng(seed);
   const Box2 b = sc.map.bounds();
   Agreement a;

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/sim/acoustic_sonar.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
@@ -69,7 +69,7 @@ sonar: {min_range: 0.1, max_range: 3, max_incidence: 15, fan_rays: 1, dropout: 0
         range_noise: 0, range_noise_fraction: 0}
 )",
                                "wall.yaml");
-  SimRobot robot(sc);
+  SimRobot robot(sim_robot_def(sc));
   for (const double extra_deg : {0.0, 10.0, 14.0, 16.0, 20.0, 40.0}) {
     // Transducer 2 points 15 deg left of the heading; aim it along +x, then turn.
     robot.place({2.0, 2.0, (-15.0 + extra_deg) * kDeg});
@@ -131,9 +131,9 @@ TEST(Sonar, OcclusionByKnownAndUnknownObstacles) {
     const Echo hidden = AcousticSonar(sonar(1, 2)).ideal(scene, {1.0, 0.9}, bearing({5.0, 3.1}));
     EXPECT_FALSE(hidden.range_m && hidden.truth.source == EchoSource::Corner);
   }
-  WorldDef world;
-  UnknownObstacle can;
-  can.shape = UnknownObstacle::Shape::Circle;
+  sim::WorldDef world;
+  sim::UnknownObstacle can;
+  can.shape = sim::UnknownObstacle::Shape::Circle;
   can.center = {4.0, 1.0};
   can.radius_m = 0.2;
   world.unknown_obstacles.push_back(can);

@@ -57,10 +57,10 @@ TEST(Subgoal, PicksTheFarthestPreciseStretchWithinReach) {
   const auto stretches = precise_stretches(c);
   const Path path{{{1.0, 0.6}, {13.0, 0.6}}};
   const Belief start = Belief::at({1.0, 0.6, 0.0}, 0.01, 0.5 * kDeg);
-  LocalizerDef model;
+  MotionModelDef model;
   SubgoalDef def;
   def.max_distance_m = 8.0;
-  const Subgoal g = choose_subgoal(path, start, model, c.space, c.sm, def);
+  const Subgoal g = choose_subgoal(path, start, model, LocalizerDef{}, c.space, c.sm, def);
   EXPECT_EQ(g.reason, SubgoalReason::Precise);
   // In the niche's stretch, at its far end (within one prediction step).
   EXPECT_GE(g.point.x, stretches[1].first - 1e-9);
@@ -80,8 +80,8 @@ TEST(Subgoal, FallsBackToRelaxedWhenNoPreciseStretchIsInReach) {
   const Path path{{{2.5, 0.6}, {13.0, 0.6}}};
   SubgoalDef def;
   def.max_distance_m = 2.5;
-  const Subgoal g = choose_subgoal(path, Belief::at({2.5, 0.6, 0.0}, 0.01, 0.01), LocalizerDef{},
-                                   c.space, c.sm, def);
+  const Subgoal g = choose_subgoal(path, Belief::at({2.5, 0.6, 0.0}, 0.01, 0.01), MotionModelDef{},
+                                   LocalizerDef{}, c.space, c.sm, def);
   EXPECT_EQ(g.reason, SubgoalReason::Relaxed);
   EXPECT_NEAR(g.point.x, 5.0, 1e-9);
 }
@@ -93,10 +93,10 @@ TEST(Subgoal, StopsWhereTheEllipseStopsFitting) {
   const Path path{{{2.5, 0.6}, {13.0, 0.6}}};
   SubgoalDef def;
   def.max_distance_m = 10.0;
-  LocalizerDef model;
+  MotionModelDef model;
   const Belief start = Belief::at({2.5, 0.6, 0.0}, 0.01, 4 * kDeg);
-  const Subgoal g = choose_subgoal(path, start, model, c.space, c.sm, def);
-  const auto pred = predict_along(path, start, model, c.space, c.sm, def);
+  const Subgoal g = choose_subgoal(path, start, model, LocalizerDef{}, c.space, c.sm, def);
+  const auto pred = predict_along(path, start, model, LocalizerDef{}, c.space, c.sm, def);
   std::size_t first_misfit = 0;
   while (first_misfit < pred.size() && pred[first_misfit].fits) ++first_misfit;
   ASSERT_LT(first_misfit, pred.size());
@@ -116,7 +116,7 @@ TEST(Subgoal, ReportsEllipseLimitWhereNothingIsScannable) {
   SubgoalDef def;
   def.max_distance_m = 10.0;
   const Belief start = Belief::at({2.0, 0.7, 0.0}, 0.01, 3 * kDeg);
-  const Subgoal g = choose_subgoal(path, start, LocalizerDef{}, space, sm, def);
+  const Subgoal g = choose_subgoal(path, start, MotionModelDef{}, LocalizerDef{}, space, sm, def);
   EXPECT_EQ(g.reason, SubgoalReason::EllipseLimit);
   EXPECT_GT(g.along_m, 0.5);
   EXPECT_LT(g.along_m, 6.0 - 1e-9);
@@ -126,8 +126,8 @@ TEST(Subgoal, ReportsEllipseLimitWhereNothingIsScannable) {
 TEST(Subgoal, TheGoalWhenItFitsAndIsInReach) {
   const Corridor c;
   const Path path{{{1.0, 0.6}, {3.0, 0.6}}};
-  const Subgoal g = choose_subgoal(path, Belief::at({1.0, 0.6, 0.0}, 0.01, 0.01), LocalizerDef{},
-                                   c.space, c.sm, SubgoalDef{});
+  const Subgoal g = choose_subgoal(path, Belief::at({1.0, 0.6, 0.0}, 0.01, 0.01), MotionModelDef{},
+                                   LocalizerDef{}, c.space, c.sm, SubgoalDef{});
   EXPECT_EQ(g.reason, SubgoalReason::Goal);
   EXPECT_NEAR(g.point.x, 3.0, 1e-12);
 }

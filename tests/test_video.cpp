@@ -13,6 +13,7 @@
 #include "run_exec.hpp"
 #include "run_scene.hpp"
 #include "run_video.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 #include "style.hpp"
@@ -105,7 +106,7 @@ sonar: {min_range: 0.1, max_range: 3, max_incidence: 15}
   sc.navigator.max_iterations = 1;
   const RunOutcome r = execute_run(sc, BackendOptions{}, nullptr, false);
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  const RunTimeline tl(r.rec, sc.localizer.sigma_k);
+  const RunTimeline tl(r.rec, sc.localizer.k);
   OpenCvCanvas c(800, 480, sc.map.bounds(), kRunLegendPx);
   SceneOptions o;
   o.sectors_map = &sm;

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
 namespace sectornav::sim {
@@ -33,7 +33,7 @@ void push(SimRobot& r, double speed, double seconds) {
 }
 
 TEST(Contacts, NoneInFreeSpace) {
-  SimRobot r(hall());
+  SimRobot r(sim_robot_def(hall()));
   push(r, 0.3, 5.0);
   const Contacts& c = r.world().contacts();
   EXPECT_EQ(c.known.count + c.unknown.count + c.mover.count, 0);
@@ -45,7 +45,7 @@ TEST(Contacts, NoneInFreeSpace) {
 // x = 18 at 0.3 m/s plus the ramp) for as long as the robot pushes and then
 // rests against it.
 TEST(Contacts, AKnownWallIsOneContactForAsLongAsTheRobotPushes) {
-  SimRobot r(hall());
+  SimRobot r(sim_robot_def(hall()));
   r.place({18.0, 3.0, 0.0});
   push(r, 0.3, 10.0);
   const Contacts& c = r.world().contacts();
@@ -59,7 +59,8 @@ TEST(Contacts, AKnownWallIsOneContactForAsLongAsTheRobotPushes) {
 }
 
 TEST(Contacts, AnUnknownObstacleIsCountedApartFromTheWalls) {
-  SimRobot r(hall("world: {unknown_obstacles: [{circle: {center: [4, 3], radius: 0.2}}]}\n"));
+  SimRobot r(sim_robot_def(
+      hall("world: {unknown_obstacles: [{circle: {center: [4, 3], radius: 0.2}}]}\n")));
   push(r, 0.3, 8.0);
   const Contacts& c = r.world().contacts();
   EXPECT_EQ(c.known.count, 0);
@@ -76,8 +77,8 @@ TEST(Contacts, AnUnknownObstacleIsCountedApartFromTheWalls) {
 // not the navigator's; the robot that drives into a mover standing still is
 // the navigator's (unknown).
 TEST(Contacts, AMoverThatRunsIntoTheRobotIsTheMoversContact) {
-  SimRobot r(
-      hall("world: {movers: [{circle: {radius: 0.25}, path: [[8, 3], [1.5, 3]], speed: 0.5}]}\n"));
+  SimRobot r(sim_robot_def(
+      hall("world: {movers: [{circle: {radius: 0.25}, path: [[8, 3], [1.5, 3]], speed: 0.5}]}\n")));
   r.wait_until(14.0);
   const Contacts& c = r.world().contacts();
   EXPECT_GE(c.mover.count, 1);
@@ -86,7 +87,8 @@ TEST(Contacts, AMoverThatRunsIntoTheRobotIsTheMoversContact) {
   // It pushed the robot back: the truth moved, the wheels did not turn.
   EXPECT_LT(r.true_pose().x_m, 2.0);
 
-  SimRobot s(hall("world: {movers: [{circle: {radius: 0.25}, path: [[4, 3]], speed: 0}]}\n"));
+  SimRobot s(sim_robot_def(
+      hall("world: {movers: [{circle: {radius: 0.25}, path: [[4, 3]], speed: 0}]}\n")));
   push(s, 0.3, 8.0);
   EXPECT_EQ(s.world().contacts().unknown.count, 1);
   EXPECT_EQ(s.world().contacts().mover.count, 0);
@@ -95,8 +97,8 @@ TEST(Contacts, AMoverThatRunsIntoTheRobotIsTheMoversContact) {
 // A mover that shoves the robot into a wall: the wall contact is the mover's
 // doing too, not a contact of the navigator with a known wall.
 TEST(Contacts, AWallAMoverPushedTheRobotIntoIsTheMoversContact) {
-  SimRobot r(
-      hall("world: {movers: [{circle: {radius: 0.25}, path: [[8, 3], [0.5, 3]], speed: 0.5}]}\n"));
+  SimRobot r(sim_robot_def(
+      hall("world: {movers: [{circle: {radius: 0.25}, path: [[8, 3], [0.5, 3]], speed: 0.5}]}\n")));
   r.wait_until(20.0);
   const Contacts& c = r.world().contacts();
   EXPECT_LT(r.true_pose().x_m, 0.5);  // shoved against the wall at x = 0
@@ -108,7 +110,7 @@ TEST(Contacts, AWallAMoverPushedTheRobotIntoIsTheMoversContact) {
 
 // Positions along the path, worked by hand: 4 m out, 3 m up; at 1 m/s.
 TEST(Movers, FollowTheirPathBackAndForthOrStopAtTheEnd) {
-  Mover m;
+  sim::Mover m;
   m.path = {{0, 0}, {4, 0}, {4, 3}};
   m.speed_mps = 1.0;
   auto near = [](Vec2 a, Vec2 b) { return norm(a - b) < 1e-12; };
@@ -127,9 +129,9 @@ TEST(Movers, FollowTheirPathBackAndForthOrStopAtTheEnd) {
 // The sonar hears a mover where it is now: a transducer facing along the
 // hall hears the front of the mover's box, which comes nearer as it walks in.
 TEST(Movers, TheSonarHearsThemWhereTheyAre) {
-  SimRobot r(
+  SimRobot r(sim_robot_def(
       hall("world: {movers: [{polygon: [[-0.2,-0.3],[0.2,-0.3],[0.2,0.3],[-0.2,0.3]], "
-           "path: [[5, 3], [3.5, 3]], speed: 0.3}]}\n"));
+           "path: [[5, 3], [3.5, 3]], speed: 0.3}]}\n")));
   // A ray along the hall from (3, 3) meets the box's front face at x = 4.8.
   const auto hit = r.world().scene().cast({3, 3}, {1, 0}, 10.0);
   ASSERT_TRUE(hit.has_value());

@@ -49,7 +49,7 @@ OdometryStep odometry_step(const Pose2& a, const Pose2& b) {
   return s;
 }
 
-void propagate(Belief& b, const OdometryStep& s, const LocalizerDef& m) {
+void propagate(Belief& b, const OdometryStep& s, const MotionModelDef& m) {
   const double th = b.mean.z() + s.rot1_rad;
   const double c = std::cos(th), sn = std::sin(th);
   Eigen::Matrix3d g = Eigen::Matrix3d::Identity();
@@ -69,7 +69,7 @@ void propagate(Belief& b, const OdometryStep& s, const LocalizerDef& m) {
   b.cov = g * b.cov * g.transpose() + v * noise.asDiagonal() * v.transpose();
 }
 
-MotionTracker::MotionTracker(const LocalizerDef& model, const Pose2& odometry, double segment_m,
+MotionTracker::MotionTracker(const MotionModelDef& model, const Pose2& odometry, double segment_m,
                              double segment_rad)
     : model_(model), last_(odometry), segment_m_(segment_m), segment_rad_(segment_rad) {}
 

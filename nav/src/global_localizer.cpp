@@ -72,7 +72,7 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
 }  // namespace
 
 GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& map,
-                                 SectorLocalizerDef local, GlobalLocalizerDef def)
+                                 LocalizerDef local, GlobalLocalizerDef def)
     : sectors_(sectors), map_(map), local_(sectors, local), def_(def) {
   // Features that some sector sees together: the only pairs a scan can hold.
   const std::size_t n = sectors.features().size();
@@ -194,7 +194,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::refine_and_merge(std::vector<PoseHy
 
 std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypothesis>& hypotheses,
                                                      const OdometryStep& step,
-                                                     const LocalizerDef& motion,
+                                                     const MotionModelDef& motion,
                                                      const robot::Scan& scan) const {
   std::vector<PoseHypothesis> out;
   const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);

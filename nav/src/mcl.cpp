@@ -10,11 +10,23 @@ namespace sectornav::nav {
 using sectors::FeatureKind;
 
 Mcl::Mcl(const sectors::SectorMap& map, MclDef def, const LikelihoodField* field)
-    : map_(map), def_(def), field_(field), rng_(def.seed) {
+    : map_(map), def_(def), field_(field) {
   if (def_.model == MclDef::Model::LikelihoodField && !field_) {
     own_field_ = std::make_unique<LikelihoodField>(map.features());
     field_ = own_field_.get();
   }
+}
+
+const char* Mcl::name() const {
+  switch (def_.model) {
+    case MclDef::Model::RayCast:
+      return "mcl-raycast";
+    case MclDef::Model::LikelihoodField:
+      return "mcl-field";
+    case MclDef::Model::Sectors:
+      return "mcl";
+  }
+  return "mcl";
 }
 
 double Mcl::expected_range(Vec2 o, double axis) const {
@@ -25,7 +37,7 @@ double Mcl::expected_range(Vec2 o, double axis) const {
   const double cos_inc = std::cos(s.max_incidence_rad);
   for (int i = 0; i < n; ++i) {
     const double a =
-        axis + (n == 1 ? 0.0 : def_.beam_half_angle_rad * (-1.0 + 2.0 * i / (n - 1.0)));
+        axis + (n == 1 ? 0.0 : map_.sonar().beam_half_angle_rad * (-1.0 + 2.0 * i / (n - 1.0)));
     const Vec2 d{std::cos(a), std::sin(a)};
     double t_hit = 1e300;
     const sectors::Feature* hit = nullptr;
@@ -43,7 +55,7 @@ double Mcl::expected_range(Vec2 o, double axis) const {
     if (hit && -dot(d, hit->normal) >= cos_inc && t_hit >= s.min_range_m && t_hit <= s.max_range_m)
       best = std::min(best, t_hit);
   }
-  const double cos_half = std::cos(def_.beam_half_angle_rad);
+  const double cos_half = std::cos(map_.sonar().beam_half_angle_rad);
   const Vec2 ax{std::cos(axis), std::sin(axis)};
   for (const sectors::Feature& f : features) {
     if (f.kind != FeatureKind::Corner) continue;
@@ -204,7 +216,8 @@ Belief weighted_belief(const std::vector<Eigen::Vector3d>& x, const std::vector<
 }  // namespace
 
 void Mcl::update(std::vector<Eigen::Vector3d>& x, std::vector<double>& w, const robot::Scan& scan,
-                 const std::vector<MeasuredFeature>& measured, Eigen::Matrix3d rough) {
+                 const std::vector<MeasuredFeature>& measured, Eigen::Matrix3d rough,
+                 Rng& rng) const {
   std::vector<std::size_t> beams;
   const std::size_t nr = scan.readings.size();
   const std::size_t step = std::max<std::size_t>(1, nr / static_cast<std::size_t>(def_.beams));
@@ -220,30 +233,31 @@ void Mcl::update(std::vector<Eigen::Vector3d>& x, std::vector<double>& w, const 
     for (double& v : w) v /= sum;
     if (it + 1 == passes) break;
     // Resampling, then roughening shrinking with each pass.
-    x = resample(x, w, rng_);
+    x = resample(x, w, rng);
     rough *= 0.25;
     const Eigen::Matrix3d lr = Eigen::LLT<Eigen::Matrix3d>(rough).matrixL();
     for (auto& p : x) {
-      p += lr * Eigen::Vector3d(rng_.normal(), rng_.normal(), rng_.normal());
+      p += lr * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
       p.z() = wrap_angle(p.z());
     }
   }
 }
 
-Localization Mcl::localize(const Belief& prior, const robot::Scan& scan) {
+Localization Mcl::localize(const Belief& prior, const robot::Scan& scan) const {
+  Rng rng(def_.seed);
   const int n = std::max(10, def_.particles);
   const Eigen::LLT<Eigen::Matrix3d> llt(prior.cov);
   const Eigen::Matrix3d l = llt.matrixL();
   std::vector<Eigen::Vector3d> x(n);
   for (auto& p : x) {
-    const Eigen::Vector3d z(rng_.normal(), rng_.normal(), rng_.normal());
+    const Eigen::Vector3d z(rng.normal(), rng.normal(), rng.normal());
     p = prior.mean + l * z;
     p.z() = wrap_angle(p.z());
   }
   std::vector<double> w;
   Localization out;
   out.measured = extract_features(scan);
-  update(x, w, scan, out.measured, prior.cov);
+  update(x, w, scan, out.measured, prior.cov, rng);
   out.belief = weighted_belief(x, w);
   out.kind = mcl_kind(prior.cov, out.belief.cov);
   return out;
@@ -251,15 +265,16 @@ Localization Mcl::localize(const Belief& prior, const robot::Scan& scan) {
 
 Localization Mcl::localize_global(const Map& free, const std::vector<robot::Scan>& scans,
                                   const std::vector<OdometryStep>& steps,
-                                  const LocalizerDef& motion) {
+                                  const MotionModelDef& motion) const {
+  Rng rng(def_.seed);
   const std::size_t n = static_cast<std::size_t>(std::max(10, def_.particles));
   const Box2 b = free.bounds();
   std::vector<Eigen::Vector3d> x;
   x.reserve(n);
   while (x.size() < n) {
-    const Vec2 p{b.min.x + rng_.uniform() * (b.max.x - b.min.x),
-                 b.min.y + rng_.uniform() * (b.max.y - b.min.y)};
-    const double h = wrap_angle(2 * std::numbers::pi * rng_.uniform());
+    const Vec2 p{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                 b.min.y + rng.uniform() * (b.max.y - b.min.y)};
+    const double h = wrap_angle(2 * std::numbers::pi * rng.uniform());
     if (free.in_free_space(p)) x.emplace_back(p.x, p.y, h);
   }
   // Roughening on a scan: a few centimetres and degrees, as the particles'
@@ -270,7 +285,7 @@ Localization Mcl::localize_global(const Map& free, const std::vector<robot::Scan
   for (std::size_t k = 0; k < scans.size(); ++k) {
     if (k > 0) {
       // Sample the odometry motion model (Probabilistic Robotics, table 5.6).
-      x = resample(x, w, rng_);
+      x = resample(x, w, rng);
       const OdometryStep& s = steps[k - 1];
       const double t2 = s.trans_m * s.trans_m;
       const double sr1 = std::sqrt(motion.alpha1 * s.rot1_rad * s.rot1_rad + motion.alpha2 * t2);
@@ -278,16 +293,16 @@ Localization Mcl::localize_global(const Map& free, const std::vector<robot::Scan
           motion.alpha3 * t2 + motion.alpha4 * (s.rot1_rad * s.rot1_rad + s.rot2_rad * s.rot2_rad));
       const double sr2 = std::sqrt(motion.alpha1 * s.rot2_rad * s.rot2_rad + motion.alpha2 * t2);
       for (auto& p : x) {
-        const double r1 = s.rot1_rad + sr1 * rng_.normal();
-        const double t = s.trans_m + st * rng_.normal();
-        const double r2 = s.rot2_rad + sr2 * rng_.normal();
+        const double r1 = s.rot1_rad + sr1 * rng.normal();
+        const double t = s.trans_m + st * rng.normal();
+        const double r2 = s.rot2_rad + sr2 * rng.normal();
         p.x() += t * std::cos(p.z() + r1);
         p.y() += t * std::sin(p.z() + r1);
         p.z() = wrap_angle(p.z() + r1 + r2);
       }
     }
     measured = extract_features(scans[k]);
-    update(x, w, scans[k], measured, rough);
+    update(x, w, scans[k], measured, rough, rng);
   }
   // The best cluster: the particles near the heaviest one.
   const std::size_t best =

@@ -9,6 +9,7 @@
 
 #include "sectornav/core/length_text.hpp"
 #include "sectornav/nav/global_localizer.hpp"
+#include "sectornav/nav/mcl.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/robot/motion.hpp"
 
@@ -129,31 +130,17 @@ struct Navigator::DriveOutcome {
   }
 };
 
-Navigator::Navigator(robot::Robot& robot, const Scenario& scenario,
+Navigator::Navigator(robot::Robot& robot, const Map& map, const NavigatorSetup& setup,
                      const sectors::SectorMap& sectors, Roadmap& roadmap, NavigatorHooks hooks)
     : robot_(robot),
-      sc_(scenario),
+      map_(map),
+      setup_(setup),
       sectors_(sectors),
       roadmap_(roadmap),
       hooks_(std::move(hooks)),
-      localizer_(sectors,
-                 [&] {
-                   SectorLocalizerDef d;
-                   d.k = scenario.localizer.sigma_k;
-                   return d;
-                 }()),
-      def_(scenario.navigator),
-      layer_(scenario.map,
-             [&] {
-               ObstacleLayerDef d;
-               d.beam_half_angle_rad = scenario.sonar.beam_half_angle_rad;
-               d.max_range_m = std::min(d.max_range_m, scenario.sonar.max_range_m);
-               return d;
-             }()),
-      vfh_(robot.description().radius_m) {
-  subgoal_def_.k = scenario.localizer.sigma_k;
-  subgoal_def_.max_distance_m = def_.max_subgoal_distance_m;
-}
+      localizer_(make_localizer(setup.localizer.method, sectors, setup.localizer, MclDef{})),
+      layer_(map, sectors.sonar()),
+      vfh_(robot.description().radius_m) {}
 
 Pose2 Navigator::estimate(const Pose2& odometry) const {
   const Pose2 p = robot::compose(ref_belief_, robot::between(ref_odometry_, odometry));
@@ -168,7 +155,7 @@ void Navigator::sample_trail(RunRecord& rec, const robot::Odometry& o) {
   TrailPoint tp;
   tp.t_s = o.t_s;
   tp.believed = estimate(o.pose);
-  tp.ellipse = with_mean(belief_, tp.believed).ellipse(sc_.localizer.sigma_k);
+  tp.ellipse = with_mean(belief_, tp.believed).ellipse(setup_.localizer.k);
   tp.odometry = o.pose;
   if (hooks_.true_pose) tp.true_pose = hooks_.true_pose();
   rec.trail.push_back(tp);
@@ -176,8 +163,7 @@ void Navigator::sample_trail(RunRecord& rec, const robot::Odometry& o) {
 
 double Navigator::evidence_slack() const {
   // The margin covers the belief's error: twice its position sigma.
-  return 2.0 * belief_.ellipse(sc_.localizer.sigma_k).semi_major_m /
-         std::max(1.0, sc_.localizer.sigma_k);
+  return 2.0 * belief_.ellipse(setup_.localizer.k).semi_major_m / std::max(1.0, setup_.localizer.k);
 }
 
 void Navigator::observe(const std::vector<robot::SonarReading>& readings, bool arcs) {
@@ -335,7 +321,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
                                                             pos, o.t_s, vfh_.def().window_m));
     if (near_evidence) {
       steer = vfh_.choose(pose, direction,
-                          local_obstacles(layer_, sc_.map, pos, o.t_s, vfh_.def().window_m,
+                          local_obstacles(layer_, map_, pos, o.t_s, vfh_.def().window_m,
                                           kWallWindow_m, kWallSample_m));
       // A way on that turns away from the path by more than a right angle
       // is no way on: the robot would leave the plan behind (a person's
@@ -437,7 +423,7 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
     it.belief_at_scan = belief_;
     if (hooks_.true_pose) it.true_at_scan = hooks_.true_pose();
     if (!it.scan.complete) it.note += "scan incomplete (" + it.scan.problem + "); ";
-    it.localization = localizer_.localize(belief_, it.scan);
+    it.localization = localizer_->localize(belief_, it.scan);
     const LocalizationKind kind = it.localization.kind;
     if (kind != LocalizationKind::Failed) {
       (kind == LocalizationKind::Precise ? rec.precise : rec.relaxed)++;
@@ -468,7 +454,7 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
 
 bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
                                   std::size_t& hypotheses, std::vector<robot::Scan>* taken) {
-  const GlobalLocalizer g(sectors_, sc_.map, localizer_.def());
+  const GlobalLocalizer g(sectors_, map_, setup_.localizer);
   robot::ScanDef sd;
   sd.steps = def_.scan_steps;
   sd.progress = hooks_.scan_progress;
@@ -494,7 +480,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     if (taken) taken->push_back(scan);
     ++scans;
     h = lost ? g.propose(scan)
-             : g.confirm(h, odometry_step(before, scan.start), sc_.localizer, scan);
+             : g.confirm(h, odometry_step(before, scan.start), setup_.motion, scan);
   }
   if (h.empty()) return false;
   // As after a localization at the last scan's start.
@@ -545,7 +531,7 @@ Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec
   // found itself lost tells most; inside a look-alike room all agree).
   double gain = 0.0, loss = 0.0, share_new = 0.0, share_old = 0.0;
   for (const robot::Scan& scan : taken) {
-    const std::vector<MeasuredFeature> measured = extract_features(scan, localizer_.def().rcd);
+    const std::vector<MeasuredFeature> measured = extract_features(scan, setup_.localizer.rcd);
     const double n = explained_share(sectors_, at(ref_belief_, ref_odometry_, scan.start), measured,
                                      scan.start.heading_rad);
     const double o = explained_share(sectors_, at(old_belief, old_odometry, scan.start), measured,
@@ -598,9 +584,9 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
   // unless it happens again at the same place.
   double ahead = std::numeric_limits<double>::infinity();
   for (int k = -3; k <= 3; ++k)
-    ahead = std::min(
-        ahead, ray_to_walls(sc_.map, est.position(), est.heading_rad + k * 0.6 / 3.0) - radius);
-  const double slack = belief_.ellipse(sc_.localizer.sigma_k).semi_major_m + 0.05;
+    ahead = std::min(ahead,
+                     ray_to_walls(map_, est.position(), est.heading_rad + k * 0.6 / 3.0) - radius);
+  const double slack = belief_.ellipse(setup_.localizer.k).semi_major_m + 0.05;
   const bool again = last_bump_ && norm(*last_bump_ - contact) < def_.blocked_radius_m;
   last_bump_ = contact;
   if (ahead <= slack && !again) {
@@ -618,7 +604,8 @@ void Navigator::back_off(IterationRecord& it, RunRecord& rec) {
     }
     const Vec2 at = contact + heading * (0.5 * layer_.cell_m());
     blocked_history_.push_back({at, 0.5 * def_.blocked_radius_m, robot_.now()});
-    it.note += "marked the front of " + point_text(est.position(), sc_.units) + " blocked; ";
+    it.note +=
+        "marked the front of " + point_text(est.position(), setup_.task.units) + " blocked; ";
   }
   robot::MotionDef md;
   md.max_speed_mps = std::min(0.15, def_.max_speed_mps);
@@ -636,10 +623,10 @@ void Navigator::widen_for_push() {
 }
 
 bool Navigator::goal_reached() const {
-  const double off = norm(Vec2{belief_.mean.x(), belief_.mean.y()} - sc_.robot.goal);
+  const double off = norm(Vec2{belief_.mean.x(), belief_.mean.y()} - setup_.task.goal);
   if (off > def_.goal_tolerance_m) return false;
   if (def_.strategy == NavigatorDef::Strategy::DeadReckoning) return true;
-  return belief_.ellipse(sc_.localizer.sigma_k).semi_major_m <= def_.goal_ellipse_m;
+  return belief_.ellipse(setup_.localizer.k).semi_major_m <= def_.goal_ellipse_m;
 }
 
 RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
@@ -648,10 +635,10 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   const robot::Odometry o0 = robot_.odometry();
   const double t0 = o0.t_s;
   ref_odometry_ = o0.pose;
-  ref_belief_ = sc_.robot.start;
+  ref_belief_ = setup_.task.start;
   last_odometry_ = o0.pose;
-  belief_ = Belief::at(sc_.robot.start, start_sigma_m, start_sigma_rad);
-  tracker_.emplace(sc_.localizer, o0.pose);
+  belief_ = Belief::at(setup_.task.start, start_sigma_m, start_sigma_rad);
+  tracker_.emplace(setup_.motion, o0.pose);
   sample_trail(rec, o0);
   bool lost_at_start = false;
   if (global_scans_ > 0) {
@@ -666,7 +653,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       rec.reason = "global localization: no pose of the map explains the scans";
   }
 
-  const Vec2 goal = sc_.robot.goal;
+  const Vec2 goal = setup_.task.goal;
   std::optional<Vec2> recovery;  // A place to localize after a failure.
   int no_progress = 0;           // Cycles since the remaining path last got shorter.
   double best_remaining = std::numeric_limits<double>::infinity();
@@ -766,8 +753,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         }
       }
       if (!path) {
-        rec.reason = "no path from " + point_text(from, sc_.units) + " to the goal " +
-                     point_text(goal, sc_.units);
+        rec.reason = "no path from " + point_text(from, setup_.task.units) + " to the goal " +
+                     point_text(goal, setup_.task.units);
         it.t_end_s = robot_.now();
         it.belief_after = belief_;
         rec.iterations.push_back(std::move(it));
@@ -777,8 +764,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       const double total = path->length_m();
       switch (def_.strategy) {
         case NavigatorDef::Strategy::Sectors:
-          it.subgoal = choose_subgoal(*path, belief_, sc_.localizer, roadmap_.free_space(),
-                                      sectors_, subgoal_def_);
+          it.subgoal = choose_subgoal(*path, belief_, setup_.motion, setup_.localizer,
+                                      roadmap_.free_space(), sectors_, def_.subgoal);
           break;
         case NavigatorDef::Strategy::FixedInterval:
         case NavigatorDef::Strategy::DeadReckoning: {
@@ -848,9 +835,8 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
 
       // Stopped short of an obstacle with the belief still tight: plan again
       // at once; a scan here would cost its half minute for little.
-      const bool skip_scan =
-          drive.status == DriveOutcome::Status::Blocked && !drive.close_call &&
-          belief_.ellipse(sc_.localizer.sigma_k).semi_major_m <= kRescanEllipse_m;
+      const bool skip_scan = drive.status == DriveOutcome::Status::Blocked && !drive.close_call &&
+                             belief_.ellipse(setup_.localizer.k).semi_major_m <= kRescanEllipse_m;
       if (skip_scan) it.note += "no scan (belief still tight); ";
       if (def_.strategy != NavigatorDef::Strategy::DeadReckoning && !skip_scan) {
         const bool localized = localize_here(it, rec);
@@ -883,9 +869,9 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
               recovery = n.position;
             }
           }
-          it.note +=
-              recovery ? "localization failed: moving to " + point_text(*recovery, sc_.units) + "; "
-                       : "localization failed, no better place nearby; ";
+          it.note += recovery ? "localization failed: moving to " +
+                                    point_text(*recovery, setup_.task.units) + "; "
+                              : "localization failed, no better place nearby; ";
         }
       }
       it.belief_after = belief_;
@@ -894,9 +880,9 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       if (hooks_.on_iteration) hooks_.on_iteration(it);
       rec.iterations.push_back(std::move(it));
       if (at_final && drive.status == DriveOutcome::Status::Done && goal_reached()) {
-        if (sc_.robot.goal_heading_rad) {
+        if (setup_.task.goal_heading_rad) {
           const robot::MotionResult r =
-              robot::turn_by(robot_, wrap_angle(*sc_.robot.goal_heading_rad - belief_.mean.z()));
+              robot::turn_by(robot_, wrap_angle(*setup_.task.goal_heading_rad - belief_.mean.z()));
           tracker_->flush(belief_, r.end.pose);
           belief_ = with_mean(belief_, estimate(r.end.pose));
         }

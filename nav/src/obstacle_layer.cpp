@@ -22,7 +22,11 @@ bool clip_left(Vec2 o, Vec2 d, Vec2& a, Vec2& b) {
 
 }  // namespace
 
-ObstacleLayer::ObstacleLayer(const Map& map, ObstacleLayerDef def) : map_(map), def_(def) {
+ObstacleLayer::ObstacleLayer(const Map& map, const SonarDef& sonar, ObstacleLayerDef def)
+    : map_(map),
+      def_(def),
+      beam_half_angle_rad_(sonar.beam_half_angle_rad),
+      max_range_m_(std::min(def.max_range_m, sonar.max_range_m)) {
   for (const Ring& ring : map.rings())
     for (std::size_t i = 0; i < ring.size(); ++i)
       walls_.emplace_back(ring[i], ring[(i + 1) % ring.size()]);
@@ -107,10 +111,10 @@ double ObstacleLayer::map_range_in_cone(Vec2 o, double axis, double half, double
 bool ObstacleLayer::add_reading(const Pose2& mount, std::optional<double> range_m, double t_s,
                                 double slack_m, bool arcs) {
   ++readings_;
-  if (!range_m || *range_m > def_.max_range_m) return false;  // silence proves nothing here
+  if (!range_m || *range_m > max_range_m_) return false;  // silence proves nothing here
   const double r = *range_m;
   const Vec2 o = mount.position();
-  const double half = def_.beam_half_angle_rad;
+  const double half = beam_half_angle_rad_;
   const double map_r = map_range_in_cone(o, mount.heading_rad, half, r + def_.margin_m + slack_m);
   const bool unexplained = r + def_.margin_m + slack_m < map_r;
   // Clearing: the cells nearer than the echo by more than a cell.
@@ -138,9 +142,9 @@ bool ObstacleLayer::add_reading(const Pose2& mount, std::optional<double> range_
 
 bool ObstacleLayer::add_region(Vec2 center, double bearing, double range_m, double t_s,
                                double slack_m) {
-  if (range_m > def_.max_range_m) return false;
-  const double map_r = map_range_in_cone(center, bearing, def_.beam_half_angle_rad,
-                                         range_m + def_.margin_m + slack_m);
+  if (range_m > max_range_m_) return false;
+  const double map_r =
+      map_range_in_cone(center, bearing, beam_half_angle_rad_, range_m + def_.margin_m + slack_m);
   if (!(range_m + def_.margin_m + slack_m < map_r)) return false;
   ++unexplained_;
   const Vec2 p = center + Vec2{std::cos(bearing), std::sin(bearing)} * range_m;

@@ -5,11 +5,13 @@
 #include <map>
 #include <numbers>
 
+#include "sector_residuals.hpp"
 #include "sectornav/core/stats.hpp"
 
 namespace sectornav::nav {
 
 using sectors::FeatureKind;
+using namespace detail;
 
 Vec2 echo_point(const sectors::Feature& f, Vec2 p, bool* on_line) {
   if (f.kind == FeatureKind::Corner) {
@@ -48,86 +50,6 @@ Ring clip_convex(const Ring& subject, const Ring& clip) {
     }
   }
   return out;
-}
-
-// The bearing at which a region of constant depth of feature f is centred,
-// seen from p: the middle of the directions in which f echoes (for a wall,
-// the part of its angular extent within max_incidence of its normal; for a
-// corner, the direction to it). A wall cut short on one side shifts it.
-double predicted_centre(const sectors::Feature& f, Vec2 p, double max_incidence) {
-  if (f.kind == FeatureKind::Corner) return bearing(f.a - p);
-  const double back = bearing(-f.normal);
-  double lo = wrap_angle(bearing(f.a - p) - back), hi = wrap_angle(bearing(f.b - p) - back);
-  if (lo > hi) std::swap(lo, hi);
-  lo = std::max(lo, -max_incidence);
-  hi = std::min(hi, max_incidence);
-  if (lo > hi) {  // nothing within the incidence limit: the nearer end
-    return bearing(echo_point(f, p) - p);
-  }
-  return wrap_angle(back + 0.5 * (lo + hi));
-}
-
-struct Residuals {
-  std::vector<double> r;
-  std::vector<Eigen::RowVector3d> j;
-};
-
-void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Vector3d& x, double range,
-               double rel_bearing, double sr, double sb, double max_incidence) {
-  const Vec2 p{x.x(), x.y()};
-  bool on_line = false;
-  const Vec2 q = echo_point(f, p, &on_line);
-  if (on_line) {
-    // Distance to the wall's line (the nearest echo comes back along -normal).
-    out.r.push_back((dot(p - f.a, f.normal) - range) / sr);
-    out.j.emplace_back(f.normal.x / sr, f.normal.y / sr, 0.0);
-  } else {
-    const Vec2 d = q - p;
-    const double dist = std::max(norm(d), 1e-9);
-    out.r.push_back((dist - range) / sr);
-    out.j.emplace_back(-d.x / dist / sr, -d.y / dist / sr, 0.0);
-  }
-  // Bearing of the region's centre; its derivative by central differences.
-  const double c = predicted_centre(f, p, max_incidence);
-  out.r.push_back(wrap_angle(x.z() + rel_bearing - c) / sb);
-  const double h = 1e-6;
-  const double dcx = wrap_angle(predicted_centre(f, {p.x + h, p.y}, max_incidence) -
-                                predicted_centre(f, {p.x - h, p.y}, max_incidence)) /
-                     (2 * h);
-  const double dcy = wrap_angle(predicted_centre(f, {p.x, p.y + h}, max_incidence) -
-                                predicted_centre(f, {p.x, p.y - h}, max_incidence)) /
-                     (2 * h);
-  out.j.emplace_back(-dcx / sb, -dcy / sb, 1.0 / sb);
-}
-
-// The widest region one feature gives: a corner is heard while the beam
-// holds it, a wall while the beam holds a direction within max_incidence of
-// its normal; plus a bearing gap of slack for the scan's stops.
-double widest_region(const sectors::Feature& f, const SonarDef& sonar, const RcdDef& rcd) {
-  const double incidence = f.kind == FeatureKind::Wall ? sonar.max_incidence_rad : 0.0;
-  return 2.0 * (sonar.beam_half_angle_rad + incidence) + rcd.max_gap_rad;
-}
-
-// Centre-bearing noise of the region `m` of feature f seen from p. A wall
-// whose perpendicular from p misses it echoes from its end only, over a few
-// degrees at the incidence limit, and its region is cut as unevenly as a
-// corner's; a region wider than one wall can be is two features run
-// together (a wall and the corner at its end, at nearly the same range),
-// and its centre is off the wall's normal. Both get the corner's noise.
-double bearing_sigma_at(const SectorLocalizerDef& def, const SonarDef& sonar,
-                        const sectors::Feature& f, const MeasuredFeature& m, Vec2 p) {
-  if (f.kind == FeatureKind::Corner) return def.corner_bearing_sigma_rad;
-  bool on_line = false;
-  echo_point(f, p, &on_line);
-  const bool merged = m.width_rad() > widest_region(f, sonar, def.rcd);
-  return on_line && !merged ? def.bearing_sigma_rad : def.corner_bearing_sigma_rad;
-}
-
-// Direction in which a match constrains position.
-Vec2 constraint_direction(const sectors::Feature& f, Vec2 p) {
-  bool on_line = false;
-  const Vec2 q = echo_point(f, p, &on_line);
-  return on_line ? f.normal : normalized(p - q);
 }
 
 }  // namespace
@@ -191,7 +113,7 @@ void enclose_slab_cut(const Eigen::Vector2d& c, const Eigen::Matrix2d& a, const 
   }
 }
 
-SectorLocalizer::SectorLocalizer(const sectors::SectorMap& map, SectorLocalizerDef def)
+SectorLocalizer::SectorLocalizer(const sectors::SectorMap& map, LocalizerDef def)
     : map_(map), def_(def) {}
 
 Localization SectorLocalizer::localize(const Belief& prior, const robot::Scan& scan) const {
@@ -442,115 +364,6 @@ Localization SectorLocalizer::localize(const Belief& prior,
     out.belief = best.belief;
     out.matches = best.matches;
   }
-  return out;
-}
-
-Localization SectorLocalizer::localize_ekf(const Belief& prior, const robot::Scan& scan) const {
-  Localization sectors = localize(prior, scan);
-  Localization out;
-  out.measured = std::move(sectors.measured);
-  out.candidate_sectors = std::move(sectors.candidate_sectors);
-  out.belief = prior;
-  // Data association from the sectors.
-  const Hypothesis* chosen = nullptr;
-  const auto home = map_.locate({prior.mean.x(), prior.mean.y()});
-  for (const Hypothesis& h : sectors.hypotheses) {
-    const bool at_home =
-        home && std::find(h.sectors.begin(), h.sectors.end(), *home) != h.sectors.end();
-    if (at_home) {
-      chosen = &h;
-      break;
-    }
-    if (!chosen || h.proposed.size() > chosen->proposed.size()) chosen = &h;
-  }
-  if (!chosen) return out;
-  const auto& features = map_.features();
-  auto sigma_r = [&](double r) { return def_.range_sigma_m + def_.range_sigma_fraction * r; };
-  const double odometry_heading = scan.start.heading_rad;
-  const double gate = chi2_quantile(2, def_.chi2_quantile);
-  Eigen::Vector3d x = prior.mean;
-  Eigen::Matrix3d p = prior.cov;
-  std::vector<Vec2> directions;
-  // The normalised range and bearing residuals of one match about `at`.
-  const auto residuals = [&](const Match& m, const Eigen::Vector3d& at) {
-    const sectors::Feature& f = features[m.feature];
-    Residuals res;
-    add_match(res, f, at, m.measured.range_m, m.measured.bearing_rad - odometry_heading,
-              sigma_r(m.measured.range_m),
-              bearing_sigma_at(def_, map_.sonar(), f, m.measured, {at.x(), at.y()}),
-              map_.sonar().max_incidence_rad);
-    return res;
-  };
-  for (const Match& m : chosen->proposed) {
-    const sectors::Feature& f = features[m.feature];
-    const Residuals res = residuals(m, x);
-    // Normalised residuals: the measurement covariance is the identity.
-    Eigen::Matrix<double, 2, 3> j;
-    j.row(0) = res.j[0];
-    j.row(1) = res.j[1];
-    const Eigen::Vector2d innovation(-res.r[0], -res.r[1]);
-    const Eigen::Matrix2d s = j * p * j.transpose() + Eigen::Matrix2d::Identity();
-    if (innovation.dot(s.ldlt().solve(innovation)) > gate) continue;  // an outlier
-    const Eigen::Matrix<double, 3, 2> k = p * j.transpose() * s.inverse();
-    x += k * innovation;
-    x.z() = wrap_angle(x.z());
-    p = (Eigen::Matrix3d::Identity() - k * j) * p;
-    out.matches.push_back(m);
-    directions.push_back(constraint_direction(f, {x.x(), x.y()}));
-  }
-  // Iterated update: the sequential pass above linearises each match about
-  // the estimate of the one before; relinearise all gated matches together
-  // about the current estimate (Gauss-Newton on the prior and the matches —
-  // the iterated EKF), which keeps the covariance honest when the prior is
-  // wide.
-  if (!out.matches.empty()) {
-    const Eigen::Matrix3d p0_inv = prior.cov.inverse();
-    Eigen::Matrix3d info = p0_inv;
-    for (int iter = 0; iter < 8; ++iter) {
-      info = p0_inv;
-      Eigen::Vector3d d = x - prior.mean;
-      d.z() = wrap_angle(d.z());
-      Eigen::Vector3d g = p0_inv * d;
-      for (const Match& m : out.matches) {
-        const Residuals res = residuals(m, x);
-        for (std::size_t i = 0; i < res.r.size(); ++i) {
-          info += res.j[i].transpose() * res.j[i];
-          g += res.j[i].transpose() * res.r[i];
-        }
-      }
-      const Eigen::Vector3d step = -info.ldlt().solve(g);
-      x += step;
-      x.z() = wrap_angle(x.z());
-      if (step.head<2>().norm() < 1e-6 && std::abs(step.z()) < 1e-7) break;
-    }
-    p = info.inverse();
-    // Consistency: when the matches disagree more than their noise model
-    // says (chi-square per degree of freedom above 1), widen the covariance
-    // by that factor rather than report a confidence the data do not have.
-    double chi2 = 0.0;
-    for (const Match& m : out.matches) {
-      const Residuals res = residuals(m, x);
-      for (const double r : res.r) chi2 += r * r;
-    }
-    const int dof = 2 * static_cast<int>(out.matches.size()) - 3;
-    if (dof > 0 && chi2 > dof) p *= chi2 / dof;
-  }
-  bool independent = false;
-  for (std::size_t i = 0; i < directions.size() && !independent; ++i)
-    for (std::size_t j = i + 1; j < directions.size() && !independent; ++j)
-      independent = std::abs(cross(directions[i], directions[j])) >= def_.min_independence;
-  out.kind = out.matches.empty() ? LocalizationKind::Failed
-             : independent       ? LocalizationKind::Precise
-                                 : LocalizationKind::Relaxed;
-  out.belief.mean = x;
-  out.belief.cov = 0.5 * (p + p.transpose());
-  Hypothesis h;
-  h.kind = out.kind;
-  h.belief = out.belief;
-  h.matches = out.matches;
-  h.proposed = chosen->proposed;
-  h.sectors = chosen->sectors;
-  out.hypotheses.push_back(std::move(h));
   return out;
 }
 

@@ -40,7 +40,8 @@ std::vector<Vec2> path_prefix(const std::vector<Vec2>& path, double along_m) {
 }
 
 std::vector<PathPrediction> predict_along(const Path& path, const Belief& start,
-                                          const LocalizerDef& model, const FreeSpace& space,
+                                          const MotionModelDef& model,
+                                          const LocalizerDef& localizer, const FreeSpace& space,
                                           const sectors::SectorMap& sectors,
                                           const SubgoalDef& def) {
   std::vector<PathPrediction> out;
@@ -53,7 +54,7 @@ std::vector<PathPrediction> predict_along(const Path& path, const Belief& start,
     pp.point = p;
     pp.along_m = along;
     pp.belief = b;
-    const Ellipse e = b.ellipse(def.k);
+    const Ellipse e = b.ellipse(localizer.k);
     // The ellipse must keep the robot off the map's walls. Spots blocked by
     // the sonar's evidence were seen from the believed pose and share its
     // error: the robot only has to keep its radius from them.
@@ -61,7 +62,7 @@ std::vector<PathPrediction> predict_along(const Path& path, const Belief& start,
     pp.fits = walls - space.radius_m() >= e.semi_major_m &&
               space.blocked_clearance(p) >= space.radius_m();
     if (const auto s = sectors.locate(p))
-      pp.expected = localizability(sectors, *s, def.min_independence);
+      pp.expected = localizability(sectors, *s, localizer.min_independence);
     out.push_back(pp);
   };
   record(path.points.front(), 0.0);
@@ -89,10 +90,10 @@ std::vector<PathPrediction> predict_along(const Path& path, const Belief& start,
   return out;
 }
 
-Subgoal choose_subgoal(const Path& path, const Belief& start, const LocalizerDef& model,
-                       const FreeSpace& space, const sectors::SectorMap& sectors,
-                       const SubgoalDef& def) {
-  const auto pred = predict_along(path, start, model, space, sectors, def);
+Subgoal choose_subgoal(const Path& path, const Belief& start, const MotionModelDef& model,
+                       const LocalizerDef& localizer, const FreeSpace& space,
+                       const sectors::SectorMap& sectors, const SubgoalDef& def) {
+  const auto pred = predict_along(path, start, model, localizer, space, sectors, def);
   Subgoal g;
   if (pred.empty()) return g;
   // Condition (a) must hold all the way: stop at the first point where it fails.

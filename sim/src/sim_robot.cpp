@@ -27,22 +27,23 @@ constexpr double kStallHold_s = 0.2;
 
 }  // namespace
 
-SimRobot::SimRobot(const Scenario& sc) : SimRobot(sc, robot::amigobot()) {}
+SimRobot::SimRobot(const SimRobotDef& def) : SimRobot(def, robot::amigobot()) {}
 
-SimRobot::SimRobot(const Scenario& sc, robot::RobotDescription description)
-    : desc_(with_cycle(std::move(description), sc.sonar)),
-      world_(sc, desc_, Rng(sc.sim.seed)),
-      odom_(sc.robot.start),
-      kidnaps_(sc.world.kidnaps) {
+SimRobot::SimRobot(const SimRobotDef& def, robot::RobotDescription description)
+    : desc_(with_cycle(std::move(description), def.sonar)),
+      world_(def, desc_, Rng(def.sim.seed)),
+      odom_(def.start),
+      kidnaps_(def.world.kidnaps) {
   decel_ = {desc_.max_accel_mps2, desc_.max_rot_accel_radps2};
-  order_ = sc.sonar.firing_order;
+  order_ = def.sonar.firing_order;
   if (order_.empty())
     for (int i = 0; i < static_cast<int>(desc_.sonars.size()); ++i) order_.push_back(i);
   order_.erase(std::remove_if(order_.begin(), order_.end(),
                               [&](int i) { return i >= static_cast<int>(desc_.sonars.size()); }),
                order_.end());
-  fire_interval_s_ =
-      order_.empty() ? 1e300 : 1.0 / (sc.sonar.firing_rate_hz * static_cast<double>(order_.size()));
+  fire_interval_s_ = order_.empty()
+                         ? 1e300
+                         : 1.0 / (def.sonar.firing_rate_hz * static_cast<double>(order_.size()));
 }
 
 void SimRobot::command_velocity(double v, double w) {

@@ -88,23 +88,23 @@ struct World::Physics {
   std::vector<b2Body*> movers;
 };
 
-World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng& rng,
+World::World(const SimRobotDef& def, const robot::RobotDescription& robot, const Rng& rng,
              const MotorDef& motor)
     : physics_(std::make_unique<Physics>()),
       robot_(robot),
-      slip_(sc.slip),
-      dt_(sc.sim.time_step_s),
-      drive_(robot, sc.slip, motor),
-      scene_(sc.map, sc.world),
-      sonar_(sc.sonar),
+      slip_(def.slip),
+      dt_(def.sim.time_step_s),
+      drive_(robot, def.slip, motor),
+      scene_(def.map, def.world),
+      sonar_(def.sonar),
       slip_rng_(rng.stream(1)),
       sonar_rng_(rng.stream(2)),
-      movers_(sc.world.movers) {
+      movers_(def.world.movers) {
   b2World& w = physics_->world;
   b2BodyDef ground_def;
   b2Body* ground = w.CreateBody(&ground_def);
-  for (const Ring& ring : sc.map.rings()) add_edges(ground, ring, kWallFriction, kKnownWall);
-  for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
+  for (const Ring& ring : def.map.rings()) add_edges(ground, ring, kWallFriction, kKnownWall);
+  for (const UnknownObstacle& u : def.world.unknown_obstacles) {
     if (u.shape == UnknownObstacle::Shape::Circle)
       add_circle(ground, u.center, u.radius_m, kWallFriction, kUnknownObstacle);
     else
@@ -124,11 +124,11 @@ World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng
     physics_->movers.push_back(body);
   }
 
-  b2BodyDef def;
-  def.type = b2_dynamicBody;
-  def.allowSleep = false;
-  def.bullet = true;  // continuous collision against the thin static edges
-  physics_->robot = w.CreateBody(&def);
+  b2BodyDef body;
+  body.type = b2_dynamicBody;
+  body.allowSleep = false;
+  body.bullet = true;  // continuous collision against the thin static edges
+  physics_->robot = w.CreateBody(&body);
   b2PolygonShape shell;
   std::vector<b2Vec2> pts;
   // Box2D keeps shapes apart by their skins (b2_polygonRadius on the shell
@@ -150,7 +150,7 @@ World::World(const Scenario& sc, const robot::RobotDescription& robot, const Rng
   const Vec2 c = drive_.center_of_mass();
   mass.I = static_cast<float>(drive_.inertia_kgm2() + drive_.mass_kg() * dot(c, c));
   physics_->robot->SetMassData(&mass);
-  place(sc.robot.start);
+  place(def.start);
 }
 
 World::~World() = default;

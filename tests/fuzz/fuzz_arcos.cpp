@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "sectornav/robot/arcos.hpp"
+#include "sectornav/arcos/codec.hpp"
 
 using namespace sectornav::robot::arcos;
 

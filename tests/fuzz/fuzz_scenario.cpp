@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

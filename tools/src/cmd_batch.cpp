@@ -170,10 +170,11 @@ void work(const std::vector<Scenario>& scenarios, const std::vector<Variant>& va
       VideoOutput video;
       video.def = sc.video;
       const std::string& tag = variants[t.variant].tag;
-      video.mp4 = (w.dir / "videos" /
-                   (sc.name + (tag.empty() ? "" : "-" + tag) + "-" +
-                    strategy_name(sc.navigator.strategy) + "-" + std::to_string(t.seed) + ".mp4"))
-                      .string();
+      video.mp4 =
+          (w.dir / "videos" /
+           (sc.name + (tag.empty() ? "" : "-" + tag) + "-" +
+            nav::strategy_name(sc.navigator.strategy) + "-" + std::to_string(t.seed) + ".mp4"))
+              .string();
       // Every video_every-th seed of each scenario and strategy gets a video.
       const bool every =
           w.video_every > 0 && t.seed_index % static_cast<std::size_t>(w.video_every) == 0;
@@ -562,7 +563,7 @@ int run_batch(const BatchOptions& given) {
   std::vector<std::string> strategies = o.strategies;
   if (strategies.empty()) strategies.push_back("");
   for (const std::string& s : strategies)
-    if (!s.empty() && !parse_strategy(s))
+    if (!s.empty() && !nav::parse_strategy(s))
       throw UsageError("--strategies: unknown strategy '" + s +
                        "' (expected sectors, fixed-interval or dead-reckoning)");
   // Every scenario is read with every value of --set before any run starts:

@@ -12,12 +12,12 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/core/stats.hpp"
 #include "sectornav/nav/global_localizer.hpp"
+#include "sectornav/nav/localizer.hpp"
 #include "sectornav/nav/mcl.hpp"
-#include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/robot/scan.hpp"
 #include "sectornav/sectors/features.hpp"
 #include "sectornav/sim/sim_robot.hpp"
@@ -39,21 +39,6 @@ void check_truth(const Scenario& sc, const sim::SimRobot& robot, const Pose2& tr
                      sc.source);
 }
 
-// The sector localizer's settings from the scenario.
-nav::SectorLocalizerDef localizer_def(const Scenario& sc) {
-  nav::SectorLocalizerDef def;
-  def.k = sc.localizer.sigma_k;
-  return def;
-}
-
-// The particle filter's perceptual model named by a method (mcl, mcl-raycast,
-// mcl-field, global-mcl-field).
-nav::MclDef::Model mcl_model(const std::string& method) {
-  if (method.find("raycast") != std::string::npos) return nav::MclDef::Model::RayCast;
-  if (method.find("field") != std::string::npos) return nav::MclDef::Model::LikelihoodField;
-  return nav::MclDef::Model::Sectors;
-}
-
 // What global localization came to after its scans.
 struct GlobalTrial {
   nav::LocalizationKind kind = nav::LocalizationKind::Failed;
@@ -71,7 +56,7 @@ struct GlobalTrial {
 // slip a short move has (2 % of the distance, 1 degree); the localizer gets
 // the commanded move as odometry.
 GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& g, Pose2 truth,
-                              int max_scans, Rng& rng, const LocalizerDef& motion) {
+                              int max_scans, Rng& rng, const nav::MotionModelDef& motion) {
   GlobalTrial t;
   robot.place(truth);
   robot::Scan scan = robot::scan(robot);
@@ -136,13 +121,13 @@ int run_localize_global(const LocalizeOptions& o) {
   if (o.seed) sc.sim.seed = *o.seed;
   const double u = sc.unit_m();
   const Pose2 truth{o.truth[0] * u, o.truth[1] * u, wrap_angle(o.truth[2] * kDeg)};
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   check_truth(sc, robot, truth);
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  const nav::SectorLocalizerDef def = localizer_def(sc);
+  const nav::LocalizerDef& def = sc.localizer;
   const nav::GlobalLocalizer global(sm, sc.map, def);
   Rng moves = Rng(sc.sim.seed).stream(11);
-  const GlobalTrial g = localize_globally(robot, global, truth, o.scans, moves, sc.localizer);
+  const GlobalTrial g = localize_globally(robot, global, truth, o.scans, moves, sc.motion);
   const Pose2 est = g.belief.pose();
   const double pos_err = norm(est.position() - g.truth.position());
   const double head_err = wrap_angle(est.heading_rad - g.truth.heading_rad);
@@ -193,14 +178,13 @@ int run_localize(const LocalizeOptions& o) {
   const Pose2 believed{o.believed[0] * u, o.believed[1] * u, wrap_angle(o.believed[2] * kDeg)};
   if (!(o.sigma[0] > 0 && o.sigma[1] > 0 && o.sigma[2] > 0))
     throw UsageError("--sigma: every standard deviation must be positive");
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   check_truth(sc, robot, truth);
   robot.place(truth);
   const robot::Scan scan = robot::scan(robot);
 
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  const nav::SectorLocalizerDef def = localizer_def(sc);
-  const nav::SectorLocalizer localizer(sm, def);
+  const nav::LocalizerDef& def = sc.localizer;
   nav::Belief prior;
   prior.mean = {believed.x_m, believed.y_m, believed.heading_rad};
   prior.cov = Eigen::Vector3d(std::pow(o.sigma[0] * u, 2), std::pow(o.sigma[1] * u, 2),
@@ -208,13 +192,9 @@ int run_localize(const LocalizeOptions& o) {
                   .asDiagonal();
   const auto t0 = std::chrono::steady_clock::now();
   nav::MclDef mcl_def;
-  mcl_def.model = mcl_model(o.method);
   mcl_def.seed = sc.sim.seed;
-  mcl_def.beam_half_angle_rad = sc.sonar.beam_half_angle_rad;
-  nav::Mcl mcl(sm, mcl_def);
-  const nav::Localization r = o.method == "ekf"               ? localizer.localize_ekf(prior, scan)
-                              : o.method.rfind("mcl", 0) == 0 ? mcl.localize(prior, scan)
-                                                              : localizer.localize(prior, scan);
+  const auto localizer = nav::make_localizer(o.method, sm, def, mcl_def);
+  const nav::Localization r = localizer->localize(prior, scan);
   const double took_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -315,17 +295,15 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     throw UsageError("--min-visibility " + std::to_string(o.min_visibility) +
                      " exceeds the largest visibility number of the map (" +
                      std::to_string(sm.max_visibility_number()) + ")");
-  const nav::SectorLocalizerDef def = localizer_def(sc);
-  const nav::SectorLocalizer localizer(sm, def);
+  const nav::LocalizerDef& def = sc.localizer;
   const nav::GlobalLocalizer global(sm, sc.map, def);
   if (o.global && o.scans < 1) throw UsageError("--scans must be at least 1");
-  sim::SimRobot robot(sc);
+  sim::SimRobot robot(sim_robot_def(sc));
   Rng rng = Rng(sc.sim.seed).stream(7);
   std::vector<MethodStats> stats;
-  const std::vector<std::string> methods =
-      !o.methods.empty() ? o.methods
-      : o.global         ? std::vector<std::string>{"global-sectors"}
-                 : std::vector<std::string>{"sectors", "ekf", "mcl", "mcl-raycast", "mcl-field"};
+  const std::vector<std::string> methods = !o.methods.empty() ? o.methods
+                                           : o.global ? std::vector<std::string>{"global-sectors"}
+                                                      : nav::localizer_names();
   for (const std::string& m : methods)
     if ((m.rfind("global-", 0) == 0) != o.global)
       throw UsageError("--methods " + m + ": " +
@@ -348,9 +326,9 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   const sectors::Occluders occluders(sc.map);
   // True when p sees a point of some unknown obstacle within sonar range.
   auto unknown_in_view = [&](Vec2 p) {
-    for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
+    for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) {
       std::vector<Vec2> points;
-      if (u.shape == UnknownObstacle::Shape::Circle) {
+      if (u.shape == sim::UnknownObstacle::Shape::Circle) {
         const double d = norm(p - u.center);
         if (d > u.radius_m) points.push_back(u.center + (p - u.center) * (u.radius_m / d));
       } else {
@@ -394,16 +372,12 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     std::optional<GlobalTrial> g;
     if (o.global) {
       Rng moves = Rng(trial_seed).stream(11);
-      g = localize_globally(robot, global, truth, o.scans, moves, sc.localizer);
+      g = localize_globally(robot, global, truth, o.scans, moves, sc.motion);
       global_scans += static_cast<int>(g->scans.size());
     }
     for (MethodStats& st : stats) {
       nav::MclDef md;
-      md.model = mcl_model(st.method);
       md.seed = trial_seed;
-      md.beam_half_angle_rad = sc.sonar.beam_half_angle_rad;
-      if (st.method == "global-mcl-field") md.particles = 5000;
-      nav::Mcl mcl(sm, md, &field);
       nav::Localization r;
       Pose2 at = truth;  // where the robot is when the estimate is made
       if (st.method == "global-sectors") {
@@ -411,16 +385,18 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
         r.belief = g->belief;
         at = g->truth;
         st.time_s += g->compute_s;
-      } else if (g) {
+      } else if (g) {  // global-mcl-field: AMCL's global initialisation
+        md.model = nav::MclDef::Model::LikelihoodField;
+        md.particles = 5000;
+        const nav::Mcl mcl(sm, md, &field);
         const auto t0 = std::chrono::steady_clock::now();
-        r = mcl.localize_global(sc.map, g->scans, g->steps, sc.localizer);
+        r = mcl.localize_global(sc.map, g->scans, g->steps, sc.motion);
         st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         at = g->truth;
       } else {
+        const auto localizer = nav::make_localizer(st.method, sm, def, md, &field);
         const auto t0 = std::chrono::steady_clock::now();
-        r = st.method == "ekf"               ? localizer.localize_ekf(prior, scan)
-            : st.method.rfind("mcl", 0) == 0 ? mcl.localize(prior, scan)
-                                             : localizer.localize(prior, scan);
+        r = localizer->localize(prior, scan);
         st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       }
       const double pe = norm(r.belief.pose().position() - at.position());
@@ -473,9 +449,8 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
           << unit_name(sc.units) << ", " << fixed(sh / kDeg, 1) << " deg";
   table << ", visibility >= " << o.min_visibility
         << (o.unknown_in_view ? ", an unknown obstacle in view" : "") << "\n";
-  if (std::any_of(methods.begin(), methods.end(), [](const std::string& m) {
-        return mcl_model(m) == nav::MclDef::Model::LikelihoodField;
-      }))
+  if (std::any_of(methods.begin(), methods.end(),
+                  [](const std::string& m) { return m == "mcl-field" || m == "global-mcl-field"; }))
     table << "(likelihood field: " << field.width() << " x " << field.height() << " cells of "
           << fixed(100 * field.resolution_m(), 1) << " cm, built once in "
           << fixed(1e3 * field_s, 1) << " ms, not counted per update)\n";

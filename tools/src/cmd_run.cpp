@@ -44,7 +44,7 @@ int run_plan(const PlanOptions& o) {
   const nav::RoadmapStats& st = rm.stats();
   std::ostringstream text;
   text << "roadmap of " << sc.name << ": " << rm.nodes().size() << " nodes, " << rm.edges().size()
-       << " edges, " << st.components << " component(s), " << sampler_name(sc.planner.sampler)
+       << " edges, " << st.components << " component(s), " << nav::sampler_name(sc.planner.sampler)
        << " sampler, sector weight " << fixed(sc.planner.sector_weight, 2) << ", seed "
        << sc.planner.seed.value_or(sc.sim.seed) << "\n";
   text << "samples drawn " << st.samples_drawn << ", rejected " << st.samples_rejected << "; build "
@@ -104,7 +104,8 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
     if (log) hooks.scan_progress = scan_progress(*robot);
   }
   if (log) {
-    *log << "run of " << sc.name << ", " << strategy_name(sc.navigator.strategy) << " strategy, "
+    *log << "run of " << sc.name << ", " << nav::strategy_name(sc.navigator.strategy)
+         << " strategy, "
          << (sim_robot ? "seed " + std::to_string(sc.sim.seed) : "ARCOS robot " + backend.connect)
          << "; roadmap " << rm.nodes().size() << " nodes in " << fixed(rm.stats().build_s * 1e3, 1)
          << " ms\n";
@@ -126,7 +127,7 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
     };
   }
   hooks.interrupted = [] { return interrupted().load(); };
-  nav::Navigator navigator(*robot, sc, sm, rm, hooks);
+  nav::Navigator navigator(*robot, sc.map, navigator_setup(sc), sm, rm, hooks);
   if (global_scans > 0) navigator.start_anywhere(global_scans);
   r.rec = navigator.run();
   if (log && global_scans > 0)
@@ -198,7 +199,7 @@ json run_summary(const Scenario& sc, const RunOutcome& r) {
       {"scenario", sc.name},
       {"file", sc.source},
       {"seed", sc.sim.seed},
-      {"strategy", strategy_name(sc.navigator.strategy)},
+      {"strategy", nav::strategy_name(sc.navigator.strategy)},
       {"reached", rec.reached},
       {"reason", rec.reason},
       {"final_true_error_m",
@@ -238,7 +239,7 @@ json track_json(const nav::RunRecord& rec) {
 
 void apply_strategy(Scenario& sc, const std::string& strategy) {
   if (strategy.empty()) return;
-  const auto s = parse_strategy(strategy);
+  const auto s = nav::parse_strategy(strategy);
   if (!s) throw UsageError("--strategy must be sectors, fixed-interval or dead-reckoning");
   sc.navigator.strategy = *s;
 }

@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "sectornav/core/scenario.hpp"
-#include "sectornav/robot/arcos_robot.hpp"
+#include "scenario/scenario.hpp"
+#include "sectornav/arcos/arcos_robot.hpp"
 #include "sectornav/robot/motion.hpp"
 #include "sectornav/robot/scan.hpp"
 #include "sectornav/sim/arcos_server.hpp"
@@ -77,10 +77,10 @@ Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std:
 namespace {
 
 // Distance from p to the nearest unknown obstacle.
-double unknown_clearance(const WorldDef& world, Vec2 p) {
+double unknown_clearance(const sim::WorldDef& world, Vec2 p) {
   double d = 1e300;
-  for (const UnknownObstacle& u : world.unknown_obstacles)
-    d = std::min(d, u.shape == UnknownObstacle::Shape::Circle
+  for (const sim::UnknownObstacle& u : world.unknown_obstacles)
+    d = std::min(d, u.shape == sim::UnknownObstacle::Shape::Circle
                         ? norm(p - u.center) - u.radius_m
                         : (inside_ring(u.polygon, p) ? 0.0 : distance_to_ring(u.polygon, p)));
   return d;
@@ -95,8 +95,9 @@ std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOption
   if (b.backend == "sim") {
     if (!b.connect.empty()) throw UsageError("--connect needs --backend arcos");
     auto r = std::make_unique<sim::SimRobot>(
-        sc, robot::amigobot(sc.robot.subtype == "amigo-sh" ? robot::AmigoSubtype::AmigoSh
-                                                           : robot::AmigoSubtype::Amigo));
+        sim_robot_def(sc),
+        robot::amigobot(sc.robot.subtype == "amigo-sh" ? robot::AmigoSubtype::AmigoSh
+                                                       : robot::AmigoSubtype::Amigo));
     if (r->world().collides(start))
       throw UsageError(
           "the robot's footprint at the start pose overlaps a wall or an obstacle of " + sc.source);
@@ -346,7 +347,7 @@ int run_serve_arcos(const ServeArcosOptions& o) {
   if (!subtype) throw UsageError("--subtype must be amigo or amigo-sh");
   if (o.pty && !o.tcp.empty()) throw UsageError("--tcp and --pty exclude each other");
   if (!(o.watchdog_s > 0)) throw UsageError("--watchdog must be positive");
-  sim::SimRobot robot(sc, robot::amigobot(*subtype));
+  sim::SimRobot robot(sim_robot_def(sc), robot::amigobot(*subtype));
   const std::string subtype_name = robot::arcos::params(*subtype).name;
   sim::ArcosServerDef def;
   def.subtype = *subtype;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/robot/robot.hpp"
 
 namespace sectornav::tools {

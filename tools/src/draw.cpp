@@ -17,8 +17,8 @@ std::vector<Ring> rings_of(const PolygonWithHoles& p) {
   return rings;
 }
 
-void draw_unknown(Canvas& c, const UnknownObstacle& u) {
-  if (u.shape == UnknownObstacle::Shape::Circle) {
+void draw_unknown(Canvas& c, const sim::UnknownObstacle& u) {
+  if (u.shape == sim::UnknownObstacle::Shape::Circle) {
     c.circle(u.center, u.radius_m, style::kUnknownFill, 0);
     c.circle(u.center, u.radius_m, style::kUnknownEdge, 1.5);
   } else {
@@ -55,7 +55,7 @@ void draw_map(Canvas& c, const Scenario& sc, bool unknown) {
     c.fill({sc.map.obstacle(k)}, style::kKnownObstacle, 1.0);
   for (const Ring& r : sc.map.rings()) c.line(r, true, style::kWall, 2);
   if (unknown)
-    for (const UnknownObstacle& u : sc.world.unknown_obstacles) draw_unknown(c, u);
+    for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) draw_unknown(c, u);
 }
 
 void draw_sectors(Canvas& c, const sectors::SectorMap& sm, bool tint) {

@@ -5,8 +5,8 @@
 
 #include <vector>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/canvas.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 #include "style.hpp"

@@ -14,9 +14,9 @@
 #include <stdexcept>
 
 #include "commands.hpp"
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
+#include "sectornav/arcos/transport.hpp"
 #include "sectornav/robot/robot.hpp"
-#include "sectornav/robot/transport.hpp"
 
 extern "C" void on_signal(int) {
   sectornav::tools::interrupted().store(true);

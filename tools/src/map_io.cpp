@@ -630,9 +630,9 @@ std::string armap_text(const Scenario& sc, bool with_unknown) {
     for (std::size_t i = 0; i < r.size(); ++i) lines.push_back({r[i], r[(i + 1) % r.size()]});
   std::vector<Ring> boxes;
   if (with_unknown)
-    for (const UnknownObstacle& u : sc.world.unknown_obstacles) {
+    for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) {
       Box2 b;
-      if (u.shape == UnknownObstacle::Shape::Circle)
+      if (u.shape == sim::UnknownObstacle::Shape::Circle)
         b = {{u.center.x - u.radius_m, u.center.y - u.radius_m},
              {u.center.x + u.radius_m, u.center.y + u.radius_m}};
       else

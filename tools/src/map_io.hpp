@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/geometry.hpp"
-#include "sectornav/core/scenario.hpp"
 
 namespace sectornav::tools {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace sectornav::tools {
 

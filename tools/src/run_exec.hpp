@@ -8,7 +8,7 @@
 
 #include "commands.hpp"
 #include "run_video.hpp"
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/sectors/sector_map.hpp"

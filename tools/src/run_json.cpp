@@ -42,7 +42,7 @@ json roadmap_json(const nav::Roadmap& rm) {
                      {"visibility", n.visibility}});
   json edges = json::array();
   for (const auto& [a, b] : rm.edges()) edges.push_back({a, b});
-  return {{"sampler", sampler_name(rm.def().sampler)},
+  return {{"sampler", nav::sampler_name(rm.def().sampler)},
           {"sector_weight", rm.def().sector_weight},
           {"radius_m", rm.free_space().radius_m()},
           {"build_s", rm.stats().build_s},
@@ -92,7 +92,7 @@ json optional_pose(const std::optional<Pose2>& p) {
 }  // namespace
 
 json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap& rm) {
-  const double k = sc.localizer.sigma_k;
+  const double k = sc.localizer.k;
   json iterations = json::array();
   for (const nav::IterationRecord& it : rec.iterations) {
     json j = {{"index", it.index},
@@ -137,7 +137,7 @@ json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap&
   const Vec2 believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
   return {{"scenario", sc.name},
           {"seed", sc.sim.seed},
-          {"strategy", strategy_name(sc.navigator.strategy)},
+          {"strategy", nav::strategy_name(sc.navigator.strategy)},
           {"reached", rec.reached},
           {"reason", rec.reason},
           {"goal", {sc.robot.goal.x, sc.robot.goal.y}},

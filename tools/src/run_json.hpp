@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
 

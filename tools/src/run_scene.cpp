@@ -150,7 +150,7 @@ std::vector<style::LegendEntry> run_legend(const Scenario& sc, const nav::RunRec
     e.push_back({"odometry pose and trail", style::kOdometry, Glyph::Line});
   }
   char buf[64];
-  std::snprintf(buf, sizeof buf, "belief, %g-sigma ellipse", sc.localizer.sigma_k);
+  std::snprintf(buf, sizeof buf, "belief, %g-sigma ellipse", sc.localizer.k);
   e.push_back({buf, style::kBelief, Glyph::Ring});
   bool path = false;
   std::set<EchoClass> echoes;
@@ -264,9 +264,9 @@ std::vector<style::LegendEntry> draw_run_frame(Canvas& c, const Scenario& sc,
   // Movers where their paths put them at t (their motion is a function of
   // time: kinematic bodies that nothing pushes).
   if (!o.hardware)
-    for (const Mover& m : sc.world.movers) {
+    for (const sim::Mover& m : sc.world.movers) {
       mark(style::kMoverFill);
-      if (m.shape == UnknownObstacle::Shape::Circle) {
+      if (m.shape == sim::UnknownObstacle::Shape::Circle) {
         c.circle(m.position_at(t), m.radius_m, style::kMoverFill, 0);
         c.circle(m.position_at(t), m.radius_m, style::kMoverEdge, 1.5);
       } else {

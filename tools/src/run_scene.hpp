@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "scenario/scenario.hpp"
 #include "sectornav/core/canvas.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/sectors/sector_map.hpp"

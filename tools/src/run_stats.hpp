@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/core/stats.hpp"
 
 namespace sectornav::tools {

@@ -16,7 +16,7 @@ namespace sectornav::tools {
 VideoStats write_run_video(const Scenario& sc, const sectors::SectorMap& sm, const nav::Roadmap& rm,
                            const nav::RunRecord& rec, const VideoOutput& out) {
   const auto t0 = std::chrono::steady_clock::now();
-  const VideoDef& d = out.def;
+  const tools::VideoDef& d = out.def;
   // H.264 wants even frame sizes.
   const int w = d.width_px & ~1, h = d.height_px & ~1;
   SceneOptions so;
@@ -25,12 +25,12 @@ VideoStats write_run_video(const Scenario& sc, const sectors::SectorMap& sm, con
   // An ARCOS simulator reports the true pose (SIMSTAT); a real robot does not.
   so.truth = !out.hardware || rec.final_true.has_value();
   so.sectors_map = &sm;
-  so.title = sc.name + ", " + strategy_name(sc.navigator.strategy) + " strategy, " +
+  so.title = sc.name + ", " + nav::strategy_name(sc.navigator.strategy) + " strategy, " +
              (out.hardware ? std::string("ARCOS robot") : "seed " + std::to_string(sc.sim.seed));
   OpenCvCanvas canvas(w, h, sc.map.bounds(), static_cast<int>(kRunLegendPx), true, style::kTitlePx);
   draw_run_background(canvas, sc, sm, rm, so);
   const cv::Mat background = canvas.image().clone();
-  const RunTimeline timeline(rec, sc.localizer.sigma_k);
+  const RunTimeline timeline(rec, sc.localizer.k);
   const Ring footprint = robot::amigobot().footprint;
 
   VideoStats stats;

@@ -3,7 +3,7 @@
 #include <optional>
 #include <string>
 
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/sectors/sector_map.hpp"
@@ -15,7 +15,7 @@ struct VideoOutput {
   std::string png;  ///< Final frame; empty: none.
   std::optional<double>
       png_at_s;  ///< The PNG's robot time (the frames' t), clamped to the run; none: the end.
-  VideoDef def;  ///< Frame rate, speed-up, size, sector tint.
+  tools::VideoDef def;  ///< Frame rate, speed-up, size, sector tint.
   bool hardware = false;
 };
 

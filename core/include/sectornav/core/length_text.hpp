@@ -9,7 +9,7 @@
 #include <string>
 
 #include "sectornav/core/geometry.hpp"
-#include "sectornav/core/scenario.hpp"
+#include "sectornav/core/units.hpp"
 
 namespace sectornav {
 

@@ -10,9 +10,18 @@
 #include <Eigen/Dense>
 
 #include "sectornav/core/geometry.hpp"
-#include "sectornav/core/scenario.hpp"
 
 namespace sectornav::nav {
+
+/// The odometry motion model (rotation-translation-rotation,
+/// Thrun, Burgard and Fox, "Probabilistic Robotics", table 5.6): the
+/// scenario's `localizer.alpha1` ... `alpha4`. SI units.
+struct MotionModelDef {
+  double alpha1 = 0.002;   ///< Rotation variance per squared rotation.
+  double alpha2 = 0.0002;  ///< Rotation variance (rad^2) per squared translation (m^2).
+  double alpha3 = 0.0008;  ///< Translation variance per squared translation.
+  double alpha4 = 0.0001;  ///< Translation variance (m^2) per squared rotation (rad^2).
+};
 
 struct Belief {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();  ///< x, y (m), heading (rad).
@@ -39,7 +48,7 @@ OdometryStep odometry_step(const Pose2& from, const Pose2& to);
 /// Applies one odometry increment to the belief: mean by composition,
 /// covariance G S G^T + V M V^T with M = diag(a1 r1^2 + a2 t^2,
 /// a3 t^2 + a4 (r1^2 + r2^2), a1 r2^2 + a2 t^2).
-void propagate(Belief& b, const OdometryStep& step, const LocalizerDef& model);
+void propagate(Belief& b, const OdometryStep& step, const MotionModelDef& model);
 
 /// Feeds odometry poses as they come and propagates the belief in segments
 /// of at least `segment_m` of travel or `segment_rad` of turn, so that the
@@ -47,7 +56,7 @@ void propagate(Belief& b, const OdometryStep& step, const LocalizerDef& model);
 /// variances grow with the square of each increment).
 class MotionTracker {
  public:
-  MotionTracker(const LocalizerDef& model, const Pose2& odometry, double segment_m = 0.1,
+  MotionTracker(const MotionModelDef& model, const Pose2& odometry, double segment_m = 0.1,
                 double segment_rad = 0.25);
   /// A new odometry pose; propagates `b` if a segment is complete.
   void update(Belief& b, const Pose2& odometry);
@@ -61,7 +70,7 @@ class MotionTracker {
   void reset(const Pose2& odometry) { last_ = odometry; }
 
  private:
-  LocalizerDef model_;
+  MotionModelDef model_;
   Pose2 last_;
   double segment_m_, segment_rad_;
 };

@@ -67,7 +67,7 @@ struct ProbeMove {
 class GlobalLocalizer {
  public:
   /// `sectors` and `map` must outlive the localizer.
-  GlobalLocalizer(const sectors::SectorMap& sectors, const Map& map, SectorLocalizerDef local = {},
+  GlobalLocalizer(const sectors::SectorMap& sectors, const Map& map, LocalizerDef local = {},
                   GlobalLocalizerDef def = {});
 
   /// Hypotheses from one scan, best first (the scan's bearings are taken
@@ -77,7 +77,7 @@ class GlobalLocalizer {
   /// The survivors after the odometry moved by `step` since the previous
   /// scan and a new scan was taken, best first.
   std::vector<PoseHypothesis> confirm(const std::vector<PoseHypothesis>& hypotheses,
-                                      const OdometryStep& step, const LocalizerDef& motion,
+                                      const OdometryStep& step, const MotionModelDef& motion,
                                       const robot::Scan& scan) const;
 
   /// Moves that tell `hypotheses` apart, best first: among turns by

@@ -30,6 +30,7 @@
 #include "sectornav/core/rng.hpp"
 #include "sectornav/nav/belief.hpp"
 #include "sectornav/nav/likelihood_field.hpp"
+#include "sectornav/nav/localizer.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 
 namespace sectornav::nav {
@@ -39,8 +40,7 @@ struct MclDef {
   Model model = Model::RayCast;
   int particles = 1000;
   int beams = 60;    ///< Readings of the scan used by the ray-cast model.
-  int fan_rays = 5;  ///< Rays per beam of the ray-cast model.
-  double beam_half_angle_rad = 15.0 * 3.14159265358979323846 / 180.0;
+  int fan_rays = 5;  ///< Rays per beam of the ray-cast model (across the sector map's sonar beam).
   double hit_sigma_m = 0.03;    ///< Range noise of the ray-cast model (plus 1 % of range).
   double random_weight = 0.2;   ///< Share of unexplained readings (unknown obstacles, ghosts).
   int iterations = 3;           ///< Measurement updates on the one scan (with roughening between).
@@ -63,7 +63,9 @@ inline constexpr double kMclFixedVarianceRatio = 0.25;
 /// it is at most half the prior's (`kMclFixedVarianceRatio` of the variance).
 LocalizationKind mcl_kind(const Eigen::Matrix3d& prior, const Eigen::Matrix3d& posterior);
 
-class Mcl {
+/// Monte Carlo localization, with the perceptual model of its definition:
+/// the methods "mcl" (sectors), "mcl-raycast" and "mcl-field".
+class Mcl final : public Localizer {
  public:
   /// `map` (and its features) must outlive the filter, and `field` when
   /// given; the likelihood-field model without one builds its own from the
@@ -72,8 +74,9 @@ class Mcl {
 
   /// Draws particles from the prior, weighs them by the scan and returns the
   /// particles' mean and covariance, of the kind `mcl_kind` gives.
-  /// Deterministic for a seed.
-  Localization localize(const Belief& prior, const robot::Scan& scan);
+  /// Deterministic: every call draws from a generator seeded with the
+  /// definition's seed.
+  Localization localize(const Belief& prior, const robot::Scan& scan) const override;
 
   /// Global localization from `scans` (at least one) with the odometry
   /// `steps` between them (one fewer): particles uniform over the free space
@@ -81,8 +84,11 @@ class Mcl {
   /// each step through the odometry motion model. The result is the best
   /// cluster's mean and covariance; precise when the cluster holds
   /// `cluster_share` of the weight, failed otherwise.
+  const char* name() const override;
+
   Localization localize_global(const Map& free, const std::vector<robot::Scan>& scans,
-                               const std::vector<OdometryStep>& steps, const LocalizerDef& motion);
+                               const std::vector<OdometryStep>& steps,
+                               const MotionModelDef& motion) const;
 
   /// Expected first-echo range of a beam (ray-cast model), or a negative
   /// value when nothing echoes.
@@ -100,7 +106,7 @@ class Mcl {
   /// times, resampling and roughening by `rough` shrinking between); leaves
   /// normalised weights.
   void update(std::vector<Eigen::Vector3d>& x, std::vector<double>& w, const robot::Scan& scan,
-              const std::vector<MeasuredFeature>& measured, Eigen::Matrix3d rough);
+              const std::vector<MeasuredFeature>& measured, Eigen::Matrix3d rough, Rng& rng) const;
   double weight_sectors(const Eigen::Vector3d& x, const std::vector<MeasuredFeature>& measured,
                         double odometry_heading) const;
 
@@ -108,7 +114,6 @@ class Mcl {
   MclDef def_;
   std::unique_ptr<LikelihoodField> own_field_;
   const LikelihoodField* field_ = nullptr;
-  Rng rng_;
 };
 
 }  // namespace sectornav::nav

@@ -16,13 +16,16 @@
 /// The navigator never sees the simulator: a backend that knows the true
 /// pose may pass it in through NavigatorHooks::true_pose, for the record only.
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "sectornav/core/scenario.hpp"
+#include "sectornav/core/map.hpp"
+#include "sectornav/core/units.hpp"
 #include "sectornav/nav/belief.hpp"
 #include "sectornav/nav/local_controller.hpp"
+#include "sectornav/nav/localizer.hpp"
 #include "sectornav/nav/obstacle_layer.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
@@ -31,6 +34,46 @@
 #include "sectornav/robot/scan.hpp"
 
 namespace sectornav::nav {
+
+/// The navigator loop: the scenario's `navigator` section. SI units.
+struct NavigatorDef {
+  enum class Strategy { Sectors, FixedInterval, DeadReckoning };
+  Strategy strategy = Strategy::Sectors;  ///< Where the robot stops to localize.
+  double interval_m = 1.0;                ///< FixedInterval: path length between localizations.
+  SubgoalDef subgoal;                     ///< Where subgoals go (`max_subgoal_distance`).
+  double goal_tolerance_m = 0.03;         ///< Believed position this close to the goal...
+  double goal_ellipse_m = 0.15;           ///< ...with a semi-major axis at most this: done.
+  double max_speed_mps = 0.3;             ///< Cruise speed of the path follower.
+  double lookahead_m = 0.25;              ///< Pure-pursuit lookahead.
+  int max_iterations = 40;                ///< Cycles before giving up.
+  double max_time_s = 1200.0;             ///< Robot-clock time before giving up.
+  int scan_steps = 60;                    ///< Stops of a scan; 0: continuous.
+  double backoff_m = 0.15;                ///< Backed off after a stall.
+  double blocked_radius_m = 0.3;          ///< A bump's spot in the record: twice its radius.
+  bool local_controller = true;  ///< VFH+ around obstacle evidence (false: pure pursuit only).
+  /// Failed (or unexplained) cycles in a row before global relocalization (0: never).
+  int relocalize_after = 1;
+};
+const char* strategy_name(NavigatorDef::Strategy s);
+/// Parses a strategy name ("sectors", "fixed-interval", "dead-reckoning").
+std::optional<NavigatorDef::Strategy> parse_strategy(std::string_view text);
+
+/// The task: where the robot starts and where it must go. SI units.
+struct NavigationTask {
+  Pose2 start;
+  Vec2 goal;
+  std::optional<double> goal_heading_rad;
+  LengthUnit units = LengthUnit::Metre;  ///< Lengths in notes and messages.
+};
+
+/// Everything a Navigator is made from besides the robot, the sectors and
+/// the roadmap: the task and the definitions of the parts it drives.
+struct NavigatorSetup {
+  NavigationTask task;
+  NavigatorDef navigator;
+  MotionModelDef motion;
+  LocalizerDef localizer;
+};
 
 /// One sample of the robot's trail (about every 0.1 s of the robot's clock).
 struct TrailPoint {
@@ -107,8 +150,8 @@ class Navigator {
  public:
   /// Everything must outlive the navigator. The roadmap is shared by every
   /// query of the run; spots found blocked are added to it.
-  Navigator(robot::Robot& robot, const Scenario& scenario, const sectors::SectorMap& sectors,
-            Roadmap& roadmap, NavigatorHooks hooks = {});
+  Navigator(robot::Robot& robot, const Map& map, const NavigatorSetup& setup,
+            const sectors::SectorMap& sectors, Roadmap& roadmap, NavigatorHooks hooks = {});
 
   /// Runs from the robot's current odometry pose taken as the scenario's
   /// start (the belief: the start with `start_sigma_m` / `start_sigma_rad`).
@@ -169,14 +212,14 @@ class Navigator {
                      double ahead_m, const std::vector<Vec2>& known) const;
 
   robot::Robot& robot_;
-  const Scenario& sc_;
+  const Map& map_;
+  NavigatorSetup setup_;
   const sectors::SectorMap& sectors_;
   Roadmap& roadmap_;
   NavigatorHooks hooks_;
-  SectorLocalizer localizer_;
+  std::unique_ptr<Localizer> localizer_;  ///< The tracking method, by name.
   int global_scans_ = 0;  // start_anywhere(): scans at most; 0: the scenario's start
-  NavigatorDef def_;
-  SubgoalDef subgoal_def_;
+  const NavigatorDef& def_ = setup_.navigator;
 
   Belief belief_;       ///< World-frame belief, propagated in segments.
   Pose2 ref_belief_;    ///< Belief mean at the reference...

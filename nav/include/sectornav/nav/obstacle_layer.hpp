@@ -29,6 +29,7 @@
 
 #include "sectornav/core/geometry.hpp"
 #include "sectornav/core/map.hpp"
+#include "sectornav/core/sonar.hpp"
 
 namespace sectornav::nav {
 
@@ -41,8 +42,7 @@ struct ObstacleLayerDef {
   double half_life_s = 20.0;           ///< Evidence halves in this time...
   double contact_half_life_s = 120.0;  ///< ...and that of a contact in this.
   double margin_m = 0.08;              ///< Unexplained: nearer than the map in the cone by this...
-  double max_range_m = 2.0;            ///< Echoes farther than this are not used.
-  double beam_half_angle_rad = 0.26;   ///< The cone (the sonar's beam).
+  double max_range_m = 2.0;  ///< Echoes farther than this (or the sonar's range) are not used.
 };
 
 /// One obstacle cell: its centre and evidence.
@@ -53,8 +53,10 @@ struct ObstacleCell {
 
 class ObstacleLayer {
  public:
-  /// `map` must outlive the layer; the grid covers its bounds.
-  ObstacleLayer(const Map& map, ObstacleLayerDef def = {});
+  /// `map` must outlive the layer; the grid covers its bounds. A reading's
+  /// cone is the sonar's beam; echoes beyond the sonar's range or the
+  /// definition's are not used.
+  ObstacleLayer(const Map& map, const SonarDef& sonar, ObstacleLayerDef def = {});
 
   /// One reading of a transducer at `mount` (belief frame: position and beam
   /// axis) fired at `t_s`; `slack_m` widens the margin (the belief's
@@ -136,6 +138,8 @@ class ObstacleLayer {
 
   const Map& map_;
   ObstacleLayerDef def_;
+  double beam_half_angle_rad_;  ///< The sonar's.
+  double max_range_m_;          ///< The nearer of the sonar's and the definition's.
   std::vector<std::pair<Vec2, Vec2>> walls_;
   Vec2 origin_;
   int nx_ = 1, ny_ = 1;

@@ -32,10 +32,23 @@
 
 #include "sectornav/core/geometry.hpp"
 #include "sectornav/core/map.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 
 namespace sectornav::nav {
+
+/// The roadmap planner: the scenario's `planner` section. SI units.
+struct PlannerDef {
+  enum class Sampler { MedialAxis, Uniform, MaxClearance };
+  int nodes = 300;                        ///< Roadmap nodes (more while disconnected, up to 3x).
+  int neighbours = 10;                    ///< k nearest nodes a new node tries to connect to.
+  Sampler sampler = Sampler::MedialAxis;  ///< How nodes are sampled.
+  /// w >= 0: a sample in a sector of visibility number v is kept with
+  /// odds (1 + w v) / (1 + w vmax) and tries round(w v) more connections.
+  double sector_weight = 0.5;
+  double margin_m = 0.03;             ///< Clearance beyond the circumscribed radius.
+  std::optional<std::uint64_t> seed;  ///< Seed of the samples; empty: the run's seed.
+};
+const char* sampler_name(PlannerDef::Sampler s);
 
 /// A disc the robot found blocked (world frame, metres).
 struct BlockedSpot {

@@ -27,15 +27,22 @@
 #include <string>
 #include <vector>
 
-#include "sectornav/core/scenario.hpp"
+#include "sectornav/core/sonar.hpp"
 #include "sectornav/nav/belief.hpp"
+#include "sectornav/nav/localizer.hpp"
 #include "sectornav/nav/scan_features.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 
 namespace sectornav::nav {
 
-/// Settings of the sector localizer.
-struct SectorLocalizerDef {
+/// The localizer (the sector localizer, its EKF and the global localizer
+/// built on it): the scenario's `localizer.sigma_k` is `k`, the size of the
+/// uncertainty region that the navigator and the subgoals use too; the other
+/// fields are the sonar-feature noise model, not in the file.
+struct LocalizerDef {
+  /// The navigator's tracking method (localizer_names(); the scenario's
+  /// `localizer.method`); global localization always uses the sectors.
+  std::string method = "sectors";
   double k = 3.0;                      ///< Size of the uncertainty region, sigmas.
   double range_sigma_m = 0.02;         ///< Range noise of a measured feature, constant part...
   double range_sigma_fraction = 0.01;  ///< ...and per metre of range.
@@ -50,65 +57,29 @@ struct SectorLocalizerDef {
   RcdDef rcd;                      ///< How regions of constant depth are grouped.
 };
 
-enum class LocalizationKind { Precise, Relaxed, Failed };
-const char* kind_name(LocalizationKind k);
-
-/// One measured feature and the map feature it was given.
-struct Match {
-  MeasuredFeature measured;
-  std::uint32_t feature = 0;
-};
-
-/// One hypothesis: what one sector (or several with the same matches) says.
-struct Hypothesis {
-  LocalizationKind kind = LocalizationKind::Failed;
-  Belief belief;                ///< The estimate and its covariance.
-  std::vector<Match> matches;   ///< The matches it rests on.
-  std::vector<Match> proposed;  ///< The matches its sectors proposed (before the residual test).
-  std::vector<std::uint32_t> sectors;  ///< The sectors that proposed it.
-  double chi2 = 0.0;                   ///< Sum of squared normalised residuals (precise).
-  double prior_distance2 = 0.0;  ///< Squared Mahalanobis distance of the estimate to the prior.
-  double score() const { return chi2 + prior_distance2; }
-};
-
-/// The result of one localization.
-struct Localization {
-  LocalizationKind kind = LocalizationKind::Failed;
-  Belief belief;                       ///< The new belief (the prior, unchanged, when it failed).
-  std::vector<Match> matches;          ///< Of the best hypothesis.
-  std::vector<Hypothesis> hypotheses;  ///< All, best first (the paper's region L).
-  std::vector<MeasuredFeature> measured;         ///< Every region of constant depth of the scan.
-  std::vector<std::uint32_t> candidate_sectors;  ///< S.
-};
-
-class SectorLocalizer {
+/// The paper's localizer (method "sectors"): hypotheses from the sectors
+/// whose features explain the scan, tested by their residuals.
+class SectorLocalizer final : public Localizer {
  public:
   /// `map` must outlive the localizer.
-  SectorLocalizer(const sectors::SectorMap& map, SectorLocalizerDef def = {});
+  SectorLocalizer(const sectors::SectorMap& map, LocalizerDef def = {});
 
   /// Localizes from a scan taken where `prior` was the belief about the
   /// robot at the scan's start. Bearings of the scan are in its odometry
   /// frame; `prior` is in the world frame.
-  Localization localize(const Belief& prior, const robot::Scan& scan) const;
+  Localization localize(const Belief& prior, const robot::Scan& scan) const override;
+  const char* name() const override { return "sectors"; }
   /// The same from already extracted features; `odometry_heading_rad` is the
   /// odometry heading at the scan's start (bearings are relative to it).
   Localization localize(const Belief& prior, const std::vector<MeasuredFeature>& measured,
                         double odometry_heading_rad) const;
 
-  /// The EKF baseline (section III-B's suggestion): the same data
-  /// association — the matches proposed by the sector that holds the prior
-  /// mean (else by the candidate sector with the most) — then one extended
-  /// Kalman update per matched feature, linearised about that feature, with
-  /// an innovation gate at SectorLocalizerDef::chi2_quantile (99 %, two
-  /// degrees of freedom). Precise when two updates in independent
-  /// directions pass the gate, relaxed with one.
-  Localization localize_ekf(const Belief& prior, const robot::Scan& scan) const;
-
-  const SectorLocalizerDef& def() const { return def_; }
+  const LocalizerDef& def() const { return def_; }
+  const sectors::SectorMap& map() const { return map_; }
 
  private:
   const sectors::SectorMap& map_;
-  SectorLocalizerDef def_;
+  LocalizerDef def_;
 };
 
 /// The point of feature f that a sonar at p ranges: the wall point nearest to

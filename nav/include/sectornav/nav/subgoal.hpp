@@ -15,9 +15,9 @@
 /// ellipse still fits, so that the robot stops early and localizes there.
 #include <vector>
 
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/nav/belief.hpp"
 #include "sectornav/nav/roadmap.hpp"
+#include "sectornav/nav/sector_localizer.hpp"
 #include "sectornav/sectors/sector_map.hpp"
 
 namespace sectornav::nav {
@@ -32,11 +32,11 @@ enum class SubgoalReason {
 };
 const char* reason_name(SubgoalReason r);
 
+/// The size of the uncertainty region (k) and the independence of two
+/// constraints come from the localizer's definition (LocalizerDef).
 struct SubgoalDef {
-  double k = 3.0;                  ///< Size of the uncertainty region, sigmas.
-  double step_m = 0.1;             ///< Prediction step along the path.
-  double max_distance_m = 4.0;     ///< Path length to the subgoal, at most.
-  double min_independence = 0.35;  ///< As in localizability().
+  double step_m = 0.1;          ///< Prediction step along the path.
+  double max_distance_m = 4.0;  ///< Path length to the subgoal, at most.
 };
 
 /// The chosen subgoal.
@@ -62,13 +62,14 @@ struct PathPrediction {
 /// robot's heading; the path's first point its position), every step_m and
 /// at every waypoint, up to max_distance_m.
 std::vector<PathPrediction> predict_along(const Path& path, const Belief& start,
-                                          const LocalizerDef& model, const FreeSpace& space,
+                                          const MotionModelDef& model,
+                                          const LocalizerDef& localizer, const FreeSpace& space,
                                           const sectors::SectorMap& sectors, const SubgoalDef& def);
 
 /// The localizable subgoal of `path` (see the file comment).
-Subgoal choose_subgoal(const Path& path, const Belief& start, const LocalizerDef& model,
-                       const FreeSpace& space, const sectors::SectorMap& sectors,
-                       const SubgoalDef& def);
+Subgoal choose_subgoal(const Path& path, const Belief& start, const MotionModelDef& model,
+                       const LocalizerDef& localizer, const FreeSpace& space,
+                       const sectors::SectorMap& sectors, const SubgoalDef& def);
 
 /// The part of `path` from its start to path length `along_m`.
 std::vector<Vec2> path_prefix(const std::vector<Vec2>& path, double along_m);

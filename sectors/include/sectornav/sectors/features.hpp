@@ -9,7 +9,7 @@
 
 #include "sectornav/core/features.hpp"
 #include "sectornav/core/map.hpp"
-#include "sectornav/core/scenario.hpp"
+#include "sectornav/core/sonar.hpp"
 
 namespace sectornav::sectors {
 

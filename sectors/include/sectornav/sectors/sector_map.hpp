@@ -13,7 +13,7 @@
 
 #include "sectornav/core/geometry.hpp"
 #include "sectornav/core/map.hpp"
-#include "sectornav/core/scenario.hpp"
+#include "sectornav/core/sonar.hpp"
 #include "sectornav/sectors/features.hpp"
 
 namespace sectornav::sectors {

@@ -16,8 +16,8 @@
 
 #include "sectornav/core/map.hpp"
 #include "sectornav/core/rng.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/robot/robot.hpp"
+#include "sectornav/sim/world_def.hpp"
 
 namespace sectornav::sim {
 

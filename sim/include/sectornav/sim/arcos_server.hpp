@@ -18,9 +18,9 @@
 #include <functional>
 #include <string>
 
+#include "sectornav/arcos/codec.hpp"
+#include "sectornav/arcos/transport.hpp"
 #include "sectornav/core/rng.hpp"
-#include "sectornav/robot/arcos.hpp"
-#include "sectornav/robot/transport.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
 namespace sectornav::sim {

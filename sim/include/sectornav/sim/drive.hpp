@@ -24,8 +24,8 @@
 
 #include "sectornav/core/geometry.hpp"
 #include "sectornav/core/rng.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/robot/description.hpp"
+#include "sectornav/sim/world_def.hpp"
 
 namespace sectornav::sim {
 

@@ -11,19 +11,19 @@
 #include <memory>
 
 #include "sectornav/core/rng.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/robot/robot.hpp"
 #include "sectornav/sim/world.hpp"
+#include "sectornav/sim/world_def.hpp"
 
 namespace sectornav::sim {
 
 class SimRobot final : public robot::Robot {
  public:
-  /// The robot of `scenario` at its start pose, odometry equal to the truth,
-  /// seeded from `scenario.sim.seed`.
-  explicit SimRobot(const Scenario& scenario);
+  /// An AmigoBot at `def.start`, odometry equal to the truth, seeded from
+  /// `def.sim.seed`.
+  explicit SimRobot(const SimRobotDef& def);
   /// The same with an explicit description (e.g. a test robot).
-  SimRobot(const Scenario& scenario, robot::RobotDescription description);
+  SimRobot(const SimRobotDef& def, robot::RobotDescription description);
 
   // robot::Robot
   const robot::RobotDescription& description() const override { return desc_; }

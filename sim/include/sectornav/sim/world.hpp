@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "sectornav/core/rng.hpp"
-#include "sectornav/core/scenario.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sim/acoustic_sonar.hpp"
 #include "sectornav/sim/drive.hpp"
+#include "sectornav/sim/world_def.hpp"
 
 namespace sectornav::sim {
 
@@ -53,9 +53,9 @@ struct Contacts {
 
 class World {
  public:
-  /// Builds the world of a scenario with the robot at `scenario.robot.start`.
+  /// Builds the world of `def` with the robot at `def.start`.
   /// `rng` seeds the slip and sonar noise streams.
-  World(const Scenario& scenario, const robot::RobotDescription& robot, const Rng& rng,
+  World(const SimRobotDef& def, const robot::RobotDescription& robot, const Rng& rng,
         const MotorDef& motor = {});
   ~World();
   World(const World&) = delete;

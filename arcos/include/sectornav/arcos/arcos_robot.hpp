@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "sectornav/robot/arcos.hpp"
+#include "sectornav/arcos/codec.hpp"
+#include "sectornav/arcos/transport.hpp"
 #include "sectornav/robot/robot.hpp"
-#include "sectornav/robot/transport.hpp"
 
 namespace sectornav::robot {
 

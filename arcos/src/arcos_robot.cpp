@@ -1,4 +1,4 @@
-#include "sectornav/robot/arcos_robot.hpp"
+#include "sectornav/arcos/arcos_robot.hpp"
 
 #include <algorithm>
 #include <cctype>

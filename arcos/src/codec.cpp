@@ -1,4 +1,4 @@
-#include "sectornav/robot/arcos.hpp"
+#include "sectornav/arcos/codec.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "sectornav/robot/transport.hpp"
+#include "sectornav/arcos/transport.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>

@@ -1,7 +1,10 @@
 #pragma once
 /// \file
-/// Scenario files (DESIGN.md, "Scenario files") and the definition structs the
-/// loader produces. Domain code receives these structs and never sees YAML.
+/// Scenario files (DESIGN.md, "Scenario files"): one file read into the
+/// definitions of every module — SonarDef (core, what sectors/ sees), the
+/// simulator's (sim/world_def.hpp), the navigator's, planner's, motion
+/// model's and localizer's (nav/), the video's (tools/render). Each class
+/// takes its own definition; no module below tools/ sees a Scenario or YAML.
 ///
 // clang-format off
 /// Keys read here, their units and defaults (lengths in the file's `units`,
@@ -44,6 +47,7 @@
 /// | `localizer.alpha3`           | 0.0008         | translation variance per squared translation (m^2/m^2) |
 /// | `localizer.alpha4`           | 0.0001 m^2/rad^2 | translation variance per squared rotation (file: unit^2 per rad^2) |
 /// | `localizer.sigma_k`          | 3              | the uncertainty region is the k-sigma ellipse, k > 0 |
+/// | `localizer.method`           | sectors        | the navigator's tracking method: sectors, ekf, mcl, mcl-raycast or mcl-field (global localization always uses the sectors) |
 /// | `planner.nodes`              | 300            | roadmap nodes, >= 2; grown by a quarter at a time (up to 3x) while the graph is disconnected |
 /// | `planner.neighbours`         | 10             | k: connections tried from each node to its nearest nodes |
 /// | `planner.sampler`            | medial-axis    | medial-axis (MAPRM retraction), uniform, or max-clearance (OMPL's) |
@@ -73,183 +77,25 @@
 // clang-format on
 
 #include <cstdint>
-#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "render/video_def.hpp"
 #include "sectornav/core/geometry.hpp"
 #include "sectornav/core/map.hpp"
+#include "sectornav/core/sonar.hpp"
+#include "sectornav/core/units.hpp"
+#include "sectornav/nav/belief.hpp"
+#include "sectornav/nav/localizer.hpp"
+#include "sectornav/nav/navigator.hpp"
+#include "sectornav/nav/roadmap.hpp"
+#include "sectornav/nav/sector_localizer.hpp"
+#include "sectornav/sim/world_def.hpp"
 
 namespace sectornav {
-
-/// Length units a scenario file may use.
-enum class LengthUnit { Metre, Centimetre, Millimetre, Inch, Foot };
-
-/// Parses "m", "cm", "mm", "inch" or "ft"; std::nullopt otherwise.
-std::optional<LengthUnit> parse_length_unit(std::string_view text);
-/// Metres per one unit (e.g. 0.0254 for inches).
-double metres_per(LengthUnit unit);
-/// The spelling used in scenario files ("inch", ...).
-const char* unit_name(LengthUnit unit);
-
-/// The sonar: its physical limits (DESIGN.md, "Sonar limits") and the
-/// acoustic model of the simulator.
-struct SonarDef {
-  /// How the simulator makes a reading. Acoustic: the fan of rays with the
-  /// incidence limit, specular bounces and retroreflecting corners. Ray: one
-  /// ray along the beam's axis, the nearest surface at any incidence, no
-  /// corners or ghosts (the model of MobileSim, AMRISim and Stage). Both keep
-  /// the range limits, the noise and the dropouts.
-  enum class Model { Acoustic, Ray };
-  Model model = Model::Acoustic;
-  double min_range_m = 0.0;        ///< Echoes nearer than this are lost (blanking).
-  double max_range_m = 0.0;        ///< No echo from farther than this.
-  double max_incidence_rad = 0.0;  ///< Largest angle between beam and wall normal that echoes.
-  double beam_half_angle_rad = 15.0 * std::numbers::pi / 180.0;  ///< Half-width of a beam.
-  int fan_rays = 9;                    ///< Rays cast across the beam per firing.
-  double firing_rate_hz = 10.0;        ///< Firings per second of each transducer.
-  std::vector<int> firing_order;       ///< Transducers in firing order; empty: 0, 1, ..., n-1.
-  double range_noise_m = 0.005;        ///< Range noise standard deviation, constant part.
-  double range_noise_fraction = 0.01;  ///< Range noise standard deviation per metre of range.
-  double dropout_probability = 0.01;   ///< Chance that a firing hears nothing.
-  int max_bounces = 2;                 ///< Specular reflections before a ray is lost.
-  /// Echoes that arrive within this distance of the first merge into one
-  /// reading; a concave corner among them names it (the strongest return).
-  double echo_resolution_m = 0.05;
-
-  /// The three limits of DESIGN.md with every other field at its default.
-  static SonarDef limits(double min_range_m, double max_range_m, double max_incidence_rad) {
-    SonarDef s;
-    s.min_range_m = min_range_m;
-    s.max_range_m = max_range_m;
-    s.max_incidence_rad = max_incidence_rad;
-    return s;
-  }
-};
-
-/// A floor region with its own friction (a polished or wet area).
-struct FloorPatch {
-  Ring polygon;           ///< Metres.
-  double friction = 0.0;  ///< Coefficient mu.
-};
-
-/// Wheel-ground contact and the systematic odometry errors of the simulator.
-struct SlipDef {
-  double friction = 0.7;                  ///< Floor friction coefficient mu.
-  std::vector<FloorPatch> floor_patches;  ///< Regions with their own mu; the first match wins.
-  double wheel_diameter_ratio = 1.0;      ///< UMBmark Ed: right over left wheel diameter.
-  double wheelbase_ratio = 1.0;           ///< UMBmark Eb: true over nominal wheelbase.
-  double slip_noise = 0.005;              ///< Std. dev. of each wheel's random relative slip.
-  Vec2 payload_offset;                    ///< Centre-of-mass shift in the robot frame, metres.
-};
-
-/// The localizer: the odometry motion model (rotation-translation-rotation,
-/// Thrun, Burgard and Fox, "Probabilistic Robotics", table 5.6) and the size
-/// of the uncertainty region. SI units.
-struct LocalizerDef {
-  double alpha1 = 0.002;   ///< Rotation variance per squared rotation.
-  double alpha2 = 0.0002;  ///< Rotation variance (rad^2) per squared translation (m^2).
-  double alpha3 = 0.0008;  ///< Translation variance per squared translation.
-  double alpha4 = 0.0001;  ///< Translation variance (m^2) per squared rotation (rad^2).
-  double sigma_k = 3.0;    ///< The uncertainty region is the k-sigma ellipse.
-};
-
-/// The roadmap planner (nav/roadmap.hpp). SI units.
-struct PlannerDef {
-  enum class Sampler { MedialAxis, Uniform, MaxClearance };
-  int nodes = 300;                        ///< Roadmap nodes (more while disconnected, up to 3x).
-  int neighbours = 10;                    ///< k nearest nodes a new node tries to connect to.
-  Sampler sampler = Sampler::MedialAxis;  ///< How nodes are sampled.
-  /// w >= 0: a sample in a sector of visibility number v is kept with
-  /// odds (1 + w v) / (1 + w vmax) and tries round(w v) more connections.
-  double sector_weight = 0.5;
-  double margin_m = 0.03;             ///< Clearance beyond the circumscribed radius.
-  std::optional<std::uint64_t> seed;  ///< Seed of the samples; empty: the run's seed.
-};
-
-/// The navigator loop (nav/navigator.hpp). SI units.
-struct NavigatorDef {
-  enum class Strategy { Sectors, FixedInterval, DeadReckoning };
-  Strategy strategy = Strategy::Sectors;  ///< Where the robot stops to localize.
-  double interval_m = 1.0;                ///< FixedInterval: path length between localizations.
-  double max_subgoal_distance_m = 4.0;    ///< Path length to a subgoal, at most.
-  double goal_tolerance_m = 0.03;         ///< Believed position this close to the goal...
-  double goal_ellipse_m = 0.15;           ///< ...with a semi-major axis at most this: done.
-  double max_speed_mps = 0.3;             ///< Cruise speed of the path follower.
-  double lookahead_m = 0.25;              ///< Pure-pursuit lookahead.
-  int max_iterations = 40;                ///< Cycles before giving up.
-  double max_time_s = 1200.0;             ///< Robot-clock time before giving up.
-  int scan_steps = 60;                    ///< Stops of a scan; 0: continuous.
-  double backoff_m = 0.15;                ///< Backed off after a stall.
-  double blocked_radius_m = 0.3;          ///< A bump's spot in the record: twice its radius.
-  bool local_controller = true;  ///< VFH+ around obstacle evidence (false: pure pursuit only).
-  /// Failed (or unexplained) cycles in a row before global relocalization (0: never).
-  int relocalize_after = 1;
-};
-
-/// Videos of runs (tools/). Command-line options override these.
-struct VideoDef {
-  double fps = 30.0;    ///< Frames per second.
-  double speed = 10.0;  ///< Simulated seconds per second of video.
-  int width_px = 1280;  ///< Frame size.
-  int height_px = 720;
-  bool sectors = true;  ///< Tint the sectors by visibility number.
-};
-
-const char* sampler_name(PlannerDef::Sampler s);
-const char* strategy_name(NavigatorDef::Strategy s);
-/// Parses a strategy name ("sectors", "fixed-interval", "dead-reckoning").
-std::optional<NavigatorDef::Strategy> parse_strategy(std::string_view text);
-
-/// Simulation settings.
-struct SimDef {
-  std::uint64_t seed = 1;     ///< Seed of the run's random number generator.
-  double time_step_s = 0.01;  ///< Physics step.
-};
-
-/// An obstacle that the simulated world has and the robot's map does not.
-struct UnknownObstacle {
-  enum class Shape { Circle, Polygon };
-  Shape shape = Shape::Circle;
-  Vec2 center;          ///< Circle centre, metres.
-  double radius_m = 0;  ///< Circle radius, metres.
-  Ring polygon;         ///< Polygon vertices, metres.
-};
-
-/// An obstacle that moves and that the robot's map does not have (a person, a
-/// cart): a circle or a polygon about its centre that follows `path` at
-/// `speed_mps`, starting at the first waypoint at time 0, back and forth when
-/// `loop`, else stopping at the last waypoint.
-struct Mover {
-  UnknownObstacle::Shape shape = UnknownObstacle::Shape::Circle;
-  double radius_m = 0;     ///< Circle radius, metres.
-  Ring polygon;            ///< Polygon vertices about the centre, metres.
-  std::vector<Vec2> path;  ///< Waypoints of the centre, metres (at least one).
-  double speed_mps = 0;
-  bool loop = false;
-  /// Where the centre is at time t (seconds from the start of the run).
-  Vec2 position_at(double t_s) const;
-  /// The outline at time t: the circle's centre and radius, or the polygon
-  /// moved to the centre.
-  Ring polygon_at(double t_s) const;
-};
-
-/// The robot picked up and put down elsewhere (the kidnapped robot), at
-/// robot time `at_s`: its odometry does not see it.
-struct Kidnap {
-  double at_s = 0.0;
-  Pose2 to;  ///< Metres, radians.
-};
-
-/// What only the simulated world has.
-struct WorldDef {
-  std::vector<UnknownObstacle> unknown_obstacles;
-  std::vector<Mover> movers;
-  std::vector<Kidnap> kidnaps;  ///< In time order.
-};
 
 /// The robot and its task.
 struct RobotDef {
@@ -266,15 +112,16 @@ struct Scenario {
   std::string source;  ///< File name used in messages.
   LengthUnit units = LengthUnit::Metre;
   Map map;
-  WorldDef world;
+  sim::WorldDef world;
   RobotDef robot;
   SonarDef sonar;
-  SlipDef slip;
-  SimDef sim;
-  LocalizerDef localizer;
-  PlannerDef planner;
-  NavigatorDef navigator;
-  VideoDef video;
+  sim::SlipDef slip;
+  sim::SimDef sim;
+  nav::MotionModelDef motion;   ///< The `localizer` section's alpha1 ... alpha4.
+  nav::LocalizerDef localizer;  ///< `localizer.sigma_k` is its k.
+  nav::PlannerDef planner;
+  nav::NavigatorDef navigator;
+  tools::VideoDef video;
 
   /// Metres per unit of the scenario file.
   double unit_m() const { return metres_per(units); }
@@ -317,5 +164,10 @@ Scenario load_scenario(const std::string& path,
 /// Parses scenario text; `source` names it in messages. Throws ScenarioError.
 Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
                         const std::vector<ScenarioOverride>& overrides = {});
+
+/// What a simulated robot of the scenario is made from.
+sim::SimRobotDef sim_robot_def(const Scenario& sc);
+/// What the scenario's navigator is made from (its task and definitions).
+nav::NavigatorSetup navigator_setup(const Scenario& sc);
 
 }  // namespace sectornav

@@ -1,7 +1,8 @@
-#include "sectornav/core/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -12,78 +13,6 @@
 #include <sstream>
 
 namespace sectornav {
-
-std::optional<LengthUnit> parse_length_unit(std::string_view t) {
-  if (t == "m") return LengthUnit::Metre;
-  if (t == "cm") return LengthUnit::Centimetre;
-  if (t == "mm") return LengthUnit::Millimetre;
-  if (t == "inch") return LengthUnit::Inch;
-  if (t == "ft") return LengthUnit::Foot;
-  return std::nullopt;
-}
-
-double metres_per(LengthUnit u) {
-  switch (u) {
-    case LengthUnit::Metre:
-      return 1.0;
-    case LengthUnit::Centimetre:
-      return 0.01;
-    case LengthUnit::Millimetre:
-      return 0.001;
-    case LengthUnit::Inch:
-      return 0.0254;
-    case LengthUnit::Foot:
-      return 0.3048;
-  }
-  return 1.0;
-}
-
-const char* unit_name(LengthUnit u) {
-  switch (u) {
-    case LengthUnit::Metre:
-      return "m";
-    case LengthUnit::Centimetre:
-      return "cm";
-    case LengthUnit::Millimetre:
-      return "mm";
-    case LengthUnit::Inch:
-      return "inch";
-    case LengthUnit::Foot:
-      return "ft";
-  }
-  return "m";
-}
-
-const char* sampler_name(PlannerDef::Sampler s) {
-  switch (s) {
-    case PlannerDef::Sampler::MedialAxis:
-      return "medial-axis";
-    case PlannerDef::Sampler::Uniform:
-      return "uniform";
-    case PlannerDef::Sampler::MaxClearance:
-      return "max-clearance";
-  }
-  return "medial-axis";
-}
-
-const char* strategy_name(NavigatorDef::Strategy s) {
-  switch (s) {
-    case NavigatorDef::Strategy::Sectors:
-      return "sectors";
-    case NavigatorDef::Strategy::FixedInterval:
-      return "fixed-interval";
-    case NavigatorDef::Strategy::DeadReckoning:
-      return "dead-reckoning";
-  }
-  return "sectors";
-}
-
-std::optional<NavigatorDef::Strategy> parse_strategy(std::string_view t) {
-  if (t == "sectors") return NavigatorDef::Strategy::Sectors;
-  if (t == "fixed-interval") return NavigatorDef::Strategy::FixedInterval;
-  if (t == "dead-reckoning") return NavigatorDef::Strategy::DeadReckoning;
-  return std::nullopt;
-}
 
 ScenarioError::ScenarioError(std::string file, int line, int column, std::string message)
     : std::runtime_error(line > 0 ? file + ":" + std::to_string(line) + ":" +
@@ -319,23 +248,23 @@ int optional_int(const Reader& r, const YAML::Node& map, const char* key, const 
   return static_cast<int>(v);
 }
 
-Mover read_mover(const Reader& r, const YAML::Node& item, std::size_t k, const Map& map,
-                 double scale) {
+sim::Mover read_mover(const Reader& r, const YAML::Node& item, std::size_t k, const Map& map,
+                      double scale) {
   const std::string what = "world.movers[" + std::to_string(k) + "]";
   r.expect_map(item, what, {"circle", "polygon", "path", "speed", "loop"});
-  Mover m;
+  sim::Mover m;
   if (static_cast<bool>(item["circle"]) == static_cast<bool>(item["polygon"]))
     r.fail(item, what + " must have exactly one of 'circle' or 'polygon'");
   if (const YAML::Node c = item["circle"]) {
     r.expect_map(c, what + ".circle", {"radius"});
-    m.shape = UnknownObstacle::Shape::Circle;
+    m.shape = sim::UnknownObstacle::Shape::Circle;
     const YAML::Node rad = r.require(c, "radius", what + ".circle");
     m.radius_m =
         r.length(rad, what + ".circle.radius", r.number(rad, what + ".circle.radius") * scale);
     if (!(m.radius_m > 0.0)) r.fail(rad, what + ".circle.radius must be positive");
   } else {
     const YAML::Node pn = item["polygon"];
-    m.shape = UnknownObstacle::Shape::Polygon;
+    m.shape = sim::UnknownObstacle::Shape::Polygon;
     m.polygon = r.ring(pn, what + ".polygon", scale);
     if (auto p = check_ring(m.polygon, 1e-9))
       r.fail(problem_node(pn, *p), what + ": " + p->message);
@@ -433,11 +362,11 @@ SonarDef read_sonar(const Reader& r, const YAML::Node& n, double scale) {
   return s;
 }
 
-SlipDef read_slip(const Reader& r, const YAML::Node& n, double scale) {
+sim::SlipDef read_slip(const Reader& r, const YAML::Node& n, double scale) {
   r.expect_map(n, "slip",
                {"friction", "floor_patches", "wheel_diameter_ratio", "wheelbase_ratio",
                 "slip_noise", "payload_offset"});
-  SlipDef s;
+  sim::SlipDef s;
   const Bounds mu{0, 10, true, false, "a friction coefficient in (0, 10]"};
   const Bounds ratio{0.5, 2, false, false, "a ratio between 0.5 and 2"};
   s.friction = optional_number(r, n, "friction", "slip.friction", s.friction, mu);
@@ -458,7 +387,7 @@ SlipDef read_slip(const Reader& r, const YAML::Node& n, double scale) {
       const YAML::Node item = list[k];
       const std::string what = "slip.floor_patches[" + std::to_string(k) + "]";
       r.expect_map(item, what, {"polygon", "friction"});
-      FloorPatch patch;
+      sim::FloorPatch patch;
       const YAML::Node pn = r.require(item, "polygon", what);
       patch.polygon = r.ring(pn, what + ".polygon", scale);
       if (auto p = check_ring(patch.polygon, 1e-9))
@@ -473,9 +402,20 @@ SlipDef read_slip(const Reader& r, const YAML::Node& n, double scale) {
   return s;
 }
 
-LocalizerDef read_localizer(const Reader& r, const YAML::Node& n, double scale) {
-  r.expect_map(n, "localizer", {"alpha1", "alpha2", "alpha3", "alpha4", "sigma_k"});
-  LocalizerDef d;
+// The `localizer` section: the odometry motion model and the localizer's k.
+void read_localizer(const Reader& r, const YAML::Node& n, double scale, nav::MotionModelDef& d,
+                    nav::LocalizerDef& loc) {
+  r.expect_map(n, "localizer", {"alpha1", "alpha2", "alpha3", "alpha4", "sigma_k", "method"});
+  if (const YAML::Node m = n["method"]) {
+    const std::string t = r.text(m, "localizer.method");
+    const auto& names = nav::localizer_names();
+    if (std::find(names.begin(), names.end(), t) == names.end()) {
+      std::string known;
+      for (const std::string& name : names) known += (known.empty() ? "" : ", ") + name;
+      r.fail(m, "unknown localizer.method '" + t + "' (expected " + known + ")");
+    }
+    loc.method = t;
+  }
   const Bounds nn{0, kLarge, false, false, "zero or positive (at most 1e6)"};
   d.alpha1 = optional_number(r, n, "alpha1", "localizer.alpha1", d.alpha1, nn);
   // alpha2 is per squared length, alpha4 a squared length: convert from the file's unit.
@@ -484,24 +424,23 @@ LocalizerDef read_localizer(const Reader& r, const YAML::Node& n, double scale) 
   d.alpha3 = optional_number(r, n, "alpha3", "localizer.alpha3", d.alpha3, nn);
   d.alpha4 = optional_number(r, n, "alpha4", "localizer.alpha4", d.alpha4 / (scale * scale), nn) *
              scale * scale;
-  d.sigma_k = optional_number(r, n, "sigma_k", "localizer.sigma_k", d.sigma_k,
-                              Bounds{0, 100, true, false, "a positive number of sigmas"});
-  return d;
+  loc.k = optional_number(r, n, "sigma_k", "localizer.sigma_k", loc.k,
+                          Bounds{0, 100, true, false, "a positive number of sigmas"});
 }
 
-PlannerDef read_planner(const Reader& r, const YAML::Node& n, double scale) {
+nav::PlannerDef read_planner(const Reader& r, const YAML::Node& n, double scale) {
   r.expect_map(n, "planner", {"nodes", "neighbours", "sampler", "sector_weight", "margin", "seed"});
-  PlannerDef d;
+  nav::PlannerDef d;
   d.nodes = optional_int(r, n, "nodes", "planner.nodes", d.nodes, 2, 1000000);
   d.neighbours = optional_int(r, n, "neighbours", "planner.neighbours", d.neighbours, 1, 1000);
   if (const YAML::Node s = n["sampler"]) {
     const std::string t = r.text(s, "planner.sampler");
     if (t == "medial-axis")
-      d.sampler = PlannerDef::Sampler::MedialAxis;
+      d.sampler = nav::PlannerDef::Sampler::MedialAxis;
     else if (t == "uniform")
-      d.sampler = PlannerDef::Sampler::Uniform;
+      d.sampler = nav::PlannerDef::Sampler::Uniform;
     else if (t == "max-clearance")
-      d.sampler = PlannerDef::Sampler::MaxClearance;
+      d.sampler = nav::PlannerDef::Sampler::MaxClearance;
     else
       r.fail(s, "unknown planner.sampler '" + t +
                     "' (expected medial-axis, uniform or max-clearance)");
@@ -515,12 +454,12 @@ PlannerDef read_planner(const Reader& r, const YAML::Node& n, double scale) {
   return d;
 }
 
-NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) {
+nav::NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) {
   r.expect_map(n, "navigator",
                {"strategy", "interval", "max_subgoal_distance", "goal_tolerance", "goal_ellipse",
                 "max_speed", "lookahead", "max_iterations", "max_time", "scan_steps", "backoff",
                 "blocked_radius", "local_controller", "relocalize_after"});
-  NavigatorDef d;
+  nav::NavigatorDef d;
   if (const YAML::Node s = n["local_controller"]) {
     const std::string t = r.text(s, "navigator.local_controller");
     if (t != "vfh" && t != "none")
@@ -528,7 +467,7 @@ NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) 
     d.local_controller = t == "vfh";
   }
   if (const YAML::Node s = n["strategy"]) {
-    const auto st = parse_strategy(r.text(s, "navigator.strategy"));
+    const auto st = nav::parse_strategy(r.text(s, "navigator.strategy"));
     if (!st)
       r.fail(s, "unknown navigator.strategy '" + s.Scalar() +
                     "' (expected sectors, fixed-interval or dead-reckoning)");
@@ -540,7 +479,7 @@ NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) 
            scale;
   };
   d.interval_m = length("interval", d.interval_m);
-  d.max_subgoal_distance_m = length("max_subgoal_distance", d.max_subgoal_distance_m);
+  d.subgoal.max_distance_m = length("max_subgoal_distance", d.subgoal.max_distance_m);
   d.goal_tolerance_m = length("goal_tolerance", d.goal_tolerance_m);
   d.goal_ellipse_m = length("goal_ellipse", d.goal_ellipse_m);
   d.max_speed_mps = length("max_speed", d.max_speed_mps);
@@ -557,9 +496,9 @@ NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double scale) 
   return d;
 }
 
-VideoDef read_video(const Reader& r, const YAML::Node& n) {
+tools::VideoDef read_video(const Reader& r, const YAML::Node& n) {
   r.expect_map(n, "video", {"fps", "speed", "size", "sectors"});
-  VideoDef d;
+  tools::VideoDef d;
   d.fps = optional_number(r, n, "fps", "video.fps", d.fps,
                           Bounds{0, 240, true, false, "a frame rate in (0, 240]"});
   d.speed = optional_number(r, n, "speed", "video.speed", d.speed,
@@ -580,9 +519,9 @@ VideoDef read_video(const Reader& r, const YAML::Node& n) {
   return d;
 }
 
-SimDef read_sim(const Reader& r, const YAML::Node& n) {
+sim::SimDef read_sim(const Reader& r, const YAML::Node& n) {
   r.expect_map(n, "sim", {"seed", "time_step"});
-  SimDef s;
+  sim::SimDef s;
   if (const YAML::Node seed = n["seed"]) s.seed = r.seed(seed, "sim.seed");
   s.time_step_s = optional_number(r, n, "time_step", "sim.time_step", s.time_step_s,
                                   Bounds{0, 0.1, true, false, "a time in (0, 0.1] seconds"});
@@ -648,10 +587,10 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
         r.expect_map(item, what, {"circle", "polygon"});
         if (item.size() != 1)
           r.fail(item, what + " must have exactly one of 'circle' or 'polygon'");
-        UnknownObstacle u;
+        sim::UnknownObstacle u;
         if (const YAML::Node c = item["circle"]) {
           r.expect_map(c, what + ".circle", {"center", "radius"});
-          u.shape = UnknownObstacle::Shape::Circle;
+          u.shape = sim::UnknownObstacle::Shape::Circle;
           u.center =
               r.point(r.require(c, "center", what + ".circle"), what + ".circle.center", scale);
           const YAML::Node rad = r.require(c, "radius", what + ".circle");
@@ -662,7 +601,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
             r.fail(c, what + " must lie inside the boundary");
         } else {
           const YAML::Node pn = item["polygon"];
-          u.shape = UnknownObstacle::Shape::Polygon;
+          u.shape = sim::UnknownObstacle::Shape::Polygon;
           u.polygon = r.ring(pn, what + ".polygon", scale);
           if (auto p = check_ring(u.polygon, 1e-9))
             r.fail(problem_node(pn, *p), what + ": " + p->message);
@@ -683,7 +622,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
       for (std::size_t k = 0; k < list.size(); ++k) {
         const std::string what = "world.kidnap[" + std::to_string(k) + "]";
         r.expect_map(list[k], what, {"at", "to"});
-        Kidnap kn;
+        sim::Kidnap kn;
         const YAML::Node at = r.require(list[k], "at", what);
         kn.at_s = r.number(at, what + ".at");
         if (!(kn.at_s >= 0.0))
@@ -729,7 +668,7 @@ Scenario parse_scenario(std::string_view yaml_text, const std::string& source,
     sc.slip = read_slip(r, slip, scale);
   if (const YAML::Node sim = root["sim"]; sim && !sim.IsNull()) sc.sim = read_sim(r, sim);
   if (const YAML::Node loc = root["localizer"]; loc && !loc.IsNull())
-    sc.localizer = read_localizer(r, loc, scale);
+    read_localizer(r, loc, scale, sc.motion, sc.localizer);
   if (const YAML::Node pl = root["planner"]; pl && !pl.IsNull())
     sc.planner = read_planner(r, pl, scale);
   if (const YAML::Node nv = root["navigator"]; nv && !nv.IsNull())
@@ -754,32 +693,24 @@ Scenario load_scenario(const std::string& path, const std::vector<ScenarioOverri
   return parse_scenario(text.str(), path, overrides);
 }
 
-Vec2 Mover::position_at(double t_s) const {
-  if (path.size() < 2 || speed_mps <= 0.0 || t_s <= 0.0)
-    return path.empty() ? Vec2{} : path.front();
-  double total = 0.0;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) total += norm(path[i + 1] - path[i]);
-  if (total <= 0.0) return path.front();
-  double s = speed_mps * t_s;
-  if (loop) {
-    s = std::fmod(s, 2.0 * total);
-    if (s > total) s = 2.0 * total - s;  // on the way back
-  } else if (s >= total) {
-    return path.back();
-  }
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const double len = norm(path[i + 1] - path[i]);
-    if (s <= len && len > 0.0) return path[i] + (path[i + 1] - path[i]) * (s / len);
-    s -= len;
-  }
-  return path.back();
+sim::SimRobotDef sim_robot_def(const Scenario& sc) {
+  sim::SimRobotDef d;
+  d.map = sc.map;
+  d.start = sc.robot.start;
+  d.sonar = sc.sonar;
+  d.slip = sc.slip;
+  d.world = sc.world;
+  d.sim = sc.sim;
+  return d;
 }
 
-Ring Mover::polygon_at(double t_s) const {
-  const Vec2 c = position_at(t_s);
-  Ring out;
-  for (const Vec2 v : polygon) out.push_back(c + v);
-  return out;
+nav::NavigatorSetup navigator_setup(const Scenario& sc) {
+  nav::NavigatorSetup s;
+  s.task = {sc.robot.start, sc.robot.goal, sc.robot.goal_heading_rad, sc.units};
+  s.navigator = sc.navigator;
+  s.motion = sc.motion;
+  s.localizer = sc.localizer;
+  return s;
 }
 
 }  // namespace sectornav

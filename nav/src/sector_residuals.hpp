@@ -1,0 +1,100 @@
+#pragma once
+// What the sector localizer and its EKF share (internal to nav/): the
+// predicted bearing of a feature, range and bearing residuals of a match,
+// the bearing noise of a measured region and the direction a match
+// constrains.
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "sectornav/core/geometry.hpp"
+#include "sectornav/nav/sector_localizer.hpp"
+
+namespace sectornav::nav::detail {
+
+using sectors::FeatureKind;
+
+// The bearing at which a region of constant depth of feature f is centred,
+// seen from p: the middle of the directions in which f echoes (for a wall,
+// the part of its angular extent within max_incidence of its normal; for a
+// corner, the direction to it). A wall cut short on one side shifts it.
+inline double predicted_centre(const sectors::Feature& f, Vec2 p, double max_incidence) {
+  if (f.kind == FeatureKind::Corner) return bearing(f.a - p);
+  const double back = bearing(-f.normal);
+  double lo = wrap_angle(bearing(f.a - p) - back), hi = wrap_angle(bearing(f.b - p) - back);
+  if (lo > hi) std::swap(lo, hi);
+  lo = std::max(lo, -max_incidence);
+  hi = std::min(hi, max_incidence);
+  if (lo > hi) {  // nothing within the incidence limit: the nearer end
+    return bearing(echo_point(f, p) - p);
+  }
+  return wrap_angle(back + 0.5 * (lo + hi));
+}
+
+struct Residuals {
+  std::vector<double> r;
+  std::vector<Eigen::RowVector3d> j;
+};
+
+inline void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Vector3d& x,
+                      double range, double rel_bearing, double sr, double sb,
+                      double max_incidence) {
+  const Vec2 p{x.x(), x.y()};
+  bool on_line = false;
+  const Vec2 q = echo_point(f, p, &on_line);
+  if (on_line) {
+    // Distance to the wall's line (the nearest echo comes back along -normal).
+    out.r.push_back((dot(p - f.a, f.normal) - range) / sr);
+    out.j.emplace_back(f.normal.x / sr, f.normal.y / sr, 0.0);
+  } else {
+    const Vec2 d = q - p;
+    const double dist = std::max(norm(d), 1e-9);
+    out.r.push_back((dist - range) / sr);
+    out.j.emplace_back(-d.x / dist / sr, -d.y / dist / sr, 0.0);
+  }
+  // Bearing of the region's centre; its derivative by central differences.
+  const double c = predicted_centre(f, p, max_incidence);
+  out.r.push_back(wrap_angle(x.z() + rel_bearing - c) / sb);
+  const double h = 1e-6;
+  const double dcx = wrap_angle(predicted_centre(f, {p.x + h, p.y}, max_incidence) -
+                                predicted_centre(f, {p.x - h, p.y}, max_incidence)) /
+                     (2 * h);
+  const double dcy = wrap_angle(predicted_centre(f, {p.x, p.y + h}, max_incidence) -
+                                predicted_centre(f, {p.x, p.y - h}, max_incidence)) /
+                     (2 * h);
+  out.j.emplace_back(-dcx / sb, -dcy / sb, 1.0 / sb);
+}
+
+// The widest region one feature gives: a corner is heard while the beam
+// holds it, a wall while the beam holds a direction within max_incidence of
+// its normal; plus a bearing gap of slack for the scan's stops.
+inline double widest_region(const sectors::Feature& f, const SonarDef& sonar, const RcdDef& rcd) {
+  const double incidence = f.kind == FeatureKind::Wall ? sonar.max_incidence_rad : 0.0;
+  return 2.0 * (sonar.beam_half_angle_rad + incidence) + rcd.max_gap_rad;
+}
+
+// Centre-bearing noise of the region `m` of feature f seen from p. A wall
+// whose perpendicular from p misses it echoes from its end only, over a few
+// degrees at the incidence limit, and its region is cut as unevenly as a
+// corner's; a region wider than one wall can be is two features run
+// together (a wall and the corner at its end, at nearly the same range),
+// and its centre is off the wall's normal. Both get the corner's noise.
+inline double bearing_sigma_at(const LocalizerDef& def, const SonarDef& sonar,
+                               const sectors::Feature& f, const MeasuredFeature& m, Vec2 p) {
+  if (f.kind == FeatureKind::Corner) return def.corner_bearing_sigma_rad;
+  bool on_line = false;
+  echo_point(f, p, &on_line);
+  const bool merged = m.width_rad() > widest_region(f, sonar, def.rcd);
+  return on_line && !merged ? def.bearing_sigma_rad : def.corner_bearing_sigma_rad;
+}
+
+// Direction in which a match constrains position.
+inline Vec2 constraint_direction(const sectors::Feature& f, Vec2 p) {
+  bool on_line = false;
+  const Vec2 q = echo_point(f, p, &on_line);
+  return on_line ? f.normal : normalized(p - q);
+}
+
+}  // namespace sectornav::nav::detail
