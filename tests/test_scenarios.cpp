@@ -328,8 +328,8 @@ TEST(Scenarios, CorridorBoxesAndDoorwayCabinetStandOnTheWayAndLeaveRoom) {
     for (const Ring& box : polygons)
       for (std::size_t i = 0; i + 1 < path->points.size(); ++i)
         for (std::size_t k = 0; k < box.size(); ++k)
-          on_the_way |= nav::segment_distance(path->points[i], path->points[i + 1], box[k],
-                                              box[(k + 1) % box.size()]) < r;
+          on_the_way |= segment_distance(path->points[i], path->points[i + 1], box[k],
+                                         box[(k + 1) % box.size()]) < r;
     EXPECT_TRUE(on_the_way);
     EXPECT_TRUE(testing::free_space_connects(sc.map, polygons, discs, r, sc.robot.start.position(),
                                              sc.robot.goal));

@@ -43,12 +43,21 @@ bool inside(const PolygonWithHoles& polygon, Vec2 p) {
                       [&](const Ring& h) { return inside_ring(h, p); });
 }
 
-double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
   const Vec2 ab = b - a;
   const double len2 = dot(ab, ab);
-  double t = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return norm(p - (a + ab * t));
+  const double t = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return a + ab * t;
+}
+
+double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  return norm(p - nearest_on_segment(p, a, b));
+}
+
+double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  if (segments_intersect(a, b, c, d)) return 0.0;
+  return std::min({distance_to_segment(a, c, d), distance_to_segment(b, c, d),
+                   distance_to_segment(c, a, b), distance_to_segment(d, a, b)});
 }
 
 double distance_to_ring(const Ring& ring, Vec2 p) {

@@ -23,13 +23,6 @@ std::string point_text(Vec2 p) {
   return "(" + fmt(p.x) + ", " + fmt(p.y) + ")";
 }
 
-// Distance between two closed segments (0 when they intersect).
-double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  if (segments_intersect(a, b, c, d)) return 0.0;
-  return std::min({distance_to_segment(a, c, d), distance_to_segment(b, c, d),
-                   distance_to_segment(c, a, b), distance_to_segment(d, a, b)});
-}
-
 double ring_distance(const Ring& r, const Ring& s) {
   double dist = 1e300;
   for (std::size_t i = 0; i < r.size(); ++i)

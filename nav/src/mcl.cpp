@@ -1,5 +1,7 @@
 #include "sectornav/nav/mcl.hpp"
 
+#include "sectornav/core/ray_cast.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -43,12 +45,9 @@ double Mcl::expected_range(Vec2 o, double axis) const {
     const sectors::Feature* hit = nullptr;
     for (const sectors::Feature& f : features) {
       if (f.kind != FeatureKind::Wall) continue;
-      const Vec2 e = f.b - f.a;
-      const double den = cross(d, e);
-      if (den == 0.0) continue;
-      const double t = cross(f.a - o, e) / den, u = cross(f.a - o, d) / den;
-      if (t > 1e-9 && t < t_hit && u >= 0.0 && u <= 1.0) {
-        t_hit = t;
+      const auto h = ray_segment(o, d, f.a, f.b);
+      if (h && h->t > 1e-9 && h->t < t_hit && h->u >= 0.0 && h->u <= 1.0) {
+        t_hit = h->t;
         hit = &f;
       }
     }

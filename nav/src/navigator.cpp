@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "sectornav/core/length_text.hpp"
+#include "sectornav/core/ray_cast.hpp"
 #include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/robot/description.hpp"
@@ -87,11 +88,8 @@ double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
   double best = std::numeric_limits<double>::infinity();
   for (const Ring& ring : map.rings())
     for (std::size_t i = 0; i < ring.size(); ++i) {
-      const Vec2 a = ring[i], e = ring[(i + 1) % ring.size()] - a;
-      const double den = cross(d, e);
-      if (std::abs(den) < 1e-12) continue;
-      const double t = cross(a - p, e) / den, u = cross(a - p, d) / den;
-      if (t >= 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
+      const auto h = ray_segment(p, d, ring[i], ring[(i + 1) % ring.size()], 1e-12);
+      if (h && h->t >= 0.0 && h->u >= 0.0 && h->u <= 1.0) best = std::min(best, h->t);
     }
   return best;
 }

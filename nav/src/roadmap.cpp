@@ -1,5 +1,7 @@
 #include "sectornav/nav/roadmap.hpp"
 
+#include "sectornav/core/union_find.hpp"
+
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
@@ -30,34 +32,13 @@ namespace og = ompl::geometric;
 
 // ---------------------------------------------------------------- FreeSpace
 
-namespace {
-
-Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len2 = dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return a + ab * t;
-}
-
-double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
-  return norm(p - nearest_on_segment(p, a, b));
-}
-
-}  // namespace
-
-double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  if (segments_intersect(a, b, c, d)) return 0.0;
-  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d),
-                   point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
-}
-
 FreeSpace::FreeSpace(const Map& map, double radius_m) : map_(map), radius_m_(radius_m) {}
 
 double FreeSpace::wall_distance(Vec2 p) const {
   double best = std::numeric_limits<double>::infinity();
   for (const Ring& ring : map_.rings())
     for (std::size_t i = 0; i < ring.size(); ++i)
-      best = std::min(best, point_segment_distance(p, ring[i], ring[(i + 1) % ring.size()]));
+      best = std::min(best, distance_to_segment(p, ring[i], ring[(i + 1) % ring.size()]));
   return best;
 }
 
@@ -101,7 +82,7 @@ bool FreeSpace::segment_valid(Vec2 a, Vec2 b, double radius) const {
   if (radius < 0.0) radius = radius_m_;
   if (!map_.in_free_space(a) || !map_.in_free_space(b)) return false;
   for (const BlockedSpot& s : blocked_)
-    if (point_segment_distance(s.center, a, b) < s.radius_m + radius) return false;
+    if (distance_to_segment(s.center, a, b) < s.radius_m + radius) return false;
   // Both ends in free space and the segment at a positive distance from every
   // wall: the whole segment is in free space.
   return segment_wall_distance(a, b) >= radius;
@@ -443,13 +424,8 @@ std::size_t Roadmap::bridge_components() {
   // side. Join components deterministically: for every node, try the nearest
   // nodes of other components, nearest pairs first, until one edge joins them.
   const std::size_t n = nodes_.size();
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  const auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (const auto& [a, b] : edges_) parent[find(a)] = find(b);
+  UnionFind sets(n);
+  for (const auto& [a, b] : edges_) sets.unite(a, b);
   std::size_t bridges = 0;
   struct Pair {
     double d;
@@ -458,21 +434,20 @@ std::size_t Roadmap::bridge_components() {
   std::vector<Pair> pairs;
   for (std::uint32_t a = 0; a < n; ++a)
     for (std::uint32_t b = a + 1; b < n; ++b)
-      if (find(a) != find(b))
-        pairs.push_back({norm(nodes_[a].position - nodes_[b].position), a, b});
+      if (!sets.same(a, b)) pairs.push_back({norm(nodes_[a].position - nodes_[b].position), a, b});
   std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
     return x.d < y.d || (x.d == y.d && (x.a < y.a || (x.a == y.a && x.b < y.b)));
   });
   for (const Pair& p : pairs) {
-    if (find(p.a) == find(p.b)) continue;
+    if (sets.same(p.a, p.b)) continue;
     if (!space_.segment_valid(nodes_[p.a].position, nodes_[p.b].position)) continue;
-    parent[find(p.a)] = find(p.b);
+    sets.unite(p.a, p.b);
     edges_.emplace_back(p.a, p.b);
     ++bridges;
   }
   stats_.bridges = bridges;
   std::size_t components = 0;
-  for (std::uint32_t a = 0; a < n; ++a) components += find(a) == a;
+  for (std::uint32_t a = 0; a < n; ++a) components += sets.find(a) == a;
   return components;
 }
 
@@ -514,7 +489,7 @@ std::vector<Vec2> Roadmap::centre_in_passages(const std::vector<Vec2>& path,
 bool Roadmap::edge_open(std::uint32_t a, std::uint32_t b) const {
   const Vec2 pa = nodes_[a].position, pb = nodes_[b].position;
   for (const BlockedSpot& s : space_.blocked())
-    if (point_segment_distance(s.center, pa, pb) < s.radius_m + space_.radius_m()) return false;
+    if (distance_to_segment(s.center, pa, pb) < s.radius_m + space_.radius_m()) return false;
   return true;
 }
 
@@ -527,7 +502,7 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
   const auto moves_away_from_blocked = [&](Vec2 p, Vec2 q) {
     for (const BlockedSpot& s : space_.blocked()) {
       const double need = std::min(norm(p - s.center), s.radius_m + r);
-      if (point_segment_distance(s.center, p, q) < need - 1e-9) return false;
+      if (distance_to_segment(s.center, p, q) < need - 1e-9) return false;
     }
     return true;
   };

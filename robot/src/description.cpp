@@ -6,7 +6,6 @@
 namespace sectornav::robot {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kMm = 0.001;
 }  // namespace
 

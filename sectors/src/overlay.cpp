@@ -18,6 +18,7 @@
 #include <numeric>
 
 #include "exact.hpp"
+#include "sectornav/core/union_find.hpp"
 
 namespace sectornav::sectors {
 
@@ -96,16 +97,6 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) { parent[find(a)] = find(b); }
-};
 
 void toggle(std::vector<std::uint32_t>& set, std::uint32_t id) {
   auto it = std::lower_bound(set.begin(), set.end(), id);

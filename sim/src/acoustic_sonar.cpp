@@ -1,5 +1,7 @@
 #include "sectornav/sim/acoustic_sonar.hpp"
 
+#include "sectornav/core/ray_cast.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -187,14 +189,9 @@ std::optional<RayHit> SonarScene::cast(Vec2 o, Vec2 d, double max_distance, int 
   }
   // Reflector k against the ray: kept when it is the nearest hit so far.
   auto test = [&](const Reflector& r, int k) {
-    const Vec2 e = r.b - r.a;
-    const double denom = cross(d, e);
-    if (denom == 0.0) return;
-    const Vec2 ao = r.a - o;
-    const double t = cross(ao, e) / denom;
-    if (t <= kEps || t > best_t) return;
-    const double s = cross(ao, d) / denom;
-    if (s < 0.0 || s > 1.0) return;
+    const auto hit = ray_segment(o, d, r.a, r.b);
+    if (!hit || hit->t <= kEps || hit->t > best_t || hit->u < 0.0 || hit->u > 1.0) return;
+    const double t = hit->t;
     best_t = t;
     RayHit h;
     h.distance_m = t;

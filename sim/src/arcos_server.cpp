@@ -13,8 +13,6 @@ using robot::TransportError;
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 double steady_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }

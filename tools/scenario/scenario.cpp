@@ -25,7 +25,6 @@ ScenarioError::ScenarioError(std::string file, int line, int column, std::string
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 // Coordinates and lengths beyond this are rejected: the exact kernel's
 // predicates stay fast and the simulator's single-precision physics keeps
 // millimetres up to here (Box2D's float has 24 bits: 10 km at 1 mm).

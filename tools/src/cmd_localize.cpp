@@ -28,8 +28,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 // --true must be where the robot can stand.
 void check_truth(const Scenario& sc, const sim::SimRobot& robot, const Pose2& truth) {
   if (!sc.map.in_free_space(truth.position()))

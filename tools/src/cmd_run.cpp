@@ -24,11 +24,7 @@ namespace sectornav::tools {
 
 using nlohmann::json;
 
-namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-}  // namespace
+namespace {}  // namespace
 
 nav::Roadmap build_roadmap(const Scenario& sc, const sectors::SectorMap& sm) {
   const robot::RobotDescription d = robot::amigobot();

@@ -24,11 +24,7 @@ namespace sectornav::tools {
 using nlohmann::json;
 using robot::EchoSource;
 
-namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-}  // namespace
+namespace {}  // namespace
 
 const char* source_name(EchoSource s) {
   switch (s) {

@@ -27,7 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kMm = 0.001;
 // The largest raster an import makes (cells): 400 m x 400 m at 2.5 cm.
 constexpr double kMaxCells = 256e6;

@@ -5,9 +5,13 @@
 /// from +x (REP 103). All lengths in metres, all angles in radians.
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace sectornav {
+
+/// Radians per degree (scenario files and people speak degrees).
+inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 /// A point or a vector in the plane, metres.
 struct Vec2 {
@@ -80,8 +84,12 @@ double area(const PolygonWithHoles& polygon);
 bool inside_ring(const Ring& ring, Vec2 p);
 /// Point in polygon with holes (interior of outer minus interiors of holes).
 bool inside(const PolygonWithHoles& polygon, Vec2 p);
+/// The point of the closed segment [a, b] nearest to p.
+Vec2 nearest_on_segment(Vec2 p, Vec2 a, Vec2 b);
 /// Distance from point p to the closed segment [a, b].
 double distance_to_segment(Vec2 p, Vec2 a, Vec2 b);
+/// Distance between the closed segments [a, b] and [c, d] (0 when they meet).
+double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 /// Distance from p to the nearest edge of a ring.
 double distance_to_ring(const Ring& ring, Vec2 p);
 /// True when the closed segments [a, b] and [c, d] share a point.

@@ -101,9 +101,6 @@ class FreeSpace {
   std::vector<BlockedSpot> blocked_;
 };
 
-/// Distance between the closed segments [a, b] and [c, d].
-double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
-
 /// Retracts p onto the medial axis of the map's free space (MAPRM): from the
 /// wall point q nearest to p, along the direction that leads from q into free
 /// space through p (or from p through q when p is inside a wall), until a
