@@ -13,7 +13,7 @@
 #include <random>
 #include <sstream>
 
-#include "map_io.hpp"
+#include "formats/map_io.hpp"
 #include "scenario/scenario.hpp"
 #include "sectornav/core/features.hpp"
 #include "sectornav/sectors/sector_map.hpp"

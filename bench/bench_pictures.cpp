@@ -7,10 +7,11 @@
 
 #include <filesystem>
 
-#include "opencv_canvas.hpp"
-#include "report_tracks.hpp"
-#include "run_exec.hpp"
-#include "run_scene.hpp"
+#include "backends/robots.hpp"
+#include "backends/run_exec.hpp"
+#include "render/opencv_canvas.hpp"
+#include "render/report_tracks.hpp"
+#include "render/run_scene.hpp"
 #include "scenario/scenario.hpp"
 #include "sectornav/robot/description.hpp"
 

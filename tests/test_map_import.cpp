@@ -12,7 +12,7 @@
 #include <random>
 #include <sstream>
 
-#include "map_io.hpp"
+#include "formats/map_io.hpp"
 #include "scenario/scenario.hpp"
 #include "sectornav/core/features.hpp"
 

@@ -9,15 +9,16 @@
 #include <cmath>
 #include <set>
 
-#include "draw.hpp"
-#include "opencv_canvas.hpp"
-#include "run_exec.hpp"
-#include "run_scene.hpp"
-#include "run_stats.hpp"
+#include "backends/robots.hpp"
+#include "backends/run_exec.hpp"
+#include "batch/run_stats.hpp"
+#include "render/draw.hpp"
+#include "render/opencv_canvas.hpp"
+#include "render/run_scene.hpp"
+#include "render/style.hpp"
 #include "scenario/scenario.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
-#include "style.hpp"
 
 namespace sectornav::tools {
 namespace {

@@ -9,14 +9,15 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "opencv_canvas.hpp"
-#include "run_exec.hpp"
-#include "run_scene.hpp"
-#include "run_video.hpp"
+#include "backends/robots.hpp"
+#include "backends/run_exec.hpp"
+#include "render/opencv_canvas.hpp"
+#include "render/run_scene.hpp"
+#include "render/run_video.hpp"
+#include "render/style.hpp"
 #include "scenario/scenario.hpp"
 #include "sectornav/robot/description.hpp"
 #include "sectornav/sectors/sector_map.hpp"
-#include "style.hpp"
 
 namespace sectornav::tools {
 namespace {

@@ -19,16 +19,25 @@ target_include_directories(sectornav_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(sectornav_scenario PUBLIC sectornav::sim sectornav::nav sectornav::core
                       PRIVATE yaml-cpp sectornav_warnings)
 
-add_library(sectornav_tools_lib STATIC ${SECTORNAV_VERSION_CPP} src/opencv_canvas.cpp src/style.cpp src/draw.cpp src/geojson.cpp src/cmd_sectors.cpp
-            src/cmd_sim.cpp src/cmd_localize.cpp src/cmd_run.cpp src/run_json.cpp src/cmd_batch.cpp
-            src/run_scene.cpp src/run_video.cpp src/cmd_report.cpp src/run_stats.cpp src/report_tracks.cpp
-            src/map_io.cpp src/cmd_map.cpp)
-target_include_directories(sectornav_tools_lib PUBLIC src)
+# Everything the subcommands share: rendering (render/), file formats
+# (formats/), studies and reports (batch/), backends (backends/), the command
+# line's helpers (cli/). The tests link it.
+add_library(sectornav_tools_lib STATIC ${SECTORNAV_VERSION_CPP}
+            cli/common.cpp cli/command.cpp
+            render/opencv_canvas.cpp render/style.cpp render/draw.cpp render/run_scene.cpp
+            render/run_video.cpp render/report_tracks.cpp
+            formats/geojson.cpp formats/run_json.cpp formats/map_io.cpp
+            batch/run_stats.cpp batch/study.cpp batch/report.cpp
+            backends/robots.cpp backends/run_exec.cpp backends/global_trial.cpp)
+target_include_directories(sectornav_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(sectornav_tools_lib sectornav_version)
 target_link_libraries(sectornav_tools_lib PUBLIC sectornav::scenario sectornav::sectors sectornav::sim sectornav::arcos sectornav::nav nlohmann_json::nlohmann_json
-                      opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PRIVATE yaml-cpp sectornav_warnings)
+                      CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio PRIVATE yaml-cpp sectornav_warnings)
 
-add_executable(sectornav src/main.cpp)
+# One file per subcommand, each registering itself (cli/command.hpp): they are
+# compiled into the program itself, so that the linker keeps every one.
+file(GLOB SECTORNAV_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+add_executable(sectornav main.cpp ${SECTORNAV_COMMANDS})
 target_link_libraries(sectornav PRIVATE sectornav_tools_lib CLI11::CLI11 sectornav_warnings)
 # The report's plotting script is read from the source tree.
 target_compile_definitions(sectornav_tools_lib PRIVATE SECTORNAV_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -9,7 +9,7 @@ execute_process(
 if(NOT rc EQUAL 0 OR commit STREQUAL "")
   set(commit "no git")
 endif()
-set(text "// Written by tools/version.cmake at build time.\n#include \"commands.hpp\"\n\nconst char* sectornav::tools::program_version() { return \"${VERSION} (${commit})\"; }\n")
+set(text "// Written by tools/version.cmake at build time.\n#include \"cli/common.hpp\"\n\nconst char* sectornav::tools::program_version() { return \"${VERSION} (${commit})\"; }\n")
 set(old "")
 if(EXISTS "${OUT}")
   file(READ "${OUT}" old)

@@ -1,0 +1,322 @@
+// `sectornav eval-localize`: localization methods side by side on random true poses.
+#include <CLI/CLI.hpp>
+
+#include <memory>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include "backends/global_trial.hpp"
+#include "cli/command.hpp"
+#include "cli/common.hpp"
+#include "scenario/scenario.hpp"
+#include "sectornav/core/rng.hpp"
+#include "sectornav/core/stats.hpp"
+#include "sectornav/nav/global_localizer.hpp"
+#include "sectornav/nav/localizer.hpp"
+#include "sectornav/nav/mcl.hpp"
+#include "sectornav/robot/scan.hpp"
+#include "sectornav/sectors/features.hpp"
+#include "sectornav/sim/sim_robot.hpp"
+
+namespace sectornav::tools {
+
+struct EvalLocalizeOptions {
+  std::string scenario;
+  int trials = 100;
+  std::vector<std::string> methods;  // none: all tracking methods, or global-sectors with --global
+  std::vector<double> sigma;  // SX,SY,SHEADING (unit, unit, deg); default 0.15 m, 0.15 m, 5 deg
+  int min_visibility = 0;
+  bool unknown_in_view = false;  // only poses that see an unknown obstacle within range
+  std::optional<std::uint64_t> seed;
+  std::string csv, json;
+  std::string trials_csv;  // one row per trial and method
+  bool global = false;     // global localization (method global-sectors), no prior
+  int scans = 3;           // --global: scans at most, with probe moves between
+};
+
+using nlohmann::json;
+
+namespace {
+
+struct MethodStats {
+  std::string method;
+  int success = 0, precise = 0, relaxed = 0, failed = 0, inside = 0;
+  std::vector<double> pos_err, head_err;
+  double time_s = 0.0;
+};
+
+}  // namespace
+
+int run_eval_localize(const EvalLocalizeOptions& o) {
+  Scenario sc = load_scenario(o.scenario);
+  if (o.seed) sc.sim.seed = *o.seed;
+  const double u = sc.unit_m();
+  const double sxy = o.sigma.empty() ? 0.15 : o.sigma[0] * u;
+  const double syy = o.sigma.empty() ? 0.15 : o.sigma[1] * u;
+  const double sh = o.sigma.empty() ? 5 * kDeg : o.sigma[2] * kDeg;
+  if (!(sxy > 0 && syy > 0 && sh > 0))
+    throw UsageError("--sigma: every standard deviation must be positive");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  if (o.min_visibility > static_cast<int>(sm.max_visibility_number()))
+    throw UsageError("--min-visibility " + std::to_string(o.min_visibility) +
+                     " exceeds the largest visibility number of the map (" +
+                     std::to_string(sm.max_visibility_number()) + ")");
+  const nav::LocalizerDef& def = sc.localizer;
+  const nav::GlobalLocalizer global(sm, sc.map, def);
+  if (o.global && o.scans < 1) throw UsageError("--scans must be at least 1");
+  sim::SimRobot robot(sim_robot_def(sc));
+  Rng rng = Rng(sc.sim.seed).stream(7);
+  std::vector<MethodStats> stats;
+  const std::vector<std::string> methods = !o.methods.empty() ? o.methods
+                                           : o.global ? std::vector<std::string>{"global-sectors"}
+                                                      : nav::localizer_names();
+  for (const std::string& m : methods)
+    if ((m.rfind("global-", 0) == 0) != o.global)
+      throw UsageError("--methods " + m + ": " +
+                       (o.global ? "--global takes the methods global-sectors and global-mcl-field"
+                                 : "a global method needs --global"));
+  // The likelihood field, a precomputation like the sectors, shared by the
+  // trials (its build time is reported apart).
+  const auto f0 = std::chrono::steady_clock::now();
+  const nav::LikelihoodField field(sm.features());
+  const double field_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - f0).count();
+  int global_scans = 0;
+  for (const std::string& m : methods) {
+    MethodStats st;
+    st.method = m;
+    stats.push_back(st);
+  }
+  if (o.unknown_in_view && sc.world.unknown_obstacles.empty())
+    throw UsageError("--unknown-in-view: " + sc.source + " has no world.unknown_obstacles");
+  const sectors::Occluders occluders(sc.map);
+  // True when p sees a point of some unknown obstacle within sonar range.
+  auto unknown_in_view = [&](Vec2 p) {
+    for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) {
+      std::vector<Vec2> points;
+      if (u.shape == sim::UnknownObstacle::Shape::Circle) {
+        const double d = norm(p - u.center);
+        if (d > u.radius_m) points.push_back(u.center + (p - u.center) * (u.radius_m / d));
+      } else {
+        points = u.polygon;
+      }
+      for (const Vec2 q : points)
+        if (norm(q - p) <= sc.sonar.max_range_m && occluders.sees(p, q)) return true;
+    }
+    return false;
+  };
+  const Box2 b = sc.map.bounds();
+  const double clearance = robot.description().radius_m + 0.02;
+  std::ostringstream trials_csv;
+  trials_csv << "trial,method,true_x,true_y,true_heading,believed_x,believed_y,believed_heading,"
+                "sector,visibility_number,regions,kind,estimate_x,estimate_y,estimate_heading,"
+                "position_error,heading_error,inside,hypotheses,matched_features\n";
+  int done = 0;
+  long attempts = 0;
+  while (done < o.trials) {
+    if (++attempts > 1000L * o.trials + 100000)
+      throw UsageError("no room to turn in place in the free space of " + sc.source);
+    const Pose2 truth{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                      b.min.y + rng.uniform() * (b.max.y - b.min.y),
+                      wrap_angle(2 * std::numbers::pi * rng.uniform())};
+    if (!sc.map.in_free_space(truth.position()) || sc.map.clearance(truth.position()) < clearance)
+      continue;
+    if (robot.world().collides(truth)) continue;
+    if (o.unknown_in_view && !unknown_in_view(truth.position())) continue;
+    const auto sector = sm.locate(truth.position());
+    if (!sector || static_cast<int>(sm.sectors()[*sector].visibility_number()) < o.min_visibility)
+      continue;
+    robot.place(truth);
+    const robot::Scan scan = robot::scan(robot);
+    nav::Belief prior;
+    prior.mean = {truth.x_m + sxy * rng.normal(), truth.y_m + syy * rng.normal(),
+                  wrap_angle(truth.heading_rad + sh * rng.normal())};
+    prior.cov = Eigen::Vector3d(sxy * sxy, syy * syy, sh * sh).asDiagonal();
+    const std::uint64_t trial_seed = sc.sim.seed * 1000003ULL + static_cast<std::uint64_t>(done);
+    // Global: the sector hypotheses choose the probe moves; every global
+    // method gets the same scans and odometry.
+    std::optional<GlobalTrial> g;
+    if (o.global) {
+      Rng moves = Rng(trial_seed).stream(11);
+      g = localize_globally(robot, global, truth, o.scans, moves, sc.motion);
+      global_scans += static_cast<int>(g->scans.size());
+    }
+    for (MethodStats& st : stats) {
+      nav::MclDef md;
+      md.seed = trial_seed;
+      nav::Localization r;
+      Pose2 at = truth;  // where the robot is when the estimate is made
+      if (st.method == "global-sectors") {
+        r.kind = g->kind;
+        r.belief = g->belief;
+        at = g->truth;
+        st.time_s += g->compute_s;
+      } else if (g) {  // global-mcl-field: AMCL's global initialisation
+        md.model = nav::MclDef::Model::LikelihoodField;
+        md.particles = 5000;
+        const nav::Mcl mcl(sm, md, &field);
+        const auto t0 = std::chrono::steady_clock::now();
+        r = mcl.localize_global(sc.map, g->scans, g->steps, sc.motion);
+        st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        at = g->truth;
+      } else {
+        const auto localizer = nav::make_localizer(st.method, sm, def, md, &field);
+        const auto t0 = std::chrono::steady_clock::now();
+        r = localizer->localize(prior, scan);
+        st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+      const double pe = norm(r.belief.pose().position() - at.position());
+      const double he = std::abs(wrap_angle(r.belief.mean.z() - at.heading_rad));
+      if (r.kind == nav::LocalizationKind::Precise) ++st.precise;
+      if (r.kind == nav::LocalizationKind::Relaxed) ++st.relaxed;
+      if (r.kind == nav::LocalizationKind::Failed) ++st.failed;
+      const bool inside = r.belief.ellipse(def.k).contains(at.position());
+      if (inside) ++st.inside;
+      // Success: localized, and the position error is below the prior's sigma
+      // (global: within 3 in and 3 degrees).
+      if (r.kind != nav::LocalizationKind::Failed &&
+          (o.global ? pe <= 3 * 0.0254 && he <= 3 * kDeg : pe < std::min(sxy, syy)))
+        ++st.success;
+      st.pos_err.push_back(pe);
+      st.head_err.push_back(he);
+      if (!o.trials_csv.empty()) {
+        std::string ids;
+        for (const nav::Match& m : r.matches) {
+          if (!ids.empty()) ids += ' ';
+          ids += std::to_string(m.feature);
+        }
+        trials_csv << done << "," << st.method << "," << at.x_m / u << "," << at.y_m / u << ","
+                   << at.heading_rad / kDeg << ",";
+        if (o.global)
+          trials_csv << ",,";  // no prior
+        else
+          trials_csv << prior.mean.x() / u << "," << prior.mean.y() / u << ","
+                     << prior.mean.z() / kDeg;
+        trials_csv << "," << *sector << "," << sm.sectors()[*sector].visibility_number() << ","
+                   << r.measured.size() << "," << nav::kind_name(r.kind) << ","
+                   << r.belief.mean.x() / u << "," << r.belief.mean.y() / u << ","
+                   << r.belief.mean.z() / kDeg << "," << pe / u << "," << he / kDeg << "," << inside
+                   << "," << r.hypotheses.size() << "," << ids << "\n";
+      }
+    }
+    ++done;
+    if (interrupted().load()) throw UsageError("interrupted");
+  }
+  std::ostringstream table;
+  table << "eval-localize " << sc.name << ": " << o.trials << " trials, seed " << sc.sim.seed;
+  if (o.global) {
+    table << ", global: no prior, up to " << o.scans << " scans (mean "
+          << fixed(static_cast<double>(global_scans) / o.trials, 2) << "), computation per scan:";
+    for (const MethodStats& st : stats)
+      table << (&st == &stats.front() ? " " : ", ") << st.method << " "
+            << fixed(1e3 * st.time_s / std::max(1, global_scans), 2) << " ms";
+  } else
+    table << ", belief sigma " << fixed(sxy / u, 2) << " x " << fixed(syy / u, 2) << " "
+          << unit_name(sc.units) << ", " << fixed(sh / kDeg, 1) << " deg";
+  table << ", visibility >= " << o.min_visibility
+        << (o.unknown_in_view ? ", an unknown obstacle in view" : "") << "\n";
+  if (std::any_of(methods.begin(), methods.end(),
+                  [](const std::string& m) { return m == "mcl-field" || m == "global-mcl-field"; }))
+    table << "(likelihood field: " << field.width() << " x " << field.height() << " cells of "
+          << fixed(100 * field.resolution_m(), 1) << " cm, built once in "
+          << fixed(1e3 * field_s, 1) << " ms, not counted per update)\n";
+  table << "method            success  precise  relaxed  failed  pos_med  pos_p95  head_med  "
+           "head_p95  "
+           "inside  ms/update\n";
+  std::ostringstream csv;
+  csv << "method,trials,success_rate,precise,relaxed,failed,median_position_error_m,"
+         "p95_position_error_m,median_heading_error_rad,p95_heading_error_rad,inside_rate,"
+         "mean_time_s\n";
+  json rows = json::array();
+  for (const MethodStats& st : stats) {
+    const double n = o.trials;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "%-16s  %6.1f%%  %7d  %7d  %6d  %7.2f  %7.2f  %8.2f  %8.2f  %5.1f%%  %9.3f\n",
+                  st.method.c_str(), 100 * st.success / n, st.precise, st.relaxed, st.failed,
+                  sample_quantile(st.pos_err, 0.5) / u, sample_quantile(st.pos_err, 0.95) / u,
+                  sample_quantile(st.head_err, 0.5) / kDeg,
+                  sample_quantile(st.head_err, 0.95) / kDeg, 100 * st.inside / n,
+                  1e3 * st.time_s / n);
+    table << line;
+    csv << st.method << "," << o.trials << "," << st.success / n << "," << st.precise << ","
+        << st.relaxed << "," << st.failed << "," << sample_quantile(st.pos_err, 0.5) << ","
+        << sample_quantile(st.pos_err, 0.95) << "," << sample_quantile(st.head_err, 0.5) << ","
+        << sample_quantile(st.head_err, 0.95) << "," << st.inside / n << "," << st.time_s / n
+        << "\n";
+    rows.push_back({{"method", st.method},
+                    {"trials", o.trials},
+                    {"success_rate", st.success / n},
+                    {"precise", st.precise},
+                    {"relaxed", st.relaxed},
+                    {"failed", st.failed},
+                    {"median_position_error_m", sample_quantile(st.pos_err, 0.5)},
+                    {"p95_position_error_m", sample_quantile(st.pos_err, 0.95)},
+                    {"median_heading_error_rad", sample_quantile(st.head_err, 0.5)},
+                    {"p95_heading_error_rad", sample_quantile(st.head_err, 0.95)},
+                    {"inside_rate", st.inside / n},
+                    {"mean_time_s", st.time_s / n}});
+  }
+  table << "(units: " << unit_name(sc.units) << " and degrees; success: "
+        << (o.global ? "within 3 in and 3 degrees of the true pose"
+                     : "localized with a position error below the belief's sigma")
+        << ")\n";
+  (o.json == "-" ? std::cerr : std::cout) << table.str();
+  if (!o.csv.empty()) write_text(o.csv, csv.str());
+  if (!o.trials_csv.empty()) write_text(o.trials_csv, trials_csv.str());
+  if (!o.json.empty())
+    write_text(
+        o.json,
+        json({{"scenario", sc.name}, {"seed", sc.sim.seed}, {"methods", rows}}).dump(1) + "\n");
+  return 0;
+}
+
+namespace {
+
+const CommandRegistration kRegistered{
+    {6, "eval-localize", "Localization methods side by side on random true poses and beliefs",
+     [](CLI::App& c) -> Action {
+       auto o = std::make_shared<EvalLocalizeOptions>();
+       add_scenario(c, o->scenario);
+       c.add_option("--trials", o->trials, "Number of random true poses")
+           ->check(CLI::Range(1, 1000000))
+           ->capture_default_str();
+       c.add_option("--methods", o->methods,
+                    "Comma-separated: sectors, ekf, mcl, mcl-raycast, mcl-field (default: all "
+                    "five); with --global: global-sectors (default), global-mcl-field (5000 "
+                    "particles uniform over the free space, on the same scans and moves)")
+           ->delimiter(',')
+           ->check(CLI::IsMember({"sectors", "mcl", "mcl-raycast", "mcl-field", "ekf",
+                                  "global-sectors", "global-mcl-field"}));
+       c.add_option("--sigma", o->sigma,
+                    "SX,SY,SHEADING of the beliefs (scenario unit, degrees; default 0.15 m, 5 deg)")
+           ->delimiter(',')
+           ->expected(3);
+       c.add_option("--min-visibility", o->min_visibility,
+                    "Only true poses in sectors of at least this visibility number")
+           ->capture_default_str();
+       c.add_flag("--unknown-in-view", o->unknown_in_view,
+                  "Only true poses that see an unknown obstacle within sonar range");
+       add_seed(c, o->seed, "Override sim.seed (poses, beliefs, noise)");
+       c.add_option("--csv", o->csv, "Write the table as CSV")->check(output_file({}));
+       c.add_option("--trials-csv", o->trials_csv,
+                    "Write one row per trial and method (poses, sector, kind, errors, matches)");
+       add_json(c, o->json, "Write the table as JSON ('-': standard output)");
+       c.add_flag("--global", o->global,
+                  "Global localization from no prior (method global-sectors): hypotheses from "
+                  "the sectors, confirmed by scans after probe moves");
+       c.add_option("--scans", o->scans, "--global: scans at most per trial")
+           ->capture_default_str();
+       return [o](const std::vector<std::string>&) { return run_eval_localize(*o); };
+     }}};
+
+}  // namespace
+
+}  // namespace sectornav::tools

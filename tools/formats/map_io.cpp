@@ -1,0 +1,674 @@
+#include "formats/map_io.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "cli/common.hpp"
+#include "sectornav/core/length_text.hpp"
+#include "sectornav/core/map.hpp"
+#include "sectornav/core/simplify.hpp"
+
+namespace sectornav::tools {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kMm = 0.001;
+// The largest raster an import makes (cells): 400 m x 400 m at 2.5 cm.
+constexpr double kMaxCells = 256e6;
+
+std::string read_text(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw ScenarioError(path, 0, 0, "is a directory, not a map file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ScenarioError(
+        path, 0, 0,
+        std::string("cannot open the map file: ") + (err ? std::strerror(err) : "unreadable"));
+  }
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// One whitespace-separated token of a line, with its column (from 1);
+// quoted tokens keep their text without the quotes.
+struct Token {
+  std::string text;
+  int column = 0;
+  bool quoted = false;
+};
+
+std::vector<Token> tokens_of(const std::string& line) {
+  std::vector<Token> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    if (line[i] == ' ' || line[i] == '\t') {
+      ++i;
+      continue;
+    }
+    Token t;
+    t.column = static_cast<int>(i) + 1;
+    if (line[i] == '"') {
+      const std::size_t end = line.find('"', i + 1);
+      t.quoted = true;
+      t.text = line.substr(i + 1, end == std::string::npos ? std::string::npos : end - i - 1);
+      i = end == std::string::npos ? line.size() : end + 1;
+    } else {
+      std::size_t end = i;
+      while (end < line.size() && line[end] != ' ' && line[end] != '\t') ++end;
+      t.text = line.substr(i, end - i);
+      i = end;
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+// ArMap: the header's cairns, then LINES and DATA sections (mm).
+MapSource read_armap(const std::string& path, const std::string& text) {
+  MapSource m;
+  m.file = path;
+  m.format = "armap";
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  enum class Section { Header, Lines, Points } section = Section::Header;
+  std::optional<Pose2> dock;
+  const auto number = [&](const Token& t, const std::string& what) {
+    char* end = nullptr;
+    const double v = std::strtod(t.text.c_str(), &end);
+    if (t.text.empty() || end != t.text.c_str() + t.text.size() || !std::isfinite(v) ||
+        std::abs(v) > 1e9)
+      throw ScenarioError(path, line_no, t.column,
+                          "expected " + what + " (a number), got '" + t.text + "'");
+    return v;
+  };
+  const auto numbers = [&](const std::vector<Token>& tok, std::size_t from, std::size_t count,
+                           const std::string& what) {
+    if (tok.size() < from + count)
+      throw ScenarioError(
+          path, line_no,
+          tok.empty() ? 1 : tok.back().column + static_cast<int>(tok.back().text.size()),
+          "expected " + what);
+    std::vector<double> v;
+    for (std::size_t k = 0; k < count; ++k) v.push_back(number(tok[from + k], what));
+    return v;
+  };
+  // A rectangle from two corners, turned by `th` about its centre moved by (x, y).
+  const auto rectangle = [](double x, double y, double th_deg, const std::vector<double>& c) {
+    const Vec2 a{c[0] * kMm, c[1] * kMm}, b{c[2] * kMm, c[3] * kMm};
+    const Vec2 mid = (a + b) * 0.5;
+    Ring r;
+    for (const Vec2 p : {Vec2{a.x, a.y}, Vec2{b.x, a.y}, Vec2{b.x, b.y}, Vec2{a.x, b.y}})
+      r.push_back(mid + Vec2{x * kMm, y * kMm} + rotated(p - mid, th_deg * kDeg));
+    return r;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::vector<Token> tok = tokens_of(line);
+    if (tok.empty()) continue;
+    const std::string& head = tok[0].text;
+    const auto ends_with = [&](const char* s) {
+      const std::size_t n = std::strlen(s);
+      return head.size() >= n && head.compare(head.size() - n, n, s) == 0;
+    };
+    if (tok.size() == 1 && (head == "LINES" || ends_with("_LINES"))) {
+      section = Section::Lines;
+      continue;
+    }
+    if (tok.size() == 1 && (head == "DATA" || ends_with("_DATA"))) {
+      section = Section::Points;
+      continue;
+    }
+    if (line_no == 1) continue;  // 2D-Map...
+    if (section == Section::Lines) {
+      const auto v = numbers(tok, 0, 4, "a line x1 y1 x2 y2 in mm");
+      if (tok.size() > 4)
+        throw ScenarioError(path, line_no, tok[4].column, "a LINES entry has four numbers");
+      m.lines.push_back({{v[0] * kMm, v[1] * kMm}, {v[2] * kMm, v[3] * kMm}});
+      continue;
+    }
+    if (section == Section::Points) {
+      const auto v = numbers(tok, 0, 2, "a point x y in mm");
+      if (tok.size() > 2)
+        throw ScenarioError(path, line_no, tok[2].column, "a DATA entry has two numbers");
+      m.points.push_back({v[0] * kMm, v[1] * kMm});
+      continue;
+    }
+    if (head != "Cairn:") continue;  // other metadata: MinPos, MapInfo, ...
+    if (tok.size() < 5)
+      throw ScenarioError(path, line_no, 1, "a Cairn needs a type, x, y and theta");
+    const std::string& type = tok[1].text;
+    const auto pose = numbers(tok, 2, 3, "the cairn's x y theta");
+    // Type-specific numbers follow the internal name, icon and label.
+    const auto extras = [&](const std::string& what) {
+      std::size_t at = 5;
+      for (int k = 0; k < 3 && at < tok.size(); ++k) ++at;
+      return numbers(tok, at, 4, what);
+    };
+    if (type == "RobotHome" && !m.home) {
+      m.home = Pose2{pose[0] * kMm, pose[1] * kMm, wrap_angle(pose[2] * kDeg)};
+    } else if (type == "Dock" && !dock) {
+      dock = Pose2{pose[0] * kMm, pose[1] * kMm, wrap_angle(pose[2] * kDeg)};
+    } else if ((type == "Goal" || type == "GoalWithHeading") && !m.goal) {
+      m.goal = Vec2{pose[0] * kMm, pose[1] * kMm};
+      if (type == "GoalWithHeading") m.goal_heading_rad = wrap_angle(pose[2] * kDeg);
+    } else if (type == "ForbiddenLine") {
+      const auto v = extras("the forbidden line's x1 y1 x2 y2 after its label");
+      m.lines.push_back({{v[0] * kMm, v[1] * kMm}, {v[2] * kMm, v[3] * kMm}});
+    } else if (type == "ForbiddenArea") {
+      m.filled.push_back(
+          rectangle(pose[0], pose[1], pose[2], extras("the area's corners x1 y1 x2 y2")));
+    } else if (type == "Sim.BoxObstacle") {
+      m.objects.push_back(
+          rectangle(pose[0], pose[1], pose[2], extras("the box's corners x1 y1 x2 y2")));
+    }
+  }
+  if (!m.home) m.home = dock;
+  if (m.lines.empty() && m.points.empty())
+    throw ScenarioError(path, 0, 0, "the map holds no LINES and no DATA points");
+  return m;
+}
+
+// ROS map_server: the YAML and its image (trinary: occupied, free, unknown).
+MapSource read_ros(const std::string& path, const std::string& text) {
+  MapSource m;
+  m.file = path;
+  m.format = "ros";
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(path, e.mark.line + 1, e.mark.column + 1, "malformed YAML: " + e.msg);
+  }
+  const auto fail = [&](const YAML::Node& at, const std::string& msg) {
+    const YAML::Mark k = at.Mark();
+    throw ScenarioError(path, k.line + 1, k.column + 1, msg);
+  };
+  const auto need = [&](const char* key) {
+    const YAML::Node n = root[key];
+    if (!n) fail(root, std::string("a ROS map needs '") + key + "'");
+    return n;
+  };
+  const auto num = [&](const YAML::Node& n, const std::string& what) {
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, what + " must be a number");
+    }
+    if (!std::isfinite(v)) fail(n, what + " must be a finite number");
+    return v;
+  };
+  const YAML::Node image = need("image");
+  if (!image.IsScalar()) fail(image, "image must be a file name");
+  m.resolution_m = num(need("resolution"), "resolution");
+  if (!(m.resolution_m > 0.0 && m.resolution_m <= 10.0))
+    fail(root["resolution"], "resolution must be positive (metres per pixel) and at most 10");
+  const YAML::Node origin = need("origin");
+  if (!origin.IsSequence() || origin.size() != 3)
+    fail(origin, "origin must be [x, y, yaw] (metres, radians)");
+  m.origin = {num(origin[0], "origin x"), num(origin[1], "origin y")};
+  const double yaw = num(origin[2], "origin yaw");
+  if (std::abs(yaw) > 1e-9)
+    fail(origin[2], "origin yaw must be 0 (a rotated map_server map is not supported)");
+  const double occ_t =
+      root["occupied_thresh"] ? num(root["occupied_thresh"], "occupied_thresh") : 0.65;
+  const double free_t = root["free_thresh"] ? num(root["free_thresh"], "free_thresh") : 0.196;
+  if (!(free_t >= 0.0 && free_t < occ_t && occ_t <= 1.0))
+    fail(root["occupied_thresh"] ? root["occupied_thresh"] : root,
+         "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
+  const int negate = root["negate"] ? static_cast<int>(num(root["negate"], "negate")) : 0;
+  if (root["mode"] && root["mode"].as<std::string>() != "trinary")
+    fail(root["mode"], "only mode: trinary is supported");
+  fs::path img = image.as<std::string>();
+  if (img.is_relative()) img = fs::path(path).parent_path() / img;
+  const cv::Mat gray = cv::imread(img.string(), cv::IMREAD_GRAYSCALE);
+  if (gray.empty()) fail(image, "the image " + img.string() + " does not load (PGM or PNG)");
+  m.rows = gray.rows;
+  m.cols = gray.cols;
+  m.cells.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols));
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c) {
+      const double v = gray.at<unsigned char>(r, c) / 255.0;
+      const double p = negate ? v : 1.0 - v;  // occupancy probability
+      m.cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols) +
+              static_cast<std::size_t>(c)] = p > occ_t    ? 255
+                                             : p < free_t ? 0
+                                                          : 128;
+    }
+  return m;
+}
+
+// A raster over the map: cell (row, col) covers [x0 + col r, x0 + (col+1) r)
+// x [top - (row+1) r, top - row r).
+struct Grid {
+  double x0 = 0, top = 0, res = 0.05;
+  int rows = 0, cols = 0;
+  cv::Point cell(Vec2 p) const {
+    return {static_cast<int>(std::floor((p.x - x0) / res)),
+            static_cast<int>(std::floor((top - p.y) / res))};
+  }
+  Vec2 centre(int col, int row) const { return {x0 + (col + 0.5) * res, top - (row + 0.5) * res}; }
+  bool inside(cv::Point c) const { return c.x >= 0 && c.y >= 0 && c.x < cols && c.y < rows; }
+};
+
+std::string metres(Vec2 p) {
+  char b[64];
+  std::snprintf(b, sizeof b, "(%.2f, %.2f) m", p.x, p.y);
+  return b;
+}
+
+// The component of `mask` (4-connected) that holds `seed`, as 255s.
+cv::Mat component_of(const cv::Mat& mask, cv::Point seed) {
+  cv::Mat labels;
+  cv::connectedComponents(mask, labels, 4, CV_32S);
+  const int id = labels.at<int>(seed);
+  cv::Mat out = labels == id;
+  if (id == 0) out.setTo(0);
+  return out;
+}
+
+// Frees no pixel pair that touches only at a corner: a traced contour then
+// never passes through one pixel twice.
+void break_diagonal_pinches(cv::Mat& m, cv::Point keep) {
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (int r = 0; r + 1 < m.rows; ++r) {
+      unsigned char* a = m.ptr<unsigned char>(r);
+      unsigned char* b = m.ptr<unsigned char>(r + 1);
+      for (int c = 0; c + 1 < m.cols; ++c) {
+        if (a[c] && b[c + 1] && !a[c + 1] && !b[c]) {
+          (cv::Point(c, r) == keep ? b[c + 1] : a[c]) = 0;
+          changed = true;
+        } else if (a[c + 1] && b[c] && !a[c] && !b[c + 1]) {
+          (cv::Point(c + 1, r) == keep ? b[c] : a[c + 1]) = 0;
+          changed = true;
+        }
+      }
+    }
+  }
+}
+
+// A traced ring as walls at `tol` (its room corners restored), valid on its
+// own; plain Douglas–Peucker at smaller tolerances, then the plain contour,
+// where it is not.
+// Each is moved by `offset` from the traced cell centres onto the walls; a
+// ring that does not stay simple so is taken without the offset.
+Ring simplified(const Ring& raw, double tol, double close_m, double res, double offset, int level) {
+  const auto valid = [](const Ring& r) { return r.size() >= 3 && !check_ring(r, 1e-6); };
+  if (level == 0) {
+    const Ring walls = vectorize_ring(raw, tol, close_m, 0.5 * close_m);
+    if (Ring s = untangle_ring(offset_ring(walls, offset)); valid(s)) return s;
+    if (valid(walls)) return walls;
+  }
+  for (int k = std::max(level, 1); k < 6; ++k) {
+    const double t = tol / std::pow(2.0, k);
+    if (t < res * 0.25) break;
+    const Ring dp = simplify_ring(raw, t);
+    if (Ring s = untangle_ring(offset_ring(dp, offset)); valid(s)) return s;
+    if (valid(dp)) return dp;
+  }
+  return simplify_ring(raw, 0.0);
+}
+
+}  // namespace
+
+MapSource read_map_file(const std::string& path) {
+  const std::string text = read_text(path);
+  std::istringstream in(text);
+  std::string first;
+  while (std::getline(in, first) && first.find_first_not_of(" \t\r") == std::string::npos) {
+  }
+  const std::size_t at = first.find_first_not_of(" \t");
+  if (at != std::string::npos && first.compare(at, 6, "2D-Map") == 0) return read_armap(path, text);
+  bool ros = false;
+  try {
+    const YAML::Node n = YAML::Load(text);
+    ros = n.IsMap() && n["image"] && n["resolution"];
+  } catch (const YAML::Exception&) {
+  }
+  if (ros) return read_ros(path, text);
+  throw ScenarioError(path, 1, 1,
+                      "neither a MobileRobots map (its first line is 2D-Map) nor a ROS "
+                      "map_server YAML (with image, resolution and origin)");
+}
+
+ImportedMap import_map(const MapSource& src, const ImportDef& def) {
+  ImportedMap out;
+  const std::optional<Pose2> start = def.start ? def.start : src.home;
+  if (!start)
+    throw ScenarioError(src.file, 0, 0,
+                        "no start: the map has no RobotHome or Dock cairn; give --start X,Y,H");
+  // The occupancy raster: lines, points and areas drawn; or the ROS image.
+  Grid g;
+  cv::Mat occ;
+  if (src.format == "ros") {
+    g.res = src.resolution_m;
+    g.x0 = src.origin.x;
+    g.rows = src.rows;
+    g.cols = src.cols;
+    g.top = src.origin.y + src.rows * g.res;
+    // Unknown cells are no free space: the region ends where the mapping did.
+    occ = cv::Mat(src.rows, src.cols, CV_8U, const_cast<unsigned char*>(src.cells.data())) != 0;
+  } else {
+    g.res = def.resolution_m;
+    Box2 b{{1e300, 1e300}, {-1e300, -1e300}};
+    const auto grow = [&](Vec2 p) {
+      b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y)};
+      b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y)};
+    };
+    for (const auto& [a, c] : src.lines) grow(a), grow(c);
+    for (const Vec2 p : src.points) grow(p);
+    for (const Ring& r : src.filled)
+      for (const Vec2 p : r) grow(p);
+    grow(start->position());
+    const double margin = def.close_m + 4 * g.res;
+    g.x0 = b.min.x - margin;
+    g.top = b.max.y + margin;
+    const double cols = std::ceil((b.max.x - b.min.x + 2 * margin) / g.res);
+    const double rows = std::ceil((b.max.y - b.min.y + 2 * margin) / g.res);
+    if (cols * rows > kMaxCells)
+      throw ScenarioError(src.file, 0, 0,
+                          "the map spans " + fixed(b.max.x - b.min.x, 1) + " x " +
+                              fixed(b.max.y - b.min.y, 1) + " m: too large at --resolution " +
+                              fixed(g.res, 3) + " m");
+    g.cols = static_cast<int>(cols);
+    g.rows = static_cast<int>(rows);
+    occ = cv::Mat::zeros(g.rows, g.cols, CV_8U);
+    for (const auto& [a, c] : src.lines) cv::line(occ, g.cell(a), g.cell(c), 255, 1, cv::LINE_8);
+    for (const Vec2 p : src.points)
+      if (const cv::Point c = g.cell(p); g.inside(c)) occ.at<unsigned char>(c) = 255;
+    for (const Ring& r : src.filled) {
+      std::vector<cv::Point> poly;
+      for (const Vec2 p : r) poly.push_back(g.cell(p));
+      cv::fillPoly(occ, std::vector<std::vector<cv::Point>>{poly}, 255);
+    }
+  }
+  out.raster_cols = g.cols;
+  out.raster_rows = g.rows;
+  // Where a disc of the gap's diameter fits: walls grown by its radius, so
+  // that gaps narrower than --close are shut.
+  const int k = std::max(3, 2 * static_cast<int>(std::lround(def.close_m / g.res / 2.0)) + 1);
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k});
+  cv::Mat grown;
+  cv::dilate(occ, grown, disc, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  const cv::Point s = g.cell(start->position());
+  const std::string where = "(" + fixed(start->x_m, 2) + ", " + fixed(start->y_m, 2) + ") m";
+  if (!g.inside(s))
+    throw ScenarioError(src.file, 0, 0, "the start " + where + " lies outside the map");
+  if (occ.at<unsigned char>(s))
+    throw ScenarioError(src.file, 0, 0,
+                        "the start " + where +
+                            " is not in free space: it lies on a wall, an obstacle or unknown "
+                            "ground");
+  // The disc's centre nearest to the start (the start may be closer to a wall).
+  cv::Point seed{-1, -1};
+  for (int rad = 0; rad <= k / 2 && seed.x < 0; ++rad)
+    for (int dy = -rad; dy <= rad && seed.x < 0; ++dy)
+      for (int dx = -rad; dx <= rad && seed.x < 0; ++dx) {
+        const cv::Point c{s.x + dx, s.y + dy};
+        if (std::max(std::abs(dx), std::abs(dy)) == rad && g.inside(c) &&
+            !grown.at<unsigned char>(c))
+          seed = c;
+      }
+  if (seed.x < 0)
+    throw ScenarioError(src.file, 0, 0,
+                        "the start " + where +
+                            " is not in free space: it lies in a passage "
+                            "narrower than --close " +
+                            fixed(def.close_m, 2) + " m");
+  const cv::Mat centres = component_of(grown == 0, seed);
+  // The region must be enclosed: reaching the raster's edge, it leaks to infinity.
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c) {
+      if ((r != 0 && r != g.rows - 1 && c != 0 && c != g.cols - 1) ||
+          !centres.at<unsigned char>(r, c))
+        continue;
+      throw ScenarioError(src.file, 0, 0,
+                          "the free space around the start " + where +
+                              " is not enclosed: it reaches the edge of the map at " +
+                              metres(g.centre(c, r)) + " (a gap in the walls wider than --close " +
+                              fixed(def.close_m, 2) + " m?)");
+    }
+  // What the disc sweeps there, within the map's free cells: the walls back in
+  // place, gaps shut (a bulge of under a cell through a gap of half the disc).
+  cv::Mat region;
+  cv::dilate(centres, region, disc);
+  region.setTo(0, occ != 0);
+  region = component_of(region, s);
+  // No parts one or two cells thin, no corner-to-corner contacts.
+  cv::morphologyEx(region, region, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  if (!region.at<unsigned char>(s))
+    throw ScenarioError(src.file, 0, 0, "the start " + where + " is in a passage one cell wide");
+  region = component_of(region, s);
+  break_diagonal_pinches(region, s);
+  region = component_of(region, s);
+
+  // The goal: given, the map's, or the reachable point farthest from the start
+  // with room for the robot.
+  if (def.goal || src.goal) {
+    out.goal = def.goal ? *def.goal : *src.goal;
+    if (!def.goal) out.goal_heading_rad = src.goal_heading_rad;
+    const cv::Point c = g.cell(out.goal);
+    if (!g.inside(c) || !region.at<unsigned char>(c))
+      throw ScenarioError(
+          src.file, 0, 0,
+          "the goal " + metres(out.goal) + " is not in the free space that holds the start");
+  } else {
+    cv::Mat clearance;
+    cv::distanceTransform(region, clearance, cv::DIST_L2, 3);
+    const float room = static_cast<float>((0.2 + 0.1) / g.res);
+    std::vector<int> dist(static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols), -1);
+    std::deque<cv::Point> q{s};
+    dist[static_cast<std::size_t>(s.y) * static_cast<std::size_t>(g.cols) +
+         static_cast<std::size_t>(s.x)] = 0;
+    cv::Point best = s;
+    int best_d = -1;
+    bool best_roomy = false;
+    while (!q.empty()) {
+      const cv::Point p = q.front();
+      q.pop_front();
+      const int d = dist[static_cast<std::size_t>(p.y) * static_cast<std::size_t>(g.cols) +
+                         static_cast<std::size_t>(p.x)];
+      const bool roomy = clearance.at<float>(p) >= room;
+      if ((roomy && (!best_roomy || d > best_d)) || (!best_roomy && !roomy && d > best_d)) {
+        best = p;
+        best_d = d;
+        best_roomy = roomy;
+      }
+      for (const cv::Point n : {cv::Point(p.x + 1, p.y), cv::Point(p.x - 1, p.y),
+                                cv::Point(p.x, p.y + 1), cv::Point(p.x, p.y - 1)}) {
+        if (!g.inside(n) || !region.at<unsigned char>(n)) continue;
+        int& dn = dist[static_cast<std::size_t>(n.y) * static_cast<std::size_t>(g.cols) +
+                       static_cast<std::size_t>(n.x)];
+        if (dn >= 0) continue;
+        dn = d + 1;
+        q.push_back(n);
+      }
+    }
+    out.goal = g.centre(best.x, best.y);
+    out.goal_chosen = true;
+  }
+  out.start = *start;
+
+  // The region's outline and its holes, traced at cell centres and simplified.
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> tree;
+  cv::findContours(region.clone(), contours, tree, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  int outer = -1;
+  double outer_area = -1.0;
+  for (std::size_t i = 0; i < contours.size(); ++i)
+    if (tree[i][3] < 0)
+      if (const double a = std::abs(cv::contourArea(contours[i])); a > outer_area) {
+        outer_area = a;
+        outer = static_cast<int>(i);
+      }
+  const auto ring_of = [&](const std::vector<cv::Point>& c) {
+    Ring r;
+    r.reserve(c.size());
+    for (const cv::Point p : c) r.push_back(g.centre(p.x, p.y));
+    return r;
+  };
+  std::vector<Ring> raw{ring_of(contours[static_cast<std::size_t>(outer)])};
+  for (std::size_t i = 0; i < contours.size(); ++i)
+    if (tree[i][3] == outer) raw.push_back(ring_of(contours[i]));
+  // Free space on the left of every ring: the boundary counter-clockwise.
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    if ((signed_area(raw[i]) < 0.0) == (i == 0)) std::reverse(raw[i].begin(), raw[i].end());
+  // Cell centres next to a wall lie a cell from a drawn line's cells and half
+  // a cell from an occupied cell's edge.
+  const double offset = src.format == "ros" ? 0.5 * g.res : g.res;
+  std::vector<int> level(raw.size(), 0);
+  std::vector<Ring> rings;
+  for (const Ring& r : raw)
+    rings.push_back(simplified(r, def.simplify_m, def.close_m, g.res, offset, 0));
+  std::vector<std::size_t> kept;  // indices of raw obstacles kept
+  for (std::size_t i = 1; i < rings.size(); ++i)
+    if (std::abs(signed_area(rings[i])) >= def.min_area_m2 && rings[i].size() >= 3)
+      kept.push_back(i);
+    else
+      ++out.dropped_obstacles;
+  // Rings that cross or touch another are simplified less until none does.
+  for (int round = 0;; ++round) {
+    std::vector<Ring> obstacles;
+    for (const std::size_t i : kept) obstacles.push_back(rings[i]);
+    const std::optional<MapProblem> p = check_map(rings[0], obstacles);
+    if (!p) {
+      out.boundary = rings[0];
+      out.obstacles = std::move(obstacles);
+      break;
+    }
+    const std::size_t i = p->polygon < 0 ? 0 : kept[static_cast<std::size_t>(p->polygon)];
+    if (round > 200 || level[i] > 6)
+      throw ScenarioError(src.file, 0, 0,
+                          "the traced map is not valid (" + p->message +
+                              "); try a finer --resolution or a smaller --simplify");
+    ++level[i];
+    rings[i] = level[i] > 5
+                   ? simplify_ring(raw[i], 0.0)
+                   : simplified(raw[i], def.simplify_m, def.close_m, g.res, offset, level[i]);
+  }
+  // The map's boxes that stand in free space become the world's objects.
+  const Map known(out.boundary, out.obstacles);
+  for (const Ring& box : src.objects) {
+    bool inside = !check_ring(box, 1e-6).has_value();
+    for (const Vec2 v : box) inside = inside && known.in_free_space(v);
+    inside = inside && !inside_ring(box, out.start.position()) && !inside_ring(box, out.goal);
+    if (inside)
+      out.objects.push_back(box);
+    else
+      ++out.dropped_objects;
+  }
+  return out;
+}
+
+std::string scenario_yaml(const ImportedMap& m, LengthUnit units, const std::string& name,
+                          const std::string& from) {
+  const double per = metres_per(units);
+  const int dec = length_decimals(units);
+  const auto num = [&](double metres) {
+    std::string s = fixed(metres / per, dec);
+    if (s == "-0" || s.find_first_not_of("-0.") == std::string::npos) s = fixed(0.0, dec);
+    return s;
+  };
+  const auto ring = [&](const Ring& r, const std::string& indent) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (i) s += (i % 6 == 0) ? ",\n" + indent : ", ";
+      s += "[" + num(r[i].x) + ", " + num(r[i].y) + "]";
+    }
+    return s + "]";
+  };
+  std::ostringstream y;
+  y << "# " << from << "\n";
+  y << "name: " << name << "\n";
+  y << "units: " << unit_name(units) << "\n";
+  y << "map:\n  boundary: " << ring(m.boundary, "    ") << "\n";
+  if (!m.obstacles.empty()) {
+    y << "  obstacles:\n";
+    for (const Ring& r : m.obstacles) y << "    - " << ring(r, "      ") << "\n";
+  }
+  if (!m.objects.empty()) {
+    y << "world:\n  unknown_obstacles:\n";
+    for (const Ring& r : m.objects) y << "    - polygon: " << ring(r, "        ") << "\n";
+  }
+  y << "robot:\n  start: [" << num(m.start.x_m) << ", " << num(m.start.y_m) << ", "
+    << fixed(m.start.heading_rad / kDeg, 1) << "]\n";
+  y << "  goal: [" << num(m.goal.x) << ", " << num(m.goal.y);
+  if (m.goal_heading_rad) y << ", " << fixed(*m.goal_heading_rad / kDeg, 1);
+  y << "]" << (m.goal_chosen ? "  # the reachable point farthest from the start" : "") << "\n";
+  // The paper's sonar: 5 in to 100 in, walls heard within 15 degrees of normal.
+  y << "sonar:\n  min_range: " << num(5 * 0.0254) << "\n  max_range: " << num(100 * 0.0254)
+    << "\n  max_incidence: 15\n";
+  return y.str();
+}
+
+std::string armap_text(const Scenario& sc, bool with_unknown) {
+  std::vector<std::pair<Vec2, Vec2>> lines;
+  for (const Ring& r : sc.map.rings())
+    for (std::size_t i = 0; i < r.size(); ++i) lines.push_back({r[i], r[(i + 1) % r.size()]});
+  std::vector<Ring> boxes;
+  if (with_unknown)
+    for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) {
+      Box2 b;
+      if (u.shape == sim::UnknownObstacle::Shape::Circle)
+        b = {{u.center.x - u.radius_m, u.center.y - u.radius_m},
+             {u.center.x + u.radius_m, u.center.y + u.radius_m}};
+      else
+        b = bounding_box(u.polygon);
+      boxes.push_back({b.min, b.max});
+    }
+  const auto mm = [](double m) { return std::to_string(std::lround(m / kMm)); };
+  const Box2 bounds = sc.map.bounds();
+  std::ostringstream t;
+  t << "2D-Map\n";
+  t << "MinPos: " << mm(bounds.min.x) << " " << mm(bounds.min.y) << "\n";
+  t << "MaxPos: " << mm(bounds.max.x) << " " << mm(bounds.max.y) << "\n";
+  t << "NumPoints: 0\n";
+  t << "LineMinPos: " << mm(bounds.min.x) << " " << mm(bounds.min.y) << "\n";
+  t << "LineMaxPos: " << mm(bounds.max.x) << " " << mm(bounds.max.y) << "\n";
+  t << "NumLines: " << lines.size() << "\n";
+  if (!boxes.empty())
+    // AMRISim makes a SectorType an obstacle when Sim.Obstacle=yes is its last parameter.
+    t << "MapInfo: SectorType Name=Sim.BoxObstacle \"Label=Sim.BoxObstacle\" \"Desc=An object "
+         "the robot's map does not have\" Shape=Plain \"Color0=0x00FF00\" Sim.Obstacle=yes\n";
+  const auto deg = [](double rad) { return fixed(rad / kDeg, 1); };
+  t << "Cairn: RobotHome " << mm(sc.robot.start.x_m) << " " << mm(sc.robot.start.y_m) << " "
+    << deg(sc.robot.start.heading_rad) << " \"\" ICON \"start\"\n";
+  if (sc.robot.goal_heading_rad)
+    t << "Cairn: GoalWithHeading " << mm(sc.robot.goal.x) << " " << mm(sc.robot.goal.y) << " "
+      << deg(*sc.robot.goal_heading_rad) << " \"\" ICON \"goal\"\n";
+  else
+    t << "Cairn: Goal " << mm(sc.robot.goal.x) << " " << mm(sc.robot.goal.y)
+      << " 0.0 \"\" ICON \"goal\"\n";
+  for (const Ring& b : boxes)
+    t << "Cairn: Sim.BoxObstacle 0 0 0.0 \"\" ICON \"\" " << mm(b[0].x) << " " << mm(b[0].y) << " "
+      << mm(b[1].x) << " " << mm(b[1].y) << "\n";
+  t << "LINES\n";
+  for (const auto& [a, b] : lines)
+    t << mm(a.x) << " " << mm(a.y) << " " << mm(b.x) << " " << mm(b.y) << "\n";
+  t << "DATA\n";
+  return t.str();
+}
+
+}  // namespace sectornav::tools
