@@ -6,11 +6,11 @@
 set(CGAL_WITH_GMPXX OFF CACHE BOOL "Use GMP's C++ classes in CGAL" FORCE)
 find_package(CGAL REQUIRED)
 add_library(sectornav_sectors
-  src/features.cpp
-  src/sector_map.cpp
-  src/visibility.cpp  # CGAL
-  src/overlay.cpp     # CGAL
-  src/reference.cpp   # CGAL
+  src/line_of_sight.cpp   # Occluders, ScannabilityOracle
+  src/sector_queries.cpp  # SectorMap's queries (expected features, ellipses)
+  src/visibility.cpp      # CGAL: visibility regions
+  src/sector_map.cpp      # CGAL: SectorMap::build (the sweep overlay) and locate
+  src/overlay_fig4.cpp    # CGAL: the paper's Fig. 4 overlay (the reference)
 )
 add_library(sectornav::sectors ALIAS sectornav_sectors)
 target_include_directories(sectornav_sectors PUBLIC include)
@@ -30,5 +30,5 @@ if(SECTORNAV_TCMALLOC)
 endif()
 # g++ 12 reports false "may be used uninitialized" warnings inside CGAL's own
 # headers (Polygon_2, Lazy kernel) at -O2; they are not in our code.
-set_source_files_properties(src/visibility.cpp src/overlay.cpp src/reference.cpp
+set_source_files_properties(src/visibility.cpp src/sector_map.cpp src/overlay_fig4.cpp
   PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")

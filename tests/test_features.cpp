@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "scenario/scenario.hpp"
-#include "sectornav/sectors/features.hpp"
+#include "sectornav/sectors/line_of_sight.hpp"
 
 namespace sectornav::sectors {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // Private to sectors/: the exact-kernel representation shared by the CGAL
-// translation units (visibility.cpp, overlay.cpp, reference.cpp). Nothing
+// translation units (visibility.cpp, sector_map.cpp, overlay_fig4.cpp). Nothing
 // outside sectors/src includes this file.
 
 #include <CGAL/Arr_extended_dcel.h>
@@ -66,7 +66,7 @@ PolygonWH free_space(const Map& map);
 std::vector<Sector> sectors_from_labelled_cycles(
     std::vector<std::pair<std::vector<std::uint32_t>, std::vector<Cycle>>> parts);
 
-/// The paper's Fig. 2/Fig. 4 procedure (reference.cpp).
+/// The paper's Fig. 2/Fig. 4 procedure (overlay_fig4.cpp).
 std::vector<Sector> overlay_fig4(const Map& map, const std::vector<ExactRegion>& regions);
 
 /// Boundary cycles of groups of faces of an arrangement whose faces carry an

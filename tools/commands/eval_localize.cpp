@@ -22,7 +22,7 @@
 #include "sectornav/nav/localizer.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/robot/scan.hpp"
-#include "sectornav/sectors/features.hpp"
+#include "sectornav/sectors/line_of_sight.hpp"
 #include "sectornav/sim/sim_robot.hpp"
 
 namespace sectornav::tools {

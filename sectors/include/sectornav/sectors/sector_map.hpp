@@ -14,7 +14,7 @@
 #include "sectornav/core/geometry.hpp"
 #include "sectornav/core/map.hpp"
 #include "sectornav/core/sonar.hpp"
-#include "sectornav/sectors/features.hpp"
+#include "sectornav/sectors/line_of_sight.hpp"
 
 namespace sectornav::sectors {
 

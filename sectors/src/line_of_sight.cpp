@@ -1,4 +1,4 @@
-#include "sectornav/sectors/features.hpp"
+#include "sectornav/sectors/line_of_sight.hpp"
 
 #include <algorithm>
 #include <cmath>

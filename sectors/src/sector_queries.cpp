@@ -1,0 +1,145 @@
+// SectorMap queries that need no exact geometry.
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sectornav/sectors/sector_map.hpp"
+
+namespace sectornav::sectors {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+double ccw_from(double start, double a) {
+  double d = std::fmod(a - start, kTwoPi);
+  if (d < 0.0) d += kTwoPi;
+  return d;
+}
+
+bool ring_meets_ellipse_boundary(const Ring& ring, const Ring& ell) {
+  for (std::size_t i = 0; i < ring.size(); ++i)
+    for (std::size_t j = 0; j < ell.size(); ++j)
+      if (segments_intersect(ring[i], ring[(i + 1) % ring.size()], ell[j],
+                             ell[(j + 1) % ell.size()]))
+        return true;
+  return false;
+}
+
+// The smallest arc containing the directions from every point of `poly` to v,
+// for v outside the polygon: the union of the arcs subtended by its edges.
+AngleInterval bearings_to(const std::vector<const Ring*>& rings, Vec2 v) {
+  std::vector<std::pair<double, double>> arcs;  // (start, width), each < pi
+  for (const Ring* r : rings)
+    for (std::size_t i = 0; i < r->size(); ++i) {
+      const double a = bearing(v - (*r)[i]), b = bearing(v - (*r)[(i + 1) % r->size()]);
+      const double d = ccw_from(a, b);
+      if (d <= std::numbers::pi)
+        arcs.emplace_back(a, d);
+      else
+        arcs.emplace_back(b, kTwoPi - d);
+    }
+  if (arcs.empty()) return {};
+  // Union of arcs on the circle; the answer starts after the largest gap.
+  std::vector<std::pair<double, double>> iv;  // [lo, hi] in [0, 2pi) unrolled
+  for (auto [s, w] : arcs) {
+    const double lo = ccw_from(0.0, s);
+    iv.emplace_back(lo, lo + w);
+  }
+  std::sort(iv.begin(), iv.end());
+  std::vector<std::pair<double, double>> merged;
+  for (auto p : iv)
+    if (!merged.empty() && p.first <= merged.back().second)
+      merged.back().second = std::max(merged.back().second, p.second);
+    else
+      merged.push_back(p);
+  // Wrap-around: the last may overlap the first shifted by 2pi.
+  double best_gap = -1.0, start = 0.0, end = 0.0;
+  for (std::size_t i = 0; i < merged.size(); ++i) {
+    const double hi = merged[i].second;
+    const double next_lo =
+        i + 1 < merged.size() ? merged[i + 1].first : merged.front().first + kTwoPi;
+    const double gap = next_lo - hi;
+    if (gap > best_gap) {
+      best_gap = gap;
+      start = next_lo;
+      end = hi + kTwoPi;
+    }
+  }
+  if (best_gap <= 0.0) return {0.0, kTwoPi};
+  return {wrap_angle(start), end - start};
+}
+
+}  // namespace
+
+bool AngleInterval::contains(double a) const {
+  return width_rad >= kTwoPi || ccw_from(start_rad, a) <= width_rad;
+}
+
+std::vector<std::uint32_t> SectorMap::sectors_in(const Ellipse& e) const {
+  const Ring ell = e.outer_polygon(64);
+  const Box2 eb = bounding_box(ell);
+  std::vector<std::uint32_t> out;
+  for (const Sector& s : sectors_) {
+    if (!s.bounds.overlaps(eb)) continue;
+    bool hit = inside(s.polygon, e.center) || e.contains(s.polygon.outer.front()) ||
+               ring_meets_ellipse_boundary(s.polygon.outer, ell);
+    for (std::size_t h = 0; !hit && h < s.polygon.holes.size(); ++h)
+      hit = ring_meets_ellipse_boundary(s.polygon.holes[h], ell);
+    if (hit) out.push_back(s.id);
+  }
+  return out;
+}
+
+ExpectedFeature SectorMap::expected(std::uint32_t sector, std::uint32_t feature,
+                                    const Ring* within) const {
+  const Sector& s = sectors_.at(sector);
+  const Feature& f = features_.at(feature);
+  std::vector<const Ring*> rings;
+  if (within) {
+    rings.push_back(within);
+  } else {
+    rings.push_back(&s.polygon.outer);
+    for (const Ring& h : s.polygon.holes) rings.push_back(&h);
+  }
+  ExpectedFeature ex;
+  ex.feature = feature;
+  double lo = 1e300, hi = 0.0;
+  if (f.kind == FeatureKind::Wall) {
+    // Distance to the wall's line is linear over the polygon: extreme at vertices.
+    for (const Ring* r : rings)
+      for (Vec2 p : *r) {
+        const double d = dot(p - f.a, f.normal);
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+    lo = std::max(lo, 0.0);
+    hi = hi / std::cos(sonar_.max_incidence_rad);
+    const double back = bearing(-f.normal);
+    ex.bearing_rad = {wrap_angle(back - sonar_.max_incidence_rad), 2.0 * sonar_.max_incidence_rad};
+  } else {
+    for (const Ring* r : rings)
+      for (std::size_t i = 0; i < r->size(); ++i) {
+        lo = std::min(lo, distance_to_segment(f.a, (*r)[i], (*r)[(i + 1) % r->size()]));
+        hi = std::max(hi, norm((*r)[i] - f.a));
+      }
+    ex.bearing_rad = bearings_to(rings, f.a);
+  }
+  ex.range_m = {std::max(lo, sonar_.min_range_m), std::min(hi, sonar_.max_range_m)};
+  return ex;
+}
+
+std::size_t SectorMap::max_visibility_number() const {
+  std::size_t m = 0;
+  for (const Sector& s : sectors_) m = std::max(m, s.visibility_number());
+  return m;
+}
+
+std::vector<std::size_t> SectorMap::visibility_histogram() const {
+  std::vector<std::size_t> h(max_visibility_number() + 1, 0);
+  for (const Sector& s : sectors_) ++h[s.visibility_number()];
+  return h;
+}
+
+}  // namespace sectornav::sectors
