@@ -54,6 +54,7 @@ void BM_RunFrame(benchmark::State& state) {
   const nav::Roadmap rm = build_roadmap(sc, sm);
   SceneOptions o;
   o.sectors_map = &sm;
+  o.echoes = r.echoes.get();
   o.title = "paper-lab, sectors strategy, seed 1";
   OpenCvCanvas c(1280, 720, sc.map.bounds(), static_cast<int>(kRunLegendPx), true, style::kTitlePx);
   draw_run_background(c, sc, sm, rm, o);

@@ -70,7 +70,6 @@ TEST(ArcosLink, HandshakeReportsAnAmigoBotAndItsConfig) {
   EXPECT_GE(readings.size(), 5u);
   int echoes = 0;
   for (const auto& s : readings) {
-    EXPECT_FALSE(s.truth);  // the link carries no ground truth
     if (s.range_m) {
       ++echoes;
       EXPECT_GT(*s.range_m, 0.1);

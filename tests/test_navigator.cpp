@@ -68,6 +68,18 @@ TEST(Navigator, ReachesTheLabGoal) {
   }
 }
 
+// The navigator makes its tracking localizer by name (localizer.method):
+// the EKF on the sectors' data association also brings the robot home, by a
+// run of its own (other estimates, so other subgoals and scans).
+TEST(Navigator, TracksWithTheLocalizerItIsGivenByName) {
+  Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
+  const Outcome sectors_run = navigate(sc, 1);
+  sc.localizer.method = "ekf";
+  const Outcome ekf_run = navigate(sc, 1);
+  expect_reached(sc, ekf_run);
+  EXPECT_NE(ekf_run.truth.x_m, sectors_run.truth.x_m);
+}
+
 TEST(Navigator, ReachesTheGoalRoomOfTheOfficeFloor) {
   const Scenario sc = load_scenario(path_of("scenarios/office_floor.yaml"));
   for (const std::uint64_t seed : {1u, 4u}) {

@@ -162,12 +162,15 @@ TEST(Pictures, LegendColoursDifferAlsoForColourBlindViewers) {
   const BoxRun& b = box_run();
   SceneOptions o;
   o.sectors_map = &b.sm;
+  o.echoes = b.r.echoes.get();
   const auto run = run_legend(b.sc, b.r.rec, o);
   // A scenario with movers adds their entry.
   Scenario people = scenario("office_people.yaml");
   people.navigator.max_iterations = 2;
   const RunOutcome pr = execute_run(people, BackendOptions{}, nullptr, false);
-  const auto with_movers = run_legend(people, pr.rec, o);
+  SceneOptions with_people = o;
+  with_people.echoes = pr.echoes.get();
+  const auto with_movers = run_legend(people, pr.rec, with_people);
   OpenCvCanvas c(1300, 1000, b.sc.map.bounds(), 270, true, style::kTitlePx);
   const nav::Roadmap rm = build_roadmap(b.sc, b.sm);
   const auto plan = draw_plan_scene(c, b.sc, b.sm, rm, nullptr);
@@ -205,6 +208,7 @@ TEST(Pictures, EveryLegendEntryIsDrawnInItsFrame) {
   const BoxRun& b = box_run();
   SceneOptions o;
   o.sectors_map = &b.sm;
+  o.echoes = b.r.echoes.get();
   o.sectors = true;
   const RunTimeline tl(b.r.rec, b.sc.localizer.k);
   const auto legend = run_legend(b.sc, b.r.rec, o);
@@ -291,6 +295,7 @@ TEST(Pictures, BeamsEndAtTheirEchoAndAtTheWalls) {
   RecordingCanvas c(inner);
   SceneOptions o;
   o.sectors_map = &sm;
+  o.echoes = r.echoes.get();
   const RunTimeline tl(r.rec, sc.localizer.k);
   draw_run_frame(c, sc, r.rec, tl, t, robot::amigobot().footprint, o);
 
@@ -364,6 +369,7 @@ TEST(Pictures, TextStaysInsideThePicture) {
       RecordingCanvas c(inner);
       SceneOptions o;
       o.sectors_map = &sm;
+      o.echoes = r->echoes.get();
       o.title = sc->name + ", sectors strategy, seed 1";
       draw_run_frame(c, *sc, r->rec, tl, tl.end_s(), robot::amigobot().footprint, o);
       expect_inside(c, sc->name + " frame " + std::to_string(w) + "x" + std::to_string(h));

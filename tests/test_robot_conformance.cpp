@@ -50,7 +50,7 @@ class IdealRobot final : public Robot {
       pose_.y_m += v_ * dt * std::sin(pose_.heading_rad + 0.5 * w_ * dt);
       pose_.heading_rad = wrap_angle(pose_.heading_rad + w_ * dt);
       t_ = static_cast<double>(++steps_) * dt;
-      if (steps_ % 10 == 0) pending_.push_back({0, 1.0, t_, pose_, std::nullopt});
+      if (steps_ % 10 == 0) pending_.push_back({0, 1.0, t_, pose_});
     }
   }
 

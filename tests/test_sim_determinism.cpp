@@ -49,8 +49,9 @@ std::uint64_t run(std::uint64_t seed) {
       h.add(r.range_m.value_or(-1.0));
       h.add(r.t_s);
       h.add(r.odometry);
-      h.add(std::int64_t{static_cast<int>(r.truth->source)});
-      h.add(std::int64_t{r.truth->feature_id});
+      const EchoTruth truth = *robot.echoes().find(r);
+      h.add(std::int64_t{static_cast<int>(truth.source)});
+      h.add(std::int64_t{truth.feature_id});
     }
   };
   const double commands[][2] = {{0.3, 0.0}, {0.2, 0.8}, {0.0, -1.5}, {0.5, 0.2}, {0.1, -0.6}};

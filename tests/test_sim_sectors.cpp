@@ -60,7 +60,7 @@ Agreement agreement(const Scenario& scenario, int points, std::uint64_t seed, in
     EXPECT_TRUE(scan.complete) << scan.problem;
     std::set<std::uint32_t> heard;
     for (const robot::ScanReading& r : scan.readings) {
-      const robot::EchoTruth t = *r.reading.truth;
+      const EchoTruth t = *robot.echoes().find(r.reading);
       if (t.feature_id >= 0) heard.insert(static_cast<std::uint32_t>(t.feature_id));
     }
     const auto& expected = sm.features_of(*sector);

@@ -13,7 +13,6 @@
 namespace sectornav::sim {
 namespace {
 
-using robot::EchoSource;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 Map square_room(double side) {

@@ -111,6 +111,7 @@ sonar: {min_range: 0.1, max_range: 3, max_incidence: 15}
   OpenCvCanvas c(800, 480, sc.map.bounds(), kRunLegendPx);
   SceneOptions o;
   o.sectors_map = &sm;
+  o.echoes = r.echoes.get();
   o.sectors = false;
   draw_run_frame(c, sc, r.rec, tl, 4.0, robot::amigobot().footprint, o);
   auto color_at = [&](Vec2 p) {

@@ -136,7 +136,7 @@ TEST(Movers, TheSonarHearsThemWhereTheyAre) {
   const auto hit = r.world().scene().cast({3, 3}, {1, 0}, 10.0);
   ASSERT_TRUE(hit.has_value());
   EXPECT_NEAR(hit->distance_m, 1.8, 1e-9);
-  EXPECT_EQ(hit->source, robot::EchoSource::UnknownObstacle);
+  EXPECT_EQ(hit->source, EchoSource::UnknownObstacle);
   // The transducer nearest the front: its echo is the face's distance along
   // the fan ray nearest the face's normal, between the perpendicular
   // distance and that over the cosine of the transducer's heading.
@@ -149,7 +149,7 @@ TEST(Movers, TheSonarHearsThemWhereTheyAre) {
     const Pose2 mount = robot::compose(r.true_pose(), sonars[ahead]);
     const Echo e = r.world().fire(ahead, true);
     ASSERT_TRUE(e.range_m.has_value());
-    EXPECT_EQ(e.truth.source, robot::EchoSource::UnknownObstacle);
+    EXPECT_EQ(e.truth.source, EchoSource::UnknownObstacle);
     EXPECT_GE(*e.range_m, face_x - mount.x_m - 1e-3);  // the pose is single precision
     EXPECT_LE(*e.range_m, (face_x - mount.x_m) / std::cos(sonars[ahead].heading_rad) + 1e-3);
   };

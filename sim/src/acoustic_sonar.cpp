@@ -9,8 +9,6 @@
 
 namespace sectornav::sim {
 
-using robot::EchoSource;
-
 namespace {
 
 constexpr double kEps = 1e-9;
@@ -290,8 +288,8 @@ Echo AcousticSonar::ideal(const SonarScene& scene, Vec2 origin, double axis_rad)
         if (path >= def_.min_range_m && path < best_range) {
           best_range = path;
           best.range_m = path;
-          best.truth = bounce == 0 ? robot::EchoTruth{hit->source, hit->feature_id}
-                                   : robot::EchoTruth{EchoSource::Ghost, -1};
+          best.truth = bounce == 0 ? EchoTruth{hit->source, hit->feature_id}
+                                   : EchoTruth{EchoSource::Ghost, -1};
         }
         break;
       }

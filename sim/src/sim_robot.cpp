@@ -162,7 +162,7 @@ void SimRobot::fire_due_sonars() {
     r.range_m = e.range_m;
     r.t_s = t;
     r.odometry = odom_;
-    r.truth = e.truth;
+    echoes_.add(r, e.truth);
     pending_.push_back(r);
   }
 }

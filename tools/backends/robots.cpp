@@ -24,7 +24,7 @@
 namespace sectornav::tools {
 
 using nlohmann::json;
-using robot::EchoSource;
+using sim::EchoSource;
 
 namespace {}  // namespace
 

@@ -12,6 +12,7 @@
 
 #include "scenario/scenario.hpp"
 #include "sectornav/robot/robot.hpp"
+#include "sectornav/sim/echo_truth.hpp"
 
 namespace sectornav::tools {
 
@@ -34,7 +35,7 @@ Scenario load_for_sim(const std::string& path, bool no_noise, std::optional<std:
 std::unique_ptr<robot::Robot> make_robot(const Scenario& sc, const BackendOptions& b,
                                          const Pose2& start);
 /// The JSON name of an echo source (wall, corner, unknown_obstacle, ghost, none).
-const char* source_name(robot::EchoSource s);
+const char* source_name(sim::EchoSource s);
 /// Progress of a scan in real time on standard error (hardware backends).
 std::function<void(int, int)> scan_progress(robot::Robot& robot);
 /// Ends the progress line, if one is open.

@@ -90,12 +90,16 @@ RunOutcome execute_run(const Scenario& sc, const BackendOptions& backend, std::o
   if (video) {
     VideoOutput v = *video;
     v.hardware = sim_robot == nullptr;
+    v.echoes = sim_robot ? &sim_robot->echoes() : nullptr;
     r.video = write_run_video(sc, sm, rm, r.rec, v);
   }
-  if (sim_robot) r.contacts = sim_robot->world().contacts();
+  if (sim_robot) {
+    r.contacts = sim_robot->world().contacts();
+    r.echoes = std::make_shared<const sim::EchoLog>(sim_robot->echoes());
+  }
   r.hardware = sim_robot == nullptr;
   if (want_record) {
-    r.record = run_json(sc, r.rec, rm);
+    r.record = run_json(sc, r.rec, rm, r.echoes.get());
     r.record.update(contact_fields(r.contacts));
     if (r.contacts) r.record["contacts"] = contact_events_json(*r.contacts);
     r.record["wall_time_s"] = r.wall_s;

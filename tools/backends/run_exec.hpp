@@ -2,6 +2,7 @@
 // One navigation run on a backend, shared by `run` and `batch`.
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -21,6 +22,8 @@ struct RunOutcome {
   nav::RunRecord rec;
   /// Contacts from the physics at every step (simulator only).
   std::optional<sim::Contacts> contacts;
+  /// The truth of every reading (simulator only), for echo classes.
+  std::shared_ptr<const sim::EchoLog> echoes;
   bool hardware = false;
   double wall_s = 0.0;    ///< Sectors, roadmap and navigation.
   nlohmann::json record;  ///< The full run record (when asked for).

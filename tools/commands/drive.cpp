@@ -36,7 +36,7 @@ struct DriveOptions {
 };
 
 using nlohmann::json;
-using robot::EchoSource;
+using sim::EchoSource;
 
 namespace {
 

@@ -35,7 +35,7 @@ struct ScanOptions {
 };
 
 using nlohmann::json;
-using robot::EchoSource;
+using sim::EchoSource;
 
 int run_scan(const ScanOptions& o) {
   const Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);
@@ -67,11 +67,15 @@ int run_scan(const ScanOptions& o) {
        << ": " << scan.readings.size() << " readings\n";
   text << "sonar  bearing_deg  range_" << unit_name(sc.units) << "  source\n";
   int echoes = 0;
+  // The simulator's truth of each reading; a real robot's have none.
+  const auto* sim_robot = dynamic_cast<const sim::SimRobot*>(robot.get());
   for (const robot::ScanReading& r : scan.readings) {
-    const robot::EchoTruth truth = r.reading.truth.value_or(robot::EchoTruth{});
+    const std::optional<sim::EchoTruth> known =
+        sim_robot ? sim_robot->echoes().find(r.reading) : std::nullopt;
+    const sim::EchoTruth truth = known.value_or(sim::EchoTruth{});
     json source = {{"kind", source_name(truth.source)}, {"id", nullptr}};
     if (truth.feature_id >= 0) source["id"] = truth.feature_id;
-    if (!r.reading.truth) source = nullptr;  // hardware: nobody knows
+    if (!known) source = nullptr;  // hardware: nobody knows
     json item = {{"sonar", r.reading.sonar},
                  {"bearing", r.bearing_rad},
                  {"range", nullptr},
@@ -84,7 +88,7 @@ int run_scan(const ScanOptions& o) {
     }
     readings.push_back(item);
     text << "  " << r.reading.sonar << "    " << fixed(r.bearing_rad / kDeg, 1) << "    "
-         << range_text << "    " << (r.reading.truth ? source_name(truth.source) : "?");
+         << range_text << "    " << (known ? source_name(truth.source) : "?");
     if (truth.feature_id >= 0) text << " " << truth.feature_id;
     text << "\n";
   }

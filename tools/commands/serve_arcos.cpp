@@ -38,7 +38,7 @@ struct ServeArcosOptions {
 };
 
 using nlohmann::json;
-using robot::EchoSource;
+using sim::EchoSource;
 
 int run_serve_arcos(const ServeArcosOptions& o) {
   Scenario sc = load_for_sim(o.scenario, o.no_noise, o.seed);

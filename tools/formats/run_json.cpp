@@ -67,7 +67,7 @@ json localization_json(const nav::Localization& l) {
           {"candidate_sectors", l.candidate_sectors}};
 }
 
-json readings_json(const robot::Scan& scan) {
+json readings_json(const robot::Scan& scan, const sim::EchoLog* echoes) {
   json a = json::array();
   for (const robot::ScanReading& r : scan.readings) {
     json item = {{"sonar", r.reading.sonar},
@@ -76,10 +76,9 @@ json readings_json(const robot::Scan& scan) {
                  {"origin", {r.origin.x, r.origin.y}},
                  {"range_m", r.reading.range_m ? json(*r.reading.range_m) : json(nullptr)},
                  {"source", nullptr}};
-    if (r.reading.truth) {
-      item["source"] = {{"kind", source_name(r.reading.truth->source)},
-                        {"id", r.reading.truth->feature_id >= 0 ? json(r.reading.truth->feature_id)
-                                                                : json(nullptr)}};
+    if (const auto truth = echoes ? echoes->find(r.reading) : std::nullopt) {
+      item["source"] = {{"kind", source_name(truth->source)},
+                        {"id", truth->feature_id >= 0 ? json(truth->feature_id) : json(nullptr)}};
     }
     a.push_back(item);
   }
@@ -92,7 +91,8 @@ json optional_pose(const std::optional<Pose2>& p) {
 
 }  // namespace
 
-json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap& rm) {
+json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap& rm,
+              const sim::EchoLog* echoes) {
   const double k = sc.localizer.k;
   json iterations = json::array();
   for (const nav::IterationRecord& it : rec.iterations) {
@@ -118,7 +118,7 @@ json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap&
       j["scan_start_odometry"] = pose_json(it.scan.start);
       j["localization"] = localization_json(it.localization);
       j["explained_share"] = it.explained;
-      j["readings"] = readings_json(it.scan);
+      j["readings"] = readings_json(it.scan, echoes);
     }
     iterations.push_back(j);
   }

@@ -8,6 +8,7 @@
 #include "scenario/scenario.hpp"
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
+#include "sectornav/sim/echo_truth.hpp"
 
 namespace sectornav::tools {
 
@@ -17,6 +18,7 @@ nlohmann::json pose_json(const Pose2& p);
 nlohmann::json belief_json(const nav::Belief& b, double k);
 nlohmann::json roadmap_json(const nav::Roadmap& rm);
 /// The whole run: summary, iterations (with readings and localizations), trail.
-nlohmann::json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap& rm);
+nlohmann::json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap& rm,
+                        const sim::EchoLog* echoes = nullptr);
 
 }  // namespace sectornav::tools

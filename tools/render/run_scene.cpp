@@ -92,18 +92,21 @@ namespace {
 // Which echo class a reading falls in (the simulator's labels; none on hardware).
 enum class EchoClass { Matched, Unmatched, Unknown, Ghost, None, Unlabelled };
 
-EchoClass echo_class(const robot::ScanReading& r, const std::set<int>& matched) {
+EchoClass echo_class(const robot::ScanReading& r, const std::set<int>& matched,
+                     const sim::EchoLog* echoes) {
   if (!r.reading.range_m) return EchoClass::None;
-  if (!r.reading.truth) return EchoClass::Unlabelled;
-  switch (r.reading.truth->source) {
-    case robot::EchoSource::Wall:
-    case robot::EchoSource::Corner:
-      return matched.count(r.reading.truth->feature_id) ? EchoClass::Matched : EchoClass::Unmatched;
-    case robot::EchoSource::UnknownObstacle:
+  const std::optional<sim::EchoTruth> truth =
+      echoes ? echoes->find(r.reading) : std::optional<sim::EchoTruth>{};
+  if (!truth) return EchoClass::Unlabelled;
+  switch (truth->source) {
+    case sim::EchoSource::Wall:
+    case sim::EchoSource::Corner:
+      return matched.count(truth->feature_id) ? EchoClass::Matched : EchoClass::Unmatched;
+    case sim::EchoSource::UnknownObstacle:
       return EchoClass::Unknown;
-    case robot::EchoSource::Ghost:
+    case sim::EchoSource::Ghost:
       return EchoClass::Ghost;
-    case robot::EchoSource::None:
+    case sim::EchoSource::None:
       return EchoClass::Unlabelled;
   }
   return EchoClass::Unlabelled;
@@ -160,7 +163,8 @@ std::vector<style::LegendEntry> run_legend(const Scenario& sc, const nav::RunRec
     evidence = evidence || !it.obstacles.empty();
     if (!it.scanned) continue;
     const std::set<int> matched = matched_features(it);
-    for (const robot::ScanReading& r : it.scan.readings) echoes.insert(echo_class(r, matched));
+    for (const robot::ScanReading& r : it.scan.readings)
+      echoes.insert(echo_class(r, matched, o.echoes));
   }
   if (path) {
     e.push_back({"path", style::kPath, Glyph::ThickLine});
@@ -322,7 +326,7 @@ std::vector<style::LegendEntry> draw_run_frame(Canvas& c, const Scenario& sc,
       const Vec2 from = o_pose.position();
       if (!box.contains(from)) continue;
       const Vec2 dir{std::cos(o_pose.heading_rad), std::sin(o_pose.heading_rad)};
-      const EchoClass cls = echo_class(r, matched);
+      const EchoClass cls = echo_class(r, matched, o.echoes);
       const Rgb col = echo_colour(cls);
       const double reach = r.reading.range_m ? *r.reading.range_m : sc.sonar.max_range_m;
       const std::optional<double> wall = ray_cast(sc.map.rings(), from, dir, reach);

@@ -12,6 +12,7 @@
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/sectors/sector_map.hpp"
+#include "sectornav/sim/echo_truth.hpp"
 
 namespace sectornav::tools {
 
@@ -53,6 +54,8 @@ struct SceneOptions {
   bool truth = true;      ///< Draw the true footprint and trail (hardware: only from an ARCOS
                           ///< simulator's SIMSTAT).
   const sectors::SectorMap* sectors_map = nullptr;  ///< For the legend's visibility swatches.
+  /// The simulator's truth of the readings (their echo classes); none: unlabelled.
+  const sim::EchoLog* echoes = nullptr;
   std::string title;  ///< The title line above the map (scenario, strategy, seed).
 };
 

@@ -25,6 +25,7 @@ VideoStats write_run_video(const Scenario& sc, const sectors::SectorMap& sm, con
   // An ARCOS simulator reports the true pose (SIMSTAT); a real robot does not.
   so.truth = !out.hardware || rec.final_true.has_value();
   so.sectors_map = &sm;
+  so.echoes = out.echoes;
   so.title = sc.name + ", " + nav::strategy_name(sc.navigator.strategy) + " strategy, " +
              (out.hardware ? std::string("ARCOS robot") : "seed " + std::to_string(sc.sim.seed));
   OpenCvCanvas canvas(w, h, sc.map.bounds(), static_cast<int>(kRunLegendPx), true, style::kTitlePx);

@@ -7,6 +7,7 @@
 #include "sectornav/nav/navigator.hpp"
 #include "sectornav/nav/roadmap.hpp"
 #include "sectornav/sectors/sector_map.hpp"
+#include "sectornav/sim/echo_truth.hpp"
 
 namespace sectornav::tools {
 
@@ -17,6 +18,7 @@ struct VideoOutput {
       png_at_s;  ///< The PNG's robot time (the frames' t), clamped to the run; none: the end.
   tools::VideoDef def;  ///< Frame rate, speed-up, size, sector tint.
   bool hardware = false;
+  const sim::EchoLog* echoes = nullptr;  ///< The simulator's truth of the readings.
 };
 
 /// Figures of a written video.

@@ -14,22 +14,12 @@
 
 namespace sectornav::robot {
 
-/// What produced an echo. Only a simulator knows; hardware readings have none.
-enum class EchoSource { Wall, Corner, UnknownObstacle, Ghost, None };
-
-/// The ground truth of a reading (simulator only).
-struct EchoTruth {
-  EchoSource source = EchoSource::None;
-  int feature_id = -1;  ///< Wall or corner id (as in the sector map), else -1.
-};
-
 /// One sonar firing.
 struct SonarReading {
-  int sonar = 0;                   ///< Transducer index into RobotDescription::sonars.
-  std::optional<double> range_m;   ///< Distance from the transducer; empty: no echo.
-  double t_s = 0.0;                ///< Time of firing on the backend's clock.
-  Pose2 odometry;                  ///< Odometry pose of the robot at firing.
-  std::optional<EchoTruth> truth;  ///< What produced it, when the backend knows.
+  int sonar = 0;                  ///< Transducer index into RobotDescription::sonars.
+  std::optional<double> range_m;  ///< Distance from the transducer; empty: no echo.
+  double t_s = 0.0;               ///< Time of firing on the backend's clock.
+  Pose2 odometry;                 ///< Odometry pose of the robot at firing.
   /// How far the robot turned in the interval within which the reading was
   /// fired: 0 when the firing time is known (the simulator); on ARCOS the
   /// turn between the two SIPs around it (`odometry` is their midpoint).

@@ -17,6 +17,7 @@
 #include "sectornav/core/map.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/robot/robot.hpp"
+#include "sectornav/sim/echo_truth.hpp"
 #include "sectornav/sim/world_def.hpp"
 
 namespace sectornav::sim {
@@ -25,7 +26,7 @@ namespace sectornav::sim {
 struct Reflector {
   Vec2 a, b;
   Vec2 normal;  ///< Unit normal into free space.
-  robot::EchoSource source = robot::EchoSource::Wall;
+  EchoSource source = EchoSource::Wall;
   int feature_id = -1;  ///< Wall id for map walls, -1 for unknown obstacles.
 };
 
@@ -39,7 +40,7 @@ struct RoundReflector {
 struct CornerReflector {
   Vec2 vertex;
   Vec2 wedge_from, wedge_to;  ///< The free wedge runs counter-clockwise from `wedge_from`.
-  robot::EchoSource source = robot::EchoSource::Corner;
+  EchoSource source = EchoSource::Corner;
   int feature_id = -1;           ///< Corner id for map corners, -1 for unknown obstacles.
   int edge_a = -1, edge_b = -1;  ///< Indices of the two reflectors that meet here.
 };
@@ -50,7 +51,7 @@ struct RayHit {
   Vec2 point;
   Vec2 normal;         ///< Unit surface normal facing the ray's origin side.
   int reflector = -1;  ///< Index into SonarScene::reflectors(), or -1 for a round one.
-  robot::EchoSource source = robot::EchoSource::Wall;
+  EchoSource source = EchoSource::Wall;
   int feature_id = -1;
 };
 
@@ -106,7 +107,7 @@ class SonarScene {
 /// The outcome of one firing.
 struct Echo {
   std::optional<double> range_m;  ///< Empty: no echo.
-  robot::EchoTruth truth;         ///< What produced the reading.
+  EchoTruth truth;                ///< What produced the reading.
 };
 
 /// Work counters of the sonar, for benchmarks.

@@ -12,6 +12,7 @@
 
 #include "sectornav/core/rng.hpp"
 #include "sectornav/robot/robot.hpp"
+#include "sectornav/sim/echo_truth.hpp"
 #include "sectornav/sim/world.hpp"
 #include "sectornav/sim/world_def.hpp"
 
@@ -67,6 +68,9 @@ class SimRobot final : public robot::Robot {
   void set_sonar_enabled(bool on) { sonar_on_ = on; }
   World& world() { return world_; }
   const World& world() const { return world_; }
+  /// The ground truth of every reading this robot gave (simulator only: the
+  /// Robot interface carries none).
+  const EchoLog& echoes() const { return echoes_; }
 
  private:
   void fire_due_sonars();
@@ -91,6 +95,7 @@ class SimRobot final : public robot::Robot {
   double fire_interval_s_ = 0.0;
   long fired_ = 0;
   std::vector<robot::SonarReading> pending_;
+  EchoLog echoes_;
   // The scenario's kidnaps (world.kidnap), the next one first.
   std::vector<Kidnap> kidnaps_;
   std::size_t next_kidnap_ = 0;
