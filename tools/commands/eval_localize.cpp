@@ -52,6 +52,88 @@ struct MethodStats {
   double time_s = 0.0;
 };
 
+// True when p sees a point of some unknown obstacle within sonar range.
+bool sees_unknown_obstacle(const Scenario& sc, const sectors::Occluders& occluders, Vec2 p) {
+  for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) {
+    std::vector<Vec2> points;
+    if (u.shape == sim::UnknownObstacle::Shape::Circle) {
+      const double d = norm(p - u.center);
+      if (d > u.radius_m) points.push_back(u.center + (p - u.center) * (u.radius_m / d));
+    } else {
+      points = u.polygon;
+    }
+    for (const Vec2 q : points)
+      if (norm(q - p) <= sc.sonar.max_range_m && occluders.sees(p, q)) return true;
+  }
+  return false;
+}
+
+// One method's estimate in one trial, and where the robot was when it was
+// made (global methods: after the probe moves); its computation time goes
+// to `st`. Tracking methods are made by name; global-sectors is the trial's
+// own result; global-mcl-field is AMCL's global initialisation on the
+// trial's scans and moves.
+std::pair<nav::Localization, Pose2> estimate(MethodStats& st, const Scenario& sc,
+                                             const sectors::SectorMap& sm,
+                                             const nav::LikelihoodField& field,
+                                             std::uint64_t trial_seed, const Pose2& truth,
+                                             const nav::Belief& prior, const robot::Scan& scan,
+                                             const std::optional<GlobalTrial>& g) {
+  nav::MclDef md;
+  md.seed = trial_seed;
+  nav::Localization r;
+  if (st.method == "global-sectors") {
+    r.kind = g->kind;
+    r.belief = g->belief;
+    st.time_s += g->compute_s;
+    return {r, g->truth};
+  }
+  if (g) {
+    md.model = nav::MclDef::Model::LikelihoodField;
+    md.particles = 5000;
+    const nav::Mcl mcl(sm, md, &field);
+    const auto t1 = std::chrono::steady_clock::now();
+    r = mcl.localize_global(sc.map, g->scans, g->steps, sc.motion);
+    st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    return {r, g->truth};
+  }
+  const auto localizer = nav::make_localizer(st.method, sm, sc.localizer, md, &field);
+  const auto t1 = std::chrono::steady_clock::now();
+  r = localizer->localize(prior, scan);
+  st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  return {r, truth};
+}
+
+// One method's line of the table, row of the CSV and entry of the JSON.
+void add_method_rows(const MethodStats& st, int trials, double u, std::ostream& table,
+                     std::ostream& csv, json& rows) {
+  const double n = trials;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%-16s  %6.1f%%  %7d  %7d  %6d  %7.2f  %7.2f  %8.2f  %8.2f  %5.1f%%  %9.3f\n",
+                st.method.c_str(), 100 * st.success / n, st.precise, st.relaxed, st.failed,
+                sample_quantile(st.pos_err, 0.5) / u, sample_quantile(st.pos_err, 0.95) / u,
+                sample_quantile(st.head_err, 0.5) / kDeg, sample_quantile(st.head_err, 0.95) / kDeg,
+                100 * st.inside / n, 1e3 * st.time_s / n);
+  table << line;
+  csv << st.method << "," << trials << "," << st.success / n << "," << st.precise << ","
+      << st.relaxed << "," << st.failed << "," << sample_quantile(st.pos_err, 0.5) << ","
+      << sample_quantile(st.pos_err, 0.95) << "," << sample_quantile(st.head_err, 0.5) << ","
+      << sample_quantile(st.head_err, 0.95) << "," << st.inside / n << "," << st.time_s / n << "\n";
+  rows.push_back({{"method", st.method},
+                  {"trials", trials},
+                  {"success_rate", st.success / n},
+                  {"precise", st.precise},
+                  {"relaxed", st.relaxed},
+                  {"failed", st.failed},
+                  {"median_position_error_m", sample_quantile(st.pos_err, 0.5)},
+                  {"p95_position_error_m", sample_quantile(st.pos_err, 0.95)},
+                  {"median_heading_error_rad", sample_quantile(st.head_err, 0.5)},
+                  {"p95_heading_error_rad", sample_quantile(st.head_err, 0.95)},
+                  {"inside_rate", st.inside / n},
+                  {"mean_time_s", st.time_s / n}});
+}
+
 }  // namespace
 
 int run_eval_localize(const EvalLocalizeOptions& o) {
@@ -97,21 +179,6 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   if (o.unknown_in_view && sc.world.unknown_obstacles.empty())
     throw UsageError("--unknown-in-view: " + sc.source + " has no world.unknown_obstacles");
   const sectors::Occluders occluders(sc.map);
-  // True when p sees a point of some unknown obstacle within sonar range.
-  auto unknown_in_view = [&](Vec2 p) {
-    for (const sim::UnknownObstacle& u : sc.world.unknown_obstacles) {
-      std::vector<Vec2> points;
-      if (u.shape == sim::UnknownObstacle::Shape::Circle) {
-        const double d = norm(p - u.center);
-        if (d > u.radius_m) points.push_back(u.center + (p - u.center) * (u.radius_m / d));
-      } else {
-        points = u.polygon;
-      }
-      for (const Vec2 q : points)
-        if (norm(q - p) <= sc.sonar.max_range_m && occluders.sees(p, q)) return true;
-    }
-    return false;
-  };
   const Box2 b = sc.map.bounds();
   const double clearance = robot.description().radius_m + 0.02;
   std::ostringstream trials_csv;
@@ -129,7 +196,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     if (!sc.map.in_free_space(truth.position()) || sc.map.clearance(truth.position()) < clearance)
       continue;
     if (robot.world().collides(truth)) continue;
-    if (o.unknown_in_view && !unknown_in_view(truth.position())) continue;
+    if (o.unknown_in_view && !sees_unknown_obstacle(sc, occluders, truth.position())) continue;
     const auto sector = sm.locate(truth.position());
     if (!sector || static_cast<int>(sm.sectors()[*sector].visibility_number()) < o.min_visibility)
       continue;
@@ -149,29 +216,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
       global_scans += static_cast<int>(g->scans.size());
     }
     for (MethodStats& st : stats) {
-      nav::MclDef md;
-      md.seed = trial_seed;
-      nav::Localization r;
-      Pose2 at = truth;  // where the robot is when the estimate is made
-      if (st.method == "global-sectors") {
-        r.kind = g->kind;
-        r.belief = g->belief;
-        at = g->truth;
-        st.time_s += g->compute_s;
-      } else if (g) {  // global-mcl-field: AMCL's global initialisation
-        md.model = nav::MclDef::Model::LikelihoodField;
-        md.particles = 5000;
-        const nav::Mcl mcl(sm, md, &field);
-        const auto t0 = std::chrono::steady_clock::now();
-        r = mcl.localize_global(sc.map, g->scans, g->steps, sc.motion);
-        st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        at = g->truth;
-      } else {
-        const auto localizer = nav::make_localizer(st.method, sm, def, md, &field);
-        const auto t0 = std::chrono::steady_clock::now();
-        r = localizer->localize(prior, scan);
-        st.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      }
+      const auto [r, at] = estimate(st, sc, sm, field, trial_seed, truth, prior, scan, g);
       const double pe = norm(r.belief.pose().position() - at.position());
       const double he = std::abs(wrap_angle(r.belief.mean.z() - at.heading_rad));
       if (r.kind == nav::LocalizationKind::Precise) ++st.precise;
@@ -235,35 +280,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
          "p95_position_error_m,median_heading_error_rad,p95_heading_error_rad,inside_rate,"
          "mean_time_s\n";
   json rows = json::array();
-  for (const MethodStats& st : stats) {
-    const double n = o.trials;
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "%-16s  %6.1f%%  %7d  %7d  %6d  %7.2f  %7.2f  %8.2f  %8.2f  %5.1f%%  %9.3f\n",
-                  st.method.c_str(), 100 * st.success / n, st.precise, st.relaxed, st.failed,
-                  sample_quantile(st.pos_err, 0.5) / u, sample_quantile(st.pos_err, 0.95) / u,
-                  sample_quantile(st.head_err, 0.5) / kDeg,
-                  sample_quantile(st.head_err, 0.95) / kDeg, 100 * st.inside / n,
-                  1e3 * st.time_s / n);
-    table << line;
-    csv << st.method << "," << o.trials << "," << st.success / n << "," << st.precise << ","
-        << st.relaxed << "," << st.failed << "," << sample_quantile(st.pos_err, 0.5) << ","
-        << sample_quantile(st.pos_err, 0.95) << "," << sample_quantile(st.head_err, 0.5) << ","
-        << sample_quantile(st.head_err, 0.95) << "," << st.inside / n << "," << st.time_s / n
-        << "\n";
-    rows.push_back({{"method", st.method},
-                    {"trials", o.trials},
-                    {"success_rate", st.success / n},
-                    {"precise", st.precise},
-                    {"relaxed", st.relaxed},
-                    {"failed", st.failed},
-                    {"median_position_error_m", sample_quantile(st.pos_err, 0.5)},
-                    {"p95_position_error_m", sample_quantile(st.pos_err, 0.95)},
-                    {"median_heading_error_rad", sample_quantile(st.head_err, 0.5)},
-                    {"p95_heading_error_rad", sample_quantile(st.head_err, 0.95)},
-                    {"inside_rate", st.inside / n},
-                    {"mean_time_s", st.time_s / n}});
-  }
+  for (const MethodStats& st : stats) add_method_rows(st, o.trials, u, table, csv, rows);
   table << "(units: " << unit_name(sc.units) << " and degrees; success: "
         << (o.global ? "within 3 in and 3 degrees of the true pose"
                      : "localized with a position error below the belief's sigma")
