@@ -9,7 +9,7 @@
                 Wilson intervals (only for parameter studies)
 
 Groups are scenario x strategy x parameter values. Success is the rule of
-tools/src/run_stats.hpp: reached, no contact with a known wall, at most one
+tools/batch/run_stats.hpp: reached, no contact with a known wall, at most one
 contact with an unknown obstacle of at most BRIEF_CONTACT_S, true final error
 at most SUCCESS_ERROR_M.
 
