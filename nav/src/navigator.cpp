@@ -627,49 +627,260 @@ bool Navigator::goal_reached() const {
   return belief_.ellipse(setup_.localizer.k).semi_major_m <= def_.goal_ellipse_m;
 }
 
-RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  RunRecord rec;
-  const robot::Odometry o0 = robot_.odometry();
-  const double t0 = o0.t_s;
+bool Navigator::begin(RunRecord& rec, const robot::Odometry& o0, double start_sigma_m,
+                      double start_sigma_rad) {
   ref_odometry_ = o0.pose;
   ref_belief_ = setup_.task.start;
   last_odometry_ = o0.pose;
   belief_ = Belief::at(setup_.task.start, start_sigma_m, start_sigma_rad);
   tracker_.emplace(setup_.motion, o0.pose);
   sample_trail(rec, o0);
-  bool lost_at_start = false;
-  if (global_scans_ > 0) {
-    try {
-      lost_at_start =
-          !localize_anywhere(rec, global_scans_, rec.global_scans, rec.global_hypotheses);
-    } catch (const robot::RobotError& e) {
-      rec.reason = std::string("robot link lost: ") + e.what();
-      lost_at_start = true;
-    }
-    if (lost_at_start && rec.reason.empty())
-      rec.reason = "global localization: no pose of the map explains the scans";
+  if (global_scans_ <= 0) return true;
+  bool lost = false;
+  try {
+    lost = !localize_anywhere(rec, global_scans_, rec.global_scans, rec.global_hypotheses);
+  } catch (const robot::RobotError& e) {
+    rec.reason = std::string("robot link lost: ") + e.what();
+    lost = true;
   }
+  if (lost && rec.reason.empty())
+    rec.reason = "global localization: no pose of the map explains the scans";
+  return !lost;
+}
 
+std::string Navigator::stop_reason(double t0) const {
+  if (hooks_.interrupted && hooks_.interrupted()) return "interrupted";
+  if (robot_.now() - t0 > def_.max_time_s) {
+    char limit[48];
+    std::snprintf(limit, sizeof limit, "%g", def_.max_time_s);
+    return std::string("time limit of ") + limit + " s reached";
+  }
+  return {};
+}
+
+std::optional<Path> Navigator::wait_for_way(IterationRecord& it, RunRecord& rec, Vec2& from) {
+  // No way around what the layer has confirmed (a person in a doorway, or
+  // evidence from a belief that was off): wait with the sonar firing, so
+  // that what moved away is cleared and what is not heard again is
+  // forgotten, and try again (Nav2's wait-and-clear recovery).
+  // While what blocks keeps changing from one wait to the next (cells
+  // appear where there were none: people walking), the robot waits up to
+  // kWaitsMoving times; a blockage that stays as it is ends the run
+  // after kWaits.
+  std::optional<Path> path;
+  int wait_limit = kWaits;
+  bool widened = false;
+  for (int w = 0; !path && w < wait_limit; ++w) {
+    if (hooks_.interrupted && hooks_.interrupted()) break;
+    const std::vector<Vec2> before = it.obstacles;
+    // In steps counted, not until a time: a backend whose clock stands a
+    // hair short of the end must not hold the loop.
+    const double t0_wait = robot_.now();
+    const int steps = static_cast<int>(std::lround(kWait_s / 0.1));
+    for (int k = 1; k <= steps; ++k) {
+      robot_.wait_until(t0_wait + 0.1 * k);
+      observe(robot_.take_sonar());
+    }
+    sample_trail(rec, robot_.odometry());
+    // In the sonar's reach, what no echo supported while the robot
+    // watched has moved on, or was a reading misplaced: forgotten.
+    // Contacts are not (what the robot touched may be silent).
+    from = {belief_.mean.x(), belief_.mean.y()};
+    // From the third wait on, what was touched before the waiting began
+    // goes too: it may have been a person, and a bump more is better
+    // than giving up on a way that may be free.
+    layer_.forget_unsupported(from, layer_.def().max_range_m, t0_wait, robot_.now(),
+                              w >= kWaitsBeforeContacts);
+    if (std::isfinite(layer_.nearest_confirmed(from, robot_.now(),
+                                               kPushReach_m + robot_.description().radius_m)) &&
+        !widened) {
+      widen_for_push();
+      widened = true;
+      it.note += "something came within reach while waiting: belief widened; ";
+    }
+    update_blocked(it);
+    const auto order = [](Vec2 a, Vec2 b) { return a.y < b.y || (a.y == b.y && a.x < b.x); };
+    std::size_t appeared = 0;
+    for (const Vec2 c : it.obstacles)
+      appeared += !std::binary_search(before.begin(), before.end(), c, order);
+    if (appeared >= kMovingCells) wait_limit = kWaitsMoving;
+    path = roadmap_.plan_or_grow(from, setup_.task.goal);
+    it.note += path ? "waited for the way to clear; " : "";
+  }
+  return path;
+}
+
+std::optional<Path> Navigator::plan_cycle(IterationRecord& it, RunRecord& rec, Progress& progress,
+                                          Vec2& from) {
   const Vec2 goal = setup_.task.goal;
-  std::optional<Vec2> recovery;  // A place to localize after a failure.
-  int no_progress = 0;           // Cycles since the remaining path last got shorter.
-  double best_remaining = std::numeric_limits<double>::infinity();
-  int goal_attempts = 0;  // Cycles that ended at the goal without meeting the criteria.
-  int failed_in_row = 0;  // Cycles in a row whose localization failed.
-  // Where the last relocalization for want of a path was tried.
-  std::optional<Vec2> relocalized_for_no_path;
-  bool done = lost_at_start;
+  update_blocked(it);
+  auto path = roadmap_.plan_or_grow(from, progress.recovery.value_or(goal));
+  if (!path && progress.recovery) {
+    it.note += "no path to the recovery point; ";
+    progress.recovery.reset();
+    path = roadmap_.plan_or_grow(from, goal);
+  }
+  if (!path) path = wait_for_way(it, rec, from);
+  // No way, where the map has one and what the sonar found closes it:
+  // what the robot sees may not be where it believes it is (a look-alike
+  // room whose doorway is elsewhere). Once per place, localize globally
+  // from here before giving up; a pose found elsewhere is taken.
+  if (!path && !it.obstacles.empty() && def_.relocalize_after > 0 &&
+      def_.strategy != NavigatorDef::Strategy::DeadReckoning &&
+      (!progress.relocalized_for_no_path || norm(from - *progress.relocalized_for_no_path) > 1.0)) {
+    progress.relocalized_for_no_path = from;
+    it.note += "no path: ";
+    if (relocalize(it, rec) == Relocalized::Moved) {
+      progress.restart();
+      from = {belief_.mean.x(), belief_.mean.y()};
+      update_blocked(it);
+      path = roadmap_.plan_or_grow(from, goal);
+    }
+  }
+  return path;
+}
+
+void Navigator::set_subgoal(IterationRecord& it, const Path& path, Progress& progress) const {
+  const double total = path.length_m();
+  switch (def_.strategy) {
+    case NavigatorDef::Strategy::Sectors:
+      it.subgoal = choose_subgoal(path, belief_, setup_.motion, setup_.localizer,
+                                  roadmap_.free_space(), sectors_, def_.subgoal);
+      break;
+    case NavigatorDef::Strategy::FixedInterval:
+    case NavigatorDef::Strategy::DeadReckoning: {
+      const bool whole =
+          def_.strategy == NavigatorDef::Strategy::DeadReckoning || total <= def_.interval_m;
+      it.subgoal.along_m = whole ? total : def_.interval_m;
+      it.subgoal.reason = whole ? SubgoalReason::Goal : SubgoalReason::Interval;
+      it.subgoal.path = path_prefix(path.points, it.subgoal.along_m);
+      it.subgoal.point = it.subgoal.path.back();
+      break;
+    }
+  }
+  // Never stand still: progress is a shorter remaining path to the goal
+  // than ever before (a path that leaves and comes back to a subgoal
+  // beside the robot makes none). After two cycles without it, the
+  // subgoal is pushed on along the path regardless of the ellipse, a
+  // little farther each time.
+  if (progress.recovery) return;
+  if (total < progress.best_remaining - kMinProgress_m) {
+    progress.best_remaining = total;
+    progress.no_progress = 0;
+  } else if (it.subgoal.reason == SubgoalReason::EllipseLimit &&
+             it.subgoal.along_m < kMinProgress_m) {
+    // The ellipse already stops the robot where it stands, just after a
+    // scan: scanning again here cannot shrink it. Push on at once.
+    ++progress.no_progress;
+    it.subgoal.along_m = std::min(total, it.subgoal.along_m + 2.0 * kMinProgress_m);
+    it.subgoal.path = path_prefix(path.points, it.subgoal.along_m);
+    it.subgoal.point = it.subgoal.path.back();
+    it.note += "ellipse limit at the robot: subgoal pushed on; ";
+  } else if (++progress.no_progress >= 2 && it.subgoal.reason != SubgoalReason::Goal) {
+    it.subgoal.along_m =
+        std::min(total, it.subgoal.along_m + 2.0 * kMinProgress_m * (progress.no_progress - 1));
+    it.subgoal.path = path_prefix(path.points, it.subgoal.along_m);
+    it.subgoal.point = it.subgoal.path.back();
+    it.note += "no progress: subgoal pushed on; ";
+  }
+}
+
+void Navigator::after_drive(IterationRecord& it, RunRecord& rec, const DriveOutcome& drive,
+                            Progress& progress) {
+  if (drive.status == DriveOutcome::Status::Stalled) {
+    back_off(it, rec);
+    progress.best_remaining = std::numeric_limits<double>::infinity();  // the way may have changed
+  }
+  if (drive.status == DriveOutcome::Status::Blocked) {
+    it.note += "stopped short of an obstacle; ";
+    progress.best_remaining = std::numeric_limits<double>::infinity();
+  }
+  if (drive.status == DriveOutcome::Status::TimedOut) it.note += "drive timed out; ";
+  if (drive.touched) {
+    widen_for_push();
+    it.note += "something came within reach while holding: belief widened; ";
+  }
+  if (progress.recovery && drive.status == DriveOutcome::Status::Done) progress.recovery.reset();
+}
+
+std::optional<Vec2> Navigator::recovery_point() const {
+  // The nearest roadmap node where precise localization is expected, at
+  // least 0.3 m away (and less than 3 m).
+  const Vec2 here{belief_.mean.x(), belief_.mean.y()};
+  double best = 3.0;
+  std::optional<Vec2> out;
+  for (const RoadmapNode& n : roadmap_.nodes()) {
+    const double dist = norm(n.position - here);
+    if (n.sector < 0 || dist < 0.3 || dist >= best) continue;
+    if (localizability(sectors_, static_cast<std::uint32_t>(n.sector)) == Localizability::Precise) {
+      best = dist;
+      out = n.position;
+    }
+  }
+  return out;
+}
+
+void Navigator::scan_cycle(IterationRecord& it, RunRecord& rec, const DriveOutcome& drive,
+                           Progress& progress) {
+  // Stopped short of an obstacle with the belief still tight: plan again
+  // at once; a scan here would cost its half minute for little.
+  const bool skip_scan = drive.status == DriveOutcome::Status::Blocked && !drive.close_call &&
+                         belief_.ellipse(setup_.localizer.k).semi_major_m <= kRescanEllipse_m;
+  if (skip_scan) it.note += "no scan (belief still tight); ";
+  if (skip_scan || def_.strategy == NavigatorDef::Strategy::DeadReckoning) return;
+  const bool localized = localize_here(it, rec);
+  const bool unexplained = localized && it.explained < kLostShare;
+  if (unexplained) it.note += "the map explains little of the scan at the localized pose; ";
+  progress.failed_in_row = localized && !unexplained ? 0 : progress.failed_in_row + 1;
+  if (progress.failed_in_row > 0 && def_.relocalize_after > 0 &&
+      progress.failed_in_row >= def_.relocalize_after) {
+    // Lost (kidnapped, or the belief ran off): the scans no longer fit
+    // the map near the belief.
+    if (relocalize(it, rec) != Relocalized::NotFound) {
+      progress.failed_in_row = 0;
+      progress.restart();
+    }
+  }
+  if (!localized && progress.failed_in_row > 0) {
+    // Move where precise localization is expected, and retry there.
+    progress.recovery = recovery_point();
+    it.note += progress.recovery ? "localization failed: moving to " +
+                                       point_text(*progress.recovery, setup_.task.units) + "; "
+                                 : "localization failed, no better place nearby; ";
+  }
+}
+
+bool Navigator::finish_at_goal(RunRecord& rec, Progress& progress) {
+  if (goal_reached()) {
+    if (setup_.task.goal_heading_rad) {
+      const robot::MotionResult r =
+          robot::turn_by(robot_, wrap_angle(*setup_.task.goal_heading_rad - belief_.mean.z()));
+      tracker_->flush(belief_, r.end.pose);
+      belief_ = with_mean(belief_, estimate(r.end.pose));
+    }
+    rec.reached = true;
+    rec.reason = "goal reached";
+    return true;
+  }
+  if (++progress.goal_attempts >= kGoalAttempts) {
+    rec.reason = "at the goal, but the belief did not meet the goal tolerance and ellipse in " +
+                 std::to_string(kGoalAttempts) + " attempts";
+    return true;
+  }
+  return false;
+}
+
+RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunRecord rec;
+  const robot::Odometry o0 = robot_.odometry();
+  const double t0 = o0.t_s;
+  bool done = !begin(rec, o0, start_sigma_m, start_sigma_rad);
+  Progress progress;
   try {
     for (int i = 0; i < def_.max_iterations && !done; ++i) {
-      if (hooks_.interrupted && hooks_.interrupted()) {
-        rec.reason = "interrupted";
-        break;
-      }
-      if (robot_.now() - t0 > def_.max_time_s) {
-        char limit[48];
-        std::snprintf(limit, sizeof limit, "%g", def_.max_time_s);
-        rec.reason = std::string("time limit of ") + limit + " s reached";
+      if (std::string stop = stop_reason(t0); !stop.empty()) {
+        rec.reason = std::move(stop);
         break;
       }
       IterationRecord it;
@@ -677,132 +888,18 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       it.t_start_s = robot_.now();
       it.belief_before = belief_;
       Vec2 from{belief_.mean.x(), belief_.mean.y()};
-      const Vec2 target = recovery.value_or(goal);
-      update_blocked(it);
-      auto path = roadmap_.plan_or_grow(from, target);
-      if (!path && recovery) {
-        it.note += "no path to the recovery point; ";
-        recovery.reset();
-        path = roadmap_.plan_or_grow(from, goal);
-      }
-      // No way around what the layer has confirmed (a person in a doorway, or
-      // evidence from a belief that was off): wait with the sonar firing, so
-      // that what moved away is cleared and what is not heard again is
-      // forgotten, and try again (Nav2's wait-and-clear recovery).
-      // While what blocks keeps changing from one wait to the next (cells
-      // appear where there were none: people walking), the robot waits up to
-      // kWaitsMoving times; a blockage that stays as it is ends the run
-      // after kWaits.
-      int wait_limit = kWaits;
-      bool widened = false;
-      for (int w = 0; !path && w < wait_limit; ++w) {
-        if (hooks_.interrupted && hooks_.interrupted()) break;
-        const std::vector<Vec2> before = it.obstacles;
-        // In steps counted, not until a time: a backend whose clock stands a
-        // hair short of the end must not hold the loop.
-        const double t0_wait = robot_.now();
-        const int steps = static_cast<int>(std::lround(kWait_s / 0.1));
-        for (int k = 1; k <= steps; ++k) {
-          robot_.wait_until(t0_wait + 0.1 * k);
-          observe(robot_.take_sonar());
-        }
-        sample_trail(rec, robot_.odometry());
-        // In the sonar's reach, what no echo supported while the robot
-        // watched has moved on, or was a reading misplaced: forgotten.
-        // Contacts are not (what the robot touched may be silent).
-        from = {belief_.mean.x(), belief_.mean.y()};
-        // From the third wait on, what was touched before the waiting began
-        // goes too: it may have been a person, and a bump more is better
-        // than giving up on a way that may be free.
-        layer_.forget_unsupported(from, layer_.def().max_range_m, t0_wait, robot_.now(),
-                                  w >= kWaitsBeforeContacts);
-        if (std::isfinite(layer_.nearest_confirmed(from, robot_.now(),
-                                                   kPushReach_m + robot_.description().radius_m)) &&
-            !widened) {
-          widen_for_push();
-          widened = true;
-          it.note += "something came within reach while waiting: belief widened; ";
-        }
-        update_blocked(it);
-        const auto order = [](Vec2 a, Vec2 b) { return a.y < b.y || (a.y == b.y && a.x < b.x); };
-        std::size_t appeared = 0;
-        for (const Vec2 c : it.obstacles)
-          appeared += !std::binary_search(before.begin(), before.end(), c, order);
-        if (appeared >= kMovingCells) wait_limit = kWaitsMoving;
-        path = roadmap_.plan_or_grow(from, goal);
-        it.note += path ? "waited for the way to clear; " : "";
-      }
-      // No way, where the map has one and what the sonar found closes it:
-      // what the robot sees may not be where it believes it is (a look-alike
-      // room whose doorway is elsewhere). Once per place, localize globally
-      // from here before giving up; a pose found elsewhere is taken.
-      if (!path && !it.obstacles.empty() && def_.relocalize_after > 0 &&
-          def_.strategy != NavigatorDef::Strategy::DeadReckoning &&
-          (!relocalized_for_no_path || norm(from - *relocalized_for_no_path) > 1.0)) {
-        relocalized_for_no_path = from;
-        it.note += "no path: ";
-        if (relocalize(it, rec) == Relocalized::Moved) {
-          recovery.reset();
-          best_remaining = std::numeric_limits<double>::infinity();
-          no_progress = 0;
-          from = {belief_.mean.x(), belief_.mean.y()};
-          update_blocked(it);
-          path = roadmap_.plan_or_grow(from, goal);
-        }
-      }
+      const std::optional<Path> path = plan_cycle(it, rec, progress, from);
       if (!path) {
         rec.reason = "no path from " + point_text(from, setup_.task.units) + " to the goal " +
-                     point_text(goal, setup_.task.units);
+                     point_text(setup_.task.goal, setup_.task.units);
         it.t_end_s = robot_.now();
         it.belief_after = belief_;
         rec.iterations.push_back(std::move(it));
         break;
       }
       it.path = *path;
-      const double total = path->length_m();
-      switch (def_.strategy) {
-        case NavigatorDef::Strategy::Sectors:
-          it.subgoal = choose_subgoal(*path, belief_, setup_.motion, setup_.localizer,
-                                      roadmap_.free_space(), sectors_, def_.subgoal);
-          break;
-        case NavigatorDef::Strategy::FixedInterval:
-        case NavigatorDef::Strategy::DeadReckoning: {
-          const bool whole =
-              def_.strategy == NavigatorDef::Strategy::DeadReckoning || total <= def_.interval_m;
-          it.subgoal.along_m = whole ? total : def_.interval_m;
-          it.subgoal.reason = whole ? SubgoalReason::Goal : SubgoalReason::Interval;
-          it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
-          it.subgoal.point = it.subgoal.path.back();
-          break;
-        }
-      }
-      // Never stand still: progress is a shorter remaining path to the goal
-      // than ever before (a path that leaves and comes back to a subgoal
-      // beside the robot makes none). After two cycles without it, the
-      // subgoal is pushed on along the path regardless of the ellipse, a
-      // little farther each time.
-      if (!recovery) {
-        if (total < best_remaining - kMinProgress_m) {
-          best_remaining = total;
-          no_progress = 0;
-        } else if (it.subgoal.reason == SubgoalReason::EllipseLimit &&
-                   it.subgoal.along_m < kMinProgress_m) {
-          // The ellipse already stops the robot where it stands, just after a
-          // scan: scanning again here cannot shrink it. Push on at once.
-          ++no_progress;
-          it.subgoal.along_m = std::min(total, it.subgoal.along_m + 2.0 * kMinProgress_m);
-          it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
-          it.subgoal.point = it.subgoal.path.back();
-          it.note += "ellipse limit at the robot: subgoal pushed on; ";
-        } else if (++no_progress >= 2 && it.subgoal.reason != SubgoalReason::Goal) {
-          it.subgoal.along_m =
-              std::min(total, it.subgoal.along_m + 2.0 * kMinProgress_m * (no_progress - 1));
-          it.subgoal.path = path_prefix(path->points, it.subgoal.along_m);
-          it.subgoal.point = it.subgoal.path.back();
-          it.note += "no progress: subgoal pushed on; ";
-        }
-      }
-      const bool at_final = !recovery && it.subgoal.reason == SubgoalReason::Goal;
+      set_subgoal(it, *path, progress);
+      const bool at_final = !progress.recovery && it.subgoal.reason == SubgoalReason::Goal;
 
       const DriveOutcome drive = follow(it.subgoal.path, rec, it.obstacles);
       it.drive = drive.name();
@@ -816,83 +913,15 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         rec.iterations.push_back(std::move(it));
         break;
       }
-      if (drive.status == DriveOutcome::Status::Stalled) {
-        back_off(it, rec);
-        best_remaining = std::numeric_limits<double>::infinity();  // the way may have changed
-      }
-      if (drive.status == DriveOutcome::Status::Blocked) {
-        it.note += "stopped short of an obstacle; ";
-        best_remaining = std::numeric_limits<double>::infinity();
-      }
-      if (drive.status == DriveOutcome::Status::TimedOut) it.note += "drive timed out; ";
-      if (drive.touched) {
-        widen_for_push();
-        it.note += "something came within reach while holding: belief widened; ";
-      }
-      if (recovery && drive.status == DriveOutcome::Status::Done) recovery.reset();
-
-      // Stopped short of an obstacle with the belief still tight: plan again
-      // at once; a scan here would cost its half minute for little.
-      const bool skip_scan = drive.status == DriveOutcome::Status::Blocked && !drive.close_call &&
-                             belief_.ellipse(setup_.localizer.k).semi_major_m <= kRescanEllipse_m;
-      if (skip_scan) it.note += "no scan (belief still tight); ";
-      if (def_.strategy != NavigatorDef::Strategy::DeadReckoning && !skip_scan) {
-        const bool localized = localize_here(it, rec);
-        const bool unexplained = localized && it.explained < kLostShare;
-        if (unexplained) it.note += "the map explains little of the scan at the localized pose; ";
-        failed_in_row = localized && !unexplained ? 0 : failed_in_row + 1;
-        if (failed_in_row > 0 && def_.relocalize_after > 0 &&
-            failed_in_row >= def_.relocalize_after) {
-          // Lost (kidnapped, or the belief ran off): the scans no longer fit
-          // the map near the belief.
-          if (relocalize(it, rec) != Relocalized::NotFound) {
-            failed_in_row = 0;
-            recovery.reset();
-            best_remaining = std::numeric_limits<double>::infinity();
-            no_progress = 0;
-          }
-        }
-        if (!localized && failed_in_row > 0) {
-          // Move to the nearest roadmap node where precise localization is
-          // expected, at least 0.3 m away, and retry there.
-          const Vec2 here{belief_.mean.x(), belief_.mean.y()};
-          double best = 3.0;
-          recovery.reset();
-          for (const RoadmapNode& n : roadmap_.nodes()) {
-            const double dist = norm(n.position - here);
-            if (n.sector < 0 || dist < 0.3 || dist >= best) continue;
-            if (localizability(sectors_, static_cast<std::uint32_t>(n.sector)) ==
-                Localizability::Precise) {
-              best = dist;
-              recovery = n.position;
-            }
-          }
-          it.note += recovery ? "localization failed: moving to " +
-                                    point_text(*recovery, setup_.task.units) + "; "
-                              : "localization failed, no better place nearby; ";
-        }
-      }
+      after_drive(it, rec, drive, progress);
+      scan_cycle(it, rec, drive, progress);
       it.belief_after = belief_;
       it.t_end_s = robot_.now();
       if (hooks_.true_pose) it.true_after = hooks_.true_pose();
       if (hooks_.on_iteration) hooks_.on_iteration(it);
       rec.iterations.push_back(std::move(it));
-      if (at_final && drive.status == DriveOutcome::Status::Done && goal_reached()) {
-        if (setup_.task.goal_heading_rad) {
-          const robot::MotionResult r =
-              robot::turn_by(robot_, wrap_angle(*setup_.task.goal_heading_rad - belief_.mean.z()));
-          tracker_->flush(belief_, r.end.pose);
-          belief_ = with_mean(belief_, estimate(r.end.pose));
-        }
-        rec.reached = true;
-        rec.reason = "goal reached";
-        done = true;
-      } else if (at_final && drive.status == DriveOutcome::Status::Done &&
-                 ++goal_attempts >= kGoalAttempts) {
-        rec.reason = "at the goal, but the belief did not meet the goal tolerance and ellipse in " +
-                     std::to_string(kGoalAttempts) + " attempts";
-        done = true;
-      }
+      if (at_final && drive.status == DriveOutcome::Status::Done)
+        done = finish_at_goal(rec, progress);
     }
     if (!done && rec.reason.empty())
       rec.reason = "iteration limit of " + std::to_string(def_.max_iterations) + " reached";

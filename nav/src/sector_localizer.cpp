@@ -120,68 +120,94 @@ Localization SectorLocalizer::localize(const Belief& prior, const robot::Scan& s
   return localize(prior, extract_features(scan, def_.rcd), scan.start.heading_rad);
 }
 
-Localization SectorLocalizer::localize(const Belief& prior,
-                                       const std::vector<MeasuredFeature>& measured,
-                                       double odometry_heading) const {
-  Localization out;
-  out.measured = measured;
-  out.belief = prior;
-  const double k = def_.k;
-  const Ellipse region = prior.ellipse(k);
-  const Ring region_poly = region.outer_polygon(32);
-  const double sigma_th = prior.heading_sigma_rad();
-  const Vec2 p0{prior.mean.x(), prior.mean.y()};
-  const auto& features = map_.features();
-  out.candidate_sectors = map_.sectors_in(region);
-  auto sigma_r = [&](double r) { return def_.range_sigma_m + def_.range_sigma_fraction * r; };
+namespace {
 
-  // Hypotheses keyed by their match set: sectors that agree share one.
+/// What every step of one localization shares: the map, the settings, the
+/// prior and the odometry heading the scan's bearings are relative to.
+struct ScanFrame {
+  const sectors::SectorMap& map;
+  const LocalizerDef& def;
+  const Belief& prior;
+  double odometry_heading;
+  Vec2 p0;          ///< The prior's mean position.
+  double sigma_th;  ///< The prior's heading sigma.
+
+  ScanFrame(const sectors::SectorMap& m, const LocalizerDef& d, const Belief& b, double heading)
+      : map(m),
+        def(d),
+        prior(b),
+        odometry_heading(heading),
+        p0{b.mean.x(), b.mean.y()},
+        sigma_th(b.heading_sigma_rad()) {}
+
+  double sigma_r(double r) const { return def.range_sigma_m + def.range_sigma_fraction * r; }
+  const sectors::Feature& feature(std::uint32_t f) const { return map.features()[f]; }
+  double bearing_sigma(std::uint32_t f, const MeasuredFeature& m, Vec2 at) const {
+    return bearing_sigma_at(def, map.sonar(), feature(f), m, at);
+  }
+};
+
+/// For each feature of sector `s`, the measured feature that fits it best
+/// (squared Mahalanobis distance of the innovation, index); `part` is the
+/// part of the sector inside the prior's region.
+std::map<std::uint32_t, std::pair<double, std::size_t>> best_fits(
+    const ScanFrame& fr, std::uint32_t s, const Ring& part,
+    const std::vector<MeasuredFeature>& measured) {
+  const double k = fr.def.k;
+  const Vec2 p0 = fr.p0;
+  std::map<std::uint32_t, std::pair<double, std::size_t>> best;
+  for (const std::uint32_t f : fr.map.sectors()[s].features) {
+    const sectors::ExpectedFeature fb = fr.map.expected(s, f, &part);
+    const sectors::Feature& feat = fr.feature(f);
+    const Vec2 q = echo_point(feat, p0);
+    const double pred_r = norm(q - p0);
+    for (std::size_t m = 0; m < measured.size(); ++m) {
+      const MeasuredFeature& mf = measured[m];
+      const double tol_r = k * fr.sigma_r(mf.range_m);
+      if (mf.range_m < fb.range_m.lo - tol_r || mf.range_m > fb.range_m.hi + tol_r) continue;
+      const double world_bearing = fr.prior.mean.z() + (mf.bearing_rad - fr.odometry_heading);
+      // A corner is not heard over more bearings than its beam holds it.
+      if (feat.kind == FeatureKind::Corner &&
+          mf.width_rad() > widest_region(feat, fr.map.sonar(), fr.def.rcd))
+        continue;
+      const double sb = fr.bearing_sigma(f, mf, p0);
+      const double tol_b = k * std::hypot(fr.sigma_th, sb);
+      if (angle_gap(fb.bearing_rad, world_bearing) > tol_b) continue;
+      const double pred_b = predicted_centre(feat, p0, fr.map.sonar().max_incidence_rad);
+      // Squared Mahalanobis distance of the innovation: the prediction
+      // from the prior mean is as uncertain as the prior's position along
+      // the constraint (and, for a corner's bearing, across it).
+      const Vec2 dir = constraint_direction(feat, p0);
+      const Eigen::Vector2d along(dir.x, dir.y);
+      const Eigen::Vector2d across(-along.y(), along.x());
+      const Eigen::Matrix2d pos_cov = fr.prior.cov.topLeftCorner<2, 2>();
+      const double var_r = std::pow(fr.sigma_r(mf.range_m), 2) + along.dot(pos_cov * along);
+      double var_b = fr.sigma_th * fr.sigma_th + sb * sb;
+      if (feat.kind == FeatureKind::Corner)
+        var_b += across.dot(pos_cov * across) / std::max(pred_r * pred_r, 1e-6);
+      const double score = std::pow(mf.range_m - pred_r, 2) / var_r +
+                           std::pow(wrap_angle(world_bearing - pred_b), 2) / var_b;
+      auto it = best.find(f);
+      if (it == best.end() || score < it->second.first) best[f] = {score, m};
+    }
+  }
+  return best;
+}
+
+/// One hypothesis per distinct set of matches that the candidate sectors
+/// propose (sectors that agree share one), in the order of their match sets.
+std::vector<Hypothesis> propose(const ScanFrame& fr, const std::vector<std::uint32_t>& candidates,
+                                const Ring& region_poly,
+                                const std::vector<MeasuredFeature>& measured) {
   std::map<std::vector<std::pair<std::size_t, std::uint32_t>>, Hypothesis> by_matches;
-  for (const std::uint32_t s : out.candidate_sectors) {
-    const sectors::Sector& sector = map_.sectors()[s];
+  for (const std::uint32_t s : candidates) {
+    const sectors::Sector& sector = fr.map.sectors()[s];
     if (sector.features.empty()) continue;
     Ring part = clip_convex(sector.polygon.outer, region_poly);
     if (part.size() < 3) part = sector.polygon.outer;
-    // The best measured feature for each of the sector's features.
-    std::map<std::uint32_t, std::pair<double, std::size_t>> best;
-    for (const std::uint32_t f : sector.features) {
-      const sectors::ExpectedFeature fb = map_.expected(s, f, &part);
-      const sectors::Feature& feat = features[f];
-      const Vec2 q = echo_point(feat, p0);
-      const double pred_r = norm(q - p0);
-      for (std::size_t m = 0; m < measured.size(); ++m) {
-        const MeasuredFeature& mf = measured[m];
-        const double tol_r = k * sigma_r(mf.range_m);
-        if (mf.range_m < fb.range_m.lo - tol_r || mf.range_m > fb.range_m.hi + tol_r) continue;
-        const double world_bearing = prior.mean.z() + (mf.bearing_rad - odometry_heading);
-        // A corner is not heard over more bearings than its beam holds it.
-        if (feat.kind == FeatureKind::Corner &&
-            mf.width_rad() > widest_region(feat, map_.sonar(), def_.rcd))
-          continue;
-        const double sb = bearing_sigma_at(def_, map_.sonar(), feat, mf, p0);
-        const double tol_b = k * std::hypot(sigma_th, sb);
-        if (angle_gap(fb.bearing_rad, world_bearing) > tol_b) continue;
-        const double pred_b = predicted_centre(feat, p0, map_.sonar().max_incidence_rad);
-        // Squared Mahalanobis distance of the innovation: the prediction
-        // from the prior mean is as uncertain as the prior's position along
-        // the constraint (and, for a corner's bearing, across it).
-        const Vec2 dir = constraint_direction(feat, p0);
-        const Eigen::Vector2d along(dir.x, dir.y);
-        const Eigen::Vector2d across(-along.y(), along.x());
-        const Eigen::Matrix2d pos_cov = prior.cov.topLeftCorner<2, 2>();
-        const double var_r = std::pow(sigma_r(mf.range_m), 2) + along.dot(pos_cov * along);
-        double var_b = sigma_th * sigma_th + sb * sb;
-        if (feat.kind == FeatureKind::Corner)
-          var_b += across.dot(pos_cov * across) / std::max(pred_r * pred_r, 1e-6);
-        const double score = std::pow(mf.range_m - pred_r, 2) / var_r +
-                             std::pow(wrap_angle(world_bearing - pred_b), 2) / var_b;
-        auto it = best.find(f);
-        if (it == best.end() || score < it->second.first) best[f] = {score, m};
-      }
-    }
     // A measured feature goes to one map feature only: the best-scoring.
     std::map<std::size_t, std::pair<double, std::uint32_t>> owner;
-    for (const auto& [f, sm] : best) {
+    for (const auto& [f, sm] : best_fits(fr, s, part, measured)) {
       auto it = owner.find(sm.second);
       if (it == owner.end() || sm.first < it->second.first) owner[sm.second] = {sm.first, f};
     }
@@ -195,160 +221,195 @@ Localization SectorLocalizer::localize(const Belief& prior,
     for (const auto& [m, f] : key) h.matches.push_back({measured[m], f});
     h.proposed = h.matches;
   }
+  std::vector<Hypothesis> out;
+  out.reserve(by_matches.size());
+  for (auto& [key, h] : by_matches) out.push_back(std::move(h));
+  return out;
+}
+
+/// Gauss-Newton from the prior mean over the matches: false when the normal
+/// equations are singular; else `x`, the normal matrix and the residuals.
+bool least_squares(const ScanFrame& fr, const std::vector<Match>& matches, Eigen::Vector3d& x,
+                   Eigen::Matrix3d& jtj, Residuals& res) {
+  x = fr.prior.mean;
+  for (int it = 0; it < 15; ++it) {
+    res = {};
+    for (const Match& m : matches)
+      add_match(res, fr.feature(m.feature), x, m.measured.range_m,
+                m.measured.bearing_rad - fr.odometry_heading, fr.sigma_r(m.measured.range_m),
+                fr.bearing_sigma(m.feature, m.measured, {x.x(), x.y()}),
+                fr.map.sonar().max_incidence_rad);
+    jtj.setZero();
+    Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < res.r.size(); ++i) {
+      jtj += res.j[i].transpose() * res.j[i];
+      jtr += res.j[i].transpose() * res.r[i];
+    }
+    if (std::abs(jtj.determinant()) < 1e-12) return false;
+    const Eigen::Vector3d dx = -jtj.ldlt().solve(jtr);
+    x += dx;
+    x.z() = wrap_angle(x.z());
+    if (dx.head<2>().norm() < 1e-7 && std::abs(dx.z()) < 1e-7) break;
+  }
+  return true;
+}
+
+/// Whether some two matches constrain independent directions.
+bool has_independent_pair(const ScanFrame& fr, const std::vector<Match>& matches) {
+  for (std::size_t i = 0; i < matches.size(); ++i)
+    for (std::size_t j = i + 1; j < matches.size(); ++j)
+      if (std::abs(cross(constraint_direction(fr.feature(matches[i].feature), fr.p0),
+                         constraint_direction(fr.feature(matches[j].feature), fr.p0))) >=
+          fr.def.min_independence)
+        return true;
+  return false;
+}
+
+/// Precise localization: least squares, dropping the worst match while the
+/// residuals fail the chi-square test. Makes `h` precise when it succeeds.
+void refine_precise(const ScanFrame& fr, const Eigen::Matrix3d& prior_info, Hypothesis& h) {
+  while (h.matches.size() >= 2 && has_independent_pair(fr, h.matches)) {
+    Eigen::Vector3d x;
+    Eigen::Matrix3d jtj;
+    Residuals res;
+    if (!least_squares(fr, h.matches, x, jtj, res)) return;
+    double chi2 = 0.0;
+    std::size_t worst = 0;
+    double worst_r = -1.0;
+    for (std::size_t m = 0; m < h.matches.size(); ++m) {
+      const double r2 = res.r[2 * m] * res.r[2 * m] + res.r[2 * m + 1] * res.r[2 * m + 1];
+      chi2 += r2;
+      if (r2 > worst_r) {
+        worst_r = r2;
+        worst = m;
+      }
+    }
+    const int dof = static_cast<int>(res.r.size()) - 3;
+    if (chi2 > chi2_quantile(std::max(dof, 1), fr.def.chi2_quantile)) {
+      h.matches.erase(h.matches.begin() + static_cast<long>(worst));
+      continue;
+    }
+    h.kind = LocalizationKind::Precise;
+    h.belief.mean = x;
+    h.belief.cov = jtj.inverse();
+    // Widen by the chi-square per degree of freedom when the matches
+    // disagree more than their noise model says.
+    if (dof > 0 && chi2 > dof) h.belief.cov *= chi2 / dof;
+    h.chi2 = chi2;
+    const Eigen::Vector3d dprior(x.x() - fr.prior.mean.x(), x.y() - fr.prior.mean.y(),
+                                 wrap_angle(x.z() - fr.prior.mean.z()));
+    h.prior_distance2 = dprior.dot(prior_info * dprior);
+    return;
+  }
+}
+
+/// A match's strip (an annulus flattened to one) about the ellipse (c, a):
+/// unit normal n, offset d and half-width w.
+struct Strip {
+  Eigen::Vector2d n;
+  double d = 0.0, w = 0.0;
+};
+
+Strip strip_of(const ScanFrame& fr, const Match& m, const Eigen::Vector2d& c,
+               const Eigen::Matrix2d& a) {
+  const sectors::Feature& f = fr.feature(m.feature);
+  const Vec2 pc{c.x(), c.y()};
+  bool on_line = false;
+  const Vec2 q = echo_point(f, pc, &on_line);
+  Strip st;
+  st.w = fr.def.k * fr.sigma_r(m.measured.range_m);
+  if (on_line) {
+    st.n = {f.normal.x, f.normal.y};
+    st.d = dot(f.a, f.normal) + m.measured.range_m;
+  } else {
+    // An annulus about q, flattened to a strip across the ellipse and
+    // widened by the arc's sagitta over the ellipse's extent.
+    const Vec2 u = normalized(pc - q);
+    st.n = {u.x, u.y};
+    st.d = dot(q, u) + m.measured.range_m;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(a);
+    const double extent = 2.0 / std::sqrt(std::max(es.eigenvalues()(0), 1e-18));
+    st.w += extent * extent / (8.0 * std::max(m.measured.range_m, 1e-3));
+  }
+  return st;
+}
+
+/// How far a strip lies from the ellipse's centre, in units of the distance
+/// at which it would miss the ellipse.
+double strip_offset(const Strip& st, const Eigen::Vector2d& c, const Eigen::Matrix2d& a) {
+  return std::abs(st.n.dot(c) - st.d) / (st.w + std::sqrt(st.n.dot(a.inverse() * st.n)));
+}
+
+/// Relaxed localization: cut the k-sigma ellipse by each match's strip or
+/// annulus; the heading follows each bearing as a one-dimensional Kalman
+/// update. Matches whose strip misses the ellipse are dropped.
+void refine_relaxed(const ScanFrame& fr, Hypothesis& h) {
+  const double k = fr.def.k;
+  const Belief& prior = fr.prior;
+  Eigen::Vector2d c = prior.mean.head<2>();
+  Eigen::Matrix2d a = (prior.cov.topLeftCorner<2, 2>() * k * k).inverse();
+  double th = prior.mean.z(), var_th = prior.cov(2, 2);
+  // The strips nearest the prior cut first, so that one far strip (an
+  // object in front of a wall) cannot pull the ellipse away from the
+  // strips that agree with the prior.
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t i = 0; i < h.matches.size(); ++i)
+    order.emplace_back(strip_offset(strip_of(fr, h.matches[i], c, a), c, a), i);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<Match> kept;
+  for (const auto& [unused, index] : order) {
+    const Match& m = h.matches[index];
+    const Vec2 pc{c.x(), c.y()};
+    const Strip st = strip_of(fr, m, c, a);
+    // A strip that misses the ellipse contradicts the prior: the measured
+    // feature is something else (an object the map lacks, in front of the
+    // wall and parallel to it, is the common case).
+    if (strip_offset(st, c, a) > 1.0) continue;
+    kept.push_back(m);
+    Eigen::Vector2d c2;
+    Eigen::Matrix2d a2;
+    enclose_slab_cut(c, a, st.n, st.d, st.w, c2, a2);
+    c = c2;
+    a = a2;
+    // Heading from the bearing, as a one-dimensional Kalman update.
+    const double expected =
+        predicted_centre(fr.feature(m.feature), pc, fr.map.sonar().max_incidence_rad);
+    const double measured_th =
+        wrap_angle(expected - (m.measured.bearing_rad - fr.odometry_heading));
+    const double vb = std::pow(fr.bearing_sigma(m.feature, m.measured, pc), 2);
+    const double gain = var_th / (var_th + vb);
+    th = wrap_angle(th + gain * wrap_angle(measured_th - th));
+    var_th = (1.0 - gain) * var_th;
+  }
+  h.matches = std::move(kept);
+  h.kind = h.matches.empty() ? LocalizationKind::Failed : LocalizationKind::Relaxed;
+  h.belief.mean = {c.x(), c.y(), th};
+  h.belief.cov.setZero();
+  h.belief.cov.topLeftCorner<2, 2>() = a.inverse() / (k * k);
+  h.belief.cov(2, 2) = var_th;
+  h.chi2 = 0.0;
+  const Eigen::Vector2d dp = c - prior.mean.head<2>();
+  h.prior_distance2 = dp.dot(prior.cov.topLeftCorner<2, 2>().inverse() * dp);
+}
+
+}  // namespace
+
+Localization SectorLocalizer::localize(const Belief& prior,
+                                       const std::vector<MeasuredFeature>& measured,
+                                       double odometry_heading) const {
+  Localization out;
+  out.measured = measured;
+  out.belief = prior;
+  const ScanFrame frame(map_, def_, prior, odometry_heading);
+  const Ellipse region = prior.ellipse(def_.k);
+  out.candidate_sectors = map_.sectors_in(region);
 
   const Eigen::Matrix3d prior_info = prior.cov.inverse();
   std::vector<Hypothesis> hyps;
-  for (auto& [key, h0] : by_matches) {
-    Hypothesis h = h0;
-    // Precise: least squares, dropping the worst match while the residuals
-    // fail the chi-square test.
-    while (h.matches.size() >= 2) {
-      bool independent = false;
-      for (std::size_t i = 0; i < h.matches.size() && !independent; ++i)
-        for (std::size_t j = i + 1; j < h.matches.size() && !independent; ++j)
-          independent = std::abs(cross(constraint_direction(features[h.matches[i].feature], p0),
-                                       constraint_direction(features[h.matches[j].feature], p0))) >=
-                        def_.min_independence;
-      if (!independent) break;
-      Eigen::Vector3d x = prior.mean;
-      Eigen::Matrix3d jtj;
-      Residuals res;
-      bool ok = true;
-      for (int it = 0; it < 15; ++it) {
-        res = {};
-        for (const Match& m : h.matches)
-          add_match(
-              res, features[m.feature], x, m.measured.range_m,
-              m.measured.bearing_rad - odometry_heading, sigma_r(m.measured.range_m),
-              bearing_sigma_at(def_, map_.sonar(), features[m.feature], m.measured, {x.x(), x.y()}),
-              map_.sonar().max_incidence_rad);
-        jtj.setZero();
-        Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
-        for (std::size_t i = 0; i < res.r.size(); ++i) {
-          jtj += res.j[i].transpose() * res.j[i];
-          jtr += res.j[i].transpose() * res.r[i];
-        }
-        if (std::abs(jtj.determinant()) < 1e-12) {
-          ok = false;
-          break;
-        }
-        const Eigen::Vector3d dx = -jtj.ldlt().solve(jtr);
-        x += dx;
-        x.z() = wrap_angle(x.z());
-        if (dx.head<2>().norm() < 1e-7 && std::abs(dx.z()) < 1e-7) break;
-      }
-      if (!ok) break;
-      double chi2 = 0.0;
-      std::size_t worst = 0;
-      double worst_r = -1.0;
-      for (std::size_t m = 0; m < h.matches.size(); ++m) {
-        const double r2 = res.r[2 * m] * res.r[2 * m] + res.r[2 * m + 1] * res.r[2 * m + 1];
-        chi2 += r2;
-        if (r2 > worst_r) {
-          worst_r = r2;
-          worst = m;
-        }
-      }
-      const int dof = static_cast<int>(res.r.size()) - 3;
-      if (chi2 > chi2_quantile(std::max(dof, 1), def_.chi2_quantile)) {
-        h.matches.erase(h.matches.begin() + static_cast<long>(worst));
-        continue;
-      }
-      h.kind = LocalizationKind::Precise;
-      h.belief.mean = x;
-      h.belief.cov = jtj.inverse();
-      // Widen by the chi-square per degree of freedom when the matches
-      // disagree more than their noise model says.
-      if (dof > 0 && chi2 > dof) h.belief.cov *= chi2 / dof;
-      h.chi2 = chi2;
-      const Eigen::Vector3d dprior(x.x() - prior.mean.x(), x.y() - prior.mean.y(),
-                                   wrap_angle(x.z() - prior.mean.z()));
-      h.prior_distance2 = dprior.dot(prior_info * dprior);
-      break;
-    }
-    if (h.kind != LocalizationKind::Precise && !h.matches.empty()) {
-      // Relaxed: cut the k-sigma ellipse by each match's strip or annulus.
-      Eigen::Vector2d c = prior.mean.head<2>();
-      Eigen::Matrix2d a = (prior.cov.topLeftCorner<2, 2>() * k * k).inverse();
-      double th = prior.mean.z(), var_th = prior.cov(2, 2);
-      // Each match's strip (or annulus flattened to one) about the ellipse (c, a).
-      struct Strip {
-        Eigen::Vector2d n;
-        double d = 0.0, w = 0.0;
-      };
-      const auto strip_of = [&](const Match& m, const Eigen::Vector2d& c,
-                                const Eigen::Matrix2d& a) {
-        const sectors::Feature& f = features[m.feature];
-        const Vec2 pc{c.x(), c.y()};
-        bool on_line = false;
-        const Vec2 q = echo_point(f, pc, &on_line);
-        Strip st;
-        st.w = k * sigma_r(m.measured.range_m);
-        if (on_line) {
-          st.n = {f.normal.x, f.normal.y};
-          st.d = dot(f.a, f.normal) + m.measured.range_m;
-        } else {
-          // An annulus about q, flattened to a strip across the ellipse and
-          // widened by the arc's sagitta over the ellipse's extent.
-          const Vec2 u = normalized(pc - q);
-          st.n = {u.x, u.y};
-          st.d = dot(q, u) + m.measured.range_m;
-          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(a);
-          const double extent = 2.0 / std::sqrt(std::max(es.eigenvalues()(0), 1e-18));
-          st.w += extent * extent / (8.0 * std::max(m.measured.range_m, 1e-3));
-        }
-        return st;
-      };
-      // How far a strip lies from the ellipse's centre, in units of the
-      // distance at which it would miss the ellipse.
-      const auto offset = [](const Strip& st, const Eigen::Vector2d& c, const Eigen::Matrix2d& a) {
-        return std::abs(st.n.dot(c) - st.d) / (st.w + std::sqrt(st.n.dot(a.inverse() * st.n)));
-      };
-      // The strips nearest the prior cut first, so that one far strip (an
-      // object in front of a wall) cannot pull the ellipse away from the
-      // strips that agree with the prior.
-      std::vector<std::pair<double, std::size_t>> order;
-      for (std::size_t i = 0; i < h.matches.size(); ++i)
-        order.emplace_back(offset(strip_of(h.matches[i], c, a), c, a), i);
-      std::stable_sort(order.begin(), order.end(),
-                       [](const auto& x, const auto& y) { return x.first < y.first; });
-      std::vector<Match> kept;
-      for (const auto& [unused, index] : order) {
-        const Match& m = h.matches[index];
-        const sectors::Feature& f = features[m.feature];
-        const Vec2 pc{c.x(), c.y()};
-        const Strip st = strip_of(m, c, a);
-        const Eigen::Vector2d n = st.n;
-        const double d = st.d, w = st.w;
-        // A strip that misses the ellipse contradicts the prior: the
-        // measured feature is something else (an object the map lacks, in
-        // front of the wall and parallel to it, is the common case).
-        if (offset(st, c, a) > 1.0) continue;
-        kept.push_back(m);
-        Eigen::Vector2d c2;
-        Eigen::Matrix2d a2;
-        enclose_slab_cut(c, a, n, d, w, c2, a2);
-        c = c2;
-        a = a2;
-        // Heading from the bearing, as a one-dimensional Kalman update.
-        const double expected = predicted_centre(f, pc, map_.sonar().max_incidence_rad);
-        const double measured_th =
-            wrap_angle(expected - (m.measured.bearing_rad - odometry_heading));
-        const double vb = std::pow(bearing_sigma_at(def_, map_.sonar(), f, m.measured, pc), 2);
-        const double gain = var_th / (var_th + vb);
-        th = wrap_angle(th + gain * wrap_angle(measured_th - th));
-        var_th = (1.0 - gain) * var_th;
-      }
-      h.matches = std::move(kept);
-      h.kind = h.matches.empty() ? LocalizationKind::Failed : LocalizationKind::Relaxed;
-      h.belief.mean = {c.x(), c.y(), th};
-      h.belief.cov.setZero();
-      h.belief.cov.topLeftCorner<2, 2>() = a.inverse() / (k * k);
-      h.belief.cov(2, 2) = var_th;
-      h.chi2 = 0.0;
-      const Eigen::Vector2d dp = c - prior.mean.head<2>();
-      h.prior_distance2 = dp.dot(prior.cov.topLeftCorner<2, 2>().inverse() * dp);
-    }
+  for (Hypothesis& h : propose(frame, out.candidate_sectors, region.outer_polygon(32), measured)) {
+    refine_precise(frame, prior_info, h);
+    if (h.kind != LocalizationKind::Precise && !h.matches.empty()) refine_relaxed(frame, h);
     if (h.kind != LocalizationKind::Failed) hyps.push_back(std::move(h));
   }
   std::sort(hyps.begin(), hyps.end(), [](const Hypothesis& x, const Hypothesis& y) {

@@ -176,62 +176,47 @@ void ArcosServer::handshake(robot::Transport& link, const Packet& p) {
   }
 }
 
-void ArcosServer::obey(robot::Transport& link, const Packet& p, double wall_s, const Log& log) {
-  const std::uint8_t id = p.id();
-  last_command_s_ = wall_s;
-  watchdog_tripped_ = false;
-  if (id == static_cast<std::uint8_t>(Command::SimSetPose)) {
-    // An argument-type byte, then three 4-byte integers.
-    if (p.body.size() < 14) {
-      ++stats_.bad_commands;
-      if (log)
-        log("bad command: SIM_SET_POSE of " + std::to_string(p.body.size()) +
-            " bytes, expected an argument-type byte and three 4-byte integers (14 bytes)");
-      return;
-    }
-    ++stats_.commands;
-    const Pose2 to{s32_at(p.body, 2) / 1000.0, s32_at(p.body, 6) / 1000.0,
-                   wrap_angle(s32_at(p.body, 10) * kDeg)};
-    if (robot_.world().collides(to)) {
-      if (log) log("SIM_SET_POSE to a pose that overlaps a wall or an obstacle: placed anyway");
-    }
-    halt();
-    robot_.teleport(to);
-    if (log)
-      log("SIM_SET_POSE: robot moved to " + std::to_string(to.x_m) + ", " + std::to_string(to.y_m) +
-          " m, " + std::to_string(to.heading_rad / kDeg) + " deg; odometry unchanged");
-    apply_motion();
-    return;
-  }
-  std::string err;
-  const auto c = decode_command(p, &err);
-  if (!c) {
+void ArcosServer::set_pose(const Packet& p, const Log& log) {
+  // An argument-type byte, then three 4-byte integers.
+  if (p.body.size() < 14) {
     ++stats_.bad_commands;
-    if (log) log("bad command: " + err);
+    if (log)
+      log("bad command: SIM_SET_POSE of " + std::to_string(p.body.size()) +
+          " bytes, expected an argument-type byte and three 4-byte integers (14 bytes)");
     return;
   }
-  const int v = c->arg.value;
-  const bool has_arg = c->arg.kind == Argument::Kind::Int;
-  const SubtypeParams& k = params(def_.subtype);
-  switch (static_cast<Command>(id)) {
-    case Command::Pulse:
-    case Command::Open:
-      break;
-    case Command::Close:
-      // Back to waiting for a handshake on the same link.
-      ++stats_.commands;
-      robot_.stop();
-      motors_ = false;
-      state_ = State::Sync0;
-      closed_ = true;
-      simstat_mode_ = 0;
-      queue_.clear();
-      if (log) log("client closed the robot");
-      return;
+  ++stats_.commands;
+  const Pose2 to{s32_at(p.body, 2) / 1000.0, s32_at(p.body, 6) / 1000.0,
+                 wrap_angle(s32_at(p.body, 10) * kDeg)};
+  if (robot_.world().collides(to)) {
+    if (log) log("SIM_SET_POSE to a pose that overlaps a wall or an obstacle: placed anyway");
+  }
+  halt();
+  robot_.teleport(to);
+  if (log)
+    log("SIM_SET_POSE: robot moved to " + std::to_string(to.x_m) + ", " + std::to_string(to.y_m) +
+        " m, " + std::to_string(to.heading_rad / kDeg) + " deg; odometry unchanged");
+  apply_motion();
+}
+
+void ArcosServer::close_session(const Log& log) {
+  // Back to waiting for a handshake on the same link.
+  ++stats_.commands;
+  robot_.stop();
+  motors_ = false;
+  state_ = State::Sync0;
+  closed_ = true;
+  simstat_mode_ = 0;
+  queue_.clear();
+  if (log) log("client closed the robot");
+}
+
+bool ArcosServer::motion_command(Command c, int v) {
+  switch (c) {
     case Command::Enable:
       motors_ = v != 0;
       if (!motors_) halt();
-      break;
+      return true;
     case Command::SetA:
       // A positive argument sets the acceleration, a negative one the
       // deceleration (ARIA sends both).
@@ -239,77 +224,88 @@ void ArcosServer::obey(robot::Transport& link, const Packet& p, double wall_s, c
       if (v < 0) trans_decel_ = -v;
       robot_.set_accelerations(trans_accel_ / 1000.0, rot_accel_ * kDeg);
       robot_.set_decelerations(trans_decel_ / 1000.0, rot_decel_ * kDeg);
-      break;
+      return true;
     case Command::SetRA:
       if (v > 0) rot_accel_ = v;
       if (v < 0) rot_decel_ = -v;
       robot_.set_accelerations(trans_accel_ / 1000.0, rot_accel_ * kDeg);
       robot_.set_decelerations(trans_decel_ / 1000.0, rot_decel_ * kDeg);
-      break;
+      return true;
     case Command::SetV:
       max_trans_mms_ = std::clamp(std::abs(v), 1, 1000);
-      break;
+      return true;
     case Command::SetRV:
       max_rot_dps_ = std::clamp(std::abs(v), 1, 300);
-      break;
+      return true;
     case Command::SetO:
       origin_ = robot_.odometry().pose;
-      break;
+      return true;
     case Command::Move:
       mode_ = Mode::Move;
       move_start_ = robot_.odometry().pose;
       move_left_m_ = v / 1000.0;
-      break;
+      return true;
     case Command::Rotate:
     case Command::RVel:
       if (mode_ != Mode::Velocity) trans_mms_ = 0;
       mode_ = Mode::Velocity;
       rot_dps_ = std::clamp<double>(v, -max_rot_dps_, max_rot_dps_);
-      break;
+      return true;
     case Command::Vel:
       if (mode_ != Mode::Velocity) rot_dps_ = 0;
       mode_ = Mode::Velocity;
       trans_mms_ = std::clamp<double>(v, -max_trans_mms_, max_trans_mms_);
-      break;
+      return true;
     case Command::Head:
       mode_ = Mode::Heading;
       trans_mms_ = 0;
       target_heading_rad_ = wrap_angle(origin_.heading_rad + v * kDeg);
-      break;
+      return true;
     case Command::DHead:
       mode_ = Mode::Turn;
       trans_mms_ = 0;
       turn_left_rad_ = v * kDeg;
       turn_last_rad_ = robot_.odometry().pose.heading_rad;
-      break;
-    case Command::Config: {
-      long sent = 0;
-      emit(link, encode_config(config()), sent);
-      break;
-    }
-    case Command::Sonar:
-      robot_.set_sonar_enabled(v != 0);
-      break;
+      return true;
     case Command::Stop:
       halt();
-      break;
+      return true;
     case Command::EStop:
       halt();
       robot_.emergency_stop();
-      break;
+      return true;
     case Command::Vel2: {
       mode_ = Mode::Wheels;
-      const auto [l, r] = vel2_speeds(v, k.vel2_div);
+      const auto [l, r] = vel2_speeds(v, params(def_.subtype).vel2_div);
       left_mms_ = std::clamp(l, -max_trans_mms_, max_trans_mms_);
       right_mms_ = std::clamp(r, -max_trans_mms_, max_trans_mms_);
-      break;
+      return true;
     }
+    default:
+      return false;
+  }
+}
+
+bool ArcosServer::session_command(robot::Transport& link, Command c, int v, bool has_arg,
+                                  const Log& log) {
+  switch (c) {
+    case Command::Pulse:
+    case Command::Open:
+      return true;
+    case Command::Config: {
+      long sent = 0;
+      emit(link, encode_config(config()), sent);
+      return true;
+    }
+    case Command::Sonar:
+      robot_.set_sonar_enabled(v != 0);
+      return true;
     case Command::BumpStall:
-      break;  // no bumpers on the AmigoBot: nothing to configure
+      return true;  // no bumpers on the AmigoBot: nothing to configure
     case Command::HostBaud: {
       static const int rates[] = {9600, 19200, 38400, 57600, 115200};
       if (v >= 0 && v <= 4) link.set_baud(rates[v]);
-      break;
+      return true;
     }
     case Command::SimStat:
       // None or 1: one SIMSTAT now; 2: one before each SIP; 0: no more.
@@ -320,18 +316,45 @@ void ArcosServer::obey(robot::Transport& link, const Packet& p, double wall_s, c
       } else if (log) {
         log("SIM_STAT " + std::to_string(v) + " ignored (expected 0, 1 or 2)");
       }
-      break;
+      return true;
     case Command::SimReset:
       // Back to the start, odometry reset to 0, 0, 0.
       halt();
       robot_.place(home_);
       origin_ = robot_.odometry().pose;
       if (log) log("SIM_RESET: robot back at its start, odometry 0, 0, 0");
-      break;
+      return true;
     default:
-      ++stats_.unsupported;
-      if (log) log("ignored unsupported command " + command_name(id));
-      return;
+      return false;
+  }
+}
+
+void ArcosServer::obey(robot::Transport& link, const Packet& p, double wall_s, const Log& log) {
+  const std::uint8_t id = p.id();
+  last_command_s_ = wall_s;
+  watchdog_tripped_ = false;
+  if (id == static_cast<std::uint8_t>(Command::SimSetPose)) {
+    set_pose(p, log);
+    return;
+  }
+  std::string err;
+  const auto c = decode_command(p, &err);
+  if (!c) {
+    ++stats_.bad_commands;
+    if (log) log("bad command: " + err);
+    return;
+  }
+  const Command command = static_cast<Command>(id);
+  if (command == Command::Close) {
+    close_session(log);
+    return;
+  }
+  const int v = c->arg.value;
+  if (!motion_command(command, v) &&
+      !session_command(link, command, v, c->arg.kind == Argument::Kind::Int, log)) {
+    ++stats_.unsupported;
+    if (log) log("ignored unsupported command " + command_name(id));
+    return;
   }
   ++stats_.commands;
   apply_motion();

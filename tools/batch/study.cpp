@@ -533,10 +533,9 @@ int write_job_script(const BatchOptions& o) {
   return 0;
 }
 
-}  // namespace
-
-int run_batch(const BatchOptions& given) {
-  const BatchOptions o = given.resume.empty() ? given : resumed(given.resume, given.jobs);
+// The options' own checks (the scenarios are read after them); the shard
+// as K of M.
+void check_options(const BatchOptions& o, const BatchOptions& given, int& shard_k, int& shard_m) {
   if (!given.resume.empty() && (!given.scenarios.empty() || !given.out.empty()))
     throw UsageError(
         "--resume DIR takes the study's own scenarios, options and folder; give no "
@@ -550,64 +549,68 @@ int run_batch(const BatchOptions& given) {
   if (!o.start.empty() && o.start != "unknown")
     throw UsageError("--start takes 'unknown' (every run localizes globally first), got '" +
                      o.start + "'");
-  int shard_k = 1, shard_m = 1;
+  shard_k = shard_m = 1;
   if (!o.shard.empty() && !parse_shard(o.shard, shard_k, shard_m))
     throw UsageError("--shard must be K/M with 1 <= K <= M, got '" + o.shard + "'");
-  std::vector<std::string> strategies = o.strategies;
-  if (strategies.empty()) strategies.push_back("");
-  for (const std::string& s : strategies)
+  for (const std::string& s : o.strategies)
     if (!s.empty() && !nav::parse_strategy(s))
       throw UsageError("--strategies: unknown strategy '" + s +
                        "' (expected sectors, fixed-interval or dead-reckoning)");
-  // Every scenario is read with every value of --set before any run starts:
-  // a bad file, key or value stops the batch at once.
-  const std::vector<Variant> variants = variants_of(o.sets);
-  std::vector<Scenario> scenarios;
-  for (const std::string& f : o.scenarios)
-    for (const Variant& v : variants) scenarios.push_back(load_scenario(f, v.set));
-  if (o.slurm || o.parallel) return write_job_script(o);
+}
 
+// Every scenario x values of --set x strategy x seed, and of them the tasks
+// of shard K of M.
+std::vector<Task> shard_tasks(const BatchOptions& o, std::size_t scenarios, std::size_t variants,
+                              int shard_k, int shard_m) {
+  std::vector<std::string> strategies = o.strategies;
+  if (strategies.empty()) strategies.push_back("");
   std::vector<Task> all;
-  for (std::size_t s = 0; s < scenarios.size(); ++s)
+  for (std::size_t s = 0; s < scenarios; ++s)
     for (const std::string& st : strategies)
       for (int k = 0; k < o.seeds; ++k)
-        all.push_back({all.size(), s, s % variants.size(), st,
+        all.push_back({all.size(), s, s % variants, st,
                        o.first_seed + static_cast<std::uint64_t>(k), static_cast<std::size_t>(k)});
   std::vector<Task> mine;
   for (const Task& t : all)
     if (static_cast<int>(t.index % static_cast<std::size_t>(shard_m)) == shard_k - 1)
       mine.push_back(t);
+  return mine;
+}
 
-  const fs::path dir(o.out);
+// The study's folder made ready: the tasks still to run (a new study starts
+// clean; a resumed one keeps every whole record and runs only the tasks
+// without one) and study.json written.
+std::vector<Task> prepare_folder(const fs::path& dir, const std::vector<Task>& mine,
+                                 const BatchOptions& o, const BatchOptions& given) {
   std::error_code ec;
   fs::create_directories(dir / "runs", ec);
   if (!ec && (o.video_every > 0 || o.video_failures)) fs::create_directories(dir / "videos", ec);
   if (ec) throw UsageError("cannot create " + (dir / "runs").string() + ": " + ec.message());
-  // A new study starts clean; a resumed one keeps every whole record and
-  // runs only the tasks without one.
   std::vector<Task> todo;
   for (const Task& t : mine) {
     if (!given.resume.empty() && has_record(dir, t.index)) continue;
     fs::remove(record_path(dir, t.index), ec);
     todo.push_back(t);
   }
-  {
-    // A resumed study keeps how it was made and adds how it was resumed.
-    json made = study_of(o);
-    if (!given.resume.empty()) {
-      std::ifstream in(dir / "study.json");
-      made = json::parse(in);
-      made["resumed_by"].push_back(given.command);
-    }
-    std::ofstream study(dir / "study.json");
-    study << made.dump(2) << "\n";
-    if (!study) throw IoError("cannot write " + (dir / "study.json").string());
+  // A resumed study keeps how it was made and adds how it was resumed.
+  json made = study_of(o);
+  if (!given.resume.empty()) {
+    std::ifstream in(dir / "study.json");
+    made = json::parse(in);
+    made["resumed_by"].push_back(given.command);
   }
+  std::ofstream study(dir / "study.json");
+  study << made.dump(2) << "\n";
+  if (!study) throw IoError("cannot write " + (dir / "study.json").string());
+  return todo;
+}
 
-  // Workers: task i of this shard goes to worker i mod J.
-  const int jobs = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, todo.size())));
-  int pipe_fd[2];
-  if (::pipe(pipe_fd) != 0) throw std::runtime_error("cannot create a pipe");
+// Worker processes for `todo`: task i goes to worker i mod `jobs`; each
+// writes one byte per finished run to `fd` ('y' when reached).
+std::vector<pid_t> start_workers(const std::vector<Scenario>& scenarios,
+                                 const std::vector<Variant>& variants,
+                                 const std::vector<Task>& todo, int jobs, const WorkDef& def,
+                                 const int pipe_fd[2]) {
   std::vector<pid_t> workers;
   std::cout.flush();
   std::cerr.flush();
@@ -622,10 +625,7 @@ int run_batch(const BatchOptions& given) {
       ::close(pipe_fd[0]);
       int status = 0;
       try {
-        work(scenarios, variants, share,
-             WorkDef{dir, o.video_every, o.video_failures, o.success_error_m,
-                     o.start.empty() ? 0 : 3},
-             pipe_fd[1]);
+        work(scenarios, variants, share, def, pipe_fd[1]);
       } catch (...) {
         status = 1;
       }
@@ -635,11 +635,15 @@ int run_batch(const BatchOptions& given) {
     }
     workers.push_back(pid);
   }
-  ::close(pipe_fd[1]);
+  return workers;
+}
 
-  // Progress: a bar on a terminal, plain lines otherwise.
+// Follows the workers' news on `fd` until they close it, with progress (a
+// bar on a terminal, plain lines otherwise), and reaps them; true when a
+// worker failed.
+bool watch_workers(int fd, const std::vector<pid_t>& workers, std::size_t runs,
+                   std::chrono::steady_clock::time_point t0) {
   const bool tty = ::isatty(STDERR_FILENO) == 1;
-  const auto t0 = std::chrono::steady_clock::now();
   std::size_t done = 0, failures = 0, last_line = 0;
   char c;
   bool forwarded = false;
@@ -647,41 +651,71 @@ int run_batch(const BatchOptions& given) {
     // Waits for a worker's news a fifth of a second at a time, so that an
     // interruption of this process alone (SIGINT to its pid) reaches the
     // workers too: each finishes nothing more and records nothing cut short.
-    pollfd pfd{pipe_fd[0], POLLIN, 0};
+    pollfd pfd{fd, POLLIN, 0};
     const int ready = ::poll(&pfd, 1, 200);
     if (interrupted() && !forwarded) {
       forwarded = true;
       for (const pid_t pid : workers) ::kill(pid, SIGINT);
     }
     if (ready == 0 || (ready < 0 && errno == EINTR)) continue;
-    if (ready < 0 || ::read(pipe_fd[0], &c, 1) != 1) break;
+    if (ready < 0 || ::read(fd, &c, 1) != 1) break;
     ++done;
     if (c != 'y') ++failures;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double left = el / static_cast<double>(done) * static_cast<double>(todo.size() - done);
+    const double left = el / static_cast<double>(done) * static_cast<double>(runs - done);
     if (tty) {
       const int width = 30;
-      const int fill = static_cast<int>(width * done / todo.size());
+      const int fill = static_cast<int>(width * done / runs);
       std::fprintf(stderr, "\r[%s%s] %zu/%zu runs, %zu not reached, %.0f s left   ",
                    std::string(static_cast<std::size_t>(fill), '#').c_str(),
-                   std::string(static_cast<std::size_t>(width - fill), '.').c_str(), done,
-                   todo.size(), failures, left);
-    } else if (done == todo.size() ||
-               done - last_line >= std::max<std::size_t>(1, todo.size() / 20)) {
+                   std::string(static_cast<std::size_t>(width - fill), '.').c_str(), done, runs,
+                   failures, left);
+    } else if (done == runs || done - last_line >= std::max<std::size_t>(1, runs / 20)) {
       std::fprintf(stderr,
                    "batch: %zu/%zu runs done, %zu not reached, %.0f s elapsed, %.0f s left\n", done,
-                   todo.size(), failures, el, left);
+                   runs, failures, el, left);
       last_line = done;
     }
   }
   if (tty) std::fprintf(stderr, "\n");
-  ::close(pipe_fd[0]);
   bool worker_failed = false;
   for (const pid_t pid : workers) {
     int status = 0;
     ::waitpid(pid, &status, 0);
     worker_failed = worker_failed || !WIFEXITED(status) || WEXITSTATUS(status) != 0;
   }
+  return worker_failed;
+}
+
+}  // namespace
+
+int run_batch(const BatchOptions& given) {
+  const BatchOptions o = given.resume.empty() ? given : resumed(given.resume, given.jobs);
+  int shard_k = 1, shard_m = 1;
+  check_options(o, given, shard_k, shard_m);
+  // Every scenario is read with every value of --set before any run starts:
+  // a bad file, key or value stops the batch at once.
+  const std::vector<Variant> variants = variants_of(o.sets);
+  std::vector<Scenario> scenarios;
+  for (const std::string& f : o.scenarios)
+    for (const Variant& v : variants) scenarios.push_back(load_scenario(f, v.set));
+  if (o.slurm || o.parallel) return write_job_script(o);
+
+  const std::vector<Task> mine =
+      shard_tasks(o, scenarios.size(), variants.size(), shard_k, shard_m);
+  const fs::path dir(o.out);
+  const std::vector<Task> todo = prepare_folder(dir, mine, o, given);
+
+  const int jobs = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, todo.size())));
+  int pipe_fd[2];
+  if (::pipe(pipe_fd) != 0) throw std::runtime_error("cannot create a pipe");
+  const WorkDef def{dir, o.video_every, o.video_failures, o.success_error_m,
+                    o.start.empty() ? 0 : 3};
+  const std::vector<pid_t> workers = start_workers(scenarios, variants, todo, jobs, def, pipe_fd);
+  ::close(pipe_fd[1]);
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool worker_failed = watch_workers(pipe_fd[0], workers, todo.size(), t0);
+  ::close(pipe_fd[0]);
 
   // Outputs in task order, whatever the number of workers.
   std::vector<std::string> lines;

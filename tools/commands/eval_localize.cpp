@@ -134,6 +134,145 @@ void add_method_rows(const MethodStats& st, int trials, double u, std::ostream& 
                   {"mean_time_s", st.time_s / n}});
 }
 
+// The methods to compare: --methods, or every tracking method (global:
+// global-sectors); a global method only with --global and no other.
+std::vector<std::string> chosen_methods(const EvalLocalizeOptions& o) {
+  const std::vector<std::string> methods = !o.methods.empty() ? o.methods
+                                           : o.global ? std::vector<std::string>{"global-sectors"}
+                                                      : nav::localizer_names();
+  for (const std::string& m : methods)
+    if ((m.rfind("global-", 0) == 0) != o.global)
+      throw UsageError("--methods " + m + ": " +
+                       (o.global ? "--global takes the methods global-sectors and global-mcl-field"
+                                 : "a global method needs --global"));
+  return methods;
+}
+
+// The true poses of the trials: uniform over the map's bounds, kept where
+// the robot stands in free space with room to turn and the options'
+// conditions on the view hold.
+class TruthSampler {
+ public:
+  TruthSampler(const Scenario& sc, const sectors::SectorMap& sm, const sim::SimRobot& robot,
+               const EvalLocalizeOptions& o)
+      : sc_(sc),
+        sm_(sm),
+        robot_(robot),
+        o_(o),
+        occluders_(sc.map),
+        bounds_(sc.map.bounds()),
+        clearance_(robot.description().radius_m + 0.02) {}
+
+  // The next true pose and its sector.
+  std::pair<Pose2, std::uint32_t> next(Rng& rng) {
+    while (true) {
+      if (++attempts_ > 1000L * o_.trials + 100000)
+        throw UsageError("no room to turn in place in the free space of " + sc_.source);
+      const Box2& b = bounds_;
+      const Pose2 truth{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                        b.min.y + rng.uniform() * (b.max.y - b.min.y),
+                        wrap_angle(2 * std::numbers::pi * rng.uniform())};
+      if (!sc_.map.in_free_space(truth.position()) ||
+          sc_.map.clearance(truth.position()) < clearance_)
+        continue;
+      if (robot_.world().collides(truth)) continue;
+      if (o_.unknown_in_view && !sees_unknown_obstacle(sc_, occluders_, truth.position())) continue;
+      const auto sector = sm_.locate(truth.position());
+      if (!sector ||
+          static_cast<int>(sm_.sectors()[*sector].visibility_number()) < o_.min_visibility)
+        continue;
+      return {truth, *sector};
+    }
+  }
+
+ private:
+  const Scenario& sc_;
+  const sectors::SectorMap& sm_;
+  const sim::SimRobot& robot_;
+  const EvalLocalizeOptions& o_;
+  const sectors::Occluders occluders_;
+  const Box2 bounds_;
+  const double clearance_;
+  long attempts_ = 0;
+};
+
+// What one trial was, for its rows of the trials CSV.
+struct Trial {
+  int index = 0;
+  const nav::Belief* prior = nullptr;  // none: global
+  std::uint32_t sector = 0;
+  std::size_t visibility = 0;
+};
+
+// One method's result `r` of a trial whose truth at its end is `at`, into
+// the method's statistics and the trials CSV (when asked for).
+void count_trial(MethodStats& st, const nav::Localization& r, const Pose2& at, const Trial& trial,
+                 const EvalLocalizeOptions& o, double k, double success_m, double u,
+                 std::ostringstream* trials_csv) {
+  const double pe = norm(r.belief.pose().position() - at.position());
+  const double he = std::abs(wrap_angle(r.belief.mean.z() - at.heading_rad));
+  if (r.kind == nav::LocalizationKind::Precise) ++st.precise;
+  if (r.kind == nav::LocalizationKind::Relaxed) ++st.relaxed;
+  if (r.kind == nav::LocalizationKind::Failed) ++st.failed;
+  const bool inside = r.belief.ellipse(k).contains(at.position());
+  if (inside) ++st.inside;
+  // Success: localized, and the position error is below the prior's sigma
+  // (global: within 3 in and 3 degrees).
+  if (r.kind != nav::LocalizationKind::Failed &&
+      (o.global ? pe <= 3 * 0.0254 && he <= 3 * kDeg : pe < success_m))
+    ++st.success;
+  st.pos_err.push_back(pe);
+  st.head_err.push_back(he);
+  if (!trials_csv) return;
+  std::string ids;
+  for (const nav::Match& m : r.matches) {
+    if (!ids.empty()) ids += ' ';
+    ids += std::to_string(m.feature);
+  }
+  std::ostringstream& out = *trials_csv;
+  out << trial.index << "," << st.method << "," << at.x_m / u << "," << at.y_m / u << ","
+      << at.heading_rad / kDeg << ",";
+  if (!trial.prior)
+    out << ",,";  // no prior
+  else
+    out << trial.prior->mean.x() / u << "," << trial.prior->mean.y() / u << ","
+        << trial.prior->mean.z() / kDeg;
+  out << "," << trial.sector << "," << trial.visibility << "," << r.measured.size() << ","
+      << nav::kind_name(r.kind) << "," << r.belief.mean.x() / u << "," << r.belief.mean.y() / u
+      << "," << r.belief.mean.z() / kDeg << "," << pe / u << "," << he / kDeg << "," << inside
+      << "," << r.hypotheses.size() << "," << ids << "\n";
+}
+
+// The table (after its `header`), the CSV and JSON of the methods'
+// statistics, and the trials CSV, where the options ask for them.
+void write_results(const EvalLocalizeOptions& o, const Scenario& sc,
+                   const std::vector<MethodStats>& stats, const std::string& header,
+                   const std::string& trials) {
+  const double u = sc.unit_m();
+  std::ostringstream table;
+  table << header;
+  table << "method            success  precise  relaxed  failed  pos_med  pos_p95  head_med  "
+           "head_p95  "
+           "inside  ms/update\n";
+  std::ostringstream csv;
+  csv << "method,trials,success_rate,precise,relaxed,failed,median_position_error_m,"
+         "p95_position_error_m,median_heading_error_rad,p95_heading_error_rad,inside_rate,"
+         "mean_time_s\n";
+  json rows = json::array();
+  for (const MethodStats& st : stats) add_method_rows(st, o.trials, u, table, csv, rows);
+  table << "(units: " << unit_name(sc.units) << " and degrees; success: "
+        << (o.global ? "within 3 in and 3 degrees of the true pose"
+                     : "localized with a position error below the belief's sigma")
+        << ")\n";
+  (o.json == "-" ? std::cerr : std::cout) << table.str();
+  if (!o.csv.empty()) write_text(o.csv, csv.str());
+  if (!o.trials_csv.empty()) write_text(o.trials_csv, trials);
+  if (!o.json.empty())
+    write_text(
+        o.json,
+        json({{"scenario", sc.name}, {"seed", sc.sim.seed}, {"methods", rows}}).dump(1) + "\n");
+}
+
 }  // namespace
 
 int run_eval_localize(const EvalLocalizeOptions& o) {
@@ -155,15 +294,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   if (o.global && o.scans < 1) throw UsageError("--scans must be at least 1");
   sim::SimRobot robot(sim_robot_def(sc));
   Rng rng = Rng(sc.sim.seed).stream(7);
-  std::vector<MethodStats> stats;
-  const std::vector<std::string> methods = !o.methods.empty() ? o.methods
-                                           : o.global ? std::vector<std::string>{"global-sectors"}
-                                                      : nav::localizer_names();
-  for (const std::string& m : methods)
-    if ((m.rfind("global-", 0) == 0) != o.global)
-      throw UsageError("--methods " + m + ": " +
-                       (o.global ? "--global takes the methods global-sectors and global-mcl-field"
-                                 : "a global method needs --global"));
+  const std::vector<std::string> methods = chosen_methods(o);
   // The likelihood field, a precomputation like the sectors, shared by the
   // trials (its build time is reported apart).
   const auto f0 = std::chrono::steady_clock::now();
@@ -171,6 +302,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   const double field_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - f0).count();
   int global_scans = 0;
+  std::vector<MethodStats> stats;
   for (const std::string& m : methods) {
     MethodStats st;
     st.method = m;
@@ -178,28 +310,13 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   }
   if (o.unknown_in_view && sc.world.unknown_obstacles.empty())
     throw UsageError("--unknown-in-view: " + sc.source + " has no world.unknown_obstacles");
-  const sectors::Occluders occluders(sc.map);
-  const Box2 b = sc.map.bounds();
-  const double clearance = robot.description().radius_m + 0.02;
+  TruthSampler truths(sc, sm, robot, o);
   std::ostringstream trials_csv;
   trials_csv << "trial,method,true_x,true_y,true_heading,believed_x,believed_y,believed_heading,"
                 "sector,visibility_number,regions,kind,estimate_x,estimate_y,estimate_heading,"
                 "position_error,heading_error,inside,hypotheses,matched_features\n";
-  int done = 0;
-  long attempts = 0;
-  while (done < o.trials) {
-    if (++attempts > 1000L * o.trials + 100000)
-      throw UsageError("no room to turn in place in the free space of " + sc.source);
-    const Pose2 truth{b.min.x + rng.uniform() * (b.max.x - b.min.x),
-                      b.min.y + rng.uniform() * (b.max.y - b.min.y),
-                      wrap_angle(2 * std::numbers::pi * rng.uniform())};
-    if (!sc.map.in_free_space(truth.position()) || sc.map.clearance(truth.position()) < clearance)
-      continue;
-    if (robot.world().collides(truth)) continue;
-    if (o.unknown_in_view && !sees_unknown_obstacle(sc, occluders, truth.position())) continue;
-    const auto sector = sm.locate(truth.position());
-    if (!sector || static_cast<int>(sm.sectors()[*sector].visibility_number()) < o.min_visibility)
-      continue;
+  for (int done = 0; done < o.trials; ++done) {
+    const auto [truth, sector] = truths.next(rng);
     robot.place(truth);
     const robot::Scan scan = robot::scan(robot);
     nav::Belief prior;
@@ -215,43 +332,13 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
       g = localize_globally(robot, global, truth, o.scans, moves, sc.motion);
       global_scans += static_cast<int>(g->scans.size());
     }
+    const Trial trial{done, o.global ? nullptr : &prior, sector,
+                      sm.sectors()[sector].visibility_number()};
     for (MethodStats& st : stats) {
       const auto [r, at] = estimate(st, sc, sm, field, trial_seed, truth, prior, scan, g);
-      const double pe = norm(r.belief.pose().position() - at.position());
-      const double he = std::abs(wrap_angle(r.belief.mean.z() - at.heading_rad));
-      if (r.kind == nav::LocalizationKind::Precise) ++st.precise;
-      if (r.kind == nav::LocalizationKind::Relaxed) ++st.relaxed;
-      if (r.kind == nav::LocalizationKind::Failed) ++st.failed;
-      const bool inside = r.belief.ellipse(def.k).contains(at.position());
-      if (inside) ++st.inside;
-      // Success: localized, and the position error is below the prior's sigma
-      // (global: within 3 in and 3 degrees).
-      if (r.kind != nav::LocalizationKind::Failed &&
-          (o.global ? pe <= 3 * 0.0254 && he <= 3 * kDeg : pe < std::min(sxy, syy)))
-        ++st.success;
-      st.pos_err.push_back(pe);
-      st.head_err.push_back(he);
-      if (!o.trials_csv.empty()) {
-        std::string ids;
-        for (const nav::Match& m : r.matches) {
-          if (!ids.empty()) ids += ' ';
-          ids += std::to_string(m.feature);
-        }
-        trials_csv << done << "," << st.method << "," << at.x_m / u << "," << at.y_m / u << ","
-                   << at.heading_rad / kDeg << ",";
-        if (o.global)
-          trials_csv << ",,";  // no prior
-        else
-          trials_csv << prior.mean.x() / u << "," << prior.mean.y() / u << ","
-                     << prior.mean.z() / kDeg;
-        trials_csv << "," << *sector << "," << sm.sectors()[*sector].visibility_number() << ","
-                   << r.measured.size() << "," << nav::kind_name(r.kind) << ","
-                   << r.belief.mean.x() / u << "," << r.belief.mean.y() / u << ","
-                   << r.belief.mean.z() / kDeg << "," << pe / u << "," << he / kDeg << "," << inside
-                   << "," << r.hypotheses.size() << "," << ids << "\n";
-      }
+      count_trial(st, r, at, trial, o, def.k, std::min(sxy, syy), u,
+                  o.trials_csv.empty() ? nullptr : &trials_csv);
     }
-    ++done;
     if (interrupted().load()) throw UsageError("interrupted");
   }
   std::ostringstream table;
@@ -272,26 +359,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
     table << "(likelihood field: " << field.width() << " x " << field.height() << " cells of "
           << fixed(100 * field.resolution_m(), 1) << " cm, built once in "
           << fixed(1e3 * field_s, 1) << " ms, not counted per update)\n";
-  table << "method            success  precise  relaxed  failed  pos_med  pos_p95  head_med  "
-           "head_p95  "
-           "inside  ms/update\n";
-  std::ostringstream csv;
-  csv << "method,trials,success_rate,precise,relaxed,failed,median_position_error_m,"
-         "p95_position_error_m,median_heading_error_rad,p95_heading_error_rad,inside_rate,"
-         "mean_time_s\n";
-  json rows = json::array();
-  for (const MethodStats& st : stats) add_method_rows(st, o.trials, u, table, csv, rows);
-  table << "(units: " << unit_name(sc.units) << " and degrees; success: "
-        << (o.global ? "within 3 in and 3 degrees of the true pose"
-                     : "localized with a position error below the belief's sigma")
-        << ")\n";
-  (o.json == "-" ? std::cerr : std::cout) << table.str();
-  if (!o.csv.empty()) write_text(o.csv, csv.str());
-  if (!o.trials_csv.empty()) write_text(o.trials_csv, trials_csv.str());
-  if (!o.json.empty())
-    write_text(
-        o.json,
-        json({{"scenario", sc.name}, {"seed", sc.sim.seed}, {"methods", rows}}).dump(1) + "\n");
+  write_results(o, sc, stats, table.str(), trials_csv.str());
   return 0;
 }
 

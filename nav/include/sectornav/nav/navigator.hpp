@@ -16,6 +16,7 @@
 /// The navigator never sees the simulator: a backend that knows the true
 /// pose may pass it in through NavigatorHooks::true_pose, for the record only.
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -165,6 +166,47 @@ class Navigator {
 
  private:
   struct DriveOutcome;
+  /// What the navigate-scan-localize loop carries from one cycle to the next.
+  struct Progress {
+    std::optional<Vec2> recovery;  ///< A place to localize at after a failure.
+    int no_progress = 0;           ///< Cycles since the remaining path last got shorter.
+    double best_remaining = std::numeric_limits<double>::infinity();
+    int goal_attempts = 0;  ///< Cycles that ended at the goal without meeting the criteria.
+    int failed_in_row = 0;  ///< Cycles in a row whose localization failed.
+    std::optional<Vec2> relocalized_for_no_path;  ///< Where that was last tried.
+    /// After a relocalization: what was measured against the old belief goes.
+    void restart() {
+      recovery.reset();
+      best_remaining = std::numeric_limits<double>::infinity();
+      no_progress = 0;
+    }
+  };
+  /// The run's start: the belief at the scenario's start, or global
+  /// localization (start_anywhere()); false when the run cannot go on.
+  bool begin(RunRecord& rec, const robot::Odometry& o0, double start_sigma_m,
+             double start_sigma_rad);
+  /// Why the run must stop now (interrupted, out of time), or empty.
+  std::string stop_reason(double t0) const;
+  /// A path from `from` (updated when the robot waits or relocalizes) to the
+  /// goal, or to the recovery point; none when the way stays closed.
+  std::optional<Path> plan_cycle(IterationRecord& it, RunRecord& rec, Progress& progress,
+                                 Vec2& from);
+  /// Waits with the sonar firing for a way to the goal to open.
+  std::optional<Path> wait_for_way(IterationRecord& it, RunRecord& rec, Vec2& from);
+  /// The cycle's subgoal on `path` by the strategy, pushed on when the
+  /// robot makes no progress.
+  void set_subgoal(IterationRecord& it, const Path& path, Progress& progress) const;
+  /// What a drive's end calls for: back off a stall, widen for a push.
+  void after_drive(IterationRecord& it, RunRecord& rec, const DriveOutcome& drive,
+                   Progress& progress);
+  /// The scan and localization that end a cycle, relocalization when lost.
+  void scan_cycle(IterationRecord& it, RunRecord& rec, const DriveOutcome& drive,
+                  Progress& progress);
+  /// Where to retry a failed localization: the nearest roadmap node of a
+  /// precise sector, 0.3 to 3 m away.
+  std::optional<Vec2> recovery_point() const;
+  /// At the goal after a drive: true when the run ends there.
+  bool finish_at_goal(RunRecord& rec, Progress& progress);
   Pose2 estimate(const Pose2& odometry) const;
   /// Drives along `path`; `known` are the obstacle cells the plan knew of.
   DriveOutcome follow(const std::vector<Vec2>& path, RunRecord& rec,

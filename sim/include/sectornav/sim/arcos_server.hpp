@@ -81,6 +81,14 @@ class ArcosServer {
   using Log = std::function<void(const std::string&)>;
   void handshake(robot::Transport& link, const robot::arcos::Packet& p);
   void obey(robot::Transport& link, const robot::arcos::Packet& p, double wall_s, const Log& log);
+  void set_pose(const robot::arcos::Packet& p, const Log& log);  // SIM_SET_POSE
+  void close_session(const Log& log);
+  /// The commands that set how the robot moves; false for any other.
+  bool motion_command(robot::arcos::Command c, int v);
+  /// The commands of the session and the simulator (CONFIG, SONAR, SIM_STAT,
+  /// ...); false for any other.
+  bool session_command(robot::Transport& link, robot::arcos::Command c, int v, bool has_arg,
+                       const Log& log);
   void emit(robot::Transport& link, robot::arcos::Bytes packet, long& sent);
   void send_sip(robot::Transport& link);
   void send_simstat(robot::Transport& link);
