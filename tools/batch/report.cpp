@@ -303,34 +303,11 @@ std::string run_tables(const GroupedRuns& groups,
   return h.str();
 }
 
-}  // namespace
-
-int run_report(const ReportOptions& o) {
-  // Shard folders of one study: merged (checked as `merge` checks them) into
-  // a folder of their own for this report, whose video links lead to the shards.
-  fs::path merged;
-  if (!o.more_dirs.empty()) {
-    MergeOptions m;
-    m.dirs.push_back(o.dir);
-    m.dirs.insert(m.dirs.end(), o.more_dirs.begin(), o.more_dirs.end());
-    merged = fs::temp_directory_path() / ("sectornav_report_study_" + std::to_string(::getpid()));
-    fs::remove_all(merged);
-    m.out = merged.string();
-    m.quiet = true;
-    run_merge(m);
-  }
-  struct Cleanup {
-    fs::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      if (!p.empty()) fs::remove_all(p, ec);
-    }
-  } cleanup{merged};
-  const fs::path dir = merged.empty() ? fs::path(o.dir) : merged;
-  const fs::path runs_path = dir / "runs.jsonl";
+// The run records of runs.jsonl, each checked to be one.
+std::vector<json> read_runs(const fs::path& runs_path, const std::string& dir) {
   std::ifstream in(runs_path);
   if (!in)
-    throw UsageError("cannot open " + runs_path.string() + " (is " + o.dir +
+    throw UsageError("cannot open " + runs_path.string() + " (is " + dir +
                      " a batch output directory?)");
   std::vector<json> runs;
   std::string line;
@@ -348,19 +325,23 @@ int run_report(const ReportOptions& o) {
                        ":1: a run record needs 'scenario' and 'reached'");
   }
   if (runs.empty()) throw UsageError(runs_path.string() + " holds no runs");
+  return runs;
+}
 
-  const LengthUnit unit = study_unit(runs);
-  const double per_unit = metres_per(unit);
-  const int decimals = length_decimals(unit);
-  const std::string uname = unit_name(unit);
-
-  // Plots: PNGs from the matplotlib script, embedded as data URIs.
+// The figures, PNGs from the matplotlib script, as a section with the images
+// embedded as data URIs.
+std::string figures_section(const fs::path& runs_path, double success_error_m, LengthUnit unit,
+                            bool with_values) {
   const fs::path plots =
       fs::temp_directory_path() / ("sectornav_report_" + std::to_string(::getpid()));
   fs::create_directories(plots);
-  const int rc = run_python("report_plots.py",
-                            {runs_path.string(), plots.string(), std::to_string(o.success_error_m),
-                             std::to_string(kBriefContactS), uname, std::to_string(per_unit)});
+  const std::string uname = unit_name(unit);
+  const double per_unit = metres_per(unit);
+  const std::string success = std::to_string(success_error_m);
+  const std::string runs = runs_path.string();
+  const int rc =
+      run_python("report_plots.py", {runs, plots.string(), success, std::to_string(kBriefContactS),
+                                     uname, std::to_string(per_unit)});
   if (rc != 0) {
     fs::remove_all(plots);
     throw std::runtime_error(
@@ -369,47 +350,26 @@ int run_report(const ReportOptions& o) {
         "(Debian: python3-matplotlib), or set SECTORNAV_PYTHON");
   }
 
-  // Per scenario, strategy and parameter values: the statistics and the records.
-  GroupedRuns groups;
-  std::map<std::size_t, std::vector<const json*>> members;
-  std::map<std::string, int> reasons;
-  for (const json& r : runs) {
-    const std::size_t g = groups.add(r, o.success_error_m);
-    members[g].push_back(&r);
-    if (!r.value("reached", false)) ++reasons[r.value("reason", std::string("?")).substr(0, 60)];
-  }
-  const bool with_values = !groups.set_keys().empty();
-  const auto group_name = [&](std::size_t i) {
-    const GroupedRuns::Group& g = groups.groups()[i];
-    return g.scenario + ", " + g.strategy + (g.set.empty() ? "" : ", " + g.set);
-  };
-  const auto length = [&](double m) { return num(m / per_unit, decimals); };
-  const json study = study_json(dir);
-
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>sectornav report: "
-    << html_escape(o.dir) << "</title>\n<style>body{font-family:sans-serif;max-width:1200px;"
-    << "margin:2em auto;color:#222;padding:0 1em}table{border-collapse:collapse;margin:0.5em 0;"
-    << "font-size:13px}.scroll{overflow-x:auto}"
-    << "td,th{border:1px solid #ccc;padding:3px 7px;text-align:right}th{background:#f3f3f3}"
-    << "td.l,th.l{text-align:left}td.ok{color:#00704a}td.no{color:#b3330f}img{max-width:100%}"
-    << "code{font-size:90%}details{margin:0.4em 0}summary{cursor:pointer;font-weight:bold}"
-    << "nav a{margin-right:1em}.tracks{display:flex;flex-wrap:wrap;gap:8px}</style></head><body>\n";
-  h << "<h1>sectornav batch report</h1>\n<p>" << runs.size() << " runs in "
-    << groups.groups().size() << " groups from <code>" << html_escape(runs_path.string())
-    << "</code>. A run <b>succeeds</b> when it reached the goal without touching a known wall, "
-    << "with at most one contact with an unknown obstacle of at most " << num(kBriefContactS, 1)
-    << " s, and ends within " << html_escape(format_length(o.success_error_m, unit))
-    << " of the goal (true position). Contacts are counted from the physics at every step. "
-    << "Lengths are in " << html_escape(uname)
-    << (unit == LengthUnit::Metre ? "" : ", the scenarios' unit")
-    << "; success rates carry their 95 % Wilson interval.</p>\n";
-  h << "<nav><a href=\"#summary\">Summary</a><a href=\"#figures\">Figures</a>"
-    << "<a href=\"#paired\">Paired comparison</a><a href=\"#tracks\">Trajectories</a>"
-    << "<a href=\"#videos\">Videos</a><a href=\"#runs\">Every run</a>"
-    << "<a href=\"#provenance\">How the study was made</a></nav>\n";
+  std::vector<std::pair<std::string, std::string>> figures{
+      {"success.png", "Success and reach per group, with 95 % Wilson intervals"},
+      {"errors.png", "True final error"},
+      {"effort.png", "Localizations and time per run"}};
+  if (with_values)
+    figures.insert(figures.begin() + 1, {"values.png", "Success against the values"});
+  h << "<h2 id=\"figures\">Figures</h2>\n";
+  for (const auto& [file, title] : figures)
+    h << "<h3>" << title << "</h3>\n<img alt=\"" << title << "\" src=\"data:image/png;base64,"
+      << base64(read_file(plots / file)) << "\">\n";
+  fs::remove_all(plots);
+  return h.str();
+}
 
-  // Summary.
+// The summary table: one row per group.
+std::string summary_section(const GroupedRuns& groups, bool with_values, LengthUnit unit) {
+  const std::string uname = unit_name(unit);
+  const auto length = [&](double m) { return num(m / metres_per(unit), length_decimals(unit)); };
+  std::ostringstream h;
   h << "<h2 id=\"summary\">Summary</h2>\n<div class=scroll><table><tr><th class=l>scenario</th><th "
        "class=l>strategy</th>"
     << (with_values ? "<th class=l>values (--set)</th>" : "") << "<th>runs</th>"
@@ -438,18 +398,125 @@ int run_report(const ReportOptions& o) {
   }
   h << "</table></div>\n";
 
-  // Figures.
-  std::vector<std::pair<std::string, std::string>> figures{
-      {"success.png", "Success and reach per group, with 95 % Wilson intervals"},
-      {"errors.png", "True final error"},
-      {"effort.png", "Localizations and time per run"}};
-  if (with_values)
-    figures.insert(figures.begin() + 1, {"values.png", "Success against the values"});
-  h << "<h2 id=\"figures\">Figures</h2>\n";
-  for (const auto& [file, title] : figures)
-    h << "<h3>" << title << "</h3>\n<img alt=\"" << title << "\" src=\"data:image/png;base64,"
-      << base64(read_file(plots / file)) << "\">\n";
-  fs::remove_all(plots);
+  return h.str();
+}
+
+// Links to the videos: of every run that did not succeed first, then the others.
+template <class Link>
+std::string videos_section(const GroupedRuns& groups,
+                           const std::map<std::size_t, std::vector<const json*>>& members,
+                           double success_error_m,
+                           const std::function<std::string(std::size_t)>& group_name,
+                           const Link& video_link) {
+  std::ostringstream h;
+  h << "<h2 id=\"videos\">Videos</h2>\n";
+  for (const bool failed : {true, false}) {
+    std::ostringstream list;
+    int n = 0;
+    for (const std::size_t i : groups.order())
+      for (const json* r : members.at(i)) {
+        if (!r->contains("video") || !(*r)["video"].is_string()) continue;
+        if (run_succeeded(*r, success_error_m) == failed) continue;
+        list << "<li><a href=\"" << video_link(*r) << "\">" << html_escape(group_name(i))
+             << ", seed " << r->value("seed", std::uint64_t{0}) << "</a>"
+             << (r->value("video_differs", false) ? " (the re-run differed from the run!)" : "")
+             << "</li>\n";
+        ++n;
+      }
+    h << "<h3>" << (failed ? "Runs that did not succeed" : "Other runs") << " (" << n << ")</h3>\n";
+    if (n)
+      h << "<ul>\n" << list.str() << "</ul>\n";
+    else
+      h << "<p>None"
+        << (failed ? " (a video of every run that did not succeed: <code>batch "
+                     "--video-failures</code>)"
+                   : "")
+        << ".</p>\n";
+  }
+
+  return h.str();
+}
+
+// The page's head, style, introduction and contents.
+std::string page_head(const std::string& dir, const fs::path& runs_path, std::size_t n_runs,
+                      std::size_t n_groups, double success_error_m, LengthUnit unit) {
+  const std::string uname = unit_name(unit);
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>sectornav report: "
+    << html_escape(dir) << "</title>\n<style>body{font-family:sans-serif;max-width:1200px;"
+    << "margin:2em auto;color:#222;padding:0 1em}table{border-collapse:collapse;margin:0.5em 0;"
+    << "font-size:13px}.scroll{overflow-x:auto}"
+    << "td,th{border:1px solid #ccc;padding:3px 7px;text-align:right}th{background:#f3f3f3}"
+    << "td.l,th.l{text-align:left}td.ok{color:#00704a}td.no{color:#b3330f}img{max-width:100%}"
+    << "code{font-size:90%}details{margin:0.4em 0}summary{cursor:pointer;font-weight:bold}"
+    << "nav a{margin-right:1em}.tracks{display:flex;flex-wrap:wrap;gap:8px}</style></head><body>\n";
+  h << "<h1>sectornav batch report</h1>\n<p>" << n_runs << " runs in " << n_groups
+    << " groups from <code>" << html_escape(runs_path.string())
+    << "</code>. A run <b>succeeds</b> when it reached the goal without touching a known wall, "
+    << "with at most one contact with an unknown obstacle of at most " << num(kBriefContactS, 1)
+    << " s, and ends within " << html_escape(format_length(success_error_m, unit))
+    << " of the goal (true position). Contacts are counted from the physics at every step. "
+    << "Lengths are in " << html_escape(uname)
+    << (unit == LengthUnit::Metre ? "" : ", the scenarios' unit")
+    << "; success rates carry their 95 % Wilson interval.</p>\n";
+  h << "<nav><a href=\"#summary\">Summary</a><a href=\"#figures\">Figures</a>"
+    << "<a href=\"#paired\">Paired comparison</a><a href=\"#tracks\">Trajectories</a>"
+    << "<a href=\"#videos\">Videos</a><a href=\"#runs\">Every run</a>"
+    << "<a href=\"#provenance\">How the study was made</a></nav>\n";
+
+  return h.str();
+}
+
+}  // namespace
+
+int run_report(const ReportOptions& o) {
+  // Shard folders of one study: merged (checked as `merge` checks them) into
+  // a folder of their own for this report, whose video links lead to the shards.
+  fs::path merged;
+  if (!o.more_dirs.empty()) {
+    MergeOptions m;
+    m.dirs.push_back(o.dir);
+    m.dirs.insert(m.dirs.end(), o.more_dirs.begin(), o.more_dirs.end());
+    merged = fs::temp_directory_path() / ("sectornav_report_study_" + std::to_string(::getpid()));
+    fs::remove_all(merged);
+    m.out = merged.string();
+    m.quiet = true;
+    run_merge(m);
+  }
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!p.empty()) fs::remove_all(p, ec);
+    }
+  } cleanup{merged};
+  const fs::path dir = merged.empty() ? fs::path(o.dir) : merged;
+  const fs::path runs_path = dir / "runs.jsonl";
+  const std::vector<json> runs = read_runs(runs_path, o.dir);
+
+  const LengthUnit unit = study_unit(runs);
+
+  // Per scenario, strategy and parameter values: the statistics and the records.
+  GroupedRuns groups;
+  std::map<std::size_t, std::vector<const json*>> members;
+  std::map<std::string, int> reasons;
+  for (const json& r : runs) {
+    const std::size_t g = groups.add(r, o.success_error_m);
+    members[g].push_back(&r);
+    if (!r.value("reached", false)) ++reasons[r.value("reason", std::string("?")).substr(0, 60)];
+  }
+  const bool with_values = !groups.set_keys().empty();
+  const auto group_name = [&](std::size_t i) {
+    const GroupedRuns::Group& g = groups.groups()[i];
+    return g.scenario + ", " + g.strategy + (g.set.empty() ? "" : ", " + g.set);
+  };
+  const json study = study_json(dir);
+
+  std::ostringstream h;
+  h << page_head(o.dir, runs_path, runs.size(), groups.groups().size(), o.success_error_m, unit);
+  h << summary_section(groups, with_values, unit);
+
+  h << figures_section(runs_path, o.success_error_m, unit, with_values);
 
   h << paired_comparison(groups, members, o.success_error_m);
   h << tracks_section(groups, members, o.success_error_m, group_name);
@@ -470,31 +537,7 @@ int run_report(const ReportOptions& o) {
         fs::weakly_canonical(fs::absolute(dir / r["video"].get<std::string>())), report_dir);
     return html_escape(target.string());
   };
-  h << "<h2 id=\"videos\">Videos</h2>\n";
-  for (const bool failed : {true, false}) {
-    std::ostringstream list;
-    int n = 0;
-    for (const std::size_t i : groups.order())
-      for (const json* r : members[i]) {
-        if (!r->contains("video") || !(*r)["video"].is_string()) continue;
-        if (run_succeeded(*r, o.success_error_m) == failed) continue;
-        list << "<li><a href=\"" << video_link(*r) << "\">" << html_escape(group_name(i))
-             << ", seed " << r->value("seed", std::uint64_t{0}) << "</a>"
-             << (r->value("video_differs", false) ? " (the re-run differed from the run!)" : "")
-             << "</li>\n";
-        ++n;
-      }
-    h << "<h3>" << (failed ? "Runs that did not succeed" : "Other runs") << " (" << n << ")</h3>\n";
-    if (n)
-      h << "<ul>\n" << list.str() << "</ul>\n";
-    else
-      h << "<p>None"
-        << (failed ? " (a video of every run that did not succeed: <code>batch "
-                     "--video-failures</code>)"
-                   : "")
-        << ".</p>\n";
-  }
-
+  h << videos_section(groups, members, o.success_error_m, group_name, video_link);
   h << run_tables(groups, members, study, o.success_error_m, unit, video_link);
   h << "<div id=\"provenance\">" << provenance(study) << "</div>\n";
   h << "</body></html>\n";

@@ -352,14 +352,11 @@ MapSource read_map_file(const std::string& path) {
                       "map_server YAML (with image, resolution and origin)");
 }
 
-ImportedMap import_map(const MapSource& src, const ImportDef& def) {
-  ImportedMap out;
-  const std::optional<Pose2> start = def.start ? def.start : src.home;
-  if (!start)
-    throw ScenarioError(src.file, 0, 0,
-                        "no start: the map has no RobotHome or Dock cairn; give --start X,Y,H");
-  // The occupancy raster: lines, points and areas drawn; or the ROS image.
-  Grid g;
+namespace {
+
+// The occupancy raster of the source (its cells and their placement in `g`):
+// lines, points and areas drawn at the import's resolution, or the ROS image.
+cv::Mat occupancy(const MapSource& src, const ImportDef& def, const Pose2& start, Grid& g) {
   cv::Mat occ;
   if (src.format == "ros") {
     g.res = src.resolution_m;
@@ -380,7 +377,7 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
     for (const Vec2 p : src.points) grow(p);
     for (const Ring& r : src.filled)
       for (const Vec2 p : r) grow(p);
-    grow(start->position());
+    grow(start.position());
     const double margin = def.close_m + 4 * g.res;
     g.x0 = b.min.x - margin;
     g.top = b.max.y + margin;
@@ -403,16 +400,21 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
       cv::fillPoly(occ, std::vector<std::vector<cv::Point>>{poly}, 255);
     }
   }
-  out.raster_cols = g.cols;
-  out.raster_rows = g.rows;
+  return occ;
+}
+// The free region that holds the start cell `s`: the free cells a disc of
+// --close's diameter sweeps from the start, gaps narrower than it shut; an
+// error when the start is not in free space or the region is not enclosed.
+cv::Mat free_region(const MapSource& src, const ImportDef& def, const Grid& g, const cv::Mat& occ,
+                    const Pose2& start) {
   // Where a disc of the gap's diameter fits: walls grown by its radius, so
   // that gaps narrower than --close are shut.
   const int k = std::max(3, 2 * static_cast<int>(std::lround(def.close_m / g.res / 2.0)) + 1);
   const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k});
   cv::Mat grown;
   cv::dilate(occ, grown, disc, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
-  const cv::Point s = g.cell(start->position());
-  const std::string where = "(" + fixed(start->x_m, 2) + ", " + fixed(start->y_m, 2) + ") m";
+  const cv::Point s = g.cell(start.position());
+  const std::string where = "(" + fixed(start.x_m, 2) + ", " + fixed(start.y_m, 2) + ") m";
   if (!g.inside(s))
     throw ScenarioError(src.file, 0, 0, "the start " + where + " lies outside the map");
   if (occ.at<unsigned char>(s))
@@ -464,53 +466,48 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
   break_diagonal_pinches(region, s);
   region = component_of(region, s);
 
-  // The goal: given, the map's, or the reachable point farthest from the start
-  // with room for the robot.
-  if (def.goal || src.goal) {
-    out.goal = def.goal ? *def.goal : *src.goal;
-    if (!def.goal) out.goal_heading_rad = src.goal_heading_rad;
-    const cv::Point c = g.cell(out.goal);
-    if (!g.inside(c) || !region.at<unsigned char>(c))
-      throw ScenarioError(
-          src.file, 0, 0,
-          "the goal " + metres(out.goal) + " is not in the free space that holds the start");
-  } else {
-    cv::Mat clearance;
-    cv::distanceTransform(region, clearance, cv::DIST_L2, 3);
-    const float room = static_cast<float>((0.2 + 0.1) / g.res);
-    std::vector<int> dist(static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols), -1);
-    std::deque<cv::Point> q{s};
-    dist[static_cast<std::size_t>(s.y) * static_cast<std::size_t>(g.cols) +
-         static_cast<std::size_t>(s.x)] = 0;
-    cv::Point best = s;
-    int best_d = -1;
-    bool best_roomy = false;
-    while (!q.empty()) {
-      const cv::Point p = q.front();
-      q.pop_front();
-      const int d = dist[static_cast<std::size_t>(p.y) * static_cast<std::size_t>(g.cols) +
-                         static_cast<std::size_t>(p.x)];
-      const bool roomy = clearance.at<float>(p) >= room;
-      if ((roomy && (!best_roomy || d > best_d)) || (!best_roomy && !roomy && d > best_d)) {
-        best = p;
-        best_d = d;
-        best_roomy = roomy;
-      }
-      for (const cv::Point n : {cv::Point(p.x + 1, p.y), cv::Point(p.x - 1, p.y),
-                                cv::Point(p.x, p.y + 1), cv::Point(p.x, p.y - 1)}) {
-        if (!g.inside(n) || !region.at<unsigned char>(n)) continue;
-        int& dn = dist[static_cast<std::size_t>(n.y) * static_cast<std::size_t>(g.cols) +
-                       static_cast<std::size_t>(n.x)];
-        if (dn >= 0) continue;
-        dn = d + 1;
-        q.push_back(n);
-      }
+  return region;
+}
+// The reachable cell farthest (in steps) from the start cell `s`, preferring
+// cells with room for the robot.
+cv::Point farthest_reachable(const cv::Mat& region, const Grid& g, cv::Point s) {
+  cv::Mat clearance;
+  cv::distanceTransform(region, clearance, cv::DIST_L2, 3);
+  const float room = static_cast<float>((0.2 + 0.1) / g.res);
+  std::vector<int> dist(static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols), -1);
+  std::deque<cv::Point> q{s};
+  dist[static_cast<std::size_t>(s.y) * static_cast<std::size_t>(g.cols) +
+       static_cast<std::size_t>(s.x)] = 0;
+  cv::Point best = s;
+  int best_d = -1;
+  bool best_roomy = false;
+  while (!q.empty()) {
+    const cv::Point p = q.front();
+    q.pop_front();
+    const int d = dist[static_cast<std::size_t>(p.y) * static_cast<std::size_t>(g.cols) +
+                       static_cast<std::size_t>(p.x)];
+    const bool roomy = clearance.at<float>(p) >= room;
+    if ((roomy && (!best_roomy || d > best_d)) || (!best_roomy && !roomy && d > best_d)) {
+      best = p;
+      best_d = d;
+      best_roomy = roomy;
     }
-    out.goal = g.centre(best.x, best.y);
-    out.goal_chosen = true;
+    for (const cv::Point n : {cv::Point(p.x + 1, p.y), cv::Point(p.x - 1, p.y),
+                              cv::Point(p.x, p.y + 1), cv::Point(p.x, p.y - 1)}) {
+      if (!g.inside(n) || !region.at<unsigned char>(n)) continue;
+      int& dn = dist[static_cast<std::size_t>(n.y) * static_cast<std::size_t>(g.cols) +
+                     static_cast<std::size_t>(n.x)];
+      if (dn >= 0) continue;
+      dn = d + 1;
+      q.push_back(n);
+    }
   }
-  out.start = *start;
-
+  return best;
+}
+// The region's boundary and obstacles as simplified rings that pass the
+// map's checks, into `out`.
+void trace_rings(const MapSource& src, const ImportDef& def, const Grid& g, const cv::Mat& region,
+                 ImportedMap& out) {
   // The region's outline and its holes, traced at cell centres and simplified.
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> tree;
@@ -568,6 +565,40 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
                    ? simplify_ring(raw[i], 0.0)
                    : simplified(raw[i], def.simplify_m, def.close_m, g.res, offset, level[i]);
   }
+}
+
+}  // namespace
+
+ImportedMap import_map(const MapSource& src, const ImportDef& def) {
+  ImportedMap out;
+  const std::optional<Pose2> start = def.start ? def.start : src.home;
+  if (!start)
+    throw ScenarioError(src.file, 0, 0,
+                        "no start: the map has no RobotHome or Dock cairn; give --start X,Y,H");
+  Grid g;
+  const cv::Mat occ = occupancy(src, def, *start, g);
+  out.raster_cols = g.cols;
+  out.raster_rows = g.rows;
+  const cv::Mat region = free_region(src, def, g, occ, *start);
+  const cv::Point s = g.cell(start->position());
+
+  // The goal: given, the map's, or the reachable point farthest from the start
+  // with room for the robot.
+  if (def.goal || src.goal) {
+    out.goal = def.goal ? *def.goal : *src.goal;
+    if (!def.goal) out.goal_heading_rad = src.goal_heading_rad;
+    const cv::Point c = g.cell(out.goal);
+    if (!g.inside(c) || !region.at<unsigned char>(c))
+      throw ScenarioError(
+          src.file, 0, 0,
+          "the goal " + metres(out.goal) + " is not in the free space that holds the start");
+  } else {
+    const cv::Point best = farthest_reachable(region, g, s);
+    out.goal = g.centre(best.x, best.y);
+    out.goal_chosen = true;
+  }
+  out.start = *start;
+  trace_rings(src, def, g, region, out);
   // The map's boxes that stand in free space become the world's objects.
   const Map known(out.boundary, out.obstacles);
   for (const Ring& box : src.objects) {
