@@ -3,6 +3,7 @@
 // cannot tell apart (the lab's room corners look alike), and probe moves
 // with further scans single it out.
 #include <gtest/gtest.h>
+#include <cstdio>
 
 #include <cmath>
 #include <numbers>
@@ -76,7 +77,7 @@ TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTell
 }
 
 TEST(GlobalLocalizer, RandomFreePosesOfTheLab) {
-  // A floor under the 87 % measured over 100 poses (docs/localization.md).
+  // A floor under the 96-97.5 % measured over 200 poses (docs/localization.md).
   Lab lab;
   Rng rng(21);
   const Box2 b = lab.sc.map.bounds();
@@ -92,7 +93,8 @@ TEST(GlobalLocalizer, RandomFreePosesOfTheLab) {
     const auto [best, at] = lab.localize(t, 3);
     success += best && near(*best, at);
   }
-  EXPECT_GE(success, 23) << success << " of " << trials;
+  std::printf("global localization, 30 random poses of the lab: %d succeed\n", success);
+  EXPECT_GE(success, 27) << success << " of " << trials;
 }
 
 }  // namespace

@@ -408,18 +408,20 @@ TEST(Scenarios, AKidnappedRobotFindsItselfLostAndRelocalizes) {
 // A start anywhere in the office floor's look-alike rooms: global
 // localization can take the wrong room, and its doorway is then where the
 // robot sees a wall; with no way to the goal it localizes globally again
-// from there (seeing the doorway now) and reaches the goal. Seeds whose
-// runs ended "no path" before; without relocalization they still do.
+// from there (seeing the doorway now) and reaches the goal. With three
+// scans the start's global localization finds the right room on every seed
+// of 1-60, so the start gets two: seeds whose runs end "no path" without
+// relocalization.
 TEST(Scenarios, ALookAlikeRoomIsLeftByRelocalizingWhenNoWayLeadsOut) {
   const Scenario with = scenario("office_floor.yaml");
   Scenario without = with;
   without.navigator.relocalize_after = 0;
-  for (const std::uint64_t seed : {3, 13, 16}) {
-    const SimRun a = run_seed(with, seed, 3);
+  for (const std::uint64_t seed : {3, 4, 11}) {
+    const SimRun a = run_seed(with, seed, 2);
     EXPECT_TRUE(a.rec.reached) << "seed " << seed << ": " << a.rec.reason;
     EXPECT_LE(norm(a.truth.position() - with.robot.goal), 3 * kInch) << "seed " << seed;
     EXPECT_GE(a.rec.relocalizations_found, 1) << "seed " << seed;
-    const SimRun b = run_seed(without, seed, 3);
+    const SimRun b = run_seed(without, seed, 2);
     EXPECT_FALSE(b.rec.reached) << "seed " << seed;
     EXPECT_EQ(b.rec.reason.rfind("no path", 0), 0u) << "seed " << seed << ": " << b.rec.reason;
   }

@@ -73,7 +73,11 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
 
 GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& map,
                                  LocalizerDef local, GlobalLocalizerDef def)
-    : sectors_(sectors), map_(map), local_(sectors, local), def_(def) {
+    : sectors_(sectors),
+      map_(map),
+      walls_(map, 0.02, def.score_cap_m, 0.5),
+      local_(sectors, local),
+      def_(def) {
   // Features that some sector sees together: the only pairs a scan can hold.
   const std::size_t n = sectors.features().size();
   std::vector<std::vector<char>> together(n, std::vector<char>(n, 0));
@@ -99,12 +103,13 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
   std::vector<Pose2> poses;
   std::unordered_set<long long> seen;
   const auto add = [&](Vec2 p, double heading) {
-    if (!map_.in_free_space(p)) return;
+    // The cell first: the free-space test costs more than the look-up.
     const long long key = (static_cast<long long>(std::floor(p.x / 0.05)) * 1000003LL +
                            static_cast<long long>(std::floor(p.y / 0.05))) *
                               181LL +
                           static_cast<long long>(std::floor(wrap_angle(heading) / 0.035));
-    if (seen.insert(key).second) poses.push_back({p.x, p.y, wrap_angle(heading)});
+    if (seen.insert(key).second && map_.in_free_space(p))
+      poses.push_back({p.x, p.y, wrap_angle(heading)});
   };
   const std::size_t anchors =
       std::min<std::size_t>(order.size(), static_cast<std::size_t>(def_.anchors));
@@ -146,19 +151,25 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
       }
     }
   }
-  // Scores: each region's echo point should lie on the map's walls.
+  // Pre-score: each region's echo point should lie on the map's walls (the
+  // distance field's look-up, capped).
   std::vector<std::pair<double, std::size_t>> scored;
   scored.reserve(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) {
     double cost = 0.0;
-    for (const MeasuredFeature& m : measured) {
-      const Vec2 q =
-          poses[i].position() + dir(poses[i].heading_rad + (m.bearing_rad - odo)) * m.range_m;
-      cost += std::min(map_.clearance(q), def_.score_cap_m);
-      if (cost > 1e300) break;
-    }
+    for (const MeasuredFeature& m : measured)
+      cost += walls_.distance(poses[i].position() +
+                              dir(poses[i].heading_rad + (m.bearing_rad - odo)) * m.range_m);
     scored.push_back({cost, i});
   }
+  // Screen: the best by the scan-to-sector mismatch, which knows what is
+  // scannable where (the echo points of a pose turned by 90 degrees in a
+  // rectangular room lie on walls too, but at angles no sonar hears).
+  const std::size_t screened =
+      std::min<std::size_t>(scored.size(), static_cast<std::size_t>(def_.screen));
+  std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(screened), scored.end());
+  scored.resize(screened);
+  for (auto& [cost, i] : scored) cost = mismatch(sectors_, poses[i], measured, odo);
   const std::size_t n = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(def_.refine));
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(n), scored.end());
   std::vector<PoseHypothesis> out;

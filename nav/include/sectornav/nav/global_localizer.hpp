@@ -35,14 +35,17 @@
 #include <vector>
 
 #include "sectornav/core/map.hpp"
+#include "sectornav/nav/likelihood_field.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 
 namespace sectornav::nav {
 
 struct GlobalLocalizerDef {
-  int anchors = 4;               ///< Regions taken for a wall's echo to propose poses.
-  int refine = 100;              ///< Best proposals refined by the sector localizer.
-  int keep = 16;                 ///< Hypotheses kept after a scan.
+  int anchors = 4;   ///< Regions taken for a wall's echo to propose poses.
+  int screen = 800;  ///< Best proposals (by the distance of their echo points to the walls)
+                     ///< screened by the scan-to-sector mismatch.
+  int refine = 40;   ///< Best screened proposals refined by the sector localizer.
+  int keep = 16;     ///< Hypotheses kept after a scan.
   double bearing_tol_rad = 0.3;  ///< A wall is heard within this of its normal.
   double score_cap_m = 0.15;     ///< Proposals: a region no wall explains costs this much.
   double merge_m = 0.15;         ///< Hypotheses closer than this (and merge_rad) are one.
@@ -106,7 +109,8 @@ class GlobalLocalizer {
   const sectors::SectorMap& sectors_;
   const Map& map_;
   std::vector<std::vector<std::uint32_t>>
-      seen_with_;  // feature -> features some sector sees with it
+      seen_with_;          // feature -> features some sector sees with it
+  LikelihoodField walls_;  // the distance to the nearest wall, for the pre-score
   SectorLocalizer local_;
   GlobalLocalizerDef def_;
 };
