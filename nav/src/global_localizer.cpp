@@ -322,8 +322,9 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
         const Vec2 d = dir(p.heading_rad + turn);
         bool free = true;
         for (double s = 0.0; s <= forward + 1e-9 && free; s += 0.1)
-          free = map_.in_free_space(p.position() + d * s) &&
-                 map_.clearance(p.position() + d * s) >= def_.clearance_m;
+          free =
+              map_.in_free_space(p.position() + d * s) &&
+              map_.clearance(p.position() + d * s) >= def_.clearance_m + def_.clearance_per_m * s;
         if (i == 0) best_free = free;
         free_count += free;
         // A hypothesis the move would take into a wall is told apart from

@@ -50,7 +50,12 @@ struct GlobalLocalizerDef {
   double score_cap_m = 0.15;     ///< Proposals: a region no wall explains costs this much.
   double merge_m = 0.15;         ///< Hypotheses closer than this (and merge_rad) are one.
   double merge_rad = 0.1;
-  double clearance_m = 0.2;  ///< Of a move's path from the walls.
+  /// A probe move's path keeps clearance_m + clearance_per_m * s from the
+  /// walls at s metres along it: the AmigoBot's 0.18 m radius and 2 cm where
+  /// it stands, and room for the heading's error on the way (a scan's turn
+  /// slips by several degrees that the odometry does not see).
+  double clearance_m = 0.2;
+  double clearance_per_m = 0.12;
 };
 
 /// One pose the robot may be at, with its evidence.
