@@ -76,6 +76,40 @@ TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTell
   EXPECT_TRUE(near(*best, at)) << best->belief.mean.transpose() / kIn;
 }
 
+// A probe move's path keeps clearance growing with the distance driven (a
+// scan's turn slips by degrees the odometry does not see): beside a wall,
+// the first move is one whose every point keeps 0.2 m + 0.12 m per metre
+// from the walls, checked here at 1 cm steps against the map.
+TEST(GlobalLocalizer, ProbeMovesKeepClearanceGrowingAlongThePath) {
+  Lab lab;
+  const Box2 b = lab.sc.map.bounds();
+  Rng rng(5);
+  int checked = 0;
+  while (checked < 20) {
+    // A pose 0.22-0.3 m from a wall, facing along or across it.
+    const Vec2 p{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                 b.min.y + rng.uniform() * (b.max.y - b.min.y)};
+    const double c = lab.sc.map.in_free_space(p) ? lab.sc.map.clearance(p) : 0.0;
+    if (c < 0.22 || c > 0.3) continue;
+    PoseHypothesis h;
+    h.belief = Belief::at({p.x, p.y, 2 * std::numbers::pi * rng.uniform()}, 0.05, 0.05);
+    h.kind = LocalizationKind::Precise;
+    const std::vector<ProbeMove> moves = lab.g.probes({h}, nullptr);
+    ASSERT_FALSE(moves.empty());
+    const ProbeMove& m = moves.front();
+    const double heading = h.belief.mean.z() + m.turn_rad;
+    bool kept = true;
+    for (double s = 0.0; s <= m.forward_m; s += 0.01)
+      kept = kept && lab.sc.map.clearance(p + Vec2{std::cos(heading), std::sin(heading)} * s) >=
+                         0.2 + 0.12 * s - 0.012;  // the check's 0.1 m steps
+    // Some move is free from every such pose of the lab (there is room to
+    // turn towards the open side).
+    EXPECT_TRUE(kept) << "from (" << p.x << ", " << p.y << "), turn " << m.turn_rad / kDeg
+                      << " deg, " << m.forward_m << " m";
+    ++checked;
+  }
+}
+
 TEST(GlobalLocalizer, RandomFreePosesOfTheLab) {
   // A floor under the 96-97.5 % measured over 200 poses (docs/localization.md).
   Lab lab;
