@@ -14,9 +14,10 @@
 /// 2. Pre-scores. A proposal is scored by how well the map explains every
 ///    region: the echo point of each region (range along its bearing) should
 ///    lie on a wall; the distance, capped, summed over the regions.
-/// 3. Hypotheses. The best proposals are refined by the sector localizer
-///    (from a tight prior at the proposal) and merged, and ranked by how far
-///    the scan is from what the map predicts there: the features of the
+/// 3. Hypotheses. The best proposals are screened by how far the scan is
+///    from what the map predicts there (below), the best of those refined by
+///    the sector localizer (from a tight prior at the proposal), merged, and
+///    ranked by the same measure at the refined pose: the features of the
 ///    sector that holds the pose (those scannable there) against the
 ///    regions — each region costs its squared normalised distance (8 cm,
 ///    0.15 rad) to the nearest predicted echo, 9 if none is near (an unknown
@@ -25,9 +26,9 @@
 ///    odometry and localized again from the new scan; those whose path meets
 ///    a wall (the robot moved freely) or whose localization fails go, and
 ///    each keeps the sum of its scans' costs. The move is chosen among a few
-///    turns and short drives, free of walls for the best hypothesis, to end
-///    in as many different sectors (feature sets) as possible: where the
-///    survivors would see different features, one scan tells them apart.
+///    turns and short drives, free of walls (with a clearance growing along
+///    the path) for every hypothesis, else for the best, so that as many
+///    pairs of survivors as possible would hear the next scan differently.
 /// 5. A scan that proposes nothing (a single wall or corner in range, or
 ///    none): explore() moves away from the nearest echo, and the next scan
 ///    proposes afresh.
