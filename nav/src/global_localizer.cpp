@@ -21,28 +21,33 @@ bool foot_on_wall(const sectors::Feature& f, Vec2 p, double margin) {
   return t >= -m && t <= 1 + m;
 }
 
-// How far the scan is from what the map predicts at pose p: the features
-// of the sector that holds p (those scannable there) against the regions of
-// constant depth. Each region goes to the feature whose predicted echo
-// (range and bearing) is nearest, costing its squared normalised distance
-// (8 cm, 0.15 rad); a region that none explains costs 9 (an unknown
-// obstacle, a ghost), a feature that no region explains 6 (a dropout).
-// The feature of `ids` whose predicted echo from p is nearest to region m
-// (heard along beta): its squared normalised distance (8 cm, 0.15 rad),
-// capped at kUnexplained, and its index (ids.size(): none below the cap).
+// The echo of each feature of `ids` at p (the foot of a wall's normal, a
+// corner itself): its range and world bearing, computed once per pose for
+// every region of the scan.
+struct Echo {
+  double range_m, bearing_rad;
+};
+void echoes_at(const sectors::SectorMap& sm, const std::vector<std::uint32_t>& ids, Vec2 p,
+               std::vector<Echo>& out) {
+  out.clear();
+  for (const std::uint32_t id : ids) {
+    const sectors::Feature& f = sm.features()[id];
+    const Vec2 q = f.kind == FeatureKind::Wall ? p - f.normal * dot(p - f.a, f.normal) : f.a;
+    out.push_back({norm(q - p), bearing(q - p)});
+  }
+}
+
+// The echo nearest to region m (heard along beta): its squared normalised
+// distance (8 cm, 0.15 rad), capped at kUnexplained, and its index
+// (echoes.size(): none below the cap).
 constexpr double kUnexplained = 9.0;
-std::pair<double, std::size_t> nearest_echo(const sectors::SectorMap& sm,
-                                            const std::vector<std::uint32_t>& ids, const Pose2& p,
+std::pair<double, std::size_t> nearest_echo(const std::vector<Echo>& echoes,
                                             const MeasuredFeature& m, double beta) {
   double best = kUnexplained;
-  std::size_t at = ids.size();
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    const sectors::Feature& f = sm.features()[ids[k]];
-    const Vec2 q = f.kind == FeatureKind::Wall
-                       ? p.position() - f.normal * dot(p.position() - f.a, f.normal)
-                       : f.a;
-    const double dr = (norm(q - p.position()) - m.range_m) / 0.08;
-    const double db = wrap_angle(bearing(q - p.position()) - beta) / 0.15;
+  std::size_t at = echoes.size();
+  for (std::size_t k = 0; k < echoes.size(); ++k) {
+    const double dr = (echoes[k].range_m - m.range_m) / 0.08;
+    const double db = wrap_angle(echoes[k].bearing_rad - beta) / 0.15;
     const double d = dr * dr + db * db;
     if (d < best) {
       best = d;
@@ -52,18 +57,25 @@ std::pair<double, std::size_t> nearest_echo(const sectors::SectorMap& sm,
   return {best, at};
 }
 
+// How far the scan is from what the map predicts at pose p: the features
+// of the sector that holds p (those scannable there) against the regions of
+// constant depth. Each region goes to the feature whose predicted echo
+// (range and bearing) is nearest, costing its squared normalised distance
+// (8 cm, 0.15 rad); a region that none explains costs 9 (an unknown
+// obstacle, a ghost), a feature that no region explains 6 (a dropout).
 double mismatch(const sectors::SectorMap& sm, const Pose2& p,
                 const std::vector<MeasuredFeature>& measured, double odo) {
   const auto sector = sm.locate(p.position());
   if (!sector) return 1e6;
-  const std::vector<std::uint32_t>& ids = sm.sectors()[*sector].features;
-  std::vector<char> heard(ids.size(), 0);
+  thread_local std::vector<Echo> echoes;
+  echoes_at(sm, sm.sectors()[*sector].features, p.position(), echoes);
+  std::vector<char> heard(echoes.size(), 0);
   double cost = 0.0;
   for (const MeasuredFeature& m : measured) {
-    const auto [best, at] = nearest_echo(sm, ids, p, m, p.heading_rad + (m.bearing_rad - odo));
+    const auto [best, at] = nearest_echo(echoes, m, p.heading_rad + (m.bearing_rad - odo));
     // A region of few readings (a ghost, a glancing echo) counts for less.
     cost += best * std::min(1.0, m.readings / 20.0);
-    if (at < ids.size()) heard[at] = 1;
+    if (at < echoes.size()) heard[at] = 1;
   }
   for (const char h : heard) cost += h ? 0.0 : 6.0;
   return cost;
@@ -265,33 +277,27 @@ bool heard_ahead(const robot::Scan& scan, double direction_rad, double reach_m) 
 // The echoes a scan at p would hear, in the robot's frame: range and
 // bearing relative to the heading of each feature scannable there (none
 // outside every sector).
-std::vector<std::pair<double, double>> predicted_echoes(const sectors::SectorMap& sm,
-                                                        const Pose2& p) {
-  std::vector<std::pair<double, double>> out;
+std::vector<Echo> predicted_echoes(const sectors::SectorMap& sm, const Pose2& p) {
+  std::vector<Echo> out;
   const auto sector = sm.locate(p.position());
   if (!sector) return out;
-  for (const std::uint32_t id : sm.sectors()[*sector].features) {
-    const sectors::Feature& f = sm.features()[id];
-    const Vec2 q = f.kind == FeatureKind::Wall
-                       ? p.position() - f.normal * dot(p.position() - f.a, f.normal)
-                       : f.a;
-    out.emplace_back(norm(q - p.position()), wrap_angle(bearing(q - p.position()) - p.heading_rad));
-  }
+  echoes_at(sm, sm.sectors()[*sector].features, p.position(), out);
+  for (Echo& e : out) e.bearing_rad = wrap_angle(e.bearing_rad - p.heading_rad);
   return out;
 }
 
 // How differently two poses would hear a scan: each predicted echo of one
 // against the nearest of the other (squared normalised distance, 8 cm and
 // 0.15 rad, capped at 9 as the mismatch caps a region), averaged over both.
-double echo_distance(const std::vector<std::pair<double, double>>& a,
-                     const std::vector<std::pair<double, double>>& b) {
+double echo_distance(const std::vector<Echo>& a, const std::vector<Echo>& b) {
   if (a.empty() && b.empty()) return 0.0;
-  const auto one_way = [](const auto& from, const auto& to) {
+  const auto one_way = [](const std::vector<Echo>& from, const std::vector<Echo>& to) {
     double sum = 0.0;
-    for (const auto& [r, t] : from) {
+    for (const Echo& e : from) {
       double best = kUnexplained;
-      for (const auto& [r2, t2] : to) {
-        const double dr = (r - r2) / 0.08, db = wrap_angle(t - t2) / 0.15;
+      for (const Echo& e2 : to) {
+        const double dr = (e.range_m - e2.range_m) / 0.08,
+                     db = wrap_angle(e.bearing_rad - e2.bearing_rad) / 0.15;
         best = std::min(best, dr * dr + db * db);
       }
       sum += best;
@@ -314,7 +320,7 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
     for (const double forward : {0.6, 1.0, 1.5}) {
       const double turn = turn_deg * std::numbers::pi / 180;
       if (scan && heard_ahead(*scan, scan->start.heading_rad + turn, forward + 0.35)) continue;
-      std::vector<std::vector<std::pair<double, double>>> heard;
+      std::vector<std::vector<Echo>> heard;
       bool best_free = true;
       int free_count = 0;
       for (std::size_t i = 0; i < hypotheses.size(); ++i) {
@@ -387,12 +393,13 @@ double explained_share(const sectors::SectorMap& sectors, const Pose2& pose,
                        const std::vector<MeasuredFeature>& measured, double odometry_heading_rad) {
   const auto sector = sectors.locate(pose.position());
   if (!sector) return 0.0;
-  const std::vector<std::uint32_t>& ids = sectors.sectors()[*sector].features;
+  std::vector<Echo> echoes;
+  echoes_at(sectors, sectors.sectors()[*sector].features, pose.position(), echoes);
   double all = 0.0, explained = 0.0;
   for (const MeasuredFeature& m : measured) {
     const double beta = pose.heading_rad + (m.bearing_rad - odometry_heading_rad);
     all += m.readings;
-    if (nearest_echo(sectors, ids, pose, m, beta).second < ids.size()) explained += m.readings;
+    if (nearest_echo(echoes, m, beta).second < echoes.size()) explained += m.readings;
   }
   return all > 0.0 ? explained / all : 1.0;
 }
