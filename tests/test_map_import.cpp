@@ -200,6 +200,25 @@ std::string error_of(const std::string& text, const std::string& name, const Imp
   return "accepted";
 }
 
+// A slot 0.4 mm above the bottom wall is a valid ring; written with a
+// millimetre's digits its bottom lies on that wall. The importer checks
+// rings as written (as_written), so that what it writes passes the loader.
+TEST(ImportRings, AreCheckedAsTheFileWillHoldThem) {
+  const Ring slot{{0, 0},           {2, 0},           {2, 1},      {1.0006, 1},
+                  {1.0006, 0.0004}, {0.9994, 0.0004}, {0.9994, 1}, {0, 1}};
+  EXPECT_FALSE(check_map(slot, {}).has_value());
+  const Ring m = as_written(slot, LengthUnit::Metre);
+  ASSERT_EQ(m.size(), slot.size());
+  EXPECT_DOUBLE_EQ(m[4].x, 1.001);
+  EXPECT_DOUBLE_EQ(m[4].y, 0.0);
+  EXPECT_TRUE(check_map(m, {}).has_value()) << "the slot's bottom touches the wall once rounded";
+  // In inches (two decimals, 0.254 mm) the slot stays off the wall.
+  EXPECT_FALSE(check_map(as_written(slot, LengthUnit::Inch), {}).has_value());
+  // Vertices that round to one are one.
+  const Ring twice{{0, 0}, {1, 0}, {1.0001, 0.0001}, {1, 1}, {0, 1}, {0.0001, 0}};
+  EXPECT_EQ(as_written(twice, LengthUnit::Metre).size(), 4u);
+}
+
 TEST(ImportErrors, EachWithItsFileLineAndColumn) {
   const std::string room =
       "2D-Map\nCairn: RobotHome 1000 1000 0 \"\" ICON \"\"\nLINES\n0 0 4000 0\n4000 0 4000 3000\n"

@@ -47,6 +47,7 @@ int run_import_map(const ImportMapOptions& o) {
   def.close_m = o.close_m;
   def.simplify_m = o.simplify_m;
   def.min_area_m2 = o.min_area_m2;
+  def.units = *units;
   if (!o.start.empty())
     def.start = Pose2{o.start[0] * per, o.start[1] * per,
                       wrap_angle(o.start[2] * 3.14159265358979323846 / 180.0)};

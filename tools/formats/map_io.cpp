@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -505,7 +506,7 @@ cv::Point farthest_reachable(const cv::Mat& region, const Grid& g, cv::Point s) 
   return best;
 }
 // The region's boundary and obstacles as simplified rings that pass the
-// map's checks, into `out`.
+// map's checks as written, into `out`.
 void trace_rings(const MapSource& src, const ImportDef& def, const Grid& g, const cv::Mat& region,
                  ImportedMap& out) {
   // The region's outline and its holes, traced at cell centres and simplified.
@@ -548,10 +549,11 @@ void trace_rings(const MapSource& src, const ImportDef& def, const Grid& g, cons
   // Rings that cross or touch another are simplified less until none does.
   for (int round = 0;; ++round) {
     std::vector<Ring> obstacles;
-    for (const std::size_t i : kept) obstacles.push_back(rings[i]);
-    const std::optional<MapProblem> p = check_map(rings[0], obstacles);
+    for (const std::size_t i : kept) obstacles.push_back(as_written(rings[i], def.units));
+    const Ring boundary = as_written(rings[0], def.units);
+    const std::optional<MapProblem> p = check_map(boundary, obstacles);
     if (!p) {
-      out.boundary = rings[0];
+      out.boundary = boundary;
       out.obstacles = std::move(obstacles);
       break;
     }
@@ -610,6 +612,23 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
     else
       ++out.dropped_objects;
   }
+  return out;
+}
+
+Ring as_written(const Ring& r, LengthUnit units) {
+  const double per = metres_per(units);
+  const int dec = length_decimals(units);
+  const auto written = [&](double metres) {
+    return std::strtod(fixed(metres / per, dec).c_str(), nullptr) * per;
+  };
+  Ring out;
+  out.reserve(r.size());
+  for (const Vec2 v : r) {
+    const Vec2 w{written(v.x), written(v.y)};
+    if (out.empty() || out.back().x != w.x || out.back().y != w.y) out.push_back(w);
+  }
+  while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y)
+    out.pop_back();
   return out;
 }
 

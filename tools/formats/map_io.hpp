@@ -44,6 +44,9 @@ struct ImportDef {
   double min_area_m2 = 0.02;   ///< Obstacles smaller than this are dropped (stray points).
   std::optional<Pose2> start;  ///< Overrides the map's RobotHome / Dock.
   std::optional<Vec2> goal;    ///< Overrides the map's Goal.
+  /// The unit the scenario is written in: the rings are checked as the file
+  /// will hold them, rounded to the digits scenario_yaml() writes.
+  LengthUnit units = LengthUnit::Metre;
 };
 
 /// The polygons traced from a map, with what it took.
@@ -68,6 +71,12 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def);
 
 /// The scenario text of an imported map, in `units`, with the sonar of the
 /// paper (5 in to 100 in, 15 degrees). `name` names it; `from` is a comment.
+/// A ring as a scenario file in `units` holds it: each vertex rounded to the
+/// digits scenario_yaml() writes and read back; repeated vertices go. The
+/// importer checks its rings so, since rounding can make two nearly touching
+/// edges of a traced building cross.
+Ring as_written(const Ring& r, LengthUnit units);
+
 std::string scenario_yaml(const ImportedMap& m, LengthUnit units, const std::string& name,
                           const std::string& from);
 
