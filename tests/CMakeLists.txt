@@ -14,6 +14,7 @@ sectornav_test(test_loader test_loader.cpp)
 sectornav_test(test_stats test_stats.cpp)
 sectornav_test(test_simplify test_simplify.cpp)
 sectornav_test(test_ray_text test_ray_text.cpp)
+sectornav_test(test_map_clearance test_map_clearance.cpp)
 
 set(SECTORNAV_TEST_LIBS sectornav::sectors)
 sectornav_test(test_features test_features.cpp)

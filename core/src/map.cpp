@@ -110,6 +110,82 @@ Map::Map(Ring boundary, std::vector<Ring> obstacles) {
     if (signed_area(ob) > 0.0) std::reverse(ob.begin(), ob.end());
     rings_.push_back(std::move(ob));
   }
+  grid_.build(rings_);
+}
+
+void Map::WallGrid::build(const std::vector<Ring>& rings) {
+  std::size_t n = 0;
+  for (const Ring& r : rings) n += r.size();
+  if (n < kIndexFrom) return;
+  const Box2 b = bounding_box(rings.front());
+  const double w = b.max.x - b.min.x, h = b.max.y - b.min.y;
+  // Half a metre, coarser for a huge map (at most ~250 000 cells).
+  cell_m = std::max(0.5, std::sqrt(w * h / 250000.0));
+  origin = b.min;
+  width = static_cast<int>(std::floor(w / cell_m)) + 1;
+  height = static_cast<int>(std::floor(h / cell_m)) + 1;
+  walls.clear();
+  for (const Ring& r : rings)
+    for (std::size_t i = 0; i < r.size(); ++i) walls.emplace_back(r[i], r[(i + 1) % r.size()]);
+  const auto cell_of = [&](double v, double o, int count) {
+    return std::clamp(static_cast<int>(std::floor((v - o) / cell_m)), 0, count - 1);
+  };
+  // Each wall goes into every cell its bounding box overlaps, so that every
+  // point of it lies in a cell that lists it.
+  std::vector<std::vector<std::uint32_t>> lists(static_cast<std::size_t>(width) *
+                                                static_cast<std::size_t>(height));
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const auto& [a, c] = walls[k];
+    const int x0 = cell_of(std::min(a.x, c.x), origin.x, width);
+    const int x1 = cell_of(std::max(a.x, c.x), origin.x, width);
+    const int y0 = cell_of(std::min(a.y, c.y), origin.y, height);
+    const int y1 = cell_of(std::max(a.y, c.y), origin.y, height);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        lists[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+              static_cast<std::size_t>(x)]
+            .push_back(static_cast<std::uint32_t>(k));
+  }
+  cell_begin.assign(lists.size() + 1, 0);
+  cell_walls.clear();
+  for (std::size_t c = 0; c < lists.size(); ++c) {
+    cell_walls.insert(cell_walls.end(), lists[c].begin(), lists[c].end());
+    cell_begin[c + 1] = static_cast<std::uint32_t>(cell_walls.size());
+  }
+}
+
+double Map::WallGrid::nearest(Vec2 p) const {
+  const double fx = (p.x - origin.x) / cell_m, fy = (p.y - origin.y) / cell_m;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < width && fy < height)) return -1.0;
+  const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
+  double best = 1e300;
+  const auto visit = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= width || y >= height) return;
+    const std::size_t c =
+        static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+    for (std::uint32_t i = cell_begin[c]; i < cell_begin[c + 1]; ++i) {
+      const auto& [a, b] = walls[cell_walls[i]];
+      best = std::min(best, distance_to_segment(p, a, b));
+    }
+  };
+  // Ring k of cells (Chebyshev distance k from p's cell). A wall not met by
+  // rings 0..k lies in cells of ring k + 1 or beyond: at least k cells away.
+  for (int k = 0; k <= std::max(width, height); ++k) {
+    if (k == 0) {
+      visit(cx, cy);
+    } else {
+      for (int x = cx - k; x <= cx + k; ++x) {
+        visit(x, cy - k);
+        visit(x, cy + k);
+      }
+      for (int y = cy - k + 1; y <= cy + k - 1; ++y) {
+        visit(cx - k, y);
+        visit(cx + k, y);
+      }
+    }
+    if (best <= k * cell_m) break;
+  }
+  return best;
 }
 
 bool Map::in_closed_free_space(Vec2 p) const {
@@ -125,6 +201,8 @@ bool Map::in_free_space(Vec2 p) const {
 }
 
 double Map::clearance(Vec2 p) const {
+  if (!grid_.empty())
+    if (const double d = grid_.nearest(p); d >= 0.0) return d;
   double d = 1e300;
   for (const Ring& r : rings_) d = std::min(d, distance_to_ring(r, p));
   return d;

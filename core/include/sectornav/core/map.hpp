@@ -4,8 +4,10 @@
 /// polygons strictly inside it (DESIGN.md, "Definitions"). Free space is the
 /// inside of the boundary minus the obstacles.
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sectornav/core/geometry.hpp"
@@ -55,7 +57,25 @@ class Map {
   Box2 bounds() const { return bounding_box(rings_.front()); }
 
  private:
+  /// A uniform grid of the walls for clearance(), built for maps of more
+  /// than kIndexFrom walls (a scanned building's thousands): the nearest
+  /// wall is searched ring of cells by ring of cells, with the same
+  /// distances as the linear scan, so the result is the same double.
+  struct WallGrid {
+    static constexpr std::size_t kIndexFrom = 128;
+    Vec2 origin;
+    double cell_m = 0.0;
+    int width = 0, height = 0;
+    std::vector<std::pair<Vec2, Vec2>> walls;
+    std::vector<std::uint32_t> cell_begin;  ///< CSR: walls of cell c are [begin[c], begin[c+1]).
+    std::vector<std::uint32_t> cell_walls;
+    bool empty() const { return width == 0; }
+    void build(const std::vector<Ring>& rings);
+    /// The clearance of p, or a negative value when p lies outside the grid.
+    double nearest(Vec2 p) const;
+  };
   std::vector<Ring> rings_{Ring{}};
+  WallGrid grid_;
 };
 
 }  // namespace sectornav
