@@ -452,7 +452,8 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
 
 bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
                                   std::size_t& hypotheses, std::vector<robot::Scan>* taken) {
-  const GlobalLocalizer g(sectors_, map_, setup_.localizer);
+  if (!global_) global_.emplace(sectors_, map_, setup_.localizer);
+  const GlobalLocalizer& g = *global_;
   robot::ScanDef sd;
   sd.steps = def_.scan_steps;
   sd.progress = hooks_.scan_progress;

@@ -25,6 +25,7 @@
 #include "sectornav/core/map.hpp"
 #include "sectornav/core/units.hpp"
 #include "sectornav/nav/belief.hpp"
+#include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/nav/local_controller.hpp"
 #include "sectornav/nav/localizer.hpp"
 #include "sectornav/nav/obstacle_layer.hpp"
@@ -273,6 +274,9 @@ class Navigator {
   std::vector<BlockedSpot> blocked_history_;  ///< Every bump's spot, for the record.
   ObstacleLayer layer_;                       ///< What the sonar says the map lacks.
   VfhPlus vfh_;                               ///< The local controller.
+  /// Built at the first global localization (its tables and distance field
+  /// cost milliseconds on a large map), then kept for every relocalization.
+  std::optional<GlobalLocalizer> global_;
 };
 
 }  // namespace sectornav::nav
