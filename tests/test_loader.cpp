@@ -120,6 +120,13 @@ TEST(Loader, TheLocalControllerIsVfhUnlessSwitchedOff) {
   expect_error(std::string(kValid) + "navigator:\n  local_controller: dwa\n", 19, 21,
                "unknown navigator.local_controller 'dwa' (expected vfh or none)");
 }
+TEST(Loader, TrafficIsAvoidedUnlessIgnored) {
+  EXPECT_TRUE(parse_scenario(kValid, "t.yaml").navigator.avoid_traffic);
+  EXPECT_FALSE(parse_scenario(std::string(kValid) + "navigator:\n  traffic: ignore\n", "t.yaml")
+                   .navigator.avoid_traffic);
+  expect_error(std::string(kValid) + "navigator:\n  traffic: dodge\n", 19, 12,
+               "unknown navigator.traffic 'dodge' (expected avoid or ignore)");
+}
 TEST(LoaderErrors, FewerThanThreeVertices) {
   expect_error(with("[[0,0],[400,0],[400,300],[0,300]]", "[[0,0],[400,0]]"), 4, 13,
                "at least 3 vertices");

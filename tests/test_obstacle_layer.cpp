@@ -117,6 +117,69 @@ TEST(ObstacleLayer, WhatNoEchoSupportsAnyMoreIsForgotten) {
 
 // A region of constant depth the map cannot explain is one object at its
 // centre bearing; one the map explains is nothing.
+// A reading from a robot standing at `from` since `still`.
+bool read_still(ObstacleLayer& l, Vec2 from, double axis, double range, double t, double still) {
+  return l.add_reading({from.x, from.y, axis}, range, t, 0.0, true, still);
+}
+
+// Something stood at (3, 2) in front of a robot standing at (1.5, 2) and
+// walked away: the echoes from the same place that now pass it make its cells
+// traffic; the traffic is remembered for traffic_memory_s, and is nowhere else.
+TEST(ObstacleLayer, WhatWasSeenToMoveOnIsTraffic) {
+  ObstacleLayerDef d;
+  d.max_range_m = 5.0;  // the wall at x = 6 is 4.5 m away
+  ObstacleLayer l(room(), sonar(), d);
+  const Vec2 from{1.5, 2.0};
+  for (int i = 0; i < 6; ++i) read_still(l, from, 0.0, 1.5, 0.1 * i, 0.0);
+  ASSERT_LT(l.nearest_confirmed({3.0, 2.0}, 0.6, 0.2), 0.1);
+  EXPECT_FALSE(std::isfinite(l.nearest_traffic({3.0, 2.0}, 0.6, 1.0)));
+  for (int i = 0; i < 20; ++i) read_still(l, from, 0.0, 4.5, 1.0 + 0.1 * i, 0.0);
+  EXPECT_TRUE(l.confirmed(3.0).empty());
+  EXPECT_LT(l.nearest_traffic({3.0, 2.0}, 3.0, 0.3), 0.1);
+  // Only where it stood: not at the robot, not beside the beam.
+  EXPECT_FALSE(std::isfinite(l.nearest_traffic(from, 3.0, 0.5)));
+  EXPECT_FALSE(std::isfinite(l.nearest_traffic({3.0, 3.0}, 3.0, 0.5)));
+  EXPECT_LT(l.nearest_traffic({3.0, 2.0}, 3.0 + d.traffic_memory_s - 5.0, 0.3), 0.1);
+  EXPECT_FALSE(std::isfinite(l.nearest_traffic({3.0, 2.0}, 3.0 + d.traffic_memory_s + 5.0, 0.3)));
+}
+
+// The same evidence carved away by echoes from a place other than where it
+// was heard (the robot moved: a reading misplaced by a belief that was off)
+// is no traffic.
+TEST(ObstacleLayer, WhatAnotherVantagePointClearsIsNoTraffic) {
+  ObstacleLayerDef d;
+  d.max_range_m = 5.0;
+  ObstacleLayer l(room(), sonar(), d);
+  for (int i = 0; i < 6; ++i) read_still(l, {1.5, 2.0}, 0.0, 1.5, 0.1 * i, 0.0);
+  ASSERT_FALSE(l.confirmed(0.6).empty());
+  // The robot has stood at (1.0, 2.0) since t = 1: echoes from there pass.
+  for (int i = 0; i < 20; ++i) read_still(l, {1.0, 2.0}, 0.0, 5.0, 1.0 + 0.1 * i, 1.0);
+  EXPECT_TRUE(l.confirmed(3.0).empty());
+  EXPECT_FALSE(std::isfinite(l.nearest_traffic({3.0, 2.0}, 3.0, 1.0)));
+}
+
+// Where something has been seen to move, one echo past a cell clears it:
+// the second person through a lane stops blocking as soon as the sonar hears
+// past them; elsewhere clearing takes several echoes.
+TEST(ObstacleLayer, OneEchoClearsTraffic) {
+  ObstacleLayerDef d;
+  d.max_range_m = 5.0;
+  ObstacleLayer l(room(), sonar(), d);
+  const Vec2 from{1.5, 2.0};
+  const auto heard = [&](double t0) {
+    for (int i = 0; i < 6; ++i) read_still(l, from, 0.0, 1.5, t0 + 0.1 * i, 0.0);
+  };
+  heard(0.0);
+  read_still(l, from, 0.0, 4.5, 1.0, 0.0);
+  EXPECT_FALSE(l.confirmed(1.0).empty());  // one echo is not enough the first time
+  for (int i = 1; i < 20; ++i) read_still(l, from, 0.0, 4.5, 1.0 + 0.1 * i, 0.0);
+  ASSERT_TRUE(l.confirmed(3.0).empty());
+  heard(4.0);
+  ASSERT_FALSE(l.confirmed(4.6).empty());
+  read_still(l, from, 0.0, 4.5, 5.0, 0.0);
+  EXPECT_TRUE(l.confirmed(5.0).empty());
+}
+
 TEST(ObstacleLayer, ARegionOfAScanMarksOnePlace) {
   ObstacleLayer l(room(), sonar());
   EXPECT_TRUE(l.add_region({2, 2}, 30 * kDeg, 1.0, 0.0, 0.0));

@@ -447,6 +447,44 @@ TEST(Scenarios, OfficePeopleWalkAcrossTheWay) {
   EXPECT_GE(crossing, 1);
 }
 
+// Keeping out of traffic (navigator.traffic): where the obstacle layer saw
+// something move on, the robot does not stop. Counted from the truth: the
+// scans whose start puts the robot's body in a person's lane (the mover's
+// path widened by its radius and 2 cm) over eight seeds, with the traffic avoided and
+// ignored (the navigator before it, bit for bit).
+TEST(Scenarios, TheRobotScansOutOfTheLanesPeopleWalk) {
+  const Scenario avoid = scenario("office_people.yaml");
+  ASSERT_TRUE(avoid.navigator.avoid_traffic);
+  Scenario ignore = avoid;
+  ignore.navigator.avoid_traffic = false;
+  const double body = robot::amigobot().radius_m;
+  constexpr double kGap_m = 0.02;  // a walker passing nearer brushes the robot as its scan slips
+  const auto in_lane = [&](Vec2 p) {
+    for (const sim::Mover& m : avoid.world.movers)
+      for (std::size_t i = 0; i + 1 < m.path.size(); ++i)
+        if (distance_to_segment(p, m.path[i], m.path[i + 1]) < m.radius_m + body + kGap_m)
+          return true;
+    return false;
+  };
+  const auto count = [&](const Scenario& sc, int& scans, int& in_lanes) {
+    for (std::uint64_t seed = 1; seed <= 8; ++seed)
+      for (const nav::IterationRecord& it : run_seed(sc, seed).rec.iterations)
+        if (it.scanned && it.true_at_scan) {
+          ++scans;
+          in_lanes += in_lane(it.true_at_scan->position());
+        }
+  };
+  int scans_avoid = 0, lane_avoid = 0, scans_ignore = 0, lane_ignore = 0;
+  count(avoid, scans_avoid, lane_avoid);
+  count(ignore, scans_ignore, lane_ignore);
+  std::printf("scans in a lane: %d of %d avoiding traffic, %d of %d ignoring it\n", lane_avoid,
+              scans_avoid, lane_ignore, scans_ignore);
+  ASSERT_GT(scans_avoid, 0);
+  ASSERT_GT(scans_ignore, 0);
+  // At most two thirds of the share in lanes.
+  EXPECT_LT(3.0 * lane_avoid / scans_avoid, 2.0 * lane_ignore / scans_ignore);
+}
+
 // "No path" only when there is none: every run of these seeds that ends so
 // is checked against the flooded geometry of the map and the world's
 // obstacles (a proof that no way exists, see free_space_connectivity.hpp).

@@ -77,6 +77,15 @@ constexpr double kSamePose_rad = 0.5236;
 constexpr double kBetterShare = 0.15;
 constexpr double kPush_m = 0.12;
 constexpr double kPush_rad = 0.3;
+// Traffic (where the layer saw something move on): no stop puts the robot's
+// body within this of it, and a robot that stands in it backs out of it, up
+// to kLeaveTraffic_m back along its trail, before it scans or waits.
+constexpr double kTrafficClear_m = 0.35;
+constexpr double kLeaveTraffic_m = 1.5;
+constexpr double kSubgoalSlide_m = 0.05;
+constexpr double kLeaveTraffic_mps = 0.2;
+// A robot whose odometry stays within this of a place stands there.
+constexpr double kStill_m = 0.02;
 // The map's walls count in the local controller's histogram this near the
 // robot (farther ones the path already keeps clear of), sampled this densely.
 constexpr double kWallWindow_m = 0.6;
@@ -92,6 +101,12 @@ double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
       if (h && h->t >= 0.0 && h->u >= 0.0 && h->u <= 1.0) best = std::min(best, h->t);
     }
   return best;
+}
+
+ObstacleLayerDef layer_def(const NavigatorDef& def) {
+  ObstacleLayerDef d;
+  if (!def.avoid_traffic) d.traffic_memory_s = 0.0;
+  return d;
 }
 
 Belief with_mean(Belief b, const Pose2& p) {
@@ -137,7 +152,7 @@ Navigator::Navigator(robot::Robot& robot, const Map& map, const NavigatorSetup& 
       roadmap_(roadmap),
       hooks_(std::move(hooks)),
       localizer_(make_localizer(setup.localizer.method, sectors, setup.localizer, MclDef{})),
-      layer_(map, sectors.sonar()),
+      layer_(map, sectors.sonar(), layer_def(setup.navigator)),
       vfh_(robot.description().radius_m) {}
 
 Pose2 Navigator::estimate(const Pose2& odometry) const {
@@ -171,7 +186,11 @@ void Navigator::observe(const std::vector<robot::SonarReading>& readings, bool a
     if (r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= mounts.size()) continue;
     const Pose2 mount =
         robot::compose(estimate(r.odometry), mounts[static_cast<std::size_t>(r.sonar)]);
-    layer_.add_reading(mount, r.range_m, r.t_s, slack, arcs);
+    if (norm(r.odometry.position() - still_at_) > kStill_m) {
+      still_at_ = r.odometry.position();
+      still_since_ = r.t_s;
+    }
+    layer_.add_reading(mount, r.range_m, r.t_s, slack, arcs, still_since_);
   }
 }
 
@@ -263,6 +282,15 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
   std::size_t seg = 0;
   vfh_.reset();
   double held_since = -1.0;  // Since when every direction has been blocked (< 0: not).
+  // The point at arc length s from the current segment on (the end beyond it).
+  const auto point_at = [&](double s) {
+    for (std::size_t i = seg; i + 1 < path.size(); ++i)
+      if (cum[i + 1] >= s) {
+        const double len = cum[i + 1] - cum[i];
+        return path[i] + (path[i + 1] - path[i]) * (len > 0 ? (s - cum[i]) / len : 1.0);
+      }
+    return end;
+  };
   double best_s = 0.0, progress_t = robot_.now();
   while (true) {
     if (hooks_.interrupted && hooks_.interrupted()) {
@@ -302,14 +330,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         (s_proj > 0.5 * total && to_end < 0.06 && std::abs(alpha_end) > 0.5 * std::numbers::pi))
       break;
     // Pure pursuit on the lookahead point.
-    Vec2 look = end;
-    const double s_look = s_proj + def_.lookahead_m;
-    for (std::size_t i = seg; i + 1 < path.size(); ++i)
-      if (cum[i + 1] >= s_look) {
-        const double len = cum[i + 1] - cum[i];
-        look = path[i] + (path[i + 1] - path[i]) * (len > 0 ? (s_look - cum[i]) / len : 1.0);
-        break;
-      }
+    const Vec2 look = point_at(s_proj + def_.lookahead_m);
     const double dist_look = std::max(norm(look - pos), 1e-3);
     double direction = bearing(look - pos);
     // The local controller, near what the layer has confirmed: VFH+ steers
@@ -330,11 +351,14 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         // Hemmed in (a person in front, in a corridor): hold still with the
         // sonar firing for a while, then let the cycle choose anew; what
         // comes nearer than kYield_m is given way to, backwards, while the
-        // way behind is free.
+        // way behind is free; so is traffic, faster (a person walks there).
         const double nearest = layer_.nearest_confirmed(pos, o.t_s, kYield_m);
         const bool behind_free = !vfh_.blocked()[static_cast<std::size_t>(
             vfh_.sector_of(pose.heading_rad + std::numbers::pi))];
-        robot_.command_velocity(std::isfinite(nearest) && behind_free ? -kCrawl_mps : 0.0, 0.0);
+        const bool traffic = in_traffic(pos);
+        const bool give_way = std::isfinite(nearest) || traffic;
+        robot_.command_velocity(
+            give_way && behind_free ? (traffic ? -kLeaveTraffic_mps : -kCrawl_mps) : 0.0, 0.0);
         out.close_call = true;
         out.touched |= layer_.nearest_confirmed(pos, o.t_s, kPushReach_m + d.radius_m) <
                        std::numeric_limits<double>::infinity();
@@ -621,6 +645,37 @@ void Navigator::widen_for_push() {
   belief_.cov(2, 2) += kPush_rad * kPush_rad;
 }
 
+bool Navigator::in_traffic(Vec2 p) const {
+  return std::isfinite(
+      layer_.nearest_traffic(p, robot_.now(), robot_.description().radius_m + kTrafficClear_m));
+}
+
+void Navigator::leave_traffic(IterationRecord& it, RunRecord& rec) {
+  const Vec2 here{belief_.mean.x(), belief_.mean.y()};
+  if (!in_traffic(here)) return;
+  // Back along the trail (where the robot was, so free a moment ago) to its
+  // first point out of traffic; a jump in the trail (a relocalization moved
+  // the belief) ends it.
+  std::vector<Vec2> back{here};
+  double along = 0.0;
+  bool out = false;
+  for (auto t = rec.trail.rbegin(); t != rec.trail.rend() && !out; ++t) {
+    const Vec2 p = t->believed.position();
+    const double step = norm(p - back.back());
+    if (step > 0.3 || along + step > kLeaveTraffic_m) break;
+    if (step < 0.02) continue;
+    along += step;
+    back.push_back(p);
+    out = !in_traffic(p);
+  }
+  if (!out) {
+    it.note += "standing in traffic, no way out of it behind; ";
+    return;
+  }
+  const DriveOutcome drive = follow(back, rec, refresh_blocked());
+  it.note += std::string("left traffic the way it came (") + drive.name() + "); ";
+}
+
 bool Navigator::goal_reached() const {
   const double off = norm(Vec2{belief_.mean.x(), belief_.mean.y()} - setup_.task.goal);
   if (off > def_.goal_tolerance_m) return false;
@@ -671,6 +726,7 @@ std::optional<Path> Navigator::wait_for_way(IterationRecord& it, RunRecord& rec,
   std::optional<Path> path;
   int wait_limit = kWaits;
   bool widened = false;
+  leave_traffic(it, rec);
   for (int w = 0; !path && w < wait_limit; ++w) {
     if (hooks_.interrupted && hooks_.interrupted()) break;
     const std::vector<Vec2> before = it.obstacles;
@@ -691,7 +747,7 @@ std::optional<Path> Navigator::wait_for_way(IterationRecord& it, RunRecord& rec,
     // goes too: it may have been a person, and a bump more is better
     // than giving up on a way that may be free.
     layer_.forget_unsupported(from, layer_.def().max_range_m, t0_wait, robot_.now(),
-                              w >= kWaitsBeforeContacts);
+                              w >= kWaitsBeforeContacts, still_since_);
     if (std::isfinite(layer_.nearest_confirmed(from, robot_.now(),
                                                kPushReach_m + robot_.description().radius_m)) &&
         !widened) {
@@ -764,6 +820,17 @@ void Navigator::set_subgoal(IterationRecord& it, const Path& path, Progress& pro
   // beside the robot makes none). After two cycles without it, the
   // subgoal is pushed on along the path regardless of the ellipse, a
   // little farther each time.
+  // No stop in traffic: the subgoal slides on along the path past it.
+  if (it.subgoal.reason != SubgoalReason::Goal && in_traffic(it.subgoal.point)) {
+    double along = it.subgoal.along_m;
+    while (along < total && in_traffic(path_prefix(path.points, along).back()))
+      along = std::min(total, along + kSubgoalSlide_m);
+    it.subgoal.along_m = along;
+    it.subgoal.path = path_prefix(path.points, along);
+    it.subgoal.point = it.subgoal.path.back();
+    if (along >= total) it.subgoal.reason = SubgoalReason::Goal;
+    it.note += "subgoal moved on past traffic; ";
+  }
   if (progress.recovery) return;
   if (total < progress.best_remaining - kMinProgress_m) {
     progress.best_remaining = total;
@@ -829,6 +896,7 @@ void Navigator::scan_cycle(IterationRecord& it, RunRecord& rec, const DriveOutco
                          belief_.ellipse(setup_.localizer.k).semi_major_m <= kRescanEllipse_m;
   if (skip_scan) it.note += "no scan (belief still tight); ";
   if (skip_scan || def_.strategy == NavigatorDef::Strategy::DeadReckoning) return;
+  leave_traffic(it, rec);
   const bool localized = localize_here(it, rec);
   const bool unexplained = localized && it.explained < kLostShare;
   if (unexplained) it.note += "the map explains little of the scan at the localized pose; ";

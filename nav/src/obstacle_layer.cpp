@@ -64,6 +64,19 @@ void ObstacleLayer::update(int index, double t_s, double delta, bool contact) {
   active_ += static_cast<long>(c.evidence > 0.0f || c.contact > 0.0f) - static_cast<long>(was);
 }
 
+void ObstacleLayer::vacate(int index, double t_s, double amount, double still_since_s) {
+  Cell& c = cells_[static_cast<std::size_t>(index)];
+  if (def_.traffic_memory_s <= 0.0) {
+    update(index, t_s, -amount);
+    return;
+  }
+  const bool traffic = t_s - c.vacated_s <= def_.traffic_memory_s;
+  const double before = c.evidence * std::exp2(-std::max(0.0, t_s - c.t_s) / def_.half_life_s);
+  update(index, t_s, -(traffic ? def_.max_evidence : amount));
+  if (before >= def_.confirm && c.evidence < def_.confirm && c.supported_s >= still_since_s)
+    c.vacated_s = t_s;
+}
+
 ObstacleLayer::Span ObstacleLayer::span(Vec2 lo, Vec2 hi) const {
   const auto index = [&](double v, double o) {
     return static_cast<int>(std::floor((v - o) / def_.cell_m));
@@ -109,7 +122,7 @@ double ObstacleLayer::map_range_in_cone(Vec2 o, double axis, double half, double
 }
 
 bool ObstacleLayer::add_reading(const Pose2& mount, std::optional<double> range_m, double t_s,
-                                double slack_m, bool arcs) {
+                                double slack_m, bool arcs, double still_since_s) {
   ++readings_;
   if (!range_m || *range_m > max_range_m_) return false;  // silence proves nothing here
   const double r = *range_m;
@@ -120,7 +133,8 @@ bool ObstacleLayer::add_reading(const Pose2& mount, std::optional<double> range_
   // Clearing: the cells nearer than the echo by more than a cell.
   if (active_ > 0)
     for_cells_in_cone(o, mount.heading_rad, half, r - 1.5 * def_.cell_m, [&](int i, double) {
-      if (cells_[static_cast<std::size_t>(i)].evidence > 0.0f) update(i, t_s, -def_.clear);
+      if (cells_[static_cast<std::size_t>(i)].evidence > 0.0f)
+        vacate(i, t_s, def_.clear, still_since_s);
     });
   if (!unexplained || !arcs) return unexplained;
   ++unexplained_;
@@ -173,7 +187,7 @@ void ObstacleLayer::clear() {
 }
 
 void ObstacleLayer::forget_unsupported(Vec2 center, double radius_m, double since_s, double t_s,
-                                       bool contacts) {
+                                       bool contacts, double still_since_s) {
   if (active_ == 0) return;
   const auto [x0, x1, y0, y1] =
       span(center - Vec2{radius_m, radius_m}, center + Vec2{radius_m, radius_m});
@@ -184,7 +198,7 @@ void ObstacleLayer::forget_unsupported(Vec2 center, double radius_m, double sinc
       const bool sonar = c.evidence > 0.0f && c.supported_s < since_s;
       const bool touch = contacts && c.contact > 0.0f && c.touched_s < since_s;
       if ((!sonar && !touch) || norm(center_of(ix, iy) - center) > radius_m) continue;
-      if (sonar) update(i, t_s, -def_.max_evidence);
+      if (sonar) vacate(i, t_s, def_.max_evidence, still_since_s);
       if (touch) update(i, t_s, -def_.max_evidence, true);
     }
 }
@@ -222,6 +236,17 @@ double ObstacleLayer::nearest_confirmed(Vec2 p, double t_s, double within_m) con
   for (int iy = y0; iy <= y1; ++iy)
     for (int ix = x0; ix <= x1; ++ix)
       if (evidence_at(cells_[static_cast<std::size_t>(iy * nx_ + ix)], t_s) >= def_.confirm)
+        best = std::min(best, norm(center_of(ix, iy) - p));
+  return best <= within_m ? best : kInf;
+}
+
+double ObstacleLayer::nearest_traffic(Vec2 p, double t_s, double within_m) const {
+  if (def_.traffic_memory_s <= 0.0) return kInf;
+  const auto [x0, x1, y0, y1] = span(p - Vec2{within_m, within_m}, p + Vec2{within_m, within_m});
+  double best = kInf;
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix)
+      if (t_s - cells_[static_cast<std::size_t>(iy * nx_ + ix)].vacated_s <= def_.traffic_memory_s)
         best = std::min(best, norm(center_of(ix, iy) - p));
   return best <= within_m ? best : kInf;
 }

@@ -457,13 +457,19 @@ nav::NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double sc
   r.expect_map(n, "navigator",
                {"strategy", "interval", "max_subgoal_distance", "goal_tolerance", "goal_ellipse",
                 "max_speed", "lookahead", "max_iterations", "max_time", "scan_steps", "backoff",
-                "blocked_radius", "local_controller", "relocalize_after"});
+                "blocked_radius", "local_controller", "relocalize_after", "traffic"});
   nav::NavigatorDef d;
   if (const YAML::Node s = n["local_controller"]) {
     const std::string t = r.text(s, "navigator.local_controller");
     if (t != "vfh" && t != "none")
       r.fail(s, "unknown navigator.local_controller '" + t + "' (expected vfh or none)");
     d.local_controller = t == "vfh";
+  }
+  if (const YAML::Node s = n["traffic"]) {
+    const std::string t = r.text(s, "navigator.traffic");
+    if (t != "avoid" && t != "ignore")
+      r.fail(s, "unknown navigator.traffic '" + t + "' (expected avoid or ignore)");
+    d.avoid_traffic = t == "avoid";
   }
   if (const YAML::Node s = n["strategy"]) {
     const auto st = nav::parse_strategy(r.text(s, "navigator.strategy"));

@@ -67,6 +67,7 @@
 /// | `navigator.backoff`          | 0.15 m         | distance backed off after a stall or bump |
 /// | `navigator.blocked_radius`   | 0.3 m          | diameter of a bump's spot in the record and the video (the obstacle itself goes into the navigator's obstacle layer) |
 /// | `navigator.local_controller` | vfh            | vfh (VFH+ steers around obstacle evidence between waypoints) or none (pure pursuit only, for comparison) |
+/// | `navigator.traffic`          | avoid          | avoid (no stop where the obstacle layer saw something move on, a lane people walk; a robot standing there backs out before it scans or waits) or ignore |
 /// | `navigator.relocalize_after` | 1              | cycles in a row whose localization failed, or left most of the scan unexplained, before the robot takes itself for lost (kidnapped) and localizes globally; 0: never |
 /// | `video.fps`                  | 30             | frames per second of a run's video |
 /// | `video.speed`                | 10             | simulated seconds per second of video |

@@ -53,6 +53,10 @@ struct NavigatorDef {
   double backoff_m = 0.15;                ///< Backed off after a stall.
   double blocked_radius_m = 0.3;          ///< A bump's spot in the record: twice its radius.
   bool local_controller = true;  ///< VFH+ around obstacle evidence (false: pure pursuit only).
+  /// Keep out of traffic, where the obstacle layer saw something move on (a
+  /// lane people walk): no stop there, and a robot standing in it backs out
+  /// before it scans or waits (false: the layer keeps no traffic).
+  bool avoid_traffic = true;
   /// Failed (or unexplained) cycles in a row before global relocalization (0: never).
   int relocalize_after = 1;
 };
@@ -235,6 +239,13 @@ class Navigator {
   /// Something came within reach of the standing robot and may have pushed
   /// it (a person walking on): the belief grows by a push's reach.
   void widen_for_push();
+  /// True when `p` (belief frame) lies in traffic: the robot's body there
+  /// would stand within a margin of where the layer saw something move on
+  /// (ObstacleLayerDef::traffic_memory_s) — a lane people walk.
+  bool in_traffic(Vec2 p) const;
+  /// Standing in traffic: drives back the way it came (its trail) to the
+  /// nearest place out of it, at most 1.5 m; does nothing elsewhere.
+  void leave_traffic(IterationRecord& it, RunRecord& rec);
   /// How much nearer than the map an echo must be to be unexplained, beyond
   /// the layer's margin: twice the belief's position sigma.
   double evidence_slack() const;
@@ -270,10 +281,12 @@ class Navigator {
   std::optional<MotionTracker> tracker_;
   Pose2 last_odometry_;
   double last_trail_t_ = -1e300;
-  std::optional<Vec2> last_bump_;             ///< Estimated contact point of the last stall.
-  std::vector<BlockedSpot> blocked_history_;  ///< Every bump's spot, for the record.
-  ObstacleLayer layer_;                       ///< What the sonar says the map lacks.
-  VfhPlus vfh_;                               ///< The local controller.
+  std::optional<Vec2> last_bump_;               ///< Estimated contact point of the last stall.
+  std::vector<BlockedSpot> blocked_history_;    ///< Every bump's spot, for the record.
+  ObstacleLayer layer_;                         ///< What the sonar says the map lacks.
+  Vec2 still_at_;                               ///< Where the robot has stood (odometry)...
+  double still_since_ = ObstacleLayer::kNever;  ///< ...since then, for the layer's traffic.
+  VfhPlus vfh_;                                 ///< The local controller.
   /// Built at the first global localization (its tables and distance field
   /// cost milliseconds on a large map), then kept for every relocalization.
   std::optional<GlobalLocalizer> global_;

@@ -43,6 +43,12 @@ struct ObstacleLayerDef {
   double contact_half_life_s = 120.0;  ///< ...and that of a contact in this.
   double margin_m = 0.08;              ///< Unexplained: nearer than the map in the cone by this...
   double max_range_m = 2.0;  ///< Echoes farther than this (or the sonar's range) are not used.
+  /// A confirmed cell that echoes then clear (or that a wait forgets) is
+  /// where something stood and moved on: *traffic*, remembered this long.
+  /// Echoes clear a traffic cell at once (what was seen to move is gone as
+  /// soon as the sonar hears past it), and the navigator does not stop in
+  /// traffic (a lane people walk). 0: no traffic.
+  double traffic_memory_s = 300.0;
 };
 
 /// One obstacle cell: its centre and evidence.
@@ -61,8 +67,13 @@ class ObstacleLayer {
   /// One reading of a transducer at `mount` (belief frame: position and beam
   /// axis) fired at `t_s`; `slack_m` widens the margin (the belief's
   /// position uncertainty). Returns true when the echo was unexplained.
+  /// `still_since_s`: since when the robot has stood where it fired from
+  /// (turning on the spot counts as standing). A confirmed cell that an echo
+  /// clears becomes traffic only when an echo from there had supported it:
+  /// the world changed, not the vantage point (a reading misplaced by a
+  /// belief that was off is carved away from elsewhere, and is no traffic).
   bool add_reading(const Pose2& mount, std::optional<double> range_m, double t_s, double slack_m,
-                   bool arcs = true);
+                   bool arcs = true, double still_since_s = kNever);
   /// A region of constant depth of a scan from `center` (belief frame):
   /// `range_m` along `bearing_rad`. A region the map cannot explain is an
   /// object at that one place (a scan fixes the bearing of what it hears to
@@ -73,15 +84,19 @@ class ObstacleLayer {
   /// A contact: the cells of a disc of `radius_m` at `p` confirmed at once.
   void add_contact(Vec2 p, double radius_m, double t_s);
 
+  /// "Since never": a robot that has not stood anywhere.
+  static constexpr double kNever = 1e300;
+
   /// Forgets the sonar evidence (not that of contacts) of every cell within
   /// `radius_m` of `center` that no echo has supported since `since_s`: what
   /// the robot has been watching from there and no longer hears has moved
   /// on or was never there (a person's trail, the smear of a reading placed
   /// by a belief that was off). With `contacts`, contacts older than
   /// `since_s` too (the last resort before a run gives up on the way: what
-  /// was touched may have been a person).
+  /// was touched may have been a person). A forgotten cell becomes traffic
+  /// as add_reading() says.
   void forget_unsupported(Vec2 center, double radius_m, double since_s, double t_s,
-                          bool contacts = false);
+                          bool contacts = false, double still_since_s = kNever);
 
   /// Forgets all evidence (sonar and contacts): after a relocalization that
   /// moved the belief, what was placed in the old frame is wrong. The counts
@@ -95,6 +110,9 @@ class ObstacleLayer {
   /// Distance from p to the nearest confirmed cell's centre (infinity: none
   /// within `within_m`).
   double nearest_confirmed(Vec2 p, double t_s, double within_m) const;
+  /// Distance from p to the nearest traffic cell's centre (a cell vacated
+  /// within `traffic_memory_s` of `t_s`; infinity: none within `within_m`).
+  double nearest_traffic(Vec2 p, double t_s, double within_m) const;
   /// True when a confirmed cell not in `known` (centres in the order
   /// confirmed() gives them: by y, then x) lies within `within_m` of p.
   bool new_confirmed_within(Vec2 p, double t_s, double within_m,
@@ -120,11 +138,17 @@ class ObstacleLayer {
     double t_s = 0.0;             ///< When both were last brought up to date.
     double supported_s = -1e300;  ///< When an echo last added to its sonar evidence...
     double touched_s = -1e300;    ///< ...and a contact to its contact evidence.
+    double vacated_s = -1e300;  ///< When its sonar evidence last fell below `confirm` by clearing.
   };
   double evidence_at(const Cell& c, double t_s) const;
   /// Adds `delta` to a cell's sonar evidence (or, with `contact`, to its
   /// contact evidence), after bringing both up to date.
   void update(int index, double t_s, double delta, bool contact = false);
+  /// Takes sonar evidence from a cell that an echo has heard past (or a wait
+  /// has forgotten): `amount`, or all of it from a traffic cell; a
+  /// confirmed cell brought below `confirm` becomes traffic when an echo
+  /// had supported it since `still_since_s`.
+  void vacate(int index, double t_s, double amount, double still_since_s);
   Vec2 center_of(int ix, int iy) const;
   /// The cells (inclusive index ranges, clamped to the grid) of a box.
   struct Span {
