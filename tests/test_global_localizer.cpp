@@ -80,6 +80,28 @@ TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTell
 // scan's turn slips by degrees the odometry does not see): beside a wall,
 // the first move is one whose every point keeps 0.2 m + 0.12 m per metre
 // from the walls, checked here at 1 cm steps against the map.
+// A robot lost on the way: of look-alike hypotheses of equal cost the one
+// nearest the old belief; one farther away only when it explains the scans
+// better by more than its distance costs, (d / sigma)^2.
+TEST(GlobalLocalizer, TheMostLikelyNearTheOldBeliefWeighsCostAgainstDistance) {
+  const auto at = [](double x, double cost) {
+    PoseHypothesis h;
+    h.belief = Belief::at({x, 0.0, 0.0}, 0.01, 0.01);
+    h.cost = cost;
+    return h;
+  };
+  // Two look-alike rooms, 5 m apart, equal costs: the old belief's side.
+  EXPECT_EQ(most_likely_near({at(0.0, 10.0), at(5.0, 10.0)}, {4.8, 0.0}, 1.5), 1u);
+  EXPECT_EQ(most_likely_near({at(5.0, 10.0), at(0.0, 10.0)}, {0.3, 0.0}, 1.5), 1u);
+  // The far one, 4.8 m off, pays (4.8 / 1.5)^2 = 10.24 against the near
+  // one's (0.2 / 1.5)^2 = 0.018: it wins only when its cost is lower by more
+  // than 10.22.
+  EXPECT_EQ(most_likely_near({at(0.0, 10.0), at(5.0, 21.0)}, {4.8, 0.0}, 1.5), 0u);
+  EXPECT_EQ(most_likely_near({at(0.0, 10.0), at(5.0, 20.0)}, {4.8, 0.0}, 1.5), 1u);
+  // One hypothesis: that one.
+  EXPECT_EQ(most_likely_near({at(3.0, 50.0)}, {-9.0, 0.0}, 1.5), 0u);
+}
+
 TEST(GlobalLocalizer, ProbeMovesKeepClearanceGrowingAlongThePath) {
   Lab lab;
   const Box2 b = lab.sc.map.bounds();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <unordered_set>
 
@@ -381,6 +382,20 @@ std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan) const {
   for (const double turn : {0.0, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi})
     for (const double forward : {1.0, 0.6}) out.push_back({wrap_angle(away + turn), forward});
   return out;
+}
+
+std::size_t most_likely_near(const std::vector<PoseHypothesis>& hypotheses, Vec2 prior,
+                             double sigma_m) {
+  std::size_t pick = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hypotheses.size(); ++i) {
+    const double d = norm(hypotheses[i].belief.pose().position() - prior) / sigma_m;
+    if (hypotheses[i].cost + d * d < best) {
+      best = hypotheses[i].cost + d * d;
+      pick = i;
+    }
+  }
+  return pick;
 }
 
 bool GlobalLocalizer::decided(const std::vector<PoseHypothesis>& h, double margin) {

@@ -75,6 +75,10 @@ constexpr double kSamePose_rad = 0.5236;
 // A pose elsewhere is taken when the map explains this much more of the scan
 // there than at the old belief.
 constexpr double kBetterShare = 0.15;
+// A robot lost on the way is this far (one sigma) from its old belief:
+// hypotheses 5 m away, in a look-alike room, cost 11 more (measured on
+// the office with people, docs/localization.md).
+constexpr double kLostPrior_m = 1.5;
 constexpr double kPush_m = 0.12;
 constexpr double kPush_rad = 0.3;
 // Traffic (where the layer saw something move on): no stop puts the robot's
@@ -475,7 +479,8 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
 }
 
 bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
-                                  std::size_t& hypotheses, std::vector<robot::Scan>* taken) {
+                                  std::size_t& hypotheses, std::vector<robot::Scan>* taken,
+                                  bool near_old) {
   if (!global_) global_.emplace(sectors_, map_, setup_.localizer);
   const GlobalLocalizer& g = *global_;
   robot::ScanDef sd;
@@ -506,9 +511,21 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
              : g.confirm(h, odometry_step(before, scan.start), setup_.motion, scan);
   }
   if (h.empty()) return false;
+  // Lost on the way: the most likely hypothesis with a prior on how far
+  // the robot can be from the old belief, carried by the odometry to the
+  // last scan (a push or a slip, not a kidnapping: one of the look-alike
+  // places the scans cannot tell apart that is near it wins; a kidnapped
+  // robot's old belief explains its scans worse by far).
+  const std::size_t pick =
+      near_old
+          ? most_likely_near(
+                h,
+                robot::compose(ref_belief_, robot::between(ref_odometry_, scan.start)).position(),
+                kLostPrior_m)
+          : 0;
   // As after a localization at the last scan's start.
-  belief_ = h.front().belief;
-  (h.front().kind == LocalizationKind::Precise ? rec.precise : rec.relaxed)++;
+  belief_ = h[pick].belief;
+  (h[pick].kind == LocalizationKind::Precise ? rec.precise : rec.relaxed)++;
   ref_belief_ = belief_.pose();
   ref_odometry_ = scan.start;
   observe(scan);
@@ -521,7 +538,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   return true;
 }
 
-Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec) {
+Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec, bool near_old) {
   // Localize from nothing, as at an unknown start.
   ++rec.relocalizations;
   int scans = 0;
@@ -529,7 +546,8 @@ Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec
   const Belief old = belief_;
   const Pose2 old_belief = ref_belief_, old_odometry = ref_odometry_;
   std::vector<robot::Scan> taken;
-  const bool found = localize_anywhere(rec, std::max(3, global_scans_), scans, hypotheses, &taken);
+  const bool found =
+      localize_anywhere(rec, std::max(3, global_scans_), scans, hypotheses, &taken, near_old);
   rec.relocalization_scans += scans;
   const std::string took = " (" + std::to_string(scans) + " scans); ";
   if (!found) {
@@ -787,7 +805,7 @@ std::optional<Path> Navigator::plan_cycle(IterationRecord& it, RunRecord& rec, P
       (!progress.relocalized_for_no_path || norm(from - *progress.relocalized_for_no_path) > 1.0)) {
     progress.relocalized_for_no_path = from;
     it.note += "no path: ";
-    if (relocalize(it, rec) == Relocalized::Moved) {
+    if (relocalize(it, rec, false) == Relocalized::Moved) {
       progress.restart();
       from = {belief_.mean.x(), belief_.mean.y()};
       update_blocked(it);
@@ -905,7 +923,7 @@ void Navigator::scan_cycle(IterationRecord& it, RunRecord& rec, const DriveOutco
       progress.failed_in_row >= def_.relocalize_after) {
     // Lost (kidnapped, or the belief ran off): the scans no longer fit
     // the map near the belief.
-    if (relocalize(it, rec) != Relocalized::NotFound) {
+    if (relocalize(it, rec, true) != Relocalized::NotFound) {
       progress.failed_in_row = 0;
       progress.restart();
     }

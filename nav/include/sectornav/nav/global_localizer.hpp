@@ -121,6 +121,16 @@ class GlobalLocalizer {
   GlobalLocalizerDef def_;
 };
 
+/// The index of the most likely of `hypotheses` (not empty) for a robot
+/// that was near `prior` — lost on the way rather than carried off: the
+/// least cost plus (d / sigma_m)^2, d the distance from `prior` (the cost is
+/// a sum of squared normalised residuals, minus twice a log-likelihood, so
+/// this is a Gaussian prior on the position). Among look-alike places of
+/// equal cost the nearest wins; one farther by far must explain the scans
+/// better by as much.
+std::size_t most_likely_near(const std::vector<PoseHypothesis>& hypotheses, Vec2 prior,
+                             double sigma_m);
+
 /// The share of the scan's readings (by region) that the map explains at
 /// `pose`: regions within 3 normalised units (8 cm, 0.15 rad) of the echo
 /// of a feature scannable there. Near 1 where the pose is right and the map

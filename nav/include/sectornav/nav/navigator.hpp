@@ -220,9 +220,10 @@ class Navigator {
   bool localize_here(IterationRecord& it, RunRecord& rec);
   /// Global localization (start_anywhere(), or lost on the way) with up to
   /// `max_scans` scans; false when no pose is found. Counts its scans and
-  /// its first scan's hypotheses.
+  /// its first scan's hypotheses. `near_old` (lost on the way): the
+  /// hypotheses are ranked with a prior on the distance from the old belief.
   bool localize_anywhere(RunRecord& rec, int max_scans, int& scans, std::size_t& hypotheses,
-                         std::vector<robot::Scan>* taken = nullptr);
+                         std::vector<robot::Scan>* taken = nullptr, bool near_old = false);
   /// What a global relocalization came to.
   enum class Relocalized { NotFound, Same, Kept, Moved };
   /// Lost: global localization from where the robot stands. A pose found
@@ -232,8 +233,9 @@ class Navigator {
   /// clears the obstacle
   /// layer, whose evidence was placed in the old frame (Moved); one that
   /// does not is not taken (Kept: a look-alike place). Notes and counts in
-  /// the records.
-  Relocalized relocalize(IterationRecord& it, RunRecord& rec);
+  /// the records. `near_old`: as localize_anywhere's (the scans stopped
+  /// fitting the map; not when the belief's room is what is in doubt).
+  Relocalized relocalize(IterationRecord& it, RunRecord& rec, bool near_old);
   void back_off(IterationRecord& it, RunRecord& rec);
   bool goal_reached() const;
   /// Something came within reach of the standing robot and may have pushed
