@@ -141,6 +141,46 @@ class LabQueries : public ::testing::Test {
 Scenario* LabQueries::scenario_ = nullptr;
 SectorMap* LabQueries::map_ = nullptr;
 
+// Point location answers from a grid where a cell meets no edge of the
+// overlay: against the sectors' polygons everywhere, right up to the borders
+// (0.1 mm to either side of every border edge, and random points), not only
+// where the test above looks.
+TEST_F(LabQueries, LocateAgreesWithThePolygonsUpToTheBorders) {
+  const auto brute = [](Vec2 p) {
+    int id = -1;
+    for (const Sector& s : map_->sectors())
+      if (s.bounds.contains(p) && inside(s.polygon, p)) id = static_cast<int>(s.id);
+    return id;
+  };
+  const auto check = [&](Vec2 p) {
+    if (distance_to_sector_borders(p) < 1e-6) return 0;
+    const auto got = map_->locate(p);
+    EXPECT_EQ(got ? static_cast<int>(*got) : -1, brute(p)) << "(" << p.x << ", " << p.y << ")";
+    return 1;
+  };
+  int checked = 0;
+  for (const Sector& s : map_->sectors()) {
+    std::vector<const Ring*> rings{&s.polygon.outer};
+    for (const Ring& h : s.polygon.holes) rings.push_back(&h);
+    for (const Ring* r : rings)
+      for (std::size_t i = 0; i < r->size(); ++i) {
+        const Vec2 a = (*r)[i], b = (*r)[(i + 1) % r->size()];
+        const double len = norm(b - a);
+        if (len < 1e-3) continue;
+        const Vec2 n = Vec2{-(b - a).y, (b - a).x} * (1e-4 / len);
+        for (const double t : {0.25, 0.5, 0.75}) {
+          checked += check(a + (b - a) * t + n);
+          checked += check(a + (b - a) * t - n);
+        }
+      }
+  }
+  std::mt19937_64 rng(11);
+  const Box2 b = scenario_->map.bounds();
+  std::uniform_real_distribution<double> ux(b.min.x, b.max.x), uy(b.min.y, b.max.y);
+  for (int i = 0; i < 20000; ++i) checked += check({ux(rng), uy(rng)});
+  EXPECT_GT(checked, 20000);
+}
+
 TEST_F(LabQueries, LocateAgreesWithBruteForceAndTheDefinition) {
   const Occluders occ(scenario_->map);
   const ScannabilityOracle oracle(occ, scenario_->sonar);

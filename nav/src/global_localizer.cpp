@@ -48,6 +48,9 @@ std::pair<double, std::size_t> nearest_echo(const std::vector<Echo>& echoes,
   std::size_t at = echoes.size();
   for (std::size_t k = 0; k < echoes.size(); ++k) {
     const double dr = (echoes[k].range_m - m.range_m) / 0.08;
+    // The range alone already too far (dr^2 + db^2 >= dr^2 exactly, in
+    // floating point too): the bearing's wrap, the costly part, is skipped.
+    if (dr * dr >= best) continue;
     const double db = wrap_angle(echoes[k].bearing_rad - beta) / 0.15;
     const double d = dr * dr + db * db;
     if (d < best) {
@@ -297,8 +300,9 @@ double echo_distance(const std::vector<Echo>& a, const std::vector<Echo>& b) {
     for (const Echo& e : from) {
       double best = kUnexplained;
       for (const Echo& e2 : to) {
-        const double dr = (e.range_m - e2.range_m) / 0.08,
-                     db = wrap_angle(e.bearing_rad - e2.bearing_rad) / 0.15;
+        const double dr = (e.range_m - e2.range_m) / 0.08;
+        if (dr * dr >= best) continue;  // as nearest_echo
+        const double db = wrap_angle(e.bearing_rad - e2.bearing_rad) / 0.15;
         best = std::min(best, dr * dr + db * db);
       }
       sum += best;
