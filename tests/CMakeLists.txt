@@ -15,6 +15,7 @@ sectornav_test(test_stats test_stats.cpp)
 sectornav_test(test_simplify test_simplify.cpp)
 sectornav_test(test_ray_text test_ray_text.cpp)
 sectornav_test(test_map_clearance test_map_clearance.cpp)
+sectornav_test(test_region_grid test_region_grid.cpp)
 
 set(SECTORNAV_TEST_LIBS sectornav::sectors)
 sectornav_test(test_features test_features.cpp)

@@ -8,6 +8,11 @@ namespace sectornav {
 
 namespace {
 
+// The free-space grid: 2 cm cells, coarser beyond a million (a scanned
+// building's bounds).
+constexpr double kFreeCell_m = 0.02;
+constexpr std::size_t kFreeCells = 1'000'000;
+
 double ring_scale(const Ring& ring) {
   const Box2 b = bounding_box(ring);
   return std::max(b.max.x - b.min.x, b.max.y - b.min.y);
@@ -111,6 +116,11 @@ Map::Map(Ring boundary, std::vector<Ring> obstacles) {
     rings_.push_back(std::move(ob));
   }
   grid_.build(rings_);
+  std::vector<std::pair<Vec2, Vec2>> walls;
+  for (const Ring& r : rings_)
+    for (std::size_t i = 0; i < r.size(); ++i) walls.emplace_back(r[i], r[(i + 1) % r.size()]);
+  free_ = RegionGrid(bounds(), kFreeCell_m, kFreeCells, walls,
+                     [this](Vec2 p) { return in_free_space_exact(p) ? 1 : 0; });
 }
 
 void Map::WallGrid::build(const std::vector<Ring>& rings) {
@@ -194,6 +204,11 @@ bool Map::in_closed_free_space(Vec2 p) const {
 }
 
 bool Map::in_free_space(Vec2 p) const {
+  if (const std::int32_t inside = free_.at(p); inside != RegionGrid::kMixed) return inside == 1;
+  return in_free_space_exact(p);
+}
+
+bool Map::in_free_space_exact(Vec2 p) const {
   if (!inside_ring(rings_.front(), p)) return false;
   for (std::size_t k = 1; k < rings_.size(); ++k)
     if (inside_ring(rings_[k], p)) return false;

@@ -18,6 +18,7 @@
 #include <numeric>
 
 #include "exact.hpp"
+#include "sectornav/core/region_grid.hpp"
 #include "sectornav/core/union_find.hpp"
 
 namespace sectornav::sectors {
@@ -167,87 +168,18 @@ struct SectorMap::Locator {
   /// The landmarks' answer: the sector's id, -1 outside every sector.
   std::int32_t exact(Vec2 p) const;
 
-  /// A uniform grid over the overlay in front of the point location: a cell
-  /// that no edge of the overlay meets lies inside one face, and holds that
-  /// face's sector (-1: none); a cell an edge meets holds kMixed and is asked
-  /// of the landmarks. The same answers, without the search for most points.
-  static constexpr std::int32_t kMixed = -2;
-  Vec2 origin;
-  double cell_m = 0.0;
-  int nx = 0, ny = 0;
-  std::vector<std::int32_t> cells;
-  /// Builds the grid over `bounds` (2 cm cells, coarser beyond 4 million):
-  /// the cells an edge meets are mixed, and each 4-connected run of the
-  /// others, free of edges, lies in one face: the landmarks are asked once,
-  /// at the centre of its first cell.
+  /// The overlay's faces on a grid of 2 cm cells (RegionGrid), in front of
+  /// the landmarks: the same answers, without the search for the points of
+  /// cells no edge meets. Built by index().
+  RegionGrid cells;
   void index(const Box2& bounds);
-  std::int32_t cell_of(Vec2 p) const {
-    const double fx = (p.x - origin.x) / cell_m, fy = (p.y - origin.y) / cell_m;
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < nx && fy < ny)) return kMixed;
-    return cells[static_cast<std::size_t>(static_cast<int>(fy)) * static_cast<std::size_t>(nx) +
-                 static_cast<std::size_t>(static_cast<int>(fx))];
-  }
 };
 
 void SectorMap::Locator::index(const Box2& bounds) {
-  constexpr double kCell_m = 0.02;
-  constexpr double kMaxCells = 4e6;
-  const double w = bounds.max.x - bounds.min.x, h = bounds.max.y - bounds.min.y;
-  cell_m = std::max(kCell_m, std::sqrt(w * h / kMaxCells));
-  origin = bounds.min - Vec2{cell_m, cell_m};
-  nx = static_cast<int>(std::ceil(w / cell_m)) + 2;
-  ny = static_cast<int>(std::ceil(h / cell_m)) + 2;
-  constexpr std::int32_t kUnset = -3;
-  cells.assign(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), kUnset);
-  const auto at = [&](int ix, int iy) -> std::int32_t& {
-    return cells[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) +
-                 static_cast<std::size_t>(ix)];
-  };
-  // Every cell whose closed box meets an edge (widened by kEps, far more
-  // than the error of an edge's end points in doubles): row by row, the
-  // edge's x-range within the row.
-  constexpr double kEps = 1e-7;
-  for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
-    const Vec2 a = to_double(e->source()->point()), b = to_double(e->target()->point());
-    const double y_lo = std::min(a.y, b.y) - kEps, y_hi = std::max(a.y, b.y) + kEps;
-    const int r0 = std::max(0, static_cast<int>(std::floor((y_lo - origin.y) / cell_m)));
-    const int r1 = std::min(ny - 1, static_cast<int>(std::floor((y_hi - origin.y) / cell_m)));
-    for (int iy = r0; iy <= r1; ++iy) {
-      const double lo = std::max(y_lo, origin.y + iy * cell_m);
-      const double hi = std::min(y_hi, origin.y + (iy + 1) * cell_m);
-      double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
-      if (std::abs(b.y - a.y) > kEps) {
-        const auto x_at = [&](double y) {
-          const double t = std::clamp((y - a.y) / (b.y - a.y), 0.0, 1.0);
-          return a.x + (b.x - a.x) * t;
-        };
-        x0 = std::min(x_at(lo), x_at(hi));
-        x1 = std::max(x_at(lo), x_at(hi));
-      }
-      const int c0 = std::max(0, static_cast<int>(std::floor((x0 - kEps - origin.x) / cell_m)));
-      const int c1 =
-          std::min(nx - 1, static_cast<int>(std::floor((x1 + kEps - origin.x) / cell_m)));
-      for (int ix = c0; ix <= c1; ++ix) at(ix, iy) = kMixed;
-    }
-  }
-  std::vector<std::pair<int, int>> stack;
-  for (int iy = 0; iy < ny; ++iy)
-    for (int ix = 0; ix < nx; ++ix) {
-      if (at(ix, iy) != kUnset) continue;
-      const std::int32_t id = exact(origin + Vec2{(ix + 0.5) * cell_m, (iy + 0.5) * cell_m});
-      at(ix, iy) = id;
-      stack.assign(1, {ix, iy});
-      while (!stack.empty()) {
-        const auto [x, y] = stack.back();
-        stack.pop_back();
-        for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-          const int u = x + dx, v = y + dy;
-          if (u < 0 || v < 0 || u >= nx || v >= ny || at(u, v) != kUnset) continue;
-          at(u, v) = id;
-          stack.emplace_back(u, v);
-        }
-      }
-    }
+  std::vector<std::pair<Vec2, Vec2>> edges;
+  for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
+    edges.emplace_back(to_double(e->source()->point()), to_double(e->target()->point()));
+  cells = RegionGrid(bounds, 0.02, 4'000'000, edges, [this](Vec2 p) { return exact(p); });
 }
 
 namespace {
@@ -415,8 +347,8 @@ std::optional<std::uint32_t> SectorMap::locate(Vec2 p) const {
       if (s.bounds.contains(p) && inside(s.polygon, p)) return s.id;
     return std::nullopt;
   }
-  std::int32_t id = locator_->cell_of(p);
-  if (id == Locator::kMixed) id = locator_->exact(p);
+  std::int32_t id = locator_->cells.at(p);
+  if (id == RegionGrid::kMixed) id = locator_->exact(p);
   if (id < 0) return std::nullopt;
   return static_cast<std::uint32_t>(id);
 }

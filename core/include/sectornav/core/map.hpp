@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sectornav/core/geometry.hpp"
+#include "sectornav/core/region_grid.hpp"
 
 namespace sectornav {
 
@@ -76,6 +77,11 @@ class Map {
   };
   std::vector<Ring> rings_{Ring{}};
   WallGrid grid_;
+  /// The open free space on a grid (RegionGrid, 1 inside, 0 outside): the
+  /// same answer as the rings' test for points of cells no wall meets.
+  RegionGrid free_;
+  /// in_free_space() by the rings alone.
+  bool in_free_space_exact(Vec2 p) const;
 };
 
 }  // namespace sectornav
