@@ -115,28 +115,21 @@ Map::Map(Ring boundary, std::vector<Ring> obstacles) {
     if (signed_area(ob) > 0.0) std::reverse(ob.begin(), ob.end());
     rings_.push_back(std::move(ob));
   }
-  grid_.build(rings_);
-  std::vector<std::pair<Vec2, Vec2>> walls;
   for (const Ring& r : rings_)
-    for (std::size_t i = 0; i < r.size(); ++i) walls.emplace_back(r[i], r[(i + 1) % r.size()]);
-  free_ = RegionGrid(bounds(), kFreeCell_m, kFreeCells, walls,
+    for (std::size_t i = 0; i < r.size(); ++i) walls_.emplace_back(r[i], r[(i + 1) % r.size()]);
+  grid_.build(bounds(), walls_);
+  free_ = RegionGrid(bounds(), kFreeCell_m, kFreeCells, walls_,
                      [this](Vec2 p) { return in_free_space_exact(p) ? 1 : 0; });
 }
 
-void Map::WallGrid::build(const std::vector<Ring>& rings) {
-  std::size_t n = 0;
-  for (const Ring& r : rings) n += r.size();
-  if (n < kIndexFrom) return;
-  const Box2 b = bounding_box(rings.front());
+void Map::WallGrid::build(const Box2& b, const std::vector<std::pair<Vec2, Vec2>>& walls) {
+  if (walls.size() < kIndexFrom) return;
   const double w = b.max.x - b.min.x, h = b.max.y - b.min.y;
   // Half a metre, coarser for a huge map (at most ~250 000 cells).
   cell_m = std::max(0.5, std::sqrt(w * h / 250000.0));
   origin = b.min;
   width = static_cast<int>(std::floor(w / cell_m)) + 1;
   height = static_cast<int>(std::floor(h / cell_m)) + 1;
-  walls.clear();
-  for (const Ring& r : rings)
-    for (std::size_t i = 0; i < r.size(); ++i) walls.emplace_back(r[i], r[(i + 1) % r.size()]);
   const auto cell_of = [&](double v, double o, int count) {
     return std::clamp(static_cast<int>(std::floor((v - o) / cell_m)), 0, count - 1);
   };
@@ -164,7 +157,7 @@ void Map::WallGrid::build(const std::vector<Ring>& rings) {
   }
 }
 
-double Map::WallGrid::nearest(Vec2 p) const {
+double Map::WallGrid::nearest(Vec2 p, const std::vector<std::pair<Vec2, Vec2>>& walls) const {
   const double fx = (p.x - origin.x) / cell_m, fy = (p.y - origin.y) / cell_m;
   if (!(fx >= 0.0 && fy >= 0.0 && fx < width && fy < height)) return -1.0;
   const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
@@ -217,7 +210,7 @@ bool Map::in_free_space_exact(Vec2 p) const {
 
 double Map::clearance(Vec2 p) const {
   if (!grid_.empty())
-    if (const double d = grid_.nearest(p); d >= 0.0) return d;
+    if (const double d = grid_.nearest(p, walls_); d >= 0.0) return d;
   double d = 1e300;
   for (const Ring& r : rings_) d = std::min(d, distance_to_ring(r, p));
   return d;

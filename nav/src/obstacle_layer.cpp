@@ -27,9 +27,6 @@ ObstacleLayer::ObstacleLayer(const Map& map, const SonarDef& sonar, ObstacleLaye
       def_(def),
       beam_half_angle_rad_(sonar.beam_half_angle_rad),
       max_range_m_(std::min(def.max_range_m, sonar.max_range_m)) {
-  for (const Ring& ring : map.rings())
-    for (std::size_t i = 0; i < ring.size(); ++i)
-      walls_.emplace_back(ring[i], ring[(i + 1) % ring.size()]);
   const Box2 b = map.bounds();
   origin_ = b.min;
   nx_ = std::max(1, static_cast<int>(std::ceil((b.max.x - b.min.x) / def_.cell_m)));
@@ -111,7 +108,7 @@ double ObstacleLayer::map_range_in_cone(Vec2 o, double axis, double half, double
   const Vec2 left{std::cos(axis + half), std::sin(axis + half)};
   const Vec2 right{std::cos(axis - half), std::sin(axis - half)};
   double best = kInf;
-  for (auto [a, b] : walls_) {
+  for (auto [a, b] : map_.walls()) {
     // Quick reject: the segment's nearest point is beyond what matters.
     if (distance_to_segment(o, a, b) >= std::min(best, max_m)) continue;
     if (!clip_left(o, right, a, b)) continue;  // left of the right edge

@@ -46,6 +46,8 @@ class Map {
   const Ring& obstacle(std::size_t k) const { return rings_[k + 1]; }
   /// All rings, boundary first, each with free space on the left of every edge.
   const std::vector<Ring>& rings() const { return rings_; }
+  /// Every edge of every ring as a segment, in the rings' order.
+  const std::vector<std::pair<Vec2, Vec2>>& walls() const { return walls_; }
 
   /// True when p lies in the open free space (not on a wall).
   bool in_free_space(Vec2 p) const;
@@ -67,15 +69,15 @@ class Map {
     Vec2 origin;
     double cell_m = 0.0;
     int width = 0, height = 0;
-    std::vector<std::pair<Vec2, Vec2>> walls;
     std::vector<std::uint32_t> cell_begin;  ///< CSR: walls of cell c are [begin[c], begin[c+1]).
     std::vector<std::uint32_t> cell_walls;
     bool empty() const { return width == 0; }
-    void build(const std::vector<Ring>& rings);
+    void build(const Box2& bounds, const std::vector<std::pair<Vec2, Vec2>>& walls);
     /// The clearance of p, or a negative value when p lies outside the grid.
-    double nearest(Vec2 p) const;
+    double nearest(Vec2 p, const std::vector<std::pair<Vec2, Vec2>>& walls) const;
   };
   std::vector<Ring> rings_{Ring{}};
+  std::vector<std::pair<Vec2, Vec2>> walls_;
   WallGrid grid_;
   /// The open free space on a grid (RegionGrid, 1 inside, 0 outside): the
   /// same answer as the rings' test for points of cells no wall meets.

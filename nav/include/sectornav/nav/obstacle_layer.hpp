@@ -164,7 +164,6 @@ class ObstacleLayer {
   ObstacleLayerDef def_;
   double beam_half_angle_rad_;  ///< The sonar's.
   double max_range_m_;          ///< The nearer of the sonar's and the definition's.
-  std::vector<std::pair<Vec2, Vec2>> walls_;
   Vec2 origin_;
   int nx_ = 1, ny_ = 1;
   std::vector<Cell> cells_;
