@@ -1,11 +1,16 @@
 // Normal and chi-square quantiles against tabulated values (Abramowitz and
-// Stegun, tables 26.1 and 26.8), at the probabilities gates use and between.
+// Stegun, tables 26.1 and 26.8), at the probabilities gates use and between;
+// the angle wrap's fast path against the remainder it stands for.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <numbers>
+#include <random>
 #include <vector>
 
+#include "sectornav/core/geometry.hpp"
 #include "sectornav/core/stats.hpp"
 
 namespace sectornav {
@@ -59,6 +64,35 @@ TEST(Stats, SampleQuantileInterpolatesBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(sample_quantile(one_to_twenty, 1.0), 20.0);
   EXPECT_DOUBLE_EQ(sample_quantile({7.0}, 0.95), 7.0);
   EXPECT_TRUE(std::isnan(sample_quantile({}, 0.5)));
+}
+
+// wrap_angle skips the library's remainder within a turn of (-pi, pi]: its
+// answer must be the remainder's bit for bit, at the ends of the ranges
+// (pi, -pi, 2 pi and their neighbours) and at random angles of a few turns.
+TEST(WrapAngle, IsTheRemainderBitForBit) {
+  const auto bits = [](double x) {
+    std::uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+  };
+  constexpr double pi = std::numbers::pi;
+  std::vector<double> angles;
+  for (const double edge : {0.0, pi, -pi, 2 * pi, -2 * pi, 3 * pi, -3 * pi})
+    for (double a = edge, b = edge, i = 0; i < 4; ++i) {
+      angles.push_back(a);
+      angles.push_back(b);
+      a = std::nextafter(a, 1e9);
+      b = std::nextafter(b, -1e9);
+    }
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> turns(-8 * pi, 8 * pi);
+  for (int i = 0; i < 200000; ++i) angles.push_back(turns(gen));
+  for (const double a : angles) {
+    const double w = wrap_angle(a);
+    ASSERT_EQ(bits(w), bits(wrap_angle_slow(a))) << a;
+    ASSERT_GT(w, -pi) << a;
+    ASSERT_LE(w, pi) << a;
+  }
 }
 
 }  // namespace

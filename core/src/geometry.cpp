@@ -5,7 +5,7 @@
 
 namespace sectornav {
 
-double wrap_angle(double a) {
+double wrap_angle_slow(double a) {
   a = std::remainder(a, 2.0 * std::numbers::pi);
   if (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
   return a;

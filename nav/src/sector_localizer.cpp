@@ -156,11 +156,16 @@ std::map<std::uint32_t, std::pair<double, std::size_t>> best_fits(
   const double k = fr.def.k;
   const Vec2 p0 = fr.p0;
   std::map<std::uint32_t, std::pair<double, std::size_t>> best;
+  const Eigen::Matrix2d pos_cov = fr.prior.cov.topLeftCorner<2, 2>();
   for (const std::uint32_t f : fr.map.sectors()[s].features) {
     const sectors::ExpectedFeature fb = fr.map.expected(s, f, &part);
     const sectors::Feature& feat = fr.feature(f);
     const Vec2 q = echo_point(feat, p0);
     const double pred_r = norm(q - p0);
+    // What the innovation needs of the feature alone, once, when a region
+    // first passes the gates.
+    bool predicted = false;
+    double pred_b = 0.0, var_along = 0.0, var_across = 0.0;
     for (std::size_t m = 0; m < measured.size(); ++m) {
       const MeasuredFeature& mf = measured[m];
       const double tol_r = k * fr.sigma_r(mf.range_m);
@@ -173,18 +178,21 @@ std::map<std::uint32_t, std::pair<double, std::size_t>> best_fits(
       const double sb = fr.bearing_sigma(f, mf, p0);
       const double tol_b = k * std::hypot(fr.sigma_th, sb);
       if (angle_gap(fb.bearing_rad, world_bearing) > tol_b) continue;
-      const double pred_b = predicted_centre(feat, p0, fr.map.sonar().max_incidence_rad);
       // Squared Mahalanobis distance of the innovation: the prediction
       // from the prior mean is as uncertain as the prior's position along
       // the constraint (and, for a corner's bearing, across it).
-      const Vec2 dir = constraint_direction(feat, p0);
-      const Eigen::Vector2d along(dir.x, dir.y);
-      const Eigen::Vector2d across(-along.y(), along.x());
-      const Eigen::Matrix2d pos_cov = fr.prior.cov.topLeftCorner<2, 2>();
-      const double var_r = std::pow(fr.sigma_r(mf.range_m), 2) + along.dot(pos_cov * along);
+      if (!predicted) {
+        predicted = true;
+        pred_b = predicted_centre(feat, p0, fr.map.sonar().max_incidence_rad);
+        const Vec2 dir = constraint_direction(feat, p0);
+        const Eigen::Vector2d along(dir.x, dir.y);
+        const Eigen::Vector2d across(-along.y(), along.x());
+        var_along = along.dot(pos_cov * along);
+        var_across = across.dot(pos_cov * across);
+      }
+      const double var_r = std::pow(fr.sigma_r(mf.range_m), 2) + var_along;
       double var_b = fr.sigma_th * fr.sigma_th + sb * sb;
-      if (feat.kind == FeatureKind::Corner)
-        var_b += across.dot(pos_cov * across) / std::max(pred_r * pred_r, 1e-6);
+      if (feat.kind == FeatureKind::Corner) var_b += var_across / std::max(pred_r * pred_r, 1e-6);
       const double score = std::pow(mf.range_m - pred_r, 2) / var_r +
                            std::pow(wrap_angle(world_bearing - pred_b), 2) / var_b;
       auto it = best.find(f);

@@ -18,12 +18,17 @@ double ccw_from(double start, double a) {
   return d;
 }
 
-bool ring_meets_ellipse_boundary(const Ring& ring, const Ring& ell) {
-  for (std::size_t i = 0; i < ring.size(); ++i)
+// Whether an edge of `ring` meets an edge of the polygon `ell` (bounded by
+// `eb`); an edge whose box misses `eb` meets none and is not tested.
+bool ring_meets_ellipse_boundary(const Ring& ring, const Ring& ell, const Box2& eb) {
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
+    if (std::fmax(a.x, b.x) < eb.min.x || std::fmin(a.x, b.x) > eb.max.x ||
+        std::fmax(a.y, b.y) < eb.min.y || std::fmin(a.y, b.y) > eb.max.y)
+      continue;
     for (std::size_t j = 0; j < ell.size(); ++j)
-      if (segments_intersect(ring[i], ring[(i + 1) % ring.size()], ell[j],
-                             ell[(j + 1) % ell.size()]))
-        return true;
+      if (segments_intersect(a, b, ell[j], ell[(j + 1) % ell.size()])) return true;
+  }
   return false;
 }
 
@@ -84,9 +89,9 @@ std::vector<std::uint32_t> SectorMap::sectors_in(const Ellipse& e) const {
   for (const Sector& s : sectors_) {
     if (!s.bounds.overlaps(eb)) continue;
     bool hit = inside(s.polygon, e.center) || e.contains(s.polygon.outer.front()) ||
-               ring_meets_ellipse_boundary(s.polygon.outer, ell);
+               ring_meets_ellipse_boundary(s.polygon.outer, ell, eb);
     for (std::size_t h = 0; !hit && h < s.polygon.holes.size(); ++h)
-      hit = ring_meets_ellipse_boundary(s.polygon.holes[h], ell);
+      hit = ring_meets_ellipse_boundary(s.polygon.holes[h], ell, eb);
     if (hit) out.push_back(s.id);
   }
   return out;

@@ -57,7 +57,17 @@ inline double bearing(Vec2 a) {
   return std::atan2(a.y, a.x);
 }
 /// Wrap an angle to (-pi, pi].
-double wrap_angle(double a_rad);
+double wrap_angle_slow(double a_rad);
+/// Wrap an angle to (-pi, pi]: the same as wrap_angle_slow (the remainder by
+/// 2 pi), without the library call for an angle within one turn of the
+/// range, where the remainder is a itself or a -+ 2 pi, exact (Sterbenz).
+inline double wrap_angle(double a_rad) {
+  constexpr double pi = std::numbers::pi, two_pi = 2.0 * std::numbers::pi;
+  if (a_rad > -pi && a_rad <= pi) return a_rad;
+  if (a_rad > pi && a_rad <= two_pi) return a_rad - two_pi;
+  if (a_rad < -pi && a_rad > -two_pi) return a_rad + two_pi;  // -2 pi: -0, not +0
+  return wrap_angle_slow(a_rad);
+}
 
 /// A planar pose: position in metres and heading in radians.
 struct Pose2 {
