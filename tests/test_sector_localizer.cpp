@@ -1,5 +1,6 @@
 // The sector localizer: least squares against noise-free synthetic
-// measurements, the slab cut against brute-force sampling, outlier
+// measurements, the predicted bearing's gradient against central
+// differences, the slab cut against brute-force sampling, outlier
 // rejection, and trials on the lab with the simulated robot.
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "../nav/src/sector_residuals.hpp"
 #include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/core/stats.hpp"
@@ -59,6 +61,50 @@ TEST(SectorLocalizer, LeastSquaresRecoversTheExactPose) {
 // An extra region that fits the bearing window of a wall but not the
 // geometry (as an unknown obstacle's echo would) is rejected by the residual
 // test and does not move the estimate.
+// The Jacobian's bearing row: the analytic gradient of the predicted centre
+// of every feature of the lab, against central differences (1e-6 m) at
+// random points of its sectors, away from the kinks (an end reaching the
+// incidence limit, the normal's foot leaving the wall) where the two sides
+// differ.
+TEST(SectorLocalizer, PredictedBearingGradientIsTheCentralDifference) {
+  const Scenario sc = lab();
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const double lim = sc.sonar.max_incidence_rad;
+  Rng rng(3);
+  const Box2 b = sc.map.bounds();
+  int checked = 0, moving = 0;
+  while (checked < 3000) {
+    const Vec2 p{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                 b.min.y + rng.uniform() * (b.max.y - b.min.y)};
+    const auto s = sm.locate(p);
+    if (!s) continue;
+    for (const std::uint32_t id : sm.sectors()[*s].features) {
+      const sectors::Feature& f = sm.features()[id];
+      const double h = 1e-6;
+      const auto c = [&](Vec2 q) { return detail::predicted_centre(f, q, lim); };
+      const Vec2 fd{wrap_angle(c({p.x + h, p.y}) - c({p.x - h, p.y})) / (2 * h),
+                    wrap_angle(c({p.x, p.y + h}) - c({p.x, p.y - h})) / (2 * h)};
+      // Central differences either side: a kink between them is no test.
+      const Vec2 left{wrap_angle(c(p) - c({p.x - h, p.y})) / h,
+                      wrap_angle(c(p) - c({p.x, p.y - h})) / h};
+      const Vec2 right{wrap_angle(c({p.x + h, p.y}) - c(p)) / h,
+                       wrap_angle(c({p.x, p.y + h}) - c(p)) / h};
+      if (norm(left - right) > 1e-3 * (1.0 + norm(fd))) continue;
+      const Vec2 g = detail::predicted_centre_gradient(f, p, lim);
+      ASSERT_NEAR(g.x, fd.x, 1e-4 * (1.0 + norm(fd)))
+          << "feature " << id << " at " << p.x << "," << p.y;
+      ASSERT_NEAR(g.y, fd.y, 1e-4 * (1.0 + norm(fd)))
+          << "feature " << id << " at " << p.x << "," << p.y;
+      ++checked;
+      moving += norm(fd) > 0.05;
+    }
+  }
+  // Both kinds of answer were met: centres that move with the robot and
+  // centres held at the normal or the incidence limit.
+  EXPECT_GT(moving, 300);
+  EXPECT_LT(moving, checked - 300);
+}
+
 TEST(SectorLocalizer, ResidualTestRejectsAnInconsistentMatch) {
   const Map room({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, {});
   const sectors::SectorMap sm =

@@ -33,6 +33,40 @@ inline double predicted_centre(const sectors::Feature& f, Vec2 p, double max_inc
   return wrap_angle(back + 0.5 * (lo + hi));
 }
 
+// The gradient of predicted_centre in p, analytic: the bearing of a point
+// v seen from p moves by (v.y - p.y, -(v.x - p.x)) / |v - p|^2; an end of a
+// wall's echo clamped at the incidence limit does not move with p, nor does
+// the normal's foot.
+inline Vec2 predicted_centre_gradient(const sectors::Feature& f, Vec2 p, double max_incidence) {
+  const auto toward = [p](Vec2 v) {
+    const Vec2 d = v - p;
+    const double r2 = std::max(dot(d, d), 1e-18);
+    return Vec2{d.y / r2, -d.x / r2};
+  };
+  if (f.kind == FeatureKind::Corner) return toward(f.a);
+  const double back = bearing(-f.normal);
+  double lo = wrap_angle(bearing(f.a - p) - back), hi = wrap_angle(bearing(f.b - p) - back);
+  Vec2 g_lo = toward(f.a), g_hi = toward(f.b);
+  if (lo > hi) {
+    std::swap(lo, hi);
+    std::swap(g_lo, g_hi);
+  }
+  if (lo < -max_incidence) {
+    lo = -max_incidence;
+    g_lo = {0.0, 0.0};
+  }
+  if (hi > max_incidence) {
+    hi = max_incidence;
+    g_hi = {0.0, 0.0};
+  }
+  if (lo > hi) {  // as predicted_centre: the bearing of the echo point
+    bool on_line = false;
+    const Vec2 q = echo_point(f, p, &on_line);
+    return on_line ? Vec2{0.0, 0.0} : toward(q);
+  }
+  return (g_lo + g_hi) * 0.5;
+}
+
 struct Residuals {
   std::vector<double> r;
   std::vector<Eigen::RowVector3d> j;
@@ -54,17 +88,11 @@ inline void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Ve
     out.r.push_back((dist - range) / sr);
     out.j.emplace_back(-d.x / dist / sr, -d.y / dist / sr, 0.0);
   }
-  // Bearing of the region's centre; its derivative by central differences.
+  // Bearing of the region's centre and its gradient.
   const double c = predicted_centre(f, p, max_incidence);
   out.r.push_back(wrap_angle(x.z() + rel_bearing - c) / sb);
-  const double h = 1e-6;
-  const double dcx = wrap_angle(predicted_centre(f, {p.x + h, p.y}, max_incidence) -
-                                predicted_centre(f, {p.x - h, p.y}, max_incidence)) /
-                     (2 * h);
-  const double dcy = wrap_angle(predicted_centre(f, {p.x, p.y + h}, max_incidence) -
-                                predicted_centre(f, {p.x, p.y - h}, max_incidence)) /
-                     (2 * h);
-  out.j.emplace_back(-dcx / sb, -dcy / sb, 1.0 / sb);
+  const Vec2 dc = predicted_centre_gradient(f, p, max_incidence);
+  out.j.emplace_back(-dc.x / sb, -dc.y / sb, 1.0 / sb);
 }
 
 // The widest region one feature gives: a corner is heard while the beam
