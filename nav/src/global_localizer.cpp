@@ -169,13 +169,17 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
   }
   // Pre-score: each region's echo point should lie on the map's walls (the
   // distance field's look-up, capped).
+  // The regions' offsets in the robot's frame once; each pose turns them.
+  std::vector<Vec2> offsets;
+  for (const MeasuredFeature& m : measured) offsets.push_back(dir(m.bearing_rad - odo) * m.range_m);
   std::vector<std::pair<double, std::size_t>> scored;
   scored.reserve(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) {
+    const double c = std::cos(poses[i].heading_rad), s = std::sin(poses[i].heading_rad);
+    const Vec2 p = poses[i].position();
     double cost = 0.0;
-    for (const MeasuredFeature& m : measured)
-      cost += walls_.distance(poses[i].position() +
-                              dir(poses[i].heading_rad + (m.bearing_rad - odo)) * m.range_m);
+    for (const Vec2 o : offsets)
+      cost += walls_.distance({p.x + c * o.x - s * o.y, p.y + s * o.x + c * o.y});
     scored.push_back({cost, i});
   }
   // Screen: the best by the scan-to-sector mismatch, which knows what is
@@ -237,7 +241,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
     // A little room for the slip the motion model may not cover.
     h.belief.cov += Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.03 * 0.03).asDiagonal();
     if (!map_.in_free_space(h.belief.pose().position())) continue;
-    const Localization l = local_.localize(h.belief, scan);
+    const Localization l = local_.localize(h.belief, measured, scan.start.heading_rad);
     if (l.kind == LocalizationKind::Failed) continue;
     // A precise fix and the moved estimate of the scans before are two
     // independent measurements of the pose: their product, where they agree.
@@ -316,9 +320,21 @@ double echo_distance(const std::vector<Echo>& a, const std::vector<Echo>& b) {
 
 std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>& hypotheses,
                                                const robot::Scan* scan) const {
+  // How likely each hypothesis is against the best: the cost is minus twice
+  // a log-likelihood, so exp(-(cost - best) / 2); those beyond the decision
+  // margin are as good as gone (the next scan that fits the best as well
+  // decides) and neither restrict nor steer the move.
+  const double best_cost = hypotheses.empty() ? 0.0 : hypotheses.front().cost;
+  std::vector<double> weight;
+  std::size_t plausible = 0;
+  for (const PoseHypothesis& h : hypotheses) {
+    const double excess = std::max(0.0, h.cost - best_cost);
+    weight.push_back(std::exp(-0.5 * excess));
+    plausible += excess <= def_.plausible_margin;
+  }
   struct Candidate {
     ProbeMove move;
-    int value;
+    double value;
   };
   std::vector<Candidate> c;
   for (const double turn_deg : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
@@ -327,7 +343,7 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
       if (scan && heard_ahead(*scan, scan->start.heading_rad + turn, forward + 0.35)) continue;
       std::vector<std::vector<Echo>> heard;
       bool best_free = true;
-      int free_count = 0;
+      std::size_t free_count = 0, plausible_free = 0;
       for (std::size_t i = 0; i < hypotheses.size(); ++i) {
         const Pose2 p = hypotheses[i].belief.pose();
         const Vec2 d = dir(p.heading_rad + turn);
@@ -338,6 +354,7 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
               map_.clearance(p.position() + d * s) >= def_.clearance_m + def_.clearance_per_m * s;
         if (i == 0) best_free = free;
         free_count += free;
+        plausible_free += free && i < plausible;
         // A hypothesis the move would take into a wall is told apart from
         // every other (the robot moved freely, so it goes): it hears nothing.
         if (free) {
@@ -348,21 +365,29 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
         }
       }
       if (free_count == 0) continue;
-      // Pairs of hypotheses whose scans after the move would differ (by a
-      // mean normalised distance of more than 1 per echo): one scan tells
-      // them apart. Pairs with the best count double.
-      int distinct = 0;
+      // How far apart the move sets the hypotheses: over the pairs, the mean
+      // normalised distance per echo between what each would hear after it
+      // (up to kUnexplained, which a hypothesis the move takes into a wall
+      // gets), each pair by the product of their likelihoods. The move that
+      // sets the likely ones farthest apart wins, not the one that tells
+      // the hopeless ones from the rest.
+      double apart = 0.0, all_pairs = 0.0;
       for (std::size_t i = 0; i < heard.size(); ++i)
         for (std::size_t j = i + 1; j < heard.size(); ++j) {
+          const double w = weight[i] * weight[j];
+          all_pairs += w;
           const bool into_wall = heard[i].empty() != heard[j].empty();
-          if (into_wall || echo_distance(heard[i], heard[j]) > 1.5) distinct += i == 0 ? 2 : 1;
+          apart += w * (into_wall ? kUnexplained
+                                  : std::min(kUnexplained, echo_distance(heard[i], heard[j])));
         }
-      // Free for every hypothesis first (whichever is true, the robot
-      // touches nothing), then for the most likely, then telling apart.
-      const bool all_free = free_count == static_cast<int>(hypotheses.size());
+      const double told_apart = all_pairs > 0.0 ? apart / (all_pairs * kUnexplained) : 0.0;
+      // Free for every plausible hypothesis first (whichever of them is
+      // true, the robot touches nothing), then for the most likely, then
+      // telling apart, then free for the others; the shorter where equal.
       c.push_back({{turn, forward},
-                   10000 * all_free + 1000 * best_free + 4 * distinct + 2 * free_count -
-                       (forward > 0.7 ? 1 : 0)});
+                   10000.0 * (plausible_free == plausible) + 1000.0 * best_free +
+                       100.0 * told_apart + static_cast<double>(free_count) -
+                       (forward > 0.7 ? 0.5 : 0.0)});
     }
   }
   std::stable_sort(c.begin(), c.end(),

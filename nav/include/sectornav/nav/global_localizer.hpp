@@ -27,8 +27,9 @@
 ///    a wall (the robot moved freely) or whose localization fails go, and
 ///    each keeps the sum of its scans' costs. The move is chosen among a few
 ///    turns and short drives, free of walls (with a clearance growing along
-///    the path) for every hypothesis, else for the best, so that as many
-///    pairs of survivors as possible would hear the next scan differently.
+///    the path) for every plausible hypothesis, else for the best, so that
+///    the likely survivors would hear the next scan as differently as
+///    possible (each pair weighed by the product of their likelihoods).
 /// 5. A scan that proposes nothing (a single wall or corner in range, or
 ///    none): explore() moves away from the nearest echo, and the next scan
 ///    proposes afresh.
@@ -57,6 +58,10 @@ struct GlobalLocalizerDef {
   /// slips by several degrees that the odometry does not see).
   double clearance_m = 0.2;
   double clearance_per_m = 0.12;
+  /// Probe moves: hypotheses whose cost exceeds the best's by more than this
+  /// (minus twice a log-likelihood ratio) neither restrict the move to one
+  /// free for them nor steer it.
+  double plausible_margin = 20.0;
 };
 
 /// One pose the robot may be at, with its evidence.
@@ -89,12 +94,15 @@ class GlobalLocalizer {
                                       const OdometryStep& step, const MotionModelDef& motion,
                                       const robot::Scan& scan) const;
 
-  /// Moves that tell `hypotheses` apart, best first: among turns by
-  /// multiples of 45 degrees followed by 0.6 m or 1 m straight, those free
-  /// (with clearance) for some hypothesis, those free for the best one
-  /// first, then by how many different sectors the hypotheses would end in
-  /// (a hypothesis the move takes into a wall counts as its own) and for how
-  /// many it is free; the shorter first where equal.
+  /// Moves that tell `hypotheses` (best first) apart, best first: among
+  /// turns by multiples of 45 degrees followed by 0.6, 1 or 1.5 m straight,
+  /// those free (with clearance) for some hypothesis; those free for every
+  /// plausible one (cost within `plausible_margin` of the best) first, then
+  /// those free for the best, then by how far apart they set the hypotheses
+  /// — the mean normalised distance per echo between what each pair would
+  /// hear after the move (a hypothesis the move takes into a wall hears
+  /// nothing, the farthest), weighed by exp(-(cost_i + cost_j - 2 best) / 2)
+  /// — then by for how many the move is free; the shorter where equal.
   /// With `scan` (the last one), a move toward an echo nearer than the move
   /// and the robot's reach is left out: whichever hypothesis is true, a wall
   /// heard there is there.
