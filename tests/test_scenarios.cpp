@@ -427,6 +427,25 @@ TEST(Scenarios, ALookAlikeRoomIsLeftByRelocalizingWhenNoWayLeadsOut) {
   }
 }
 
+// A start anywhere (run --start unknown) on the office floor: the start
+// room's corner has a look-alike in the room across the corridor, turned
+// by 180 degrees, that three scans often cannot tell apart (the robot then
+// sets off from the wrong room and "reaches" the mirror of the goal, 8 m
+// off). The navigator scans on until one hypothesis is decided: every run
+// ends at the goal, and some needed more than three scans.
+TEST(Scenarios, AStartAnywhereOnTheOfficeFloorScansOnUntilTheLookAlikesAreToldApart) {
+  const Scenario sc = scenario("office_floor.yaml");
+  int beyond_three = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const SimRun r = run_seed(sc, seed, nav::Navigator::kStartAnywhereScans);
+    EXPECT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
+    EXPECT_LE(norm(r.truth.position() - sc.robot.goal), 3 * kInch) << "seed " << seed;
+    EXPECT_LE(r.rec.global_scans, nav::Navigator::kStartAnywhereScans) << "seed " << seed;
+    beyond_three += r.rec.global_scans > 3;
+  }
+  EXPECT_GT(beyond_three, 0);
+}
+
 // Three people walk across the office floor, one across the planned way.
 TEST(Scenarios, OfficePeopleWalkAcrossTheWay) {
   const Scenario sc = scenario("office_people.yaml");

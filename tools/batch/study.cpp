@@ -27,6 +27,7 @@
 #include "batch/run_stats.hpp"
 #include "cli/common.hpp"
 #include "sectornav/core/length_text.hpp"
+#include "sectornav/nav/navigator.hpp"
 
 namespace sectornav::tools {
 
@@ -710,7 +711,7 @@ int run_batch(const BatchOptions& given) {
   int pipe_fd[2];
   if (::pipe(pipe_fd) != 0) throw std::runtime_error("cannot create a pipe");
   const WorkDef def{dir, o.video_every, o.video_failures, o.success_error_m,
-                    o.start.empty() ? 0 : 3};
+                    o.start.empty() ? 0 : nav::Navigator::kStartAnywhereScans};
   const std::vector<pid_t> workers = start_workers(scenarios, variants, todo, jobs, def, pipe_fd);
   ::close(pipe_fd[1]);
   const auto t0 = std::chrono::steady_clock::now();

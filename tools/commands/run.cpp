@@ -79,8 +79,9 @@ int run_navigation(const RunOptions& o) {
   if (!o.start.empty() && o.start != "unknown")
     throw UsageError("--start takes 'unknown' (the robot is somewhere in free space), got '" +
                      o.start + "'");
-  const RunOutcome r = execute_run(sc, o.backend, &out, !o.json.empty(),
-                                   want_video ? &video : nullptr, o.start.empty() ? 0 : 3);
+  const RunOutcome r =
+      execute_run(sc, o.backend, &out, !o.json.empty(), want_video ? &video : nullptr,
+                  o.start.empty() ? 0 : nav::Navigator::kStartAnywhereScans);
   const nav::RunRecord& rec = r.rec;
   const Vec2 final_believed{rec.final_belief.mean.x(), rec.final_belief.mean.y()};
   out << (rec.reached ? "reached" : "not reached") << ": " << rec.reason << "\n";

@@ -167,7 +167,12 @@ class Navigator {
   /// proposals from a scan, probe moves and scans, up to `max_scans`) finds
   /// it before the run goes on as usual; a run whose scans explain no pose
   /// ends there.
-  void start_anywhere(int max_scans = 3) { global_scans_ = max_scans; }
+  void start_anywhere(int max_scans = kStartAnywhereScans) { global_scans_ = max_scans; }
+  /// Scans at most of a start anywhere (run --start unknown): more than the
+  /// three a one-off localization gets (eval-localize --global), since a
+  /// run that sets off from a look-alike place of a symmetric floor is lost
+  /// for good; the scans stop as soon as one hypothesis is decided.
+  static constexpr int kStartAnywhereScans = 6;
 
  private:
   struct DriveOutcome;
