@@ -73,7 +73,8 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
   if (!sector) return 1e6;
   thread_local std::vector<Echo> echoes;
   echoes_at(sm, sm.sectors()[*sector].features, p.position(), echoes);
-  std::vector<char> heard(echoes.size(), 0);
+  thread_local std::vector<char> heard;
+  heard.assign(echoes.size(), 0);
   double cost = 0.0;
   for (const MeasuredFeature& m : measured) {
     const auto [best, at] = nearest_echo(echoes, m, p.heading_rad + (m.bearing_rad - odo));
@@ -101,6 +102,8 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
     for (const std::uint32_t a : sec.features)
       for (const std::uint32_t b : sec.features) together[a][b] = 1;
   seen_with_.resize(n);
+  echo_bearing_.resize(n);
+  for (const sectors::Feature& f : sectors.features()) echo_bearing_[f.id] = bearing(-f.normal);
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b)
       if (a != b && together[a][b]) seen_with_[a].push_back(static_cast<std::uint32_t>(b));
@@ -115,17 +118,27 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
     return measured[a].readings > measured[b].readings;
   });
   const auto& features = sectors_.features();
-  // Proposals, one per 5 cm and 2 degrees.
+  // Proposals, one per 5 cm and 2 degrees. Every proposal of an anchor and
+  // a wall has the same heading: its cell and its cosine and sine once.
+  struct Heading {
+    double rad;
+    long long cell;
+    Vec2 cos_sin;
+  };
   std::vector<Pose2> poses;
+  std::vector<Vec2> cos_sin;  // of each proposal's heading
   std::unordered_set<long long> seen;
-  const auto add = [&](Vec2 p, double heading) {
+  seen.reserve(4096);
+  const auto add = [&](Vec2 p, const Heading& h) {
     // The cell first: the free-space test costs more than the look-up.
     const long long key = (static_cast<long long>(std::floor(p.x / 0.05)) * 1000003LL +
                            static_cast<long long>(std::floor(p.y / 0.05))) *
                               181LL +
-                          static_cast<long long>(std::floor(wrap_angle(heading) / 0.035));
-    if (seen.insert(key).second && map_.in_free_space(p))
-      poses.push_back({p.x, p.y, wrap_angle(heading)});
+                          h.cell;
+    if (seen.insert(key).second && map_.in_free_space(p)) {
+      poses.push_back({p.x, p.y, h.rad});
+      cos_sin.push_back(h.cos_sin);
+    }
   };
   const std::size_t anchors =
       std::min<std::size_t>(order.size(), static_cast<std::size_t>(def_.anchors));
@@ -134,21 +147,26 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
     for (const sectors::Feature& w : features) {
       if (w.kind != FeatureKind::Wall) continue;
       // Heard along the normal: the echo comes from -normal.
-      const double heading = bearing(-w.normal) - (m1.bearing_rad - odo);
+      const double heading = echo_bearing_[w.id] - (m1.bearing_rad - odo);
+      const double wrapped = wrap_angle(heading);
+      const Heading turn{wrapped,
+                         static_cast<long long>(std::floor(wrapped / 0.035)),
+                         {std::cos(wrapped), std::sin(wrapped)}};
       // Along the wall every 10 cm: where no second region fixes the
       // position (a corridor's parallel walls, one wall in range).
       const double len = norm(w.b - w.a);
       for (double s = 0.05; s < len; s += 0.1)
-        add(w.a + (w.b - w.a) * (s / len) + w.normal * m1.range_m, heading);
+        add(w.a + (w.b - w.a) * (s / len) + w.normal * m1.range_m, turn);
       for (std::size_t j = 0; j < measured.size(); ++j) {
         if (j == order[ai]) continue;
         const MeasuredFeature& m2 = measured[j];
         const double b2 = heading + (m2.bearing_rad - odo);
+        const Vec2 toward2 = dir(b2);
         for (const std::uint32_t fid : seen_with_[w.id]) {
           const sectors::Feature& f = features[fid];
           Vec2 p;
           if (f.kind == FeatureKind::Wall) {
-            if (std::abs(wrap_angle(b2 - bearing(-f.normal))) > def_.bearing_tol_rad) continue;
+            if (std::abs(wrap_angle(b2 - echo_bearing_[fid])) > def_.bearing_tol_rad) continue;
             // n_w . (p - w.a) = r1, n_f . (p - f.a) = r2.
             const double det = cross(w.normal, f.normal);
             if (std::abs(det) < 0.35) continue;
@@ -157,12 +175,12 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
                  (w.normal.x * c2 - f.normal.x * c1) / det};
             if (!foot_on_wall(f, p, 0.1)) continue;
           } else {
-            p = f.a - dir(b2) * m2.range_m;
+            p = f.a - toward2 * m2.range_m;
             // The corner within its wedge as seen from p.
             if (dot(p - f.a, f.normal) <= 0.0) continue;
           }
           if (!foot_on_wall(w, p, 0.1)) continue;
-          add(p, heading);
+          add(p, turn);
         }
       }
     }
@@ -175,7 +193,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
   std::vector<std::pair<double, std::size_t>> scored;
   scored.reserve(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    const double c = std::cos(poses[i].heading_rad), s = std::sin(poses[i].heading_rad);
+    const double c = cos_sin[i].x, s = cos_sin[i].y;
     const Vec2 p = poses[i].position();
     double cost = 0.0;
     for (const Vec2 o : offsets)

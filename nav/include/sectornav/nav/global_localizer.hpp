@@ -123,8 +123,9 @@ class GlobalLocalizer {
   const sectors::SectorMap& sectors_;
   const Map& map_;
   std::vector<std::vector<std::uint32_t>>
-      seen_with_;          // feature -> features some sector sees with it
-  LikelihoodField walls_;  // the distance to the nearest wall, for the pre-score
+      seen_with_;                     // feature -> features some sector sees with it
+  std::vector<double> echo_bearing_;  // feature -> bearing(-normal): a wall's echo comes from there
+  LikelihoodField walls_;             // the distance to the nearest wall, for the pre-score
   SectorLocalizer local_;
   GlobalLocalizerDef def_;
 };
