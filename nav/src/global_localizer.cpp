@@ -355,9 +355,23 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
     double value;
   };
   std::vector<Candidate> c;
+  constexpr double kForwards[] = {0.6, 1.0, 1.5};
+  std::vector<double> free_to(hypotheses.size());
   for (const double turn_deg : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
-    for (const double forward : {0.6, 1.0, 1.5}) {
-      const double turn = turn_deg * std::numbers::pi / 180;
+    const double turn = turn_deg * std::numbers::pi / 180;
+    // Along each hypothesis's path, the first sample (every 0.1 m) that is
+    // not free with clearance: the three lengths share their samples.
+    for (std::size_t i = 0; i < hypotheses.size(); ++i) {
+      const Pose2 p = hypotheses[i].belief.pose();
+      const Vec2 d = dir(p.heading_rad + turn);
+      double s = 0.0;
+      for (; s <= kForwards[2] + 1e-9; s += 0.1)
+        if (!map_.in_free_space(p.position() + d * s) ||
+            map_.clearance(p.position() + d * s) < def_.clearance_m + def_.clearance_per_m * s)
+          break;
+      free_to[i] = s;
+    }
+    for (const double forward : kForwards) {
       if (scan && heard_ahead(*scan, scan->start.heading_rad + turn, forward + 0.35)) continue;
       std::vector<std::vector<Echo>> heard;
       bool best_free = true;
@@ -365,11 +379,7 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
       for (std::size_t i = 0; i < hypotheses.size(); ++i) {
         const Pose2 p = hypotheses[i].belief.pose();
         const Vec2 d = dir(p.heading_rad + turn);
-        bool free = true;
-        for (double s = 0.0; s <= forward + 1e-9 && free; s += 0.1)
-          free =
-              map_.in_free_space(p.position() + d * s) &&
-              map_.clearance(p.position() + d * s) >= def_.clearance_m + def_.clearance_per_m * s;
+        const bool free = free_to[i] > forward + 1e-9;
         if (i == 0) best_free = free;
         free_count += free;
         plausible_free += free && i < plausible;
