@@ -410,21 +410,28 @@ TEST(Scenarios, AKidnappedRobotFindsItselfLostAndRelocalizes) {
 // robot sees a wall; with no way to the goal it localizes globally again
 // from there (seeing the doorway now) and reaches the goal. With three
 // scans the start's global localization finds the right room on every seed
-// of 1-60, so the start gets two: seeds whose runs end "no path" without
-// relocalization.
+// of 1-60, so the start gets two (with the likelihood-weighed probe moves
+// two scans mostly pick the mirrored corner room by the goal instead, seed
+// 66 of 1-80 the trapped one).
 TEST(Scenarios, ALookAlikeRoomIsLeftByRelocalizingWhenNoWayLeadsOut) {
   const Scenario with = scenario("office_floor.yaml");
   Scenario without = with;
   without.navigator.relocalize_after = 0;
-  for (const std::uint64_t seed : {3, 4, 11}) {
+  // Every start of seeds 1-80 that two scans leave in a look-alike room
+  // with no way out (without relocalization the run ends "no path") ends
+  // at the goal when the robot relocalizes. Which seeds those are depends
+  // on the probe moves; some must be among them.
+  int trapped = 0;
+  for (std::uint64_t seed = 1; seed <= 80; ++seed) {
+    const SimRun b = run_seed(without, seed, 2);
+    if (b.rec.reached || b.rec.reason.rfind("no path", 0) != 0u) continue;
+    ++trapped;
     const SimRun a = run_seed(with, seed, 2);
     EXPECT_TRUE(a.rec.reached) << "seed " << seed << ": " << a.rec.reason;
     EXPECT_LE(norm(a.truth.position() - with.robot.goal), 3 * kInch) << "seed " << seed;
     EXPECT_GE(a.rec.relocalizations_found, 1) << "seed " << seed;
-    const SimRun b = run_seed(without, seed, 2);
-    EXPECT_FALSE(b.rec.reached) << "seed " << seed;
-    EXPECT_EQ(b.rec.reason.rfind("no path", 0), 0u) << "seed " << seed << ": " << b.rec.reason;
   }
+  EXPECT_GE(trapped, 1);
 }
 
 // A start anywhere (run --start unknown) on the office floor: the start
