@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <random>
@@ -233,6 +234,9 @@ TEST_F(LabQueries, SectorsInAnEllipseCoverEverySampledPoint) {
         EXPECT_TRUE(std::count(got.begin(), got.end(), *s)) << "sector " << *s << " missed";
       }
     }
+    // Ascending, each once (as a scan of every sector finds them; the
+    // localizer's hypotheses list their sectors in this order).
+    EXPECT_TRUE(std::adjacent_find(got.begin(), got.end(), std::greater_equal<>()) == got.end());
     // Nothing far away is reported.
     for (const std::uint32_t id : got)
       EXPECT_TRUE(map_->sectors()[id].bounds.overlaps(bounding_box(e.outer_polygon())));

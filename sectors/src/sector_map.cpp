@@ -338,6 +338,7 @@ SectorMap SectorMap::build(const Map& map, const SonarDef& sonar, const SectorMa
     sm.sectors_ = overlay_fig4(map, regions);
     sm.timings_.overlay_s = seconds_since(t0);
   }
+  sm.index_sectors(map.bounds());
   return sm;
 }
 

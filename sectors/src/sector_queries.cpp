@@ -82,11 +82,66 @@ bool AngleInterval::contains(double a) const {
   return width_rad >= kTwoPi || ccw_from(start_rad, a) <= width_rad;
 }
 
+void SectorMap::index_sectors(const Box2& bounds) {
+  // About one sector per cell, at most 2^20 cells.
+  const double w = bounds.max.x - bounds.min.x, h = bounds.max.y - bounds.min.y;
+  if (sectors_.empty() || !(w > 0.0) || !(h > 0.0)) return;
+  Buckets b;
+  b.cell_m = std::max({std::sqrt(w * h / static_cast<double>(sectors_.size())),
+                       std::sqrt(w * h / 1048576.0), 0.05});
+  b.origin = bounds.min;
+  b.nx = static_cast<int>(std::ceil(w / b.cell_m)) + 1;
+  b.ny = static_cast<int>(std::ceil(h / b.cell_m)) + 1;
+  b.ids.resize(static_cast<std::size_t>(b.nx) * static_cast<std::size_t>(b.ny));
+  for (std::size_t i = 0; i < sectors_.size(); ++i) {
+    const Box2& sb = sectors_[i].bounds;
+    const int x0 =
+        std::clamp(static_cast<int>(std::floor((sb.min.x - b.origin.x) / b.cell_m)), 0, b.nx - 1);
+    const int x1 =
+        std::clamp(static_cast<int>(std::floor((sb.max.x - b.origin.x) / b.cell_m)), 0, b.nx - 1);
+    const int y0 =
+        std::clamp(static_cast<int>(std::floor((sb.min.y - b.origin.y) / b.cell_m)), 0, b.ny - 1);
+    const int y1 =
+        std::clamp(static_cast<int>(std::floor((sb.max.y - b.origin.y) / b.cell_m)), 0, b.ny - 1);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        b.ids[static_cast<std::size_t>(y) * static_cast<std::size_t>(b.nx) +
+              static_cast<std::size_t>(x)]
+            .push_back(static_cast<std::uint32_t>(i));
+  }
+  buckets_ = std::move(b);
+}
+
 std::vector<std::uint32_t> SectorMap::sectors_in(const Ellipse& e) const {
   const Ring ell = e.outer_polygon(64);
   const Box2 eb = bounding_box(ell);
+  // The candidates: the sectors of the grid cells the ellipse's box meets
+  // (a sector whose bounds meet the box is in one of them; a box off the
+  // grid is clamped to its edge, where the sectors beyond would be), in
+  // ascending order as a scan of every sector would find them.
+  std::vector<std::uint32_t> candidates;
+  const Buckets& b = buckets_;
+  if (b.ids.empty()) {
+    candidates.resize(sectors_.size());
+    for (std::size_t i = 0; i < sectors_.size(); ++i) candidates[i] = static_cast<std::uint32_t>(i);
+  } else {
+    const auto cell = [&](double v, double o, int n) {
+      return std::clamp(static_cast<int>(std::floor((v - o) / b.cell_m)), 0, n - 1);
+    };
+    const int x0 = cell(eb.min.x, b.origin.x, b.nx), x1 = cell(eb.max.x, b.origin.x, b.nx);
+    const int y0 = cell(eb.min.y, b.origin.y, b.ny), y1 = cell(eb.max.y, b.origin.y, b.ny);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const auto& ids = b.ids[static_cast<std::size_t>(y) * static_cast<std::size_t>(b.nx) +
+                                static_cast<std::size_t>(x)];
+        candidates.insert(candidates.end(), ids.begin(), ids.end());
+      }
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  }
   std::vector<std::uint32_t> out;
-  for (const Sector& s : sectors_) {
+  for (const std::uint32_t i : candidates) {
+    const Sector& s = sectors_[i];
     if (!s.bounds.overlaps(eb)) continue;
     bool hit = inside(s.polygon, e.center) || e.contains(s.polygon.outer.front()) ||
                ring_meets_ellipse_boundary(s.polygon.outer, ell, eb);

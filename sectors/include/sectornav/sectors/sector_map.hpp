@@ -136,6 +136,15 @@ class SectorMap {
   SonarDef sonar_;
   SectorMapTimings timings_;
   std::unique_ptr<Locator> locator_;
+  /// The sectors by the cells of a grid over the map that their bounds
+  /// meet, ascending: sectors_in's candidates.
+  struct Buckets {
+    Vec2 origin;
+    double cell_m = 0.0;
+    int nx = 0, ny = 0;
+    std::vector<std::vector<std::uint32_t>> ids;
+  } buckets_;
+  void index_sectors(const Box2& bounds);
 };
 
 /// The overlay alone: scannable sectors of free space from any set of
