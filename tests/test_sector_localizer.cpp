@@ -58,9 +58,6 @@ TEST(SectorLocalizer, LeastSquaresRecoversTheExactPose) {
   EXPECT_LT(r.belief.ellipse(3).semi_major_m, 0.1);
 }
 
-// An extra region that fits the bearing window of a wall but not the
-// geometry (as an unknown obstacle's echo would) is rejected by the residual
-// test and does not move the estimate.
 // The Jacobian's bearing row: the analytic gradient of the predicted centre
 // of every feature of the lab, against central differences (1e-6 m) at
 // random points of its sectors, away from the kinks (an end reaching the
@@ -90,7 +87,8 @@ TEST(SectorLocalizer, PredictedBearingGradientIsTheCentralDifference) {
       const Vec2 right{wrap_angle(c({p.x + h, p.y}) - c(p)) / h,
                        wrap_angle(c({p.x, p.y + h}) - c(p)) / h};
       if (norm(left - right) > 1e-3 * (1.0 + norm(fd))) continue;
-      const Vec2 g = detail::predicted_centre_gradient(f, p, lim);
+      Vec2 g;
+      EXPECT_EQ(detail::predicted_centre(f, p, lim, &g), c(p));  // the same value with it
       ASSERT_NEAR(g.x, fd.x, 1e-4 * (1.0 + norm(fd)))
           << "feature " << id << " at " << p.x << "," << p.y;
       ASSERT_NEAR(g.y, fd.y, 1e-4 * (1.0 + norm(fd)))
@@ -105,6 +103,9 @@ TEST(SectorLocalizer, PredictedBearingGradientIsTheCentralDifference) {
   EXPECT_LT(moving, checked - 300);
 }
 
+// An extra region that fits the bearing window of a wall but not the
+// geometry (as an unknown obstacle's echo would) is rejected by the residual
+// test and does not move the estimate.
 TEST(SectorLocalizer, ResidualTestRejectsAnInconsistentMatch) {
   const Map room({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, {});
   const sectors::SectorMap sm =

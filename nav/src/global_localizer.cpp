@@ -357,13 +357,14 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
   std::vector<Candidate> c;
   constexpr double kForwards[] = {0.6, 1.0, 1.5};
   std::vector<double> free_to(hypotheses.size());
+  std::vector<Vec2> heading_to(hypotheses.size());  // each one's direction after the turn
   for (const double turn_deg : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
     const double turn = turn_deg * std::numbers::pi / 180;
     // Along each hypothesis's path, the first sample (every 0.1 m) that is
     // not free with clearance: the three lengths share their samples.
     for (std::size_t i = 0; i < hypotheses.size(); ++i) {
       const Pose2 p = hypotheses[i].belief.pose();
-      const Vec2 d = dir(p.heading_rad + turn);
+      const Vec2 d = heading_to[i] = dir(p.heading_rad + turn);
       double s = 0.0;
       for (; s <= kForwards[2] + 1e-9; s += 0.1)
         if (!map_.in_free_space(p.position() + d * s) ||
@@ -378,7 +379,6 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
       std::size_t free_count = 0, plausible_free = 0;
       for (std::size_t i = 0; i < hypotheses.size(); ++i) {
         const Pose2 p = hypotheses[i].belief.pose();
-        const Vec2 d = dir(p.heading_rad + turn);
         const bool free = free_to[i] > forward + 1e-9;
         if (i == 0) best_free = free;
         free_count += free;
@@ -386,7 +386,7 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
         // A hypothesis the move would take into a wall is told apart from
         // every other (the robot moved freely, so it goes): it hears nothing.
         if (free) {
-          const Vec2 end = p.position() + d * forward;
+          const Vec2 end = p.position() + heading_to[i] * forward;
           heard.push_back(predicted_echoes(sectors_, {end.x, end.y, p.heading_rad + turn}));
         } else {
           heard.emplace_back();

@@ -20,51 +20,44 @@ using sectors::FeatureKind;
 // seen from p: the middle of the directions in which f echoes (for a wall,
 // the part of its angular extent within max_incidence of its normal; for a
 // corner, the direction to it). A wall cut short on one side shifts it.
-inline double predicted_centre(const sectors::Feature& f, Vec2 p, double max_incidence) {
-  if (f.kind == FeatureKind::Corner) return bearing(f.a - p);
-  const double back = bearing(-f.normal);
-  double lo = wrap_angle(bearing(f.a - p) - back), hi = wrap_angle(bearing(f.b - p) - back);
-  if (lo > hi) std::swap(lo, hi);
-  lo = std::max(lo, -max_incidence);
-  hi = std::min(hi, max_incidence);
-  if (lo > hi) {  // nothing within the incidence limit: the nearer end
-    return bearing(echo_point(f, p) - p);
-  }
-  return wrap_angle(back + 0.5 * (lo + hi));
-}
-
-// The gradient of predicted_centre in p, analytic: the bearing of a point
-// v seen from p moves by (v.y - p.y, -(v.x - p.x)) / |v - p|^2; an end of a
-// wall's echo clamped at the incidence limit does not move with p, nor does
-// the normal's foot.
-inline Vec2 predicted_centre_gradient(const sectors::Feature& f, Vec2 p, double max_incidence) {
+// With `gradient`, also its gradient in p: the bearing of a point v seen
+// from p moves by (v.y - p.y, -(v.x - p.x)) / |v - p|^2; an end of a wall's
+// echo clamped at the incidence limit does not move with p, nor does the
+// normal's foot.
+inline double predicted_centre(const sectors::Feature& f, Vec2 p, double max_incidence,
+                               Vec2* gradient = nullptr) {
   const auto toward = [p](Vec2 v) {
     const Vec2 d = v - p;
     const double r2 = std::max(dot(d, d), 1e-18);
     return Vec2{d.y / r2, -d.x / r2};
   };
-  if (f.kind == FeatureKind::Corner) return toward(f.a);
+  if (f.kind == FeatureKind::Corner) {
+    if (gradient) *gradient = toward(f.a);
+    return bearing(f.a - p);
+  }
   const double back = bearing(-f.normal);
   double lo = wrap_angle(bearing(f.a - p) - back), hi = wrap_angle(bearing(f.b - p) - back);
-  Vec2 g_lo = toward(f.a), g_hi = toward(f.b);
+  Vec2 g_lo, g_hi;
+  if (gradient) {
+    g_lo = toward(f.a);
+    g_hi = toward(f.b);
+  }
   if (lo > hi) {
     std::swap(lo, hi);
     std::swap(g_lo, g_hi);
   }
-  if (lo < -max_incidence) {
-    lo = -max_incidence;
-    g_lo = {0.0, 0.0};
-  }
-  if (hi > max_incidence) {
-    hi = max_incidence;
-    g_hi = {0.0, 0.0};
-  }
-  if (lo > hi) {  // as predicted_centre: the bearing of the echo point
+  if (lo < -max_incidence) g_lo = {0.0, 0.0};
+  if (hi > max_incidence) g_hi = {0.0, 0.0};
+  lo = std::max(lo, -max_incidence);
+  hi = std::min(hi, max_incidence);
+  if (lo > hi) {  // nothing within the incidence limit: the nearer end
     bool on_line = false;
     const Vec2 q = echo_point(f, p, &on_line);
-    return on_line ? Vec2{0.0, 0.0} : toward(q);
+    if (gradient) *gradient = on_line ? Vec2{0.0, 0.0} : toward(q);
+    return bearing(q - p);
   }
-  return (g_lo + g_hi) * 0.5;
+  if (gradient) *gradient = (g_lo + g_hi) * 0.5;
+  return wrap_angle(back + 0.5 * (lo + hi));
 }
 
 struct Residuals {
@@ -89,9 +82,9 @@ inline void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Ve
     out.j.emplace_back(-d.x / dist / sr, -d.y / dist / sr, 0.0);
   }
   // Bearing of the region's centre and its gradient.
-  const double c = predicted_centre(f, p, max_incidence);
+  Vec2 dc;
+  const double c = predicted_centre(f, p, max_incidence, &dc);
   out.r.push_back(wrap_angle(x.z() + rel_bearing - c) / sb);
-  const Vec2 dc = predicted_centre_gradient(f, p, max_incidence);
   out.j.emplace_back(-dc.x / sb, -dc.y / sb, 1.0 / sb);
 }
 

@@ -82,6 +82,16 @@ bool AngleInterval::contains(double a) const {
   return width_rad >= kTwoPi || ccw_from(start_rad, a) <= width_rad;
 }
 
+void SectorMap::Buckets::cells(const Box2& b, int& x0, int& x1, int& y0, int& y1) const {
+  const auto cell = [&](double v, double o, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - o) / cell_m)), 0, n - 1);
+  };
+  x0 = cell(b.min.x, origin.x, nx);
+  x1 = cell(b.max.x, origin.x, nx);
+  y0 = cell(b.min.y, origin.y, ny);
+  y1 = cell(b.max.y, origin.y, ny);
+}
+
 void SectorMap::index_sectors(const Box2& bounds) {
   // About one sector per cell, at most 2^20 cells.
   const double w = bounds.max.x - bounds.min.x, h = bounds.max.y - bounds.min.y;
@@ -94,15 +104,8 @@ void SectorMap::index_sectors(const Box2& bounds) {
   b.ny = static_cast<int>(std::ceil(h / b.cell_m)) + 1;
   b.ids.resize(static_cast<std::size_t>(b.nx) * static_cast<std::size_t>(b.ny));
   for (std::size_t i = 0; i < sectors_.size(); ++i) {
-    const Box2& sb = sectors_[i].bounds;
-    const int x0 =
-        std::clamp(static_cast<int>(std::floor((sb.min.x - b.origin.x) / b.cell_m)), 0, b.nx - 1);
-    const int x1 =
-        std::clamp(static_cast<int>(std::floor((sb.max.x - b.origin.x) / b.cell_m)), 0, b.nx - 1);
-    const int y0 =
-        std::clamp(static_cast<int>(std::floor((sb.min.y - b.origin.y) / b.cell_m)), 0, b.ny - 1);
-    const int y1 =
-        std::clamp(static_cast<int>(std::floor((sb.max.y - b.origin.y) / b.cell_m)), 0, b.ny - 1);
+    int x0, x1, y0, y1;
+    b.cells(sectors_[i].bounds, x0, x1, y0, y1);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x)
         b.ids[static_cast<std::size_t>(y) * static_cast<std::size_t>(b.nx) +
@@ -125,11 +128,8 @@ std::vector<std::uint32_t> SectorMap::sectors_in(const Ellipse& e) const {
     candidates.resize(sectors_.size());
     for (std::size_t i = 0; i < sectors_.size(); ++i) candidates[i] = static_cast<std::uint32_t>(i);
   } else {
-    const auto cell = [&](double v, double o, int n) {
-      return std::clamp(static_cast<int>(std::floor((v - o) / b.cell_m)), 0, n - 1);
-    };
-    const int x0 = cell(eb.min.x, b.origin.x, b.nx), x1 = cell(eb.max.x, b.origin.x, b.nx);
-    const int y0 = cell(eb.min.y, b.origin.y, b.ny), y1 = cell(eb.max.y, b.origin.y, b.ny);
+    int x0, x1, y0, y1;
+    b.cells(eb, x0, x1, y0, y1);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         const auto& ids = b.ids[static_cast<std::size_t>(y) * static_cast<std::size_t>(b.nx) +

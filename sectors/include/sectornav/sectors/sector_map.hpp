@@ -143,6 +143,8 @@ class SectorMap {
     double cell_m = 0.0;
     int nx = 0, ny = 0;
     std::vector<std::vector<std::uint32_t>> ids;
+    /// The cells of the grid that the box `b` meets (clamped to the grid).
+    void cells(const Box2& b, int& x0, int& x1, int& y0, int& y1) const;
   } buckets_;
   void index_sectors(const Box2& bounds);
 };
