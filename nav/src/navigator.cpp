@@ -418,12 +418,17 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
     } else {
       v = std::min(vmax, std::max(0.03, std::sqrt(2.0 * accel * std::max(0.0, to_end - 0.01))));
       // Slower near obstacles the layer has confirmed, and by the polar
-      // density in the chosen direction (VFH+'s speed rule).
-      const double near = layer_.nearest_confirmed(pos, o.t_s, kSlowWithin_m);
-      if (std::isfinite(near))
-        v = std::min(v, std::max(kCrawl_mps, vmax * (near - robot_.description().radius_m) /
-                                                 (kSlowWithin_m - robot_.description().radius_m)));
-      if (steer) v = std::max(std::min(v, kCrawl_mps), v * (1.0 - 0.5 * steer->density));
+      // density in the chosen direction (VFH+'s speed rule) — but not in
+      // traffic: a lane people walk is crossed at cruise speed, since
+      // crawling across it is what gets the robot walked into.
+      if (!in_traffic(pos)) {
+        const double near = layer_.nearest_confirmed(pos, o.t_s, kSlowWithin_m);
+        if (std::isfinite(near))
+          v = std::min(v,
+                       std::max(kCrawl_mps, vmax * (near - robot_.description().radius_m) /
+                                                (kSlowWithin_m - robot_.description().radius_m)));
+        if (steer) v = std::max(std::min(v, kCrawl_mps), v * (1.0 - 0.5 * steer->density));
+      }
       v *= std::max(0.2, std::cos(alpha));
       w = std::clamp(2.0 * v * std::sin(alpha) / dist_look, -wmax, wmax);
     }
@@ -668,30 +673,69 @@ bool Navigator::in_traffic(Vec2 p) const {
       layer_.nearest_traffic(p, robot_.now(), robot_.description().radius_m + kTrafficClear_m));
 }
 
+std::optional<std::vector<Vec2>> Navigator::way_out_of_traffic(const std::vector<Vec2>& way) const {
+  // Walked at a few centimetres a step from way.front(), the robot, to the
+  // first point out of traffic, within kLeaveTraffic_m. A way that comes
+  // nearer a traffic cell than the robot is crosses the lane (the robot
+  // has just crossed it, or the lane lies ahead): no way out.
+  const double reach = robot_.description().radius_m + kTrafficClear_m, t = robot_.now();
+  const double depth = layer_.nearest_traffic(way.front(), t, reach);
+  std::vector<Vec2> out{way.front()};
+  double along = 0.0;
+  for (std::size_t i = 1; i < way.size(); ++i) {
+    const double len = norm(way[i] - way[i - 1]);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / kSubgoalSlide_m)));
+    for (int k = 1; k <= n; ++k) {
+      const Vec2 p = way[i - 1] + (way[i] - way[i - 1]) * (static_cast<double>(k) / n);
+      along += len / n;
+      if (along > kLeaveTraffic_m) return std::nullopt;
+      const double d = layer_.nearest_traffic(p, t, reach);
+      if (d < depth - kSubgoalSlide_m) return std::nullopt;
+      if (!std::isfinite(d)) {
+        out.push_back(p);
+        return out;
+      }
+    }
+    out.push_back(way[i]);
+  }
+  return std::nullopt;
+}
+
 void Navigator::leave_traffic(IterationRecord& it, RunRecord& rec) {
   const Vec2 here{belief_.mean.x(), belief_.mean.y()};
   if (!in_traffic(here)) return;
-  // Back along the trail (where the robot was, so free a moment ago) to its
-  // first point out of traffic; a jump in the trail (a relocalization moved
-  // the belief) ends it.
+  // Out of it the shorter way that does not cross the lane: back along the
+  // trail (where the robot was, so free a moment ago; a jump in the trail,
+  // a relocalization that moved the belief, ends it) or on along the path.
   std::vector<Vec2> back{here};
-  double along = 0.0;
-  bool out = false;
-  for (auto t = rec.trail.rbegin(); t != rec.trail.rend() && !out; ++t) {
+  for (auto t = rec.trail.rbegin(); t != rec.trail.rend(); ++t) {
     const Vec2 p = t->believed.position();
-    const double step = norm(p - back.back());
-    if (step > 0.3 || along + step > kLeaveTraffic_m) break;
-    if (step < 0.02) continue;
-    along += step;
-    back.push_back(p);
-    out = !in_traffic(p);
+    if (norm(p - back.back()) > 0.3) break;
+    if (norm(p - back.back()) >= 0.02) back.push_back(p);
   }
-  if (!out) {
-    it.note += "standing in traffic, no way out of it behind; ";
+  std::vector<Vec2> ahead{here};
+  double s = 0.0;
+  for (std::size_t i = 1; i < it.path.points.size(); ++i) {
+    const double len = norm(it.path.points[i] - it.path.points[i - 1]);
+    if (s + len > it.subgoal.along_m) ahead.push_back(it.path.points[i]);
+    s += len;
+  }
+  std::optional<std::vector<Vec2>> way = way_out_of_traffic(back);
+  const std::optional<std::vector<Vec2>> on = way_out_of_traffic(ahead);
+  const auto length = [](const std::vector<Vec2>& w) {
+    double l = 0.0;
+    for (std::size_t i = 1; i < w.size(); ++i) l += norm(w[i] - w[i - 1]);
+    return l;
+  };
+  const bool forward = on && (!way || length(*on) < length(*way));
+  if (forward) way = on;
+  if (!way) {
+    it.note += "standing in traffic, no way out of it that does not cross it; ";
     return;
   }
-  const DriveOutcome drive = follow(back, rec, refresh_blocked());
-  it.note += std::string("left traffic the way it came (") + drive.name() + "); ";
+  const DriveOutcome drive = follow(*way, rec, refresh_blocked());
+  it.note += std::string("left traffic ") +
+             (forward ? "on along the path (" : "the way it came (") + drive.name() + "); ";
 }
 
 bool Navigator::goal_reached() const {

@@ -250,9 +250,14 @@ class Navigator {
   /// would stand within a margin of where the layer saw something move on
   /// (ObstacleLayerDef::traffic_memory_s) — a lane people walk.
   bool in_traffic(Vec2 p) const;
-  /// Standing in traffic: drives back the way it came (its trail) to the
-  /// nearest place out of it, at most 1.5 m; does nothing elsewhere.
+  /// Standing in traffic: drives out of it the shorter way that does not
+  /// cross it — back the way it came (its trail) or on along the
+  /// iteration's path — at most 1.5 m; does nothing elsewhere.
   void leave_traffic(IterationRecord& it, RunRecord& rec);
+  /// The part of `way` (a polyline from the robot) up to its first point
+  /// out of traffic, within 1.5 m; none when it comes nearer a traffic cell
+  /// than the robot stands (it crosses the lane) or stays in traffic.
+  std::optional<std::vector<Vec2>> way_out_of_traffic(const std::vector<Vec2>& way) const;
   /// How much nearer than the map an echo must be to be unexplained, beyond
   /// the layer's margin: twice the belief's position sigma.
   double evidence_slack() const;
