@@ -405,6 +405,40 @@ TEST(Scenarios, AKidnappedRobotFindsItselfLostAndRelocalizes) {
   EXPECT_LT(reached_without, reached_with);
 }
 
+// The walls a scan hears past tell a wrong belief from a right one: measured
+// against the truth over the kidnapped lab (whose robot first localizes
+// against the old belief, far from where it was carried) and the cluttered
+// room (ghosts off boxes), every localization within 5 cm of the truth
+// hears past at most Navigator::kHeardPastShare of its squarely faced
+// walls, and most of those more than 0.5 m off hear past more.
+TEST(Scenarios, TheWallsAScanHearsPastTellAWrongBeliefFromARightOne) {
+  int right = 0, wrong = 0, wrong_caught = 0;
+  double worst_right = 0.0;
+  for (const char* name : {"kidnapped_lab.yaml", "cluttered_room.yaml"})
+    for (std::uint64_t seed = 1; seed <= 4; ++seed)
+      for (const nav::IterationRecord& it : run_seed(scenario(name), seed).rec.iterations) {
+        if (!it.scanned || !it.true_at_scan ||
+            it.localization.kind == nav::LocalizationKind::Failed)
+          continue;
+        const Pose2 localized = it.localization.belief.pose();
+        const double off = norm(localized.position() - it.true_at_scan->position());
+        if (off <= 0.05) {
+          ++right;
+          worst_right = std::max(worst_right, it.heard_past);
+          EXPECT_LE(it.heard_past, nav::Navigator::kHeardPastShare)
+              << name << " seed " << seed << " iteration " << it.index;
+        } else if (off > 0.5) {
+          ++wrong;
+          wrong_caught += it.heard_past > nav::Navigator::kHeardPastShare;
+        }
+      }
+  std::printf("heard past: right beliefs %d (worst %.2f), wrong ones caught %d of %d\n", right,
+              worst_right, wrong_caught, wrong);
+  ASSERT_GT(right, 20);
+  ASSERT_GE(wrong, 3);
+  EXPECT_GT(2 * wrong_caught, wrong);
+}
+
 // A start anywhere in the office floor's look-alike rooms: global
 // localization can take the wrong room, and its doorway is then where the
 // robot sees a wall; with no way to the goal it localizes globally again

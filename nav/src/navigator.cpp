@@ -79,6 +79,16 @@ constexpr double kBetterShare = 0.15;
 // hypotheses 5 m away, in a look-alike room, cost 11 more (measured on
 // the office with people, docs/localization.md).
 constexpr double kLostPrior_m = 1.5;
+// A belief is doubted when the leaky count of readings that heard past a
+// wall facing the beam squarely (by more than kDoubtMargin_m and the
+// belief's slack) reaches kDoubt: three such readings in a row, or more
+// among agreeing ones.
+constexpr double kDoubtMargin_m = 0.1;
+constexpr double kDoubtLeak = 0.7;
+constexpr double kDoubt = 2.0;
+// A beam with a cell of this share of the confirmation's evidence in it is
+// not trusted to hear the wall behind.
+constexpr double kGhostEvidence = 0.4;
 constexpr double kPush_m = 0.12;
 constexpr double kPush_rad = 0.3;
 // Traffic (where the layer saw something move on): no stop puts the robot's
@@ -107,6 +117,40 @@ double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
   return best;
 }
 
+// The range along a beam's axis to a wall of the map that faces it squarely
+// (within half the sonar's largest incidence, at least kSquareEnd_m from the
+// wall's ends) — a wall the beam must hear, at that range or nearer (its
+// perpendicular foot lies in the cone) — when it lies well inside the
+// sonar's range; empty otherwise.
+constexpr double kSquareEnd_m = 0.1;
+std::optional<double> square_wall_range(const Map& map, const SonarDef& sonar, Vec2 origin,
+                                        double axis_rad) {
+  const Vec2 d{std::cos(axis_rad), std::sin(axis_rad)};
+  double best = std::numeric_limits<double>::infinity();
+  Vec2 a, b;
+  double u_hit = 0.0;
+  for (const Ring& ring : map.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Vec2 p = ring[i], q = ring[(i + 1) % ring.size()];
+      const auto h = ray_segment(origin, d, p, q, 1e-12);
+      if (h && h->t >= 0.0 && h->u >= 0.0 && h->u <= 1.0 && h->t < best) {
+        best = h->t;
+        a = p;
+        b = q;
+        u_hit = h->u;
+      }
+    }
+  if (!std::isfinite(best) || best < sonar.min_range_m + 0.05 || best > sonar.max_range_m - 0.3)
+    return std::nullopt;
+  const double len = norm(b - a);
+  if (u_hit * len < kSquareEnd_m || (1.0 - u_hit) * len < kSquareEnd_m) return std::nullopt;
+  const Vec2 along = (b - a) * (1.0 / len);
+  // |sin| of the angle between the beam and the wall is the cosine of the
+  // incidence.
+  if (std::abs(cross(along, d)) < std::cos(0.5 * sonar.max_incidence_rad)) return std::nullopt;
+  return best;
+}
+
 ObstacleLayerDef layer_def(const NavigatorDef& def) {
   ObstacleLayerDef d;
   if (!def.avoid_traffic) d.traffic_memory_s = 0.0;
@@ -130,6 +174,8 @@ struct Navigator::DriveOutcome {
   bool close_call = false;
   /// ...and came within kPushReach_m of its body while it held still.
   bool touched = false;
+  /// The sonar heard past walls the map has: the belief is off.
+  bool doubted = false;
   const char* name() const {
     switch (status) {
       case Status::Done:
@@ -195,7 +241,52 @@ void Navigator::observe(const std::vector<robot::SonarReading>& readings, bool a
       still_since_ = r.t_s;
     }
     layer_.add_reading(mount, r.range_m, r.t_s, slack, arcs, still_since_);
+    if (arcs) doubt(mount, r.range_m, r.t_s, slack);
   }
+}
+
+double Navigator::heard_past_share(const robot::Scan& scan) const {
+  const auto& mounts = robot_.description().sonars;
+  const double slack = evidence_slack();
+  int square = 0, past = 0;
+  for (const robot::ScanReading& sr : scan.readings) {
+    const robot::SonarReading& r = sr.reading;
+    if (r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= mounts.size()) continue;
+    const Pose2 mount =
+        robot::compose(estimate(r.odometry), mounts[static_cast<std::size_t>(r.sonar)]);
+    const std::optional<double> wall = square_wall(mount, r.t_s);
+    if (!wall) continue;
+    ++square;
+    past += !r.range_m || *r.range_m > *wall + kDoubtMargin_m + slack;
+  }
+  return square > 0 ? static_cast<double>(past) / square : 0.0;
+}
+
+std::optional<double> Navigator::square_wall(const Pose2& mount, double t_s) const {
+  const SonarDef& sonar = sectors_.sonar();
+  const std::optional<double> wall =
+      square_wall_range(map_, sonar, mount.position(), mount.heading_rad);
+  // Not where the layer holds evidence of something in the beam: a box
+  // before the wall, its face met at a slant, sends ghosts longer than it.
+  if (wall &&
+      layer_.evidence_in_cone(mount.position(), mount.heading_rad, sonar.beam_half_angle_rad, *wall,
+                              t_s, kGhostEvidence * layer_.def().confirm))
+    return std::nullopt;
+  return wall;
+}
+
+void Navigator::doubt(const Pose2& mount, std::optional<double> range_m, double t_s,
+                      double slack_m) {
+  // Heard past a wall that faces the beam squarely (or not at all): the
+  // belief cannot be where it is (an object the map lacks makes echoes
+  // shorter, never longer). A leaky count, so that a dropout does not
+  // make a doubt; an echo that agrees halves it.
+  const std::optional<double> wall = square_wall(mount, t_s);
+  if (!wall) return;
+  if (!range_m || *range_m > *wall + kDoubtMargin_m + slack_m)
+    doubt_ = kDoubtLeak * doubt_ + 1.0;
+  else if (*range_m >= *wall - kDoubtMargin_m - slack_m)
+    doubt_ *= 0.5;
 }
 
 void Navigator::observe(const robot::Scan& scan) {
@@ -315,6 +406,16 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
     }
     const Pose2 pose = estimate(o.pose);
     const Vec2 pos = pose.position();
+    if (doubt_ >= kDoubt && !in_traffic(pos)) {
+      // The sonar hears past walls the map has: something pushed the robot
+      // (a person walking into it) and the odometry does not know. Stop
+      // before the belief drives it into a wall, and let the cycle scan —
+      // out of the lane it was pushed in, where a scan is not walked into.
+      doubt_ = 0.0;
+      out.status = DriveOutcome::Status::Blocked;
+      out.close_call = out.touched = out.doubted = true;
+      break;
+    }
     // Progress: the nearest point on the path from the current segment on.
     double best = std::numeric_limits<double>::infinity(), s_proj = cum[seg];
     for (std::size_t i = seg; i + 1 < path.size() && i <= seg + 2; ++i) {
@@ -463,6 +564,8 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
                                      it.scan.start.heading_rad);
       ref_belief_ = belief_.pose();
       ref_odometry_ = it.scan.start;
+      it.heard_past = heard_past_share(it.scan);
+      doubt_ = 0.0;  // a new belief, doubted afresh
       // Localized: the scan's readings are placed well enough to tell what
       // the map lacks.
       observe(it.scan);
@@ -926,6 +1029,7 @@ void Navigator::after_drive(IterationRecord& it, RunRecord& rec, const DriveOutc
     progress.best_remaining = std::numeric_limits<double>::infinity();
   }
   if (drive.status == DriveOutcome::Status::TimedOut) it.note += "drive timed out; ";
+  if (drive.doubted) it.note += "the sonar heard past walls the map has: belief doubted; ";
   if (drive.touched) {
     widen_for_push();
     it.note += "something came within reach while holding: belief widened; ";
@@ -960,8 +1064,11 @@ void Navigator::scan_cycle(IterationRecord& it, RunRecord& rec, const DriveOutco
   if (skip_scan || def_.strategy == NavigatorDef::Strategy::DeadReckoning) return;
   leave_traffic(it, rec);
   const bool localized = localize_here(it, rec);
-  const bool unexplained = localized && it.explained < kLostShare;
-  if (unexplained) it.note += "the map explains little of the scan at the localized pose; ";
+  const bool heard_past = localized && it.heard_past > kHeardPastShare;
+  const bool unexplained = localized && (it.explained < kLostShare || heard_past);
+  if (unexplained)
+    it.note += heard_past ? "the scan hears past walls the map has at the localized pose; "
+                          : "the map explains little of the scan at the localized pose; ";
   progress.failed_in_row = localized && !unexplained ? 0 : progress.failed_in_row + 1;
   if (progress.failed_in_row > 0 && def_.relocalize_after > 0 &&
       progress.failed_in_row >= def_.relocalize_after) {

@@ -226,6 +226,16 @@ std::vector<ObstacleCell> ObstacleLayer::confirmed(double t_s) const {
   return out;
 }
 
+bool ObstacleLayer::evidence_in_cone(Vec2 o, double axis, double half, double range_m, double t_s,
+                                     double at_least) const {
+  if (active_ == 0) return false;
+  bool found = false;
+  for_cells_in_cone(o, axis, half, range_m, [&](int i, double) {
+    found = found || evidence_at(cells_[static_cast<std::size_t>(i)], t_s) >= at_least;
+  });
+  return found;
+}
+
 double ObstacleLayer::nearest_confirmed(Vec2 p, double t_s, double within_m) const {
   if (active_ == 0) return kInf;
   const auto [x0, x1, y0, y1] = span(p - Vec2{within_m, within_m}, p + Vec2{within_m, within_m});

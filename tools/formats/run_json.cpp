@@ -118,6 +118,7 @@ json run_json(const Scenario& sc, const nav::RunRecord& rec, const nav::Roadmap&
       j["scan_start_odometry"] = pose_json(it.scan.start);
       j["localization"] = localization_json(it.localization);
       j["explained_share"] = it.explained;
+      j["heard_past_share"] = it.heard_past;
       j["readings"] = readings_json(it.scan, echoes);
     }
     iterations.push_back(j);

@@ -109,6 +109,10 @@ struct IterationRecord {
   /// The share of the scan's readings the map explains at the localized
   /// pose (explained_share); 1 when not localized.
   double explained = 1.0;
+  /// The share of the scan's readings that hear past a wall the map has
+  /// squarely in their beam at the localized pose (heard_past_share); 0 when
+  /// not localized.
+  double heard_past = 0.0;
   Belief belief_after;                ///< At the end of the cycle.
   std::optional<Pose2> true_at_scan;  ///< True pose at the scan's start, when known.
   std::optional<Pose2> true_after;    ///< True pose at the cycle's end, when known.
@@ -173,6 +177,16 @@ class Navigator {
   /// run that sets off from a look-alike place of a symmetric floor is lost
   /// for good; the scans stop as soon as one hypothesis is decided.
   static constexpr int kStartAnywhereScans = 6;
+  /// A localization counts toward being lost (as a failed one, and as one
+  /// whose pose the map explains little of) when more than this share of
+  /// the scan's readings that have a wall of the map squarely in their beam
+  /// hear past it, or hear nothing there (IterationRecord::heard_past).
+  /// Measured: a robot a person pushed, or a kidnapped one, localized
+  /// against its old belief mostly scores 0.4 to 1; a right belief in the
+  /// cluttered room scored up to 0.35 (ghosts off box faces met at a slant
+  /// before the layer knew the boxes), and 0.25 cost that room two runs of
+  /// 100.
+  static constexpr double kHeardPastShare = 0.4;
 
  private:
   struct DriveOutcome;
@@ -250,6 +264,18 @@ class Navigator {
   /// would stand within a margin of where the layer saw something move on
   /// (ObstacleLayerDef::traffic_memory_s) — a lane people walk.
   bool in_traffic(Vec2 p) const;
+  /// Counts a driving reading from `mount` (belief frame) that hears past
+  /// a wall the map has squarely in its beam (or hears nothing there)
+  /// toward doubting the belief; one that agrees with the wall lowers it.
+  void doubt(const Pose2& mount, std::optional<double> range_m, double t_s, double slack_m);
+  /// The range of a wall of the map squarely in the beam from `mount`
+  /// (belief frame) that the beam must hear — none where the obstacle
+  /// layer holds evidence of something before it at `t_s`.
+  std::optional<double> square_wall(const Pose2& mount, double t_s) const;
+  /// The share of a scan's readings, placed by the belief, that hear past
+  /// a wall facing their beam squarely (or hear nothing there), of those
+  /// that have one: near 0 where the belief is right.
+  double heard_past_share(const robot::Scan& scan) const;
   /// Standing in traffic: drives out of it the shorter way that does not
   /// cross it — back the way it came (its trail) or on along the
   /// iteration's path — at most 1.5 m; does nothing elsewhere.
@@ -299,6 +325,7 @@ class Navigator {
   Vec2 still_at_;                               ///< Where the robot has stood (odometry)...
   double still_since_ = ObstacleLayer::kNever;  ///< ...since then, for the layer's traffic.
   VfhPlus vfh_;                                 ///< The local controller.
+  double doubt_ = 0.0;  ///< Leaky count of readings that heard past a wall facing them squarely.
   /// Built at the first global localization (its tables and distance field
   /// cost milliseconds on a large map), then kept for every relocalization.
   std::optional<GlobalLocalizer> global_;

@@ -117,6 +117,12 @@ class ObstacleLayer {
   /// confirmed() gives them: by y, then x) lies within `within_m` of p.
   bool new_confirmed_within(Vec2 p, double t_s, double within_m,
                             const std::vector<Vec2>& known) const;
+  /// True when a cell whose evidence at `t_s` (sonar or contact) is at
+  /// least `at_least` lies in the cone of half-angle `half_angle_rad` about
+  /// `axis_rad` from `origin` out to `range_m`: something the map lacks may
+  /// stand in the beam (and its face, met at a slant, send a ghost).
+  bool evidence_in_cone(Vec2 origin, double axis_rad, double half_angle_rad, double range_m,
+                        double t_s, double at_least) const;
   /// The map distance to the nearest wall inside the cone of half-angle
   /// `half_angle_rad` about `axis_rad` from `origin`, up to `max_m`
   /// (infinity: none).
