@@ -36,6 +36,25 @@ bool read(ObstacleLayer& l, Vec2 from, double axis, double range, double t) {
   return l.add_reading({from.x, from.y, axis}, range, t, 0.0);
 }
 
+// What stands in a beam: a contact's cells, against the cone by hand — in it
+// along the axis and near its edge, not beyond the range, not beside the
+// cone, and gone once its evidence has decayed below the level asked.
+TEST(ObstacleLayer, EvidenceInAConeIsWhatStandsInTheBeam) {
+  ObstacleLayer l(room(), sonar());
+  const double half = 15 * kDeg;
+  EXPECT_FALSE(l.evidence_in_cone({1, 2}, 0.0, half, 3.0, 0.0, 0.1));
+  l.add_contact({3, 2}, 0.1, 0.0);  // the cells within 0.1 m, all within 3 degrees of the axis
+  EXPECT_TRUE(l.evidence_in_cone({1, 2}, 0.0, half, 2.5, 0.0, 0.1));
+  EXPECT_FALSE(l.evidence_in_cone({1, 2}, 0.0, half, 1.8, 0.0, 0.1));        // short of it
+  EXPECT_TRUE(l.evidence_in_cone({1, 2}, 13 * kDeg, half, 2.5, 0.0, 0.1));   // near the edge
+  EXPECT_FALSE(l.evidence_in_cone({1, 2}, 20 * kDeg, half, 2.5, 0.0, 0.1));  // beside the cone
+  EXPECT_FALSE(l.evidence_in_cone({1, 2}, std::numbers::pi, half, 2.5, 0.0, 0.1));  // behind
+  // A contact's evidence halves every contact_half_life_s: far later it is
+  // below any level asked for.
+  const double later = 20.0 * l.def().contact_half_life_s;
+  EXPECT_FALSE(l.evidence_in_cone({1, 2}, 0.0, half, 2.5, later, 0.1));
+}
+
 TEST(ObstacleLayer, AWallTheMapHasGivesNoEvidence) {
   ObstacleLayer l(room(), sonar());
   // The wall at x = 6 is 2 m from (4, 2): explained.

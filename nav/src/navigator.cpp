@@ -246,14 +246,19 @@ void Navigator::observe(const std::vector<robot::SonarReading>& readings, bool a
 }
 
 double Navigator::heard_past_share(const robot::Scan& scan) const {
+  return heard_past_share(scan, ref_belief_, ref_odometry_);
+}
+
+double Navigator::heard_past_share(const robot::Scan& scan, const Pose2& ref,
+                                   const Pose2& ref_odometry) const {
   const auto& mounts = robot_.description().sonars;
   const double slack = evidence_slack();
   int square = 0, past = 0;
   for (const robot::ScanReading& sr : scan.readings) {
     const robot::SonarReading& r = sr.reading;
     if (r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= mounts.size()) continue;
-    const Pose2 mount =
-        robot::compose(estimate(r.odometry), mounts[static_cast<std::size_t>(r.sonar)]);
+    const Pose2 at = robot::compose(ref, robot::between(ref_odometry, r.odometry));
+    const Pose2 mount = robot::compose(at, mounts[static_cast<std::size_t>(r.sonar)]);
     const std::optional<double> wall = square_wall(mount, r.t_s);
     if (!wall) continue;
     ++square;
@@ -691,6 +696,11 @@ Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec
       share_old = o;
     }
     loss = std::max(loss, o - n);
+    // A pose at which a scan hears past walls it hears at the old belief
+    // is no better, however much it explains (a box in a doorway makes the
+    // true pose explain less; it does not make it hear past a wall).
+    loss = std::max(loss, heard_past_share(scan, ref_belief_, ref_odometry_) -
+                              heard_past_share(scan, old_belief, old_odometry));
   }
   if (gain < kBetterShare || loss >= kBetterShare) {
     // No better: a look-alike place. The old belief stays, carried to where

@@ -276,6 +276,10 @@ class Navigator {
   /// a wall facing their beam squarely (or hear nothing there), of those
   /// that have one: near 0 where the belief is right.
   double heard_past_share(const robot::Scan& scan) const;
+  /// The same with the scan placed by the belief `ref` at the odometry
+  /// pose `ref_odometry`.
+  double heard_past_share(const robot::Scan& scan, const Pose2& ref,
+                          const Pose2& ref_odometry) const;
   /// Standing in traffic: drives out of it the shorter way that does not
   /// cross it — back the way it came (its trail) or on along the
   /// iteration's path — at most 1.5 m; does nothing elsewhere.
