@@ -202,6 +202,38 @@ bool Map::in_free_space(Vec2 p) const {
 }
 
 bool Map::in_free_space_exact(Vec2 p) const {
+  const double fx = (p.x - grid_.origin.x) / grid_.cell_m;
+  const double fy = (p.y - grid_.origin.y) / grid_.cell_m;
+  if (!grid_.empty() && fx >= 0.0 && fy >= 0.0 && fx < grid_.width && fy < grid_.height) {
+    // The rings' crossing test along the ray to +x, over the walls of the
+    // cells of p's row from p's cell on (not every vertex of a scanned
+    // building's rings). Each crossing is counted in the cell that holds
+    // it, and computed as inside_ring() does (the wall's ends in its
+    // order), so the answer is the same bit for bit. The obstacles lie
+    // inside the boundary and apart (the map's checks): p is in free space
+    // when the crossings of all rings together are odd.
+    const int cy = static_cast<int>(fy);
+    bool in = false;
+    for (int cx = static_cast<int>(fx); cx < grid_.width; ++cx) {
+      const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(grid_.width) +
+                            static_cast<std::size_t>(cx);
+      for (std::uint32_t i = grid_.cell_begin[c]; i < grid_.cell_begin[c + 1]; ++i) {
+        const Vec2 a = walls_[grid_.cell_walls[i]].second, b = walls_[grid_.cell_walls[i]].first;
+        if ((a.y > p.y) == (b.y > p.y)) continue;
+        const double x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+        // The wall's cells span its ends' columns; a crossing rounded past
+        // an end stays in the end's cell.
+        const auto column = [&](double v) {
+          return std::clamp(static_cast<int>(std::floor((v - grid_.origin.x) / grid_.cell_m)), 0,
+                            grid_.width - 1);
+        };
+        const int at =
+            std::clamp(column(x), column(std::min(a.x, b.x)), column(std::max(a.x, b.x)));
+        if (at == cx && p.x < x) in = !in;
+      }
+    }
+    return in && clearance(p) > 0.0;
+  }
   if (!inside_ring(rings_.front(), p)) return false;
   for (std::size_t k = 1; k < rings_.size(); ++k)
     if (inside_ring(rings_[k], p)) return false;
