@@ -668,6 +668,7 @@ Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec
     return Relocalized::NotFound;
   }
   ++rec.relocalizations_found;
+  doubt_ = 0.0;  // the belief is decided afresh, whichever it is
   // The old belief and the new one carried by the odometry to the last
   // scan's start: near each other, the robot was where it believed.
   const robot::Scan& last = taken.back();
