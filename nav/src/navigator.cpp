@@ -1031,7 +1031,15 @@ void Navigator::set_subgoal(IterationRecord& it, const Path& path, Progress& pro
 
 void Navigator::after_drive(IterationRecord& it, RunRecord& rec, const DriveOutcome& drive,
                             Progress& progress) {
-  if (drive.status == DriveOutcome::Status::Stalled) {
+  if (drive.status == DriveOutcome::Status::Stalled && in_traffic(belief_.pose().position())) {
+    // Stalled in a lane people walk: most likely a person walked into the
+    // robot and pins it. Backing off blind into the walker's push is what
+    // puts the robot against the wall; it holds still (the drive stopped
+    // it) and the cycle scans.
+    widen_for_push();
+    it.note += "stalled in traffic: held still, belief widened; ";
+    progress.best_remaining = std::numeric_limits<double>::infinity();
+  } else if (drive.status == DriveOutcome::Status::Stalled) {
     back_off(it, rec);
     progress.best_remaining = std::numeric_limits<double>::infinity();  // the way may have changed
   }
