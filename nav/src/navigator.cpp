@@ -105,16 +105,27 @@ constexpr double kStill_m = 0.02;
 constexpr double kWallWindow_m = 0.6;
 constexpr double kWallSample_m = 0.04;
 
-// Distance from p along the direction to the first wall of the map.
-double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
-  const Vec2 d{std::cos(direction_rad), std::sin(direction_rad)};
-  double best = std::numeric_limits<double>::infinity();
+// The first wall of the map along the ray from p in direction d: its
+// distance, ends and where along it the ray meets it.
+struct WallHit {
+  double t = std::numeric_limits<double>::infinity();
+  Vec2 a, b;
+  double u = 0.0;
+};
+WallHit first_wall(const Map& map, Vec2 p, Vec2 d) {
+  WallHit hit;
   for (const Ring& ring : map.rings())
     for (std::size_t i = 0; i < ring.size(); ++i) {
-      const auto h = ray_segment(p, d, ring[i], ring[(i + 1) % ring.size()], 1e-12);
-      if (h && h->t >= 0.0 && h->u >= 0.0 && h->u <= 1.0) best = std::min(best, h->t);
+      const Vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
+      const auto h = ray_segment(p, d, a, b, 1e-12);
+      if (h && h->t >= 0.0 && h->u >= 0.0 && h->u <= 1.0 && h->t < hit.t) hit = {h->t, a, b, h->u};
     }
-  return best;
+  return hit;
+}
+
+// Distance from p along the direction to the first wall of the map.
+double ray_to_walls(const Map& map, Vec2 p, double direction_rad) {
+  return first_wall(map, p, {std::cos(direction_rad), std::sin(direction_rad)}).t;
 }
 
 // The range along a beam's axis to a wall of the map that faces it squarely
@@ -126,29 +137,16 @@ constexpr double kSquareEnd_m = 0.1;
 std::optional<double> square_wall_range(const Map& map, const SonarDef& sonar, Vec2 origin,
                                         double axis_rad) {
   const Vec2 d{std::cos(axis_rad), std::sin(axis_rad)};
-  double best = std::numeric_limits<double>::infinity();
-  Vec2 a, b;
-  double u_hit = 0.0;
-  for (const Ring& ring : map.rings())
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      const Vec2 p = ring[i], q = ring[(i + 1) % ring.size()];
-      const auto h = ray_segment(origin, d, p, q, 1e-12);
-      if (h && h->t >= 0.0 && h->u >= 0.0 && h->u <= 1.0 && h->t < best) {
-        best = h->t;
-        a = p;
-        b = q;
-        u_hit = h->u;
-      }
-    }
-  if (!std::isfinite(best) || best < sonar.min_range_m + 0.05 || best > sonar.max_range_m - 0.3)
+  const WallHit hit = first_wall(map, origin, d);
+  if (!std::isfinite(hit.t) || hit.t < sonar.min_range_m + 0.05 || hit.t > sonar.max_range_m - 0.3)
     return std::nullopt;
-  const double len = norm(b - a);
-  if (u_hit * len < kSquareEnd_m || (1.0 - u_hit) * len < kSquareEnd_m) return std::nullopt;
-  const Vec2 along = (b - a) * (1.0 / len);
+  const double len = norm(hit.b - hit.a);
+  if (hit.u * len < kSquareEnd_m || (1.0 - hit.u) * len < kSquareEnd_m) return std::nullopt;
+  const Vec2 along = (hit.b - hit.a) * (1.0 / len);
   // |sin| of the angle between the beam and the wall is the cosine of the
   // incidence.
   if (std::abs(cross(along, d)) < std::cos(0.5 * sonar.max_incidence_rad)) return std::nullopt;
-  return best;
+  return hit.t;
 }
 
 ObstacleLayerDef layer_def(const NavigatorDef& def) {
@@ -787,14 +785,14 @@ bool Navigator::in_traffic(Vec2 p) const {
       layer_.nearest_traffic(p, robot_.now(), robot_.description().radius_m + kTrafficClear_m));
 }
 
-std::optional<std::vector<Vec2>> Navigator::way_out_of_traffic(const std::vector<Vec2>& way) const {
+std::optional<Path> Navigator::way_out_of_traffic(const std::vector<Vec2>& way) const {
   // Walked at a few centimetres a step from way.front(), the robot, to the
   // first point out of traffic, within kLeaveTraffic_m. A way that comes
   // nearer a traffic cell than the robot is crosses the lane (the robot
   // has just crossed it, or the lane lies ahead): no way out.
   const double reach = robot_.description().radius_m + kTrafficClear_m, t = robot_.now();
   const double depth = layer_.nearest_traffic(way.front(), t, reach);
-  std::vector<Vec2> out{way.front()};
+  Path out{{way.front()}};
   double along = 0.0;
   for (std::size_t i = 1; i < way.size(); ++i) {
     const double len = norm(way[i] - way[i - 1]);
@@ -806,11 +804,11 @@ std::optional<std::vector<Vec2>> Navigator::way_out_of_traffic(const std::vector
       const double d = layer_.nearest_traffic(p, t, reach);
       if (d < depth - kSubgoalSlide_m) return std::nullopt;
       if (!std::isfinite(d)) {
-        out.push_back(p);
+        out.points.push_back(p);
         return out;
       }
     }
-    out.push_back(way[i]);
+    out.points.push_back(way[i]);
   }
   return std::nullopt;
 }
@@ -822,10 +820,14 @@ void Navigator::leave_traffic(IterationRecord& it, RunRecord& rec) {
   // trail (where the robot was, so free a moment ago; a jump in the trail,
   // a relocalization that moved the belief, ends it) or on along the path.
   std::vector<Vec2> back{here};
-  for (auto t = rec.trail.rbegin(); t != rec.trail.rend(); ++t) {
+  double behind = 0.0;
+  for (auto t = rec.trail.rbegin(); t != rec.trail.rend() && behind <= kLeaveTraffic_m; ++t) {
     const Vec2 p = t->believed.position();
-    if (norm(p - back.back()) > 0.3) break;
-    if (norm(p - back.back()) >= 0.02) back.push_back(p);
+    const double step = norm(p - back.back());
+    if (step > 0.3) break;
+    if (step < 0.02) continue;
+    behind += step;
+    back.push_back(p);
   }
   std::vector<Vec2> ahead{here};
   double s = 0.0;
@@ -834,20 +836,15 @@ void Navigator::leave_traffic(IterationRecord& it, RunRecord& rec) {
     if (s + len > it.subgoal.along_m) ahead.push_back(it.path.points[i]);
     s += len;
   }
-  std::optional<std::vector<Vec2>> way = way_out_of_traffic(back);
-  const std::optional<std::vector<Vec2>> on = way_out_of_traffic(ahead);
-  const auto length = [](const std::vector<Vec2>& w) {
-    double l = 0.0;
-    for (std::size_t i = 1; i < w.size(); ++i) l += norm(w[i] - w[i - 1]);
-    return l;
-  };
-  const bool forward = on && (!way || length(*on) < length(*way));
+  std::optional<Path> way = way_out_of_traffic(back);
+  const std::optional<Path> on = way_out_of_traffic(ahead);
+  const bool forward = on && (!way || on->length_m() < way->length_m());
   if (forward) way = on;
   if (!way) {
     it.note += "standing in traffic, no way out of it that does not cross it; ";
     return;
   }
-  const DriveOutcome drive = follow(*way, rec, refresh_blocked());
+  const DriveOutcome drive = follow(way->points, rec, refresh_blocked());
   it.note += std::string("left traffic ") +
              (forward ? "on along the path (" : "the way it came (") + drive.name() + "); ";
 }

@@ -287,7 +287,7 @@ class Navigator {
   /// The part of `way` (a polyline from the robot) up to its first point
   /// out of traffic, within 1.5 m; none when it comes nearer a traffic cell
   /// than the robot stands (it crosses the lane) or stays in traffic.
-  std::optional<std::vector<Vec2>> way_out_of_traffic(const std::vector<Vec2>& way) const;
+  std::optional<Path> way_out_of_traffic(const std::vector<Vec2>& way) const;
   /// How much nearer than the map an echo must be to be unexplained, beyond
   /// the layer's margin: twice the belief's position sigma.
   double evidence_slack() const;
