@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <cstdio>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "scenario/scenario.hpp"
@@ -71,6 +73,10 @@ TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTell
   int found = 0;
   for (const PoseHypothesis& x : h) found += near(x, truth);
   EXPECT_EQ(found, 1) << "the truth is one of the hypotheses, once";
+  // A pose gone non-finite lies in no sector (CGAL's exact point location
+  // of a NaN raised SIGFPE inside GMP).
+  EXPECT_FALSE(lab.sm.locate({std::numeric_limits<double>::quiet_NaN(), 1.0}));
+  EXPECT_FALSE(lab.sm.locate({1.0, std::numeric_limits<double>::infinity()}));
   const auto [best, at] = lab.localize(truth, 4);
   ASSERT_TRUE(best);
   EXPECT_TRUE(near(*best, at)) << best->belief.mean.transpose() / kIn;
@@ -151,6 +157,99 @@ TEST(GlobalLocalizer, RandomFreePosesOfTheLab) {
   }
   std::printf("global localization, 30 random poses of the lab: %d succeed\n", success);
   EXPECT_GE(success, 27) << success << " of " << trials;
+}
+
+// The AmigoBot's sonar (the paper's limits: 2.54 m range, 15 degrees) in
+// a hall 5.8 m x 12 m, 2.9 m from either long wall and 4 m from the end
+// wall, hears nothing in a whole turn: no wall's normal from it meets a
+// wall within the range. Exploring goes as far as the range allows, less
+// the margin, to where the end wall is heard; the poses that one wall
+// proposes (along every wall) are weighed by the silent scan: a pose whose
+// way back ends where a scan hears a wall pays for it, and what is left is
+// the truth and its half-turn about the hall's centre (the same to every
+// scan). Checked against the hall's geometry: the distance from the
+// carried-back position to the nearest wall (inside a rectangle the foot of
+// each wall's normal lies on it).
+TEST(GlobalLocalizer, ASilentScanInAHallMovesAsFarAsTheRangeAllowsAndStillWeighs) {
+  constexpr double kW = 5.8, kH = 12.0;
+  const Scenario sc = parse_scenario(R"(units: m
+map: {boundary: [[0,0],[5.8,0],[5.8,12],[0,12]]}
+robot: {start: [2.9, 4, -90], goal: [1, 1]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "hall.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const GlobalLocalizer g(sm, sc.map, sc.localizer);
+  sim::SimRobot robot(sim_robot_def(sc));
+  robot.place({2.9, 4.0, -90 * kDeg});
+  const robot::Scan silent = robot::scan(robot);
+  for (const robot::ScanReading& r : silent.readings) ASSERT_FALSE(r.reading.range_m);
+  EXPECT_TRUE(g.propose(silent).empty());
+  const std::vector<ProbeMove> explore = g.explore(silent);
+  ASSERT_FALSE(explore.empty());
+  const double far = 2.54 - GlobalLocalizerDef{}.explore_margin_m;
+  EXPECT_NEAR(explore.front().forward_m, far, 1e-12);
+  EXPECT_NEAR(explore.front().turn_rad, 0.0, 1e-12);
+  // The move, then a scan that hears the end wall 1.96 m ahead.
+  const Pose2 after{2.9, 4.0 - far, -90 * kDeg};
+  robot.place(after);
+  const robot::Scan heard = robot::scan(robot);
+  for (const ProbeMove& m : g.explore(heard)) EXPECT_LE(m.forward_m, 1.0);  // not silent
+  const EarlierScan earlier{silent, {explore.front().turn_rad, far, 0.0}};
+  const std::vector<PoseHypothesis> h = g.propose(heard, &earlier);
+  ASSERT_FALSE(h.empty());
+  int paid = 0;
+  for (const PoseHypothesis& x : h) {
+    const Pose2 p = x.belief.pose();
+    const Vec2 back = p.position() - Vec2{std::cos(p.heading_rad), std::sin(p.heading_rad)} * far;
+    EXPECT_EQ(x.scans, 2);
+    EXPECT_TRUE(sc.map.in_free_space(back)) << "(" << p.x_m << ", " << p.y_m << ")";
+    if (std::min({back.x, kW - back.x, back.y, kH - back.y}) < 2.54 - 0.2) {
+      EXPECT_GE(x.cost, 6.0) << "back at (" << back.x << ", " << back.y << ")";
+      ++paid;
+    }
+  }
+  EXPECT_GE(paid, 1);  // poses along the long walls, and along the end wall off the middle
+  // The best: facing the end wall (or the other end's, the half-turn) at
+  // its range, from somewhere the silent scan could be taken — anywhere
+  // along the end wall whose way back ends in the silent middle.
+  const Pose2 best = h.front().belief.pose();
+  const Vec2 back =
+      best.position() - Vec2{std::cos(best.heading_rad), std::sin(best.heading_rad)} * far;
+  EXPECT_LT(h.front().cost, 6.0);
+  EXPECT_GE(std::min({back.x, kW - back.x, back.y, kH - back.y}), 2.54 - 0.1);
+  const bool facing_this_end = std::abs(best.y_m - after.y_m) < 0.1 &&
+                               std::abs(wrap_angle(best.heading_rad - after.heading_rad)) < 0.1;
+  const bool facing_the_other = std::abs(best.y_m - (kH - after.y_m)) < 0.1 &&
+                                std::abs(wrap_angle(best.heading_rad + after.heading_rad)) < 0.1;
+  EXPECT_TRUE(facing_this_end || facing_the_other)
+      << "best (" << best.x_m << ", " << best.y_m << ")";
+}
+
+// A robot 0.3 m from a room's wall, near its end: the room's corners at
+// that end echo 0.2-3 cm farther than the walls' feet beside them, and
+// among the bearings of the walls' regions of constant depth (the wide beam
+// hears the corner and the wall together), or in a narrow region of their
+// own. Either way they were heard, not dropped: at the true pose the scan's
+// mismatch is that of its regions alone, below one dropout's 6 (charging
+// the merged corners as dropouts gave 9-16 at these poses).
+TEST(GlobalLocalizer, ACornerHeardInsideAWallsRegionIsNoDropout) {
+  const Scenario sc = parse_scenario(R"(units: m
+map: {boundary: [[0,0],[4,0],[4,3],[0,3]]}
+robot: {start: [0.5, 1.2, 0], goal: [2, 2]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "room.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  sim::SimRobot robot(sim_robot_def(sc));
+  for (const Pose2 truth : {Pose2{0.3, 1.5, 0.0}, Pose2{3.7, 1.5, 90 * kDeg},
+                            Pose2{1.5, 0.3, -45 * kDeg}, Pose2{2.2, 2.7, 0.0}}) {
+    robot.place(truth);
+    const robot::Scan scan = robot::scan(robot);
+    const std::vector<MeasuredFeature> measured = extract_features(scan, sc.localizer.rcd);
+    const double cost = scan_mismatch(sm, truth, measured, scan.start.heading_rad);
+    EXPECT_LT(cost, 6.0);
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <unordered_set>
 
 namespace sectornav::nav {
@@ -42,6 +43,11 @@ void echoes_at(const sectors::SectorMap& sm, const std::vector<std::uint32_t>& i
 // distance (8 cm, 0.15 rad), capped at kUnexplained, and its index
 // (echoes.size(): none below the cap).
 constexpr double kUnexplained = 9.0;
+// A predicted echo within this of a region's range (two standard deviations
+// of the match) and among its bearings was heard in that region.
+constexpr double kMergedRange_m = 0.16;
+// A pose whose way back from an earlier scan meets a wall.
+constexpr double kBlocked = 1e9;
 std::pair<double, std::size_t> nearest_echo(const std::vector<Echo>& echoes,
                                             const MeasuredFeature& m, double beta) {
   double best = kUnexplained;
@@ -66,7 +72,8 @@ std::pair<double, std::size_t> nearest_echo(const std::vector<Echo>& echoes,
 // constant depth. Each region goes to the feature whose predicted echo
 // (range and bearing) is nearest, costing its squared normalised distance
 // (8 cm, 0.15 rad); a region that none explains costs 9 (an unknown
-// obstacle, a ghost), a feature that no region explains 6 (a dropout).
+// obstacle, a ghost), a feature that no region explains 6 (a dropout) —
+// unless its echo lies among a region's bearings at its range (heard in it).
 double mismatch(const sectors::SectorMap& sm, const Pose2& p,
                 const std::vector<MeasuredFeature>& measured, double odo) {
   const auto sector = sm.locate(p.position());
@@ -81,6 +88,22 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
     // A region of few readings (a ghost, a glancing echo) counts for less.
     cost += best * std::min(1.0, m.readings / 20.0);
     if (at < echoes.size()) heard[at] = 1;
+  }
+  // A feature whose echo falls within a region's bearings at its range was
+  // heard in it: a corner at a wall's end, a short wall beside a long one,
+  // merge into one region of constant depth under the wide beam.
+  for (std::size_t k = 0; k < echoes.size(); ++k) {
+    if (heard[k]) continue;
+    for (const MeasuredFeature& m : measured) {
+      if (std::abs(echoes[k].range_m - m.range_m) > kMergedRange_m) continue;
+      // Counter-clockwise from the region's first bearing.
+      double ahead = wrap_angle(echoes[k].bearing_rad - (p.heading_rad + m.bearing_from_rad - odo));
+      if (ahead < 0.0) ahead += 2.0 * std::numbers::pi;
+      if (ahead <= m.width_rad()) {
+        heard[k] = 1;
+        break;
+      }
+    }
   }
   for (const char h : heard) cost += h ? 0.0 : 6.0;
   return cost;
@@ -109,9 +132,28 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
       if (a != b && together[a][b]) seen_with_[a].push_back(static_cast<std::uint32_t>(b));
 }
 
-std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) const {
+std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
+                                                     const EarlierScan* earlier) const {
   const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
   const double odo = scan.start.heading_rad;
+  // The earlier scan's mismatch at a pose carried back by its move; none
+  // where the way back meets a wall (the robot moved freely).
+  std::vector<MeasuredFeature> measured_earlier;
+  if (earlier) measured_earlier = extract_features(earlier->scan, local_.def().rcd);
+  const auto earlier_cost = [&](const Pose2& now) -> std::optional<double> {
+    if (!earlier) return 0.0;
+    const OdometryStep& step = earlier->step;
+    // Back along the step: undo the last turn, drive back, undo the first.
+    const double along = now.heading_rad - step.rot2_rad;
+    const Vec2 d = dir(along);
+    for (double s = 0.0; s <= std::abs(step.trans_m); s += 0.05)
+      if (!map_.in_free_space(now.position() - d * (step.trans_m < 0 ? -s : s)))
+        return std::nullopt;
+    const Pose2 then{now.x_m - d.x * step.trans_m, now.y_m - d.y * step.trans_m,
+                     wrap_angle(along - step.rot1_rad)};
+    if (!map_.in_free_space(then.position())) return std::nullopt;
+    return mismatch(sectors_, then, measured_earlier, earlier->scan.start.heading_rad);
+  };
   std::vector<std::size_t> order(measured.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -190,12 +232,20 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
   // The regions' offsets in the robot's frame once; each pose turns them.
   std::vector<Vec2> offsets;
   for (const MeasuredFeature& m : measured) offsets.push_back(dir(m.bearing_rad - odo) * m.range_m);
+  // After a scan that proposed nothing, its mismatch weighs every pose:
+  // one wall heard proposes poses along every wall, which the pre-score
+  // cannot tell apart, and the earlier scan can (a pose it contradicts is
+  // left out; one it cannot be from goes).
+  std::vector<double> before(earlier ? poses.size() : 0);
+  for (std::size_t i = 0; i < before.size(); ++i)
+    before[i] = earlier_cost(poses[i]).value_or(kBlocked);
   std::vector<std::pair<double, std::size_t>> scored;
   scored.reserve(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (earlier && before[i] >= kBlocked) continue;
     const double c = cos_sin[i].x, s = cos_sin[i].y;
     const Vec2 p = poses[i].position();
-    double cost = 0.0;
+    double cost = earlier ? before[i] : 0.0;
     for (const Vec2 o : offsets)
       cost += walls_.distance({p.x + c * o.x - s * o.y, p.y + s * o.x + c * o.y});
     scored.push_back({cost, i});
@@ -207,7 +257,8 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
       std::min<std::size_t>(scored.size(), static_cast<std::size_t>(def_.screen));
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(screened), scored.end());
   scored.resize(screened);
-  for (auto& [cost, i] : scored) cost = mismatch(sectors_, poses[i], measured, odo);
+  for (auto& [cost, i] : scored)
+    cost = mismatch(sectors_, poses[i], measured, odo) + (earlier ? before[i] : 0.0);
   const std::size_t n = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(def_.refine));
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(n), scored.end());
   std::vector<PoseHypothesis> out;
@@ -218,8 +269,10 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan) co
     if (l.kind == LocalizationKind::Failed) continue;
     h.belief = l.belief;
     h.kind = l.kind;
-    h.cost = mismatch(sectors_, h.belief.pose(), measured, odo);
-    h.scans = 1;
+    const std::optional<double> before = earlier_cost(h.belief.pose());
+    if (!before) continue;
+    h.cost = mismatch(sectors_, h.belief.pose(), measured, odo) + *before;
+    h.scans = earlier ? 2 : 1;
     out.push_back(h);
   }
   return refine_and_merge(std::move(out));
@@ -435,9 +488,18 @@ std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan) const {
       nearest = m.range_m;
       away = wrap_angle(m.bearing_rad - scan.start.heading_rad + std::numbers::pi);
     }
+  // Nothing heard in a whole turn: no wall's normal meets it within the
+  // range, so the way is clear but for a wall's end; go as far as that
+  // allows, where something can be heard.
+  const bool silent =
+      scan.complete && std::none_of(scan.readings.begin(), scan.readings.end(),
+                                    [](const robot::ScanReading& r) { return r.reading.range_m; });
+  const double far = std::max(1.0, sectors_.sonar().max_range_m - def_.explore_margin_m);
   std::vector<ProbeMove> out;
+  const std::vector<double> lengths =
+      silent ? std::vector<double>{far, 1.0} : std::vector<double>{1.0, 0.6};
   for (const double turn : {0.0, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi})
-    for (const double forward : {1.0, 0.6}) out.push_back({wrap_angle(away + turn), forward});
+    for (const double forward : lengths) out.push_back({wrap_angle(away + turn), forward});
   return out;
 }
 
@@ -459,6 +521,11 @@ bool GlobalLocalizer::decided(const std::vector<PoseHypothesis>& h, double margi
   if (h.size() == 1) return h.front().kind == LocalizationKind::Precise;
   return h.size() > 1 && h.front().scans >= 2 && h.front().kind == LocalizationKind::Precise &&
          h[1].cost - h.front().cost > margin;
+}
+
+double scan_mismatch(const sectors::SectorMap& sectors, const Pose2& pose,
+                     const std::vector<MeasuredFeature>& measured, double odometry_heading_rad) {
+  return mismatch(sectors, pose, measured, odometry_heading_rad);
 }
 
 double explained_share(const sectors::SectorMap& sectors, const Pose2& pose,

@@ -614,12 +614,12 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     robot::drive_straight(robot_, moves.front().forward_m, md);
     robot::stop_and_settle(robot_);
     sample_trail(rec, robot_.odometry());
-    const Pose2 before = scan.start;
+    EarlierScan earlier{std::move(scan), {}};
     scan = robot::scan(robot_, sd);
     if (taken) taken->push_back(scan);
     ++scans;
-    h = lost ? g.propose(scan)
-             : g.confirm(h, odometry_step(before, scan.start), setup_.motion, scan);
+    earlier.step = odometry_step(earlier.scan.start, scan.start);
+    h = lost ? g.propose(scan, &earlier) : g.confirm(h, earlier.step, setup_.motion, scan);
   }
   if (h.empty()) return false;
   // Lost on the way: the most likely hypothesis with a prior on how far

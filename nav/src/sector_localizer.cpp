@@ -273,6 +273,10 @@ bool has_independent_pair(const ScanFrame& fr, const std::vector<Match>& matches
   return false;
 }
 
+/// A precise fix's covariance is at most this (position: 1 m squared; heading:
+/// 0.5 rad squared): beyond, the matches do not fix the pose.
+constexpr double kMaxPreciseVar_m2 = 1.0, kMaxPreciseVar_rad2 = 0.25;
+
 /// Precise localization: least squares, dropping the worst match while the
 /// residuals fail the chi-square test. Makes `h` precise when it succeeds.
 void refine_precise(const ScanFrame& fr, const Eigen::Matrix3d& prior_info, Hypothesis& h) {
@@ -297,9 +301,17 @@ void refine_precise(const ScanFrame& fr, const Eigen::Matrix3d& prior_info, Hypo
       h.matches.erase(h.matches.begin() + static_cast<long>(worst));
       continue;
     }
+    // Matches that fix the position in theory but leave the normal
+    // equations all but singular (a corner nearly on a wall's line) fix
+    // nothing: a covariance of metres is no precise fix (and one of 1e13
+    // made the fusion of global localization's confirmation NaN).
+    const Eigen::Matrix3d cov = jtj.inverse();
+    if (!cov.allFinite() || cov(0, 0) + cov(1, 1) > kMaxPreciseVar_m2 ||
+        cov(2, 2) > kMaxPreciseVar_rad2)
+      return;
     h.kind = LocalizationKind::Precise;
     h.belief.mean = x;
-    h.belief.cov = jtj.inverse();
+    h.belief.cov = cov;
     // Widen by the chi-square per degree of freedom when the matches
     // disagree more than their noise model says.
     if (dof > 0 && chi2 > dof) h.belief.cov *= chi2 / dof;

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <map>
 #include <numeric>
@@ -343,6 +344,7 @@ SectorMap SectorMap::build(const Map& map, const SonarDef& sonar, const SectorMa
 }
 
 std::optional<std::uint32_t> SectorMap::locate(Vec2 p) const {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return std::nullopt;  // in no sector
   if (!locator_) {  // the reference overlay has no locator: linear scan
     for (const Sector& s : sectors_)
       if (s.bounds.contains(p) && inside(s.polygon, p)) return s.id;

@@ -77,7 +77,12 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
     t.scans.push_back(scan);
     t.steps.push_back(nav::OdometryStep{move.turn_rad, move.forward_m, 0.0});
     t0 = std::chrono::steady_clock::now();
-    h = lost ? g.propose(scan) : g.confirm(h, t.steps.back(), motion, scan);
+    if (lost) {
+      const nav::EarlierScan earlier{t.scans[t.scans.size() - 2], t.steps.back()};
+      h = g.propose(scan, &earlier);
+    } else {
+      h = g.confirm(h, t.steps.back(), motion, scan);
+    }
   }
   t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.truth = truth;

@@ -31,8 +31,11 @@
 ///    the likely survivors would hear the next scan as differently as
 ///    possible (each pair weighed by the product of their likelihoods).
 /// 5. A scan that proposes nothing (a single wall or corner in range, or
-///    none): explore() moves away from the nearest echo, and the next scan
-///    proposes afresh.
+///    none): explore() moves away from the nearest echo — a scan that heard
+///    nothing at all, as far as the sonar's range says is clear — and the
+///    next scan proposes afresh; the scan that proposed nothing still
+///    weighs its poses (EarlierScan): a pose whose way back leads where that
+///    scan would have heard walls is unlikely.
 
 #include <vector>
 
@@ -62,6 +65,12 @@ struct GlobalLocalizerDef {
   /// (minus twice a log-likelihood ratio) neither restrict the move to one
   /// free for them nor steer it.
   double plausible_margin = 20.0;
+  /// A scan that heard nothing at all (no echo within the sonar's range in
+  /// a whole turn) is followed by a move this much shorter than the range:
+  /// every wall whose normal from the robot meets it within the range would
+  /// have echoed, so only a wall's end can stand nearer; the clearance and
+  /// the robot's stopping distance.
+  double explore_margin_m = 0.5;
 };
 
 /// One pose the robot may be at, with its evidence.
@@ -70,6 +79,13 @@ struct PoseHypothesis {
   LocalizationKind kind = LocalizationKind::Failed;
   double cost = 0.0;  ///< Sum over the scans of the scan-to-sector mismatch.
   int scans = 0;      ///< Scans it survived.
+};
+
+/// A scan that proposed nothing and the odometry's move from its start to
+/// the next scan's start.
+struct EarlierScan {
+  robot::Scan scan;
+  OdometryStep step;
 };
 
 /// A short move of a confirmation: turn, then drive straight.
@@ -85,8 +101,17 @@ class GlobalLocalizer {
                   GlobalLocalizerDef def = {});
 
   /// Hypotheses from one scan, best first (the scan's bearings are taken
-  /// relative to its start's odometry heading).
-  std::vector<PoseHypothesis> propose(const robot::Scan& scan) const;
+  /// relative to its start's odometry heading). With `earlier` (a scan that
+  /// proposed nothing, and the odometry's move from it to this scan) every
+  /// pose is weighed by it as well, before the screening: carried back by
+  /// the move, a pose whose way back meets a wall goes, and the rest add the
+  /// earlier scan's mismatch there (a pose in a hall whose earlier scan
+  /// heard nothing pays nothing; a look-alike from where that scan would have
+  /// heard walls pays for each) and count it among their scans. Along one
+  /// wall heard, the poses are as many as the walls are long; the earlier
+  /// scan is what tells which of them the robot came from.
+  std::vector<PoseHypothesis> propose(const robot::Scan& scan,
+                                      const EarlierScan* earlier = nullptr) const;
 
   /// The survivors after the odometry moved by `step` since the previous
   /// scan and a new scan was taken, best first.
@@ -111,7 +136,9 @@ class GlobalLocalizer {
 
   /// Where to go when a scan proposes nothing (a single wall or corner in
   /// range, or none): moves away from the nearest echo, then across it,
-  /// best first.
+  /// best first. After a scan that heard nothing at all the moves are as
+  /// long as the sonar's range less `explore_margin_m` (at least 1 m): in a
+  /// hall wider than twice the range, short moves stay where nothing is heard.
   std::vector<ProbeMove> explore(const robot::Scan& scan) const;
 
   /// Whether the best hypothesis is decided: the only one, or far better
@@ -139,6 +166,19 @@ class GlobalLocalizer {
 /// better by as much.
 std::size_t most_likely_near(const std::vector<PoseHypothesis>& hypotheses, Vec2 prior,
                              double sigma_m);
+
+/// How far a scan's regions of constant depth are from what the map
+/// predicts at `pose` (the cost of a hypothesis; minus twice a
+/// log-likelihood): the features of the sector that holds the pose against
+/// the regions. Each region costs its squared normalised distance (8 cm,
+/// 0.15 rad) to the nearest predicted echo, 9 if none is near (an unknown
+/// obstacle, a ghost), in proportion to its readings below 20; each feature
+/// that no region explains costs 6 (a dropout), unless its echo lies among a
+/// region's bearings within 16 cm of its range: heard in it (the beam is
+/// wide; a corner at a wall's end, a short wall beside a long one, merge
+/// into one region). 1e6 outside every sector.
+double scan_mismatch(const sectors::SectorMap& sectors, const Pose2& pose,
+                     const std::vector<MeasuredFeature>& measured, double odometry_heading_rad);
 
 /// The share of the scan's readings (by region) that the map explains at
 /// `pose`: regions within 3 normalised units (8 cm, 0.15 rad) of the echo
