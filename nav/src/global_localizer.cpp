@@ -78,6 +78,8 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
                 const std::vector<MeasuredFeature>& measured, double odo) {
   const auto sector = sm.locate(p.position());
   if (!sector) return 1e6;
+  // A scan that heard nothing: every feature scannable there is a dropout.
+  if (measured.empty()) return 6.0 * static_cast<double>(sm.sectors()[*sector].features.size());
   thread_local std::vector<Echo> echoes;
   echoes_at(sm, sm.sectors()[*sector].features, p.position(), echoes);
   thread_local std::vector<char> heard;
