@@ -487,6 +487,31 @@ TEST(Scenarios, AStartAnywhereOnTheOfficeFloorScansOnUntilTheLookAlikesAreToldAp
   EXPECT_GT(beyond_three, 0);
 }
 
+// A start anywhere in the middle of a hall far wider than twice the
+// sonar's range (30 m x 26 m, 2.54 m): every scan of the first round of
+// kStartAnywhereScans hears nothing, each followed by a move as far as the
+// range allows (2.04 m), and the round ends with no pose, metres from any
+// wall. The navigator moves on and tries again, up to
+// kStartAnywhereRounds rounds, and never touches a wall on the way (a
+// silent scan says no wall's normal meets the robot within the range).
+TEST(Scenarios, AStartAnywhereThatHearsNothingMovesOnAndTriesAgain) {
+  Scenario sc = parse_scenario(R"(units: m
+map: {boundary: [[0,0],[30,0],[30,26],[0,26]]}
+robot: {start: [14.5, 13, 0], goal: [20, 20]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+navigator: {max_time: 900}
+)",
+                               "hall.yaml");
+  const SimRun r = run_seed(sc, 1, nav::Navigator::kStartAnywhereScans);
+  // More than one round, and no more than the rounds allow.
+  EXPECT_GT(r.rec.global_scans, nav::Navigator::kStartAnywhereScans);
+  EXPECT_LE(r.rec.global_scans,
+            nav::Navigator::kStartAnywhereScans * nav::Navigator::kStartAnywhereRounds);
+  // Moved on: the last round's scans were taken far from the start.
+  EXPECT_GT(norm(r.truth.position() - sc.robot.start.position()), 6.0);
+  EXPECT_EQ(r.contacts.known.count, 0);
+}
+
 // Three people walk across the office floor, one across the planned way.
 TEST(Scenarios, OfficePeopleWalkAcrossTheWay) {
   const Scenario sc = scenario("office_people.yaml");

@@ -867,7 +867,26 @@ bool Navigator::begin(RunRecord& rec, const robot::Odometry& o0, double start_si
   if (global_scans_ <= 0) return true;
   bool lost = false;
   try {
-    lost = !localize_anywhere(rec, global_scans_, rec.global_scans, rec.global_hypotheses);
+    std::vector<robot::Scan> taken;
+    lost = !localize_anywhere(rec, global_scans_, rec.global_scans, rec.global_hypotheses, &taken);
+    // Nothing found (a hall wider than twice the sonar's range, a ghost's
+    // hypotheses that probe moves only kept telling apart): go where the last
+    // scan lets it, and start again, twice at most.
+    for (int round = 1; lost && round < kStartAnywhereRounds && !taken.empty(); ++round) {
+      const std::vector<ProbeMove> moves = global_->explore(taken.back());
+      if (moves.empty()) break;
+      robot::MotionDef md;
+      md.max_speed_mps = std::min(0.2, def_.max_speed_mps);
+      robot::turn_by(robot_, moves.front().turn_rad, md);
+      robot::drive_straight(robot_, moves.front().forward_m, md);
+      robot::stop_and_settle(robot_);
+      sample_trail(rec, robot_.odometry());
+      int scans = 0;
+      std::size_t hypotheses = 0;
+      taken.clear();
+      lost = !localize_anywhere(rec, global_scans_, scans, hypotheses, &taken);
+      rec.global_scans += scans;
+    }
   } catch (const robot::RobotError& e) {
     rec.reason = std::string("robot link lost: ") + e.what();
     lost = true;

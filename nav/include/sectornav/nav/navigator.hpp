@@ -170,13 +170,17 @@ class Navigator {
   /// somewhere in free space, and global localization (GlobalLocalizer:
   /// proposals from a scan, probe moves and scans, up to `max_scans`) finds
   /// it before the run goes on as usual; a run whose scans explain no pose
-  /// ends there.
+  /// in kStartAnywhereRounds rounds ends there.
   void start_anywhere(int max_scans = kStartAnywhereScans) { global_scans_ = max_scans; }
   /// Scans at most of a start anywhere (run --start unknown): more than the
   /// three a one-off localization gets (eval-localize --global), since a
   /// run that sets off from a look-alike place of a symmetric floor is lost
   /// for good; the scans stop as soon as one hypothesis is decided.
   static constexpr int kStartAnywhereScans = 6;
+  /// A start anywhere that finds no pose in kStartAnywhereScans scans moves
+  /// on (explore(): away from the nearest echo, far where nothing was heard)
+  /// and tries again, this many rounds in all.
+  static constexpr int kStartAnywhereRounds = 3;
   /// A localization counts toward being lost (as a failed one, and as one
   /// whose pose the map explains little of) when more than this share of
   /// the scan's readings that have a wall of the map squarely in their beam
