@@ -589,6 +589,15 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
   return false;
 }
 
+void Navigator::probe_move(RunRecord& rec, const ProbeMove& move) {
+  robot::MotionDef md;
+  md.max_speed_mps = std::min(0.2, def_.max_speed_mps);
+  robot::turn_by(robot_, move.turn_rad, md);
+  robot::drive_straight(robot_, move.forward_m, md);
+  robot::stop_and_settle(robot_);
+  sample_trail(rec, robot_.odometry());
+}
+
 bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
                                   std::size_t& hypotheses, std::vector<robot::Scan>* taken,
                                   bool near_old) {
@@ -597,8 +606,6 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   robot::ScanDef sd;
   sd.steps = def_.scan_steps;
   sd.progress = hooks_.scan_progress;
-  robot::MotionDef md;
-  md.max_speed_mps = std::min(0.2, def_.max_speed_mps);
   robot::Scan scan = robot::scan(robot_, sd);
   if (taken) taken->push_back(scan);
   std::vector<PoseHypothesis> h = g.propose(scan);
@@ -610,10 +617,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     const std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
     if (moves.empty()) break;
     // The best move; a bump ends it early, and the odometry says how far it went.
-    robot::turn_by(robot_, moves.front().turn_rad, md);
-    robot::drive_straight(robot_, moves.front().forward_m, md);
-    robot::stop_and_settle(robot_);
-    sample_trail(rec, robot_.odometry());
+    probe_move(rec, moves.front());
     EarlierScan earlier{std::move(scan), {}};
     scan = robot::scan(robot_, sd);
     if (taken) taken->push_back(scan);
@@ -875,12 +879,7 @@ bool Navigator::begin(RunRecord& rec, const robot::Odometry& o0, double start_si
     for (int round = 1; lost && round < kStartAnywhereRounds && !taken.empty(); ++round) {
       const std::vector<ProbeMove> moves = global_->explore(taken.back());
       if (moves.empty()) break;
-      robot::MotionDef md;
-      md.max_speed_mps = std::min(0.2, def_.max_speed_mps);
-      robot::turn_by(robot_, moves.front().turn_rad, md);
-      robot::drive_straight(robot_, moves.front().forward_m, md);
-      robot::stop_and_settle(robot_);
-      sample_trail(rec, robot_.odometry());
+      probe_move(rec, moves.front());
       int scans = 0;
       std::size_t hypotheses = 0;
       taken.clear();
