@@ -143,14 +143,19 @@ struct SimRun {
 };
 
 // One seeded run; with `global_scans`, from an unknown start (start_anywhere).
-SimRun run_seed(Scenario sc, std::uint64_t seed, int global_scans = 0) {
+// `believed`: where the navigator is told the robot starts (default: where
+// it does, robot.start).
+SimRun run_seed(Scenario sc, std::uint64_t seed, int global_scans = 0,
+                std::optional<Pose2> believed = std::nullopt) {
   sc.sim.seed = seed;
   const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
   nav::Roadmap rm = roadmap_of(sc, sm);
   sim::SimRobot robot(sim_robot_def(sc));
   nav::NavigatorHooks hooks;
   hooks.true_pose = [&] { return std::optional<Pose2>(robot.true_pose()); };
-  nav::Navigator navigator(robot, sc.map, navigator_setup(sc), sm, rm, hooks);
+  nav::NavigatorSetup setup = navigator_setup(sc);
+  if (believed) setup.task.start = *believed;
+  nav::Navigator navigator(robot, sc.map, setup, sm, rm, hooks);
   if (global_scans > 0) navigator.start_anywhere(global_scans);
   SimRun r{navigator.run(), {}, {}};
   r.contacts = robot.world().contacts();
@@ -439,33 +444,31 @@ TEST(Scenarios, TheWallsAScanHearsPastTellAWrongBeliefFromARightOne) {
   EXPECT_GT(2 * wrong_caught, wrong);
 }
 
-// A start anywhere in the office floor's look-alike rooms: global
-// localization can take the wrong room, and its doorway is then where the
-// robot sees a wall; with no way to the goal it localizes globally again
-// from there (seeing the doorway now) and reaches the goal. With three
-// scans the start's global localization finds the right room on every seed
-// of 1-60, so the start gets two (with the likelihood-weighed probe moves
-// two scans mostly pick the mirrored corner room by the goal instead, seed
-// 66 of 1-80 the trapped one).
+// A robot that believes itself in a look-alike room: it stands in the
+// goal's room, near its far corner, and the navigator is told it stands in
+// the bottom-left room, which is the goal's room turned by 180 degrees about
+// the corridor's centre (the same walls within the sonar's range of either
+// corner; the doorways lie at different places along the corridor). Its
+// localizations agree with the wrong belief; the doorway it drives to is a
+// wall, and with no way to the goal left it localizes globally and reaches
+// the goal. Without relocalization the same run ends "no path". (Before
+// the global localizer refined only distinct proposals, two scans of a start
+// anywhere left some random starts of 1-80 in such a room; none of 1-200 now.)
 TEST(Scenarios, ALookAlikeRoomIsLeftByRelocalizingWhenNoWayLeadsOut) {
-  const Scenario with = scenario("office_floor.yaml");
+  Scenario with = scenario("office_floor.yaml");
+  with.robot.start = {5.6, 5.4, 0.0};
+  const Pose2 believed{10.0 - 5.6, 6.0 - 5.4, std::numbers::pi};
   Scenario without = with;
   without.navigator.relocalize_after = 0;
-  // Every start of seeds 1-80 that two scans leave in a look-alike room
-  // with no way out (without relocalization the run ends "no path") ends
-  // at the goal when the robot relocalizes. Which seeds those are depends
-  // on the probe moves; some must be among them.
-  int trapped = 0;
-  for (std::uint64_t seed = 1; seed <= 80; ++seed) {
-    const SimRun b = run_seed(without, seed, 2);
-    if (b.rec.reached || b.rec.reason.rfind("no path", 0) != 0u) continue;
-    ++trapped;
-    const SimRun a = run_seed(with, seed, 2);
+  const SimRun b = run_seed(without, 1, 0, believed);
+  EXPECT_FALSE(b.rec.reached) << b.rec.reason;
+  EXPECT_EQ(b.rec.reason.rfind("no path", 0), 0u) << b.rec.reason;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const SimRun a = run_seed(with, seed, 0, believed);
     EXPECT_TRUE(a.rec.reached) << "seed " << seed << ": " << a.rec.reason;
     EXPECT_LE(norm(a.truth.position() - with.robot.goal), 3 * kInch) << "seed " << seed;
     EXPECT_GE(a.rec.relocalizations_found, 1) << "seed " << seed;
   }
-  EXPECT_GE(trapped, 1);
 }
 
 // A start anywhere (run --start unknown) on the office floor: the start

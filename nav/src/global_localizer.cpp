@@ -263,10 +263,21 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     cost = mismatch(sectors_, poses[i], measured, odo) + (earlier ? before[i] : 0.0);
   const std::size_t n = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(def_.refine));
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(n), scored.end());
+  // Refined: the best proposals but those within merge_m and merge_rad of
+  // one refined before (on a 5 cm and 2 degree grid, the best few are
+  // often one pose, which refines to one hypothesis).
   std::vector<PoseHypothesis> out;
+  std::vector<Pose2> refined;
   for (std::size_t i = 0; i < n; ++i) {
+    const Pose2& start = poses[scored[i].second];
+    const auto near = [&](const Pose2& r) {
+      return norm(start.position() - r.position()) < def_.merge_m &&
+             std::abs(wrap_angle(start.heading_rad - r.heading_rad)) < def_.merge_rad;
+    };
+    if (std::any_of(refined.begin(), refined.end(), near)) continue;
+    refined.push_back(start);
     PoseHypothesis h;
-    h.belief = Belief::at(poses[scored[i].second], 0.1, 5 * std::numbers::pi / 180);
+    h.belief = Belief::at(start, 0.1, 5 * std::numbers::pi / 180);
     const Localization l = local_.localize(h.belief, measured, odo);
     if (l.kind == LocalizationKind::Failed) continue;
     h.belief = l.belief;

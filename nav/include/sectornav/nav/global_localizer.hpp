@@ -49,8 +49,10 @@ struct GlobalLocalizerDef {
   int anchors = 4;   ///< Regions taken for a wall's echo to propose poses.
   int screen = 800;  ///< Best proposals (by the distance of their echo points to the walls)
                      ///< screened by the scan-to-sector mismatch.
-  int refine = 40;   ///< Best screened proposals refined by the sector localizer.
-  int keep = 16;     ///< Hypotheses kept after a scan.
+  /// Best screened proposals refined by the sector localizer, but those
+  /// within merge_m and merge_rad of one refined before.
+  int refine = 24;
+  int keep = 16;                 ///< Hypotheses kept after a scan.
   double bearing_tol_rad = 0.3;  ///< A wall is heard within this of its normal.
   double score_cap_m = 0.15;     ///< Proposals: a region no wall explains costs this much.
   double merge_m = 0.15;         ///< Hypotheses closer than this (and merge_rad) are one.
