@@ -233,6 +233,45 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 // own. Either way they were heard, not dropped: at the true pose the scan's
 // mismatch is that of its regions alone, below one dropout's 6 (charging
 // the merged corners as dropouts gave 9-16 at these poses).
+// A silent scan's exploring move is chosen blind; on the way the old belief
+// shortens it to its part that keeps a probe move's clearance. Here a 2.04 m
+// move from the middle of a 12 m room heads for a box's convex corner, whose
+// faces, met at a slant, the sonar would not hear (an imported office did
+// this): its clear part ends at the last 0.1 m sample whose distance to the
+// corner, 2.12 m - s along the line, is at least 0.2 + 0.12 s.
+TEST(GlobalLocalizer, AnExploringMoveIsCutToItsPartClearOfTheWalls) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[12,0],[12,12],[0,12]]
+  obstacles: [[[5,5],[7,5],[7,7],[5,7]]]
+robot: {start: [3.5, 3.5, 45], goal: [1, 1]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "room.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const GlobalLocalizer g(sm, sc.map, sc.localizer);
+  const GlobalLocalizerDef def;
+  const Pose2 at{3.5, 3.5, 45 * kDeg};
+  const double to_corner = std::hypot(1.5, 1.5);
+  const double last =
+      std::floor((to_corner - def.clearance_m) / (1.0 + def.clearance_per_m) * 10.0) / 10.0;
+  ASSERT_NEAR(last, 1.7, 1e-12);
+  const ProbeMove toward = g.clear_part(at, {0.0, 2.04});
+  EXPECT_NEAR(toward.forward_m, last, 1e-9);
+  EXPECT_NEAR(toward.turn_rad, 0.0, 1e-12);
+  // Turned away from the box the whole move is clear (the room's walls are
+  // 3.5 m off and more); facing a wall 0.3 m away, none of it is.
+  EXPECT_NEAR(g.clear_part(at, {std::numbers::pi, 2.04}).forward_m, 2.04, 1e-12);
+  EXPECT_EQ(g.clear_part({0.3, 6.0, 0.0}, {std::numbers::pi, 1.0}).forward_m, 0.0);
+  // Every shorter move: whole when it ends before the last clear sample,
+  // cut there when not.
+  for (double forward = 0.1; forward <= 2.04; forward += 0.1) {
+    const double cut = g.clear_part(at, {0.0, forward}).forward_m;
+    EXPECT_LE(cut, forward + 1e-12);
+    EXPECT_NEAR(cut, std::min(forward, last), 1e-9) << forward;
+  }
+}
+
 TEST(GlobalLocalizer, ACornerHeardInsideAWallsRegionIsNoDropout) {
   const Scenario sc = parse_scenario(R"(units: m
 map: {boundary: [[0,0],[4,0],[4,3],[0,3]]}

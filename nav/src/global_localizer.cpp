@@ -15,6 +15,15 @@ Vec2 dir(double a) {
   return {std::cos(a), std::sin(a)};
 }
 
+// Whether the straight way from `from`, |length_m| along `d` (against it
+// when length_m < 0), lies in free space, tested every 5 cm: a robot that
+// drove it moved freely.
+bool free_way(const Map& map, Vec2 from, Vec2 d, double length_m) {
+  for (double s = 0.0; s <= std::abs(length_m); s += 0.05)
+    if (!map.in_free_space(from + d * (length_m < 0 ? -s : s))) return false;
+  return true;
+}
+
 // Whether the foot of p on wall f lies on the wall (with a margin).
 bool foot_on_wall(const sectors::Feature& f, Vec2 p, double margin) {
   const Vec2 u = f.b - f.a;
@@ -148,9 +157,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     // Back along the step: undo the last turn, drive back, undo the first.
     const double along = now.heading_rad - step.rot2_rad;
     const Vec2 d = dir(along);
-    for (double s = 0.0; s <= std::abs(step.trans_m); s += 0.05)
-      if (!map_.in_free_space(now.position() - d * (step.trans_m < 0 ? -s : s)))
-        return std::nullopt;
+    if (!free_way(map_, now.position(), -d, step.trans_m)) return std::nullopt;
     const Pose2 then{now.x_m - d.x * step.trans_m, now.y_m - d.y * step.trans_m,
                      wrap_angle(along - step.rot1_rad)};
     if (!map_.in_free_space(then.position())) return std::nullopt;
@@ -291,6 +298,21 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
   return refine_and_merge(std::move(out));
 }
 
+double GlobalLocalizer::free_to_sample(Vec2 from, Vec2 d, double max_m) const {
+  double s = 0.0;
+  for (; s <= max_m + 1e-9; s += 0.1)
+    if (!map_.in_free_space(from + d * s) ||
+        map_.clearance(from + d * s) < def_.clearance_m + def_.clearance_per_m * s)
+      break;
+  return s;
+}
+
+ProbeMove GlobalLocalizer::clear_part(const Pose2& pose, const ProbeMove& move) const {
+  const double s =
+      free_to_sample(pose.position(), dir(pose.heading_rad + move.turn_rad), move.forward_m);
+  return {move.turn_rad, s > move.forward_m + 1e-9 ? move.forward_m : std::max(0.0, s - 0.1)};
+}
+
 std::vector<PoseHypothesis> GlobalLocalizer::refine_and_merge(std::vector<PoseHypothesis> h) const {
   std::sort(h.begin(), h.end(),
             [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.cost < b.cost; });
@@ -316,11 +338,8 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
   for (PoseHypothesis h : hypotheses) {
     // The robot moved freely: a hypothesis whose path meets a wall goes.
     const Pose2 from = h.belief.pose();
-    const Vec2 d = dir(from.heading_rad + step.rot1_rad);
-    bool free = true;
-    for (double s = 0.0; s <= std::abs(step.trans_m) && free; s += 0.05)
-      free = map_.in_free_space(from.position() + d * (step.trans_m < 0 ? -s : s));
-    if (!free) continue;
+    if (!free_way(map_, from.position(), dir(from.heading_rad + step.rot1_rad), step.trans_m))
+      continue;
     propagate(h.belief, step, motion);
     // A little room for the slip the motion model may not cover.
     h.belief.cov += Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.03 * 0.03).asDiagonal();
@@ -431,12 +450,7 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
     for (std::size_t i = 0; i < hypotheses.size(); ++i) {
       const Pose2 p = hypotheses[i].belief.pose();
       const Vec2 d = heading_to[i] = dir(p.heading_rad + turn);
-      double s = 0.0;
-      for (; s <= kForwards[2] + 1e-9; s += 0.1)
-        if (!map_.in_free_space(p.position() + d * s) ||
-            map_.clearance(p.position() + d * s) < def_.clearance_m + def_.clearance_per_m * s)
-          break;
-      free_to[i] = s;
+      free_to[i] = free_to_sample(p.position(), d, kForwards[2]);
     }
     for (const double forward : kForwards) {
       if (scan && heard_ahead(*scan, scan->start.heading_rad + turn, forward + 0.35)) continue;

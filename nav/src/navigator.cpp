@@ -98,6 +98,9 @@ constexpr double kTrafficClear_m = 0.35;
 constexpr double kLeaveTraffic_m = 1.5;
 constexpr double kSubgoalSlide_m = 0.05;
 constexpr double kLeaveTraffic_mps = 0.2;
+// An exploring move of a relocalization shortened to its part clear of the
+// walls at the old belief is taken when at least this long.
+constexpr double kMinExploreMove_m = 0.3;
 // A robot whose odometry stays within this of a place stands there.
 constexpr double kStill_m = 0.02;
 // The map's walls count in the local controller's histogram this near the
@@ -600,7 +603,7 @@ void Navigator::probe_move(RunRecord& rec, const ProbeMove& move) {
 
 bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
                                   std::size_t& hypotheses, std::vector<robot::Scan>* taken,
-                                  bool near_old) {
+                                  bool near_old, bool on_the_way) {
   if (!global_) global_.emplace(sectors_, map_, setup_.localizer);
   const GlobalLocalizer& g = *global_;
   robot::ScanDef sd;
@@ -614,8 +617,22 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   while (scans < max_scans && (h.empty() || !GlobalLocalizer::decided(h))) {
     if (hooks_.interrupted && hooks_.interrupted()) return false;
     const bool lost = h.empty();
-    const std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
+    std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
     if (moves.empty()) break;
+    // An exploring move is chosen blind (no hypothesis to keep it clear of
+    // the walls): on the way, the old belief does — the first move whose
+    // clear part there is long enough, that part (measured on an imported
+    // office: a 2 m move after a silent scan ran into a room's corner).
+    if (lost && on_the_way) {
+      const Pose2 here = estimate(robot_.odometry().pose);
+      for (const ProbeMove& m : moves) {
+        const ProbeMove clear = g.clear_part(here, m);
+        if (clear.forward_m >= kMinExploreMove_m) {
+          moves.front() = clear;
+          break;
+        }
+      }
+    }
     // The best move; a bump ends it early, and the odometry says how far it went.
     probe_move(rec, moves.front());
     EarlierScan earlier{std::move(scan), {}};
@@ -662,7 +679,7 @@ Navigator::Relocalized Navigator::relocalize(IterationRecord& it, RunRecord& rec
   const Pose2 old_belief = ref_belief_, old_odometry = ref_odometry_;
   std::vector<robot::Scan> taken;
   const bool found =
-      localize_anywhere(rec, std::max(3, global_scans_), scans, hypotheses, &taken, near_old);
+      localize_anywhere(rec, std::max(3, global_scans_), scans, hypotheses, &taken, near_old, true);
   rec.relocalization_scans += scans;
   const std::string took = " (" + std::to_string(scans) + " scans); ";
   if (!found) {

@@ -142,6 +142,11 @@ class GlobalLocalizer {
   /// long as the sonar's range less `explore_margin_m` (at least 1 m): in a
   /// hall wider than twice the range, short moves stay where nothing is heard.
   std::vector<ProbeMove> explore(const robot::Scan& scan) const;
+  /// The part of `move` from `pose` that keeps a probe move's clearance
+  /// (clearance_m + clearance_per_m · s from the walls at s metres along,
+  /// sampled every 0.1 m): the whole move, or up to its last clear sample
+  /// (0: not even the first).
+  ProbeMove clear_part(const Pose2& pose, const ProbeMove& move) const;
 
   /// Whether the best hypothesis is decided: the only one, or far better
   /// than the next (by `margin` in cost) after at least two scans.
@@ -149,6 +154,10 @@ class GlobalLocalizer {
 
  private:
   std::vector<PoseHypothesis> refine_and_merge(std::vector<PoseHypothesis> h) const;
+  /// The first sample (every 0.1 m from `from` along `d`, up to the first
+  /// beyond `max_m`) that is not in free space with the probe moves'
+  /// clearance there.
+  double free_to_sample(Vec2 from, Vec2 d, double max_m) const;
   const sectors::SectorMap& sectors_;
   const Map& map_;
   std::vector<std::vector<std::uint32_t>>

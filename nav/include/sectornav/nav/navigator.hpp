@@ -248,8 +248,11 @@ class Navigator {
   /// `max_scans` scans; false when no pose is found. Counts its scans and
   /// its first scan's hypotheses. `near_old` (lost on the way): the
   /// hypotheses are ranked with a prior on the distance from the old belief.
+  /// `on_the_way` (a relocalization): the old belief keeps the exploring
+  /// moves after scans that proposed nothing clear of the map's walls.
   bool localize_anywhere(RunRecord& rec, int max_scans, int& scans, std::size_t& hypotheses,
-                         std::vector<robot::Scan>* taken = nullptr, bool near_old = false);
+                         std::vector<robot::Scan>* taken = nullptr, bool near_old = false,
+                         bool on_the_way = false);
   /// What a global relocalization came to.
   enum class Relocalized { NotFound, Same, Kept, Moved };
   /// Lost: global localization from where the robot stands. A pose found
