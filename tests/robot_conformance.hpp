@@ -136,6 +136,24 @@ TEST_P(RobotConformance, DriveStraightCoversTheDistance) {
   EXPECT_NEAR(rel.y_m, 0.0, 0.01);
 }
 
+// A drive whose halt() says so stops there, short of its distance, and
+// says it was halted (a probe move's sonar guard).
+TEST_P(RobotConformance, DriveStraightStopsWhenHalted) {
+  const Pose2 start = robot().odometry().pose;
+  MotionDef def;
+  def.halt = [&] { return between(start, robot().odometry().pose).x_m >= 0.3; };
+  const MotionResult m = drive_straight(robot(), 0.8, def);
+  EXPECT_EQ(m.status, MotionResult::Status::Halted) << m.describe();
+  EXPECT_EQ(m.describe(), "halted");
+  const Pose2 rel = between(start, m.end.pose);
+  EXPECT_GE(rel.x_m, 0.3);
+  EXPECT_LT(rel.x_m, 0.7);
+  // Stopped: the robot stays where the halt left it.
+  const Pose2 after = robot().odometry().pose;
+  robot().wait_until(robot().now() + 0.5);
+  EXPECT_NEAR(between(after, robot().odometry().pose).x_m, 0.0, 0.005);
+}
+
 TEST_P(RobotConformance, StepScanCoversOneFullTurn) {
   const RobotDescription& d = robot().description();
   ScanDef def;

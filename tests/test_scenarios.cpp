@@ -515,6 +515,28 @@ navigator: {max_time: 900}
   EXPECT_EQ(r.contacts.known.count, 0);
 }
 
+// A start anywhere in a 10 m square room with a small triangle near its
+// middle: most scans hear one wall or none, and the moves of global
+// localization, chosen blind, would run the robot into the walls and the
+// triangle (46, 36, 60, 57 and 41 contacts on seeds 1-5 before). The sonar,
+// firing on the way, stops each move short of what it hears in the robot's
+// way: no run touches a wall.
+TEST(Scenarios, TheMovesOfAStartAnywhereStopForWhatTheSonarHearsAhead) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[10,0],[10,10],[0,10]]
+  obstacles: [[[4.8,5.6],[5.3,5.6],[5.05,6.0]]]
+robot: {start: [5.0, 3.6, 60], goal: [9, 9]}
+sonar: {min_range: 0.15, max_range: 2.5, max_incidence: 15}
+)",
+                                     "square.yaml");
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const SimRun r = run_seed(sc, seed, nav::Navigator::kStartAnywhereScans);
+    EXPECT_GT(r.rec.global_scans, 1) << "seed " << seed;
+    EXPECT_EQ(r.contacts.known.count, 0) << "seed " << seed;
+  }
+}
+
 // Three people walk across the office floor, one across the planned way.
 TEST(Scenarios, OfficePeopleWalkAcrossTheWay) {
   const Scenario sc = scenario("office_people.yaml");

@@ -98,6 +98,10 @@ constexpr double kTrafficClear_m = 0.35;
 constexpr double kLeaveTraffic_m = 1.5;
 constexpr double kSubgoalSlide_m = 0.05;
 constexpr double kLeaveTraffic_mps = 0.2;
+// A probe move stops for an echo within this of the robot's front and this
+// of its sides.
+constexpr double kProbeStop_m = 0.25;
+constexpr double kProbeSide_m = 0.05;
 // An exploring move of a relocalization shortened to its part clear of the
 // walls at the old belief is taken when at least this long.
 constexpr double kMinExploreMove_m = 0.3;
@@ -596,6 +600,26 @@ void Navigator::probe_move(RunRecord& rec, const ProbeMove& move) {
   robot::MotionDef md;
   md.max_speed_mps = std::min(0.2, def_.max_speed_mps);
   robot::turn_by(robot_, move.turn_rad, md);
+  // The move is chosen blind to what the map lacks, and an exploring move
+  // blind to the map too: the sonar, firing on the way, stops it short of
+  // an echo in the robot's way (its body's width, kProbeStop_m beyond its
+  // front), as a bump would; the odometry says how far it went.
+  const robot::RobotDescription& d = robot_.description();
+  const double way = move.forward_m >= 0.0 ? 1.0 : -1.0;
+  md.halt = [&] {
+    bool in_the_way = false;
+    for (const robot::SonarReading& r : robot_.take_sonar()) {
+      if (!r.range_m || r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= d.sonars.size())
+        continue;
+      const Pose2& m = d.sonars[static_cast<std::size_t>(r.sonar)];
+      // The echo in the robot's frame.
+      const Vec2 p =
+          m.position() + Vec2{std::cos(m.heading_rad), std::sin(m.heading_rad)} * *r.range_m;
+      in_the_way = in_the_way || (p.x * way > 0.0 && std::abs(p.x) < d.radius_m + kProbeStop_m &&
+                                  std::abs(p.y) < d.radius_m + kProbeSide_m);
+    }
+    return in_the_way;
+  };
   robot::drive_straight(robot_, move.forward_m, md);
   robot::stop_and_settle(robot_);
   sample_trail(rec, robot_.odometry());

@@ -41,7 +41,8 @@ MotionResult finish(Robot& robot, MotionResult::Status status, double period_s) 
 template <class Progress, class Rate, class Command>
 MotionResult firmware_motion(Robot& robot, double goal, double tolerance, double resolution,
                              double accel, double deadline, double period_s, Progress&& progress,
-                             Rate&& rate, Command&& command) {
+                             Rate&& rate, Command&& command,
+                             const std::function<bool()>& halt = {}) {
   const double delay = robot.feedback_delay_s();
   double still_t = robot.odometry().t_s;  // the latest odometry before any motion
   command(goal);
@@ -59,6 +60,7 @@ MotionResult firmware_motion(Robot& robot, double goal, double tolerance, double
     const double done = progress(o);
     if (o.stalled()) return finish(robot, MotionResult::Status::Stalled, period_s);
     if (robot.now() > deadline) return finish(robot, MotionResult::Status::TimedOut, period_s);
+    if (halt && halt()) return finish(robot, MotionResult::Status::Halted, period_s);
     if (done == 0.0) {
       still_t = o.t_s;
     } else if (std::isnan(started) && still_t > -1e300) {
@@ -106,6 +108,8 @@ std::string MotionResult::describe() const {
       return "stalled";
     case Status::TimedOut:
       return "timed out";
+    case Status::Halted:
+      return "halted";
   }
   return "?";
 }
@@ -188,9 +192,10 @@ MotionResult drive_straight(Robot& robot, double distance_m, const MotionDef& de
       return dot(now.pose.position() - start.position(), dir);
     };
     auto rate = [](const Odometry& now) { return 0.5 * (now.left_mps + now.right_mps); };
-    return firmware_motion(robot, distance_m, std::max(def.distance_tolerance_m, 0.002), 0.001, a,
-                           deadline, def.control_period_s, progress, rate,
-                           [&](double rest) { robot.command_move(rest, v_max); });
+    return firmware_motion(
+        robot, distance_m, std::max(def.distance_tolerance_m, 0.002), 0.001, a, deadline,
+        def.control_period_s, progress, rate, [&](double rest) { robot.command_move(rest, v_max); },
+        def.halt);
   }
   Odometry o;
   while (true) {
@@ -198,6 +203,8 @@ MotionResult drive_straight(Robot& robot, double distance_m, const MotionDef& de
     if (o.stalled()) return finish(robot, MotionResult::Status::Stalled, def.control_period_s);
     if (robot.now() > deadline)
       return finish(robot, MotionResult::Status::TimedOut, def.control_period_s);
+    if (def.halt && def.halt())
+      return finish(robot, MotionResult::Status::Halted, def.control_period_s);
     const Vec2 rel = o.pose.position() - start.position();
     // As in turn_by: brake early for the age of the odometry, never reverse for it.
     const double v_meas = 0.5 * (o.left_mps + o.right_mps);

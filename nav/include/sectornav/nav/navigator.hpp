@@ -242,7 +242,8 @@ class Navigator {
   void sample_trail(RunRecord& rec, const robot::Odometry& o);
   bool localize_here(IterationRecord& it, RunRecord& rec);
   /// A probe or exploring move of global localization: the turn, then the
-  /// drive, at most 0.2 m/s; a bump ends it early (the odometry says how far).
+  /// drive, at most 0.2 m/s; a bump or an echo in the robot's way within
+  /// 0.25 m of its front ends it early (the odometry says how far).
   void probe_move(RunRecord& rec, const ProbeMove& move);
   /// Global localization (start_anywhere(), or lost on the way) with up to
   /// `max_scans` scans; false when no pose is found. Counts its scans and

@@ -5,6 +5,7 @@
 /// angle, drive straight for a distance. Each ends stopped and says why it
 /// ended; none can run forever.
 
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -22,11 +23,14 @@ struct MotionDef {
   double heading_gain = 2.0;            ///< rad/s of correction per rad of heading error.
   double lateral_gain = 3.0;            ///< rad/s of correction per metre of lateral error.
   double timeout_factor = 3.0;  ///< A motion gives up after this times its nominal time + 2 s.
+  /// Asked at every control step of a drive (not of a turn): true stops it
+  /// there, status Halted (the caller's sensors found something ahead).
+  std::function<bool()> halt;
 };
 
 /// How a motion ended.
 struct MotionResult {
-  enum class Status { Done, Stalled, TimedOut };
+  enum class Status { Done, Stalled, TimedOut, Halted };
   Status status = Status::Done;
   Odometry end;  ///< Odometry when the robot had stopped.
   /// Under the robot's position control: when the motion was commanded, and
