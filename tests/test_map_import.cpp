@@ -128,6 +128,36 @@ TEST(ImportArMap, GapsAreClosedStrayPointsDroppedWallsStraight) {
   ASSERT_EQ(sc.world.unknown_obstacles.size(), 1u);  // the box of the simulator
 }
 
+// A long way from the start to the goal needs more than the navigator's
+// default limits (1200 s, 40 cycles): the imported scenario says so. A
+// U-shaped hall, 30 m x 6 m with a wall along its middle from the left
+// wall to 2 m short of the right one; start and goal 3 m apart on either
+// side of it, so the way goes round: about 28 + 3 + 28 m.
+TEST(ImportArMap, ALongWayGetsTheTimeAndCyclesItNeeds) {
+  const fs::path file = scratch("u_hall.map");
+  write(file,
+        "2D-Map\nLineMinPos: 0 0\nLineMaxPos: 30000 6000\nNumLines: 5\n"
+        "Cairn: RobotHome 1000 1500 0 \"\" ICON \"home\"\n"
+        "Cairn: Goal 1000 4500 0 \"\" ICON \"goal\"\n"
+        "LINES\n0 0 30000 0\n30000 0 30000 6000\n30000 6000 0 6000\n0 6000 0 0\n"
+        "0 3000 28000 3000\nDATA\n");
+  const ImportedMap m = import_map(read_map_file(file.string()), ImportDef{});
+  const double round = (28.0 - 1.0) + 3.0 + (28.0 - 1.0);  // axis-parallel, as 4-connected steps go
+  EXPECT_NEAR(m.way_m, round, 2.0);
+  const Scenario sc = parse_scenario(scenario_yaml(m, LengthUnit::Metre, "u", "t"), "u.yaml");
+  EXPECT_GE(sc.navigator.max_time_s, 60.0 * m.way_m);
+  EXPECT_LT(sc.navigator.max_time_s, 60.0 * m.way_m + 100.0);
+  EXPECT_EQ(sc.navigator.max_iterations, static_cast<int>(std::ceil(1.5 * m.way_m)));
+  // A room's short way keeps the defaults.
+  const fs::path room = scratch("handmade_way.map");
+  write(room, handmade_map());
+  const ImportedMap r = import_map(read_map_file(room.string()), ImportDef{});
+  EXPECT_GE(r.way_m, std::hypot(5.2 - 0.8, 3.3 - 0.7));
+  const Scenario rs = parse_scenario(scenario_yaml(r, LengthUnit::Metre, "room", "t"), "t.yaml");
+  EXPECT_EQ(rs.navigator.max_time_s, nav::NavigatorDef{}.max_time_s);
+  EXPECT_EQ(rs.navigator.max_iterations, nav::NavigatorDef{}.max_iterations);
+}
+
 // Paper lab drawn into an image as map_server expects it (white free, black
 // occupied, grey unknown outside), 2 cm a pixel.
 TEST(ImportRos, AKnownPolygonMapComesBack) {

@@ -29,6 +29,11 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kMm = 0.001;
+// An imported scenario's navigator limits per metre of the way from the
+// start to the goal (measured on an imported 33 m route: 20 cycles, 990 s
+// with a known start; a start anywhere took longer than the default 1200 s).
+constexpr double kSecondsPerWayMetre = 60.0;
+constexpr double kCyclesPerWayMetre = 1.5;
 // The largest raster an import makes (cells): 400 m x 400 m at 2.5 cm.
 constexpr double kMaxCells = 256e6;
 
@@ -469,40 +474,49 @@ cv::Mat free_region(const MapSource& src, const ImportDef& def, const Grid& g, c
 
   return region;
 }
+// Steps (4-connected, through the region's cells) from the start cell `s`
+// to every cell, -1 where unreachable; `visit(cell, steps)` sees each
+// reachable cell in order of its steps.
+template <class Visit>
+std::vector<int> steps_from(const cv::Mat& region, const Grid& g, cv::Point s, Visit&& visit) {
+  const auto at = [&](cv::Point p) {
+    return static_cast<std::size_t>(p.y) * static_cast<std::size_t>(g.cols) +
+           static_cast<std::size_t>(p.x);
+  };
+  std::vector<int> dist(static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols), -1);
+  std::deque<cv::Point> q{s};
+  dist[at(s)] = 0;
+  while (!q.empty()) {
+    const cv::Point p = q.front();
+    q.pop_front();
+    const int d = dist[at(p)];
+    visit(p, d);
+    for (const cv::Point n : {cv::Point(p.x + 1, p.y), cv::Point(p.x - 1, p.y),
+                              cv::Point(p.x, p.y + 1), cv::Point(p.x, p.y - 1)}) {
+      if (!g.inside(n) || !region.at<unsigned char>(n) || dist[at(n)] >= 0) continue;
+      dist[at(n)] = d + 1;
+      q.push_back(n);
+    }
+  }
+  return dist;
+}
 // The reachable cell farthest (in steps) from the start cell `s`, preferring
 // cells with room for the robot.
 cv::Point farthest_reachable(const cv::Mat& region, const Grid& g, cv::Point s) {
   cv::Mat clearance;
   cv::distanceTransform(region, clearance, cv::DIST_L2, 3);
   const float room = static_cast<float>((0.2 + 0.1) / g.res);
-  std::vector<int> dist(static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols), -1);
-  std::deque<cv::Point> q{s};
-  dist[static_cast<std::size_t>(s.y) * static_cast<std::size_t>(g.cols) +
-       static_cast<std::size_t>(s.x)] = 0;
   cv::Point best = s;
   int best_d = -1;
   bool best_roomy = false;
-  while (!q.empty()) {
-    const cv::Point p = q.front();
-    q.pop_front();
-    const int d = dist[static_cast<std::size_t>(p.y) * static_cast<std::size_t>(g.cols) +
-                       static_cast<std::size_t>(p.x)];
+  steps_from(region, g, s, [&](cv::Point p, int d) {
     const bool roomy = clearance.at<float>(p) >= room;
     if ((roomy && (!best_roomy || d > best_d)) || (!best_roomy && !roomy && d > best_d)) {
       best = p;
       best_d = d;
       best_roomy = roomy;
     }
-    for (const cv::Point n : {cv::Point(p.x + 1, p.y), cv::Point(p.x - 1, p.y),
-                              cv::Point(p.x, p.y + 1), cv::Point(p.x, p.y - 1)}) {
-      if (!g.inside(n) || !region.at<unsigned char>(n)) continue;
-      int& dn = dist[static_cast<std::size_t>(n.y) * static_cast<std::size_t>(g.cols) +
-                     static_cast<std::size_t>(n.x)];
-      if (dn >= 0) continue;
-      dn = d + 1;
-      q.push_back(n);
-    }
-  }
+  });
   return best;
 }
 // The region's boundary and obstacles as simplified rings that pass the
@@ -600,6 +614,13 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
     out.goal_chosen = true;
   }
   out.start = *start;
+  {
+    const cv::Point c = g.cell(out.goal);
+    const std::vector<int> steps = steps_from(region, g, s, [](cv::Point, int) {});
+    const int n = steps[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(g.cols) +
+                        static_cast<std::size_t>(c.x)];
+    out.way_m = std::max(norm(out.goal - out.start.position()), std::max(0, n) * g.res);
+  }
   trace_rings(src, def, g, region, out);
   // The map's boxes that stand in free space become the world's objects.
   const Map known(out.boundary, out.obstacles);
@@ -667,6 +688,15 @@ std::string scenario_yaml(const ImportedMap& m, LengthUnit units, const std::str
   y << "  goal: [" << num(m.goal.x) << ", " << num(m.goal.y);
   if (m.goal_heading_rad) y << ", " << fixed(*m.goal_heading_rad / kDeg, 1);
   y << "]" << (m.goal_chosen ? "  # the reachable point farthest from the start" : "") << "\n";
+  // A long way needs more time and cycles than the navigator's defaults
+  // give (1200 s, 40): a run drives, scans and localizes about every 1.5 m,
+  // half a minute each. Written only where the way asks for more.
+  const double time_s = std::ceil(kSecondsPerWayMetre * m.way_m / 100.0) * 100.0;
+  const int cycles = static_cast<int>(std::ceil(kCyclesPerWayMetre * m.way_m));
+  if (time_s > nav::NavigatorDef{}.max_time_s || cycles > nav::NavigatorDef{}.max_iterations)
+    y << "navigator:  # for a way of " << fixed(m.way_m, 1) << " m from the start to the goal\n"
+      << "  max_time: " << fixed(std::max(time_s, nav::NavigatorDef{}.max_time_s), 0) << "\n"
+      << "  max_iterations: " << std::max(cycles, nav::NavigatorDef{}.max_iterations) << "\n";
   // The paper's sonar: 5 in to 100 in, walls heard within 15 degrees of normal.
   y << "sonar:\n  min_range: " << num(5 * 0.0254) << "\n  max_range: " << num(100 * 0.0254)
     << "\n  max_incidence: 15\n";

@@ -58,6 +58,10 @@ struct ImportedMap {
   Vec2 goal;
   std::optional<double> goal_heading_rad;
   bool goal_chosen = false;  ///< The goal was picked as the farthest reachable point.
+  /// Length of the shortest 4-connected way through the raster's free cells
+  /// from the start to the goal, metres (at least the straight line's; a
+  /// route's budget: scenario_yaml() writes navigator limits from it).
+  double way_m = 0.0;
   int raster_cols = 0, raster_rows = 0;
   std::size_t dropped_obstacles = 0;  ///< Smaller than min_area.
   std::size_t dropped_objects = 0;    ///< Boxes outside free space.
