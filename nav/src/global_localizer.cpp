@@ -277,11 +277,9 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
   std::vector<Pose2> refined;
   for (std::size_t i = 0; i < n; ++i) {
     const Pose2& start = poses[scored[i].second];
-    const auto near = [&](const Pose2& r) {
-      return norm(start.position() - r.position()) < def_.merge_m &&
-             std::abs(wrap_angle(start.heading_rad - r.heading_rad)) < def_.merge_rad;
-    };
-    if (std::any_of(refined.begin(), refined.end(), near)) continue;
+    if (std::any_of(refined.begin(), refined.end(),
+                    [&](const Pose2& r) { return same_place(start, r); }))
+      continue;
     refined.push_back(start);
     PoseHypothesis h;
     h.belief = Belief::at(start, 0.1, 5 * std::numbers::pi / 180);
@@ -296,6 +294,11 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     out.push_back(h);
   }
   return refine_and_merge(std::move(out));
+}
+
+bool GlobalLocalizer::same_place(const Pose2& a, const Pose2& b) const {
+  return norm(a.position() - b.position()) < def_.merge_m &&
+         std::abs(wrap_angle(a.heading_rad - b.heading_rad)) < def_.merge_rad;
 }
 
 double GlobalLocalizer::free_to_sample(Vec2 from, Vec2 d, double max_m) const {
@@ -318,12 +321,10 @@ std::vector<PoseHypothesis> GlobalLocalizer::refine_and_merge(std::vector<PoseHy
             [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.cost < b.cost; });
   std::vector<PoseHypothesis> out;
   for (const PoseHypothesis& x : h) {
-    bool same = false;
-    for (const PoseHypothesis& y : out)
-      same =
-          same || (norm(x.belief.pose().position() - y.belief.pose().position()) < def_.merge_m &&
-                   std::abs(wrap_angle(x.belief.mean.z() - y.belief.mean.z())) < def_.merge_rad);
-    if (!same) out.push_back(x);
+    if (std::none_of(out.begin(), out.end(), [&](const PoseHypothesis& y) {
+          return same_place(x.belief.pose(), y.belief.pose());
+        }))
+      out.push_back(x);
     if (static_cast<int>(out.size()) >= def_.keep) break;
   }
   return out;

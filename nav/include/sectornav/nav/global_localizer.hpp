@@ -158,6 +158,8 @@ class GlobalLocalizer {
   /// beyond `max_m`) that is not in free space with the probe moves'
   /// clearance there.
   double free_to_sample(Vec2 from, Vec2 d, double max_m) const;
+  /// Two poses within merge_m and merge_rad of each other: one hypothesis.
+  bool same_place(const Pose2& a, const Pose2& b) const;
   const sectors::SectorMap& sectors_;
   const Map& map_;
   std::vector<std::vector<std::uint32_t>>
