@@ -108,6 +108,62 @@ TEST(GlobalLocalizer, TheMostLikelyNearTheOldBeliefWeighsCostAgainstDistance) {
   EXPECT_EQ(most_likely_near({at(3.0, 50.0)}, {-9.0, 0.0}, 1.5), 0u);
 }
 
+// Two rooms of the office floor are one room moved by (5.05, 3.55) m but
+// for their doorways (the bottom-left room's in its top wall at 1.5-2.4 m
+// along, the top-right room's in its bottom wall at 0.95-1.85 m along): a
+// scan inside either, away from the doorways, cannot tell them apart.
+// With the hypotheses of such a scan (from an eval-localize trial whose
+// moves left the two tied), the probe move must lead where one of them
+// hears what the other does not: checked with the simulator's scans at
+// the two ends of the move, each scan's mismatch at the other pose. With
+// turns every 45 degrees only (before), by either measure of separation,
+// the move chosen (90 degrees, 1 m) told the rooms turned by 180 degrees
+// from the rest and left these two tied.
+TEST(GlobalLocalizer, AProbeMoveTellsTwoLookAlikeRoomsApartByTheirDoorways) {
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/office_floor.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const GlobalLocalizer g{sm, sc.map, sc.localizer};
+  const auto hypothesis = [](double x, double y, double heading_deg, double cost) {
+    PoseHypothesis h;
+    h.belief = Belief::at({x, y, heading_deg * kDeg}, 0.02, 0.02);
+    h.kind = LocalizationKind::Precise;
+    h.cost = cost;
+    h.scans = 2;
+    return h;
+  };
+  const Vec2 shift{5.05, 3.55};
+  const PoseHypothesis truth = hypothesis(3.38, 1.90, 152.2, 2.9);
+  const PoseHypothesis look_alike = hypothesis(3.38 + shift.x, 1.90 + shift.y, 152.2, 2.9);
+  const std::vector<PoseHypothesis> h{look_alike,
+                                      hypothesis(1.57, 0.55, -27.9, 2.9),
+                                      truth,
+                                      hypothesis(6.62, 0.54, -27.9, 8.9),
+                                      hypothesis(6.62, 4.10, -28.0, 17.8),
+                                      hypothesis(8.46, 1.91, 150.9, 23.9)};
+  const std::vector<ProbeMove> moves = g.probes(h, nullptr);
+  ASSERT_FALSE(moves.empty());
+  const ProbeMove m = moves.front();
+  const double heading = truth.belief.mean.z() + m.turn_rad;
+  const Vec2 end =
+      truth.belief.pose().position() + Vec2{std::cos(heading), std::sin(heading)} * m.forward_m;
+  sim::SimRobot robot{sim_robot_def(sc)};
+  double apart = std::numeric_limits<double>::infinity();
+  for (const Vec2 at : {end, end + shift}) {
+    const Vec2 other = at.x < 5.0 ? end + shift : end;
+    robot.place({at.x, at.y, heading});
+    const robot::Scan scan = robot::scan(robot);
+    const std::vector<MeasuredFeature> measured = extract_features(scan, sc.localizer.rcd);
+    const double odo = scan.start.heading_rad;
+    const double own = scan_mismatch(sm, {at.x, at.y, heading}, measured, odo);
+    const double there = scan_mismatch(sm, {other.x, other.y, heading}, measured, odo);
+    apart = std::min(apart, there - own);
+  }
+  // At least a dropout (6) between them, whichever room the robot is in.
+  EXPECT_GE(apart, 6.0) << "turn " << m.turn_rad / kDeg << " deg, " << m.forward_m << " m to ("
+                        << end.x << ", " << end.y << ")";
+}
+
 TEST(GlobalLocalizer, ProbeMovesKeepClearanceGrowingAlongThePath) {
   Lab lab;
   const Box2 b = lab.sc.map.bounds();

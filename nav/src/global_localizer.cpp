@@ -400,9 +400,12 @@ std::vector<Echo> predicted_echoes(const sectors::SectorMap& sm, const Pose2& p)
 
 // How differently two poses would hear a scan: each predicted echo of one
 // against the nearest of the other (squared normalised distance, 8 cm and
-// 0.15 rad, capped at 9 as the mismatch caps a region), averaged over both.
+// 0.15 rad, capped at 9 as the mismatch caps a region), summed, the mean of
+// both ways: what the scan's cost would tell them apart by. A sum, not a
+// mean per echo: one echo heard by one and not the other (a doorway above
+// the robot in one room, a wall in its look-alike) tells them apart however
+// many walls both hear alike.
 double echo_distance(const std::vector<Echo>& a, const std::vector<Echo>& b) {
-  if (a.empty() && b.empty()) return 0.0;
   const auto one_way = [](const std::vector<Echo>& from, const std::vector<Echo>& to) {
     double sum = 0.0;
     for (const Echo& e : from) {
@@ -417,7 +420,7 @@ double echo_distance(const std::vector<Echo>& a, const std::vector<Echo>& b) {
     }
     return sum;
   };
-  return (one_way(a, b) + one_way(b, a)) / static_cast<double>(a.size() + b.size());
+  return 0.5 * (one_way(a, b) + one_way(b, a));
 }
 
 }  // namespace
@@ -442,9 +445,14 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
   };
   std::vector<Candidate> c;
   constexpr double kForwards[] = {0.6, 1.0, 1.5};
+  // Every 22.5 degrees (the multiples of 45 first, for the order of equal
+  // values): a doorway that tells two look-alike rooms apart is often
+  // between two of 45.
+  constexpr double kTurns_deg[] = {0.0,  90.0,  -90.0, 180.0, 45.0,  -45.0,  135.0, -135.0,
+                                   22.5, -22.5, 67.5,  -67.5, 112.5, -112.5, 157.5, -157.5};
   std::vector<double> free_to(hypotheses.size());
   std::vector<Vec2> heading_to(hypotheses.size());  // each one's direction after the turn
-  for (const double turn_deg : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
+  for (const double turn_deg : kTurns_deg) {
     const double turn = turn_deg * std::numbers::pi / 180;
     // Along each hypothesis's path, the first sample (every 0.1 m) that is
     // not free with clearance: the three lengths share their samples.
@@ -474,22 +482,24 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
         }
       }
       if (free_count == 0) continue;
-      // How far apart the move sets the hypotheses: over the pairs, the mean
-      // normalised distance per echo between what each would hear after it
-      // (up to kUnexplained, which a hypothesis the move takes into a wall
-      // gets), each pair by the product of their likelihoods. The move that
-      // sets the likely ones farthest apart wins, not the one that tells
-      // the hopeless ones from the rest.
+      // How far apart the move sets the hypotheses: over the pairs, how
+      // surely the next scan tells each pair apart, 1 - exp(-D / telling_cost)
+      // with D the cost by which what they would hear after it differs (1
+      // for a hypothesis the move takes into a wall), each pair by the
+      // product of their likelihoods. The move that sets the likely ones
+      // apart wins, not the one that tells the hopeless ones from the rest.
       double apart = 0.0, all_pairs = 0.0;
       for (std::size_t i = 0; i < heard.size(); ++i)
         for (std::size_t j = i + 1; j < heard.size(); ++j) {
           const double w = weight[i] * weight[j];
           all_pairs += w;
           const bool into_wall = heard[i].empty() != heard[j].empty();
-          apart += w * (into_wall ? kUnexplained
-                                  : std::min(kUnexplained, echo_distance(heard[i], heard[j])));
+          apart +=
+              w * (into_wall
+                       ? 1.0
+                       : 1.0 - std::exp(-echo_distance(heard[i], heard[j]) / def_.telling_cost));
         }
-      const double told_apart = all_pairs > 0.0 ? apart / (all_pairs * kUnexplained) : 0.0;
+      const double told_apart = all_pairs > 0.0 ? apart / all_pairs : 0.0;
       // Free for every plausible hypothesis first (whichever of them is
       // true, the robot touches nothing), then for the most likely, then
       // telling apart, then free for the others; the shorter where equal.

@@ -67,6 +67,11 @@ struct GlobalLocalizerDef {
   /// (minus twice a log-likelihood ratio) neither restrict the move to one
   /// free for them nor steer it.
   double plausible_margin = 20.0;
+  /// Probe moves: two hypotheses whose scans after a move would differ by
+  /// this much cost are told apart by it with weight 1 - 1/e (a dropout
+  /// costs 6, a region no feature explains 9). Measured on the lab and the
+  /// office floor (docs/localization.md): 6, 12 and 20 alike, 12 the best.
+  double telling_cost = 12.0;
   /// A scan that heard nothing at all (no echo within the sonar's range in
   /// a whole turn) is followed by a move this much shorter than the range:
   /// every wall whose normal from the robot meets it within the range would
@@ -122,13 +127,13 @@ class GlobalLocalizer {
                                       const robot::Scan& scan) const;
 
   /// Moves that tell `hypotheses` (best first) apart, best first: among
-  /// turns by multiples of 45 degrees followed by 0.6, 1 or 1.5 m straight,
+  /// turns by multiples of 22.5 degrees followed by 0.6, 1 or 1.5 m straight,
   /// those free (with clearance) for some hypothesis; those free for every
   /// plausible one (cost within `plausible_margin` of the best) first, then
-  /// those free for the best, then by how far apart they set the hypotheses
-  /// — the mean normalised distance per echo between what each pair would
-  /// hear after the move (a hypothesis the move takes into a wall hears
-  /// nothing, the farthest), weighed by exp(-(cost_i + cost_j - 2 best) / 2)
+  /// those free for the best, then by how surely they tell the hypotheses
+  /// apart — over the pairs, 1 - exp(-D / telling_cost), D the cost by which
+  /// what the two would hear after the move differs (1 where the move takes
+  /// one of them into a wall), weighed by exp(-(cost_i + cost_j - 2 best) / 2)
   /// — then by for how many the move is free; the shorter where equal.
   /// With `scan` (the last one), a move toward an echo nearer than the move
   /// and the robot's reach is left out: whichever hypothesis is true, a wall
