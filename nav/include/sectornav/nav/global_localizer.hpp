@@ -70,7 +70,8 @@ struct GlobalLocalizerDef {
   /// Probe moves: two hypotheses whose scans after a move would differ by
   /// this much cost are told apart by it with weight 1 - 1/e (a dropout
   /// costs 6, a region no feature explains 9). Measured on the lab and the
-  /// office floor (docs/localization.md): 6, 12 and 20 alike, 12 the best.
+  /// office floor (docs/localization.md): 6, 12 and 20 alike within the
+  /// scatter of 1 500 trials.
   double telling_cost = 12.0;
   /// A scan that heard nothing at all (no echo within the sonar's range in
   /// a whole turn) is followed by a move this much shorter than the range:
