@@ -411,6 +411,15 @@ TEST(LoaderErrors, RelocalizeAfter) {
                "navigator.relocalize_after must be a whole number from 0 to 1000");
 }
 
+TEST(LoaderErrors, LaneWait) {
+  EXPECT_DOUBLE_EQ(parse_scenario(std::string(kValid) + "navigator:\n  lane_wait: 0\n", "x.yaml")
+                       .navigator.lane_wait_s,
+                   0.0);
+  EXPECT_DOUBLE_EQ(parse_scenario(kValid, "x.yaml").navigator.lane_wait_s, 15.0);
+  expect_error(std::string(kValid) + "navigator:\n  lane_wait: -1\n", 19, 14,
+               "navigator.lane_wait must be a time in seconds, 0 to 3600");
+}
+
 }  // namespace
 }  // namespace sectornav
 

@@ -630,6 +630,36 @@ TEST(Scenarios, TheRobotStopsOutOfTheLanesPeopleWalk) {
             0.5 * static_cast<double>(i.stops_in_lane) / i.stops);
 }
 
+// A lane ahead (navigator.lane_wait): the robot holds at its edge and
+// crosses right after someone has left it. The walker from the office's
+// top-left room steps into the corridor's middle and back, and a robot that
+// crosses its lane at any moment is pinned against the corridor's wall and
+// scrapes it after (a sonar robot hears the walker in the doorway about a
+// second before it reaches the corridor). Over seeds 1-12, against the same
+// navigator crossing at once: fewer runs touch a known wall (4 against 7)
+// and fewer contacts in all (56 against 136); over 100 seeds 27 against 38
+// runs (docs/navigation.md).
+TEST(Scenarios, ALaneIsCrossedRightAfterSomeoneLeftIt) {
+  const Scenario hold = scenario("office_people.yaml");
+  ASSERT_GT(hold.navigator.lane_wait_s, 0.0);
+  Scenario at_once = hold;
+  at_once.navigator.lane_wait_s = 0.0;
+  const auto count = [](const Scenario& sc, int& runs, int& contacts) {
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const int k = run_seed(sc, seed).contacts.known.count;
+      runs += k > 0;
+      contacts += k;
+    }
+  };
+  int runs_hold = 0, contacts_hold = 0, runs_at_once = 0, contacts_at_once = 0;
+  count(hold, runs_hold, contacts_hold);
+  count(at_once, runs_at_once, contacts_at_once);
+  std::printf("runs touching a known wall: %d holding (%d contacts), %d crossing at once (%d)\n",
+              runs_hold, contacts_hold, runs_at_once, contacts_at_once);
+  EXPECT_LT(runs_hold, runs_at_once);
+  EXPECT_LT(contacts_hold, contacts_at_once);
+}
+
 // "No path" only when there is none: every run of these seeds that ends so
 // is checked against the flooded geometry of the map and the world's
 // obstacles (a proof that no way exists, see free_space_connectivity.hpp).

@@ -98,6 +98,12 @@ constexpr double kTrafficClear_m = 0.35;
 constexpr double kLeaveTraffic_m = 1.5;
 constexpr double kSubgoalSlide_m = 0.05;
 constexpr double kLeaveTraffic_mps = 0.2;
+// A lane within this of the path ahead is held for (NavigatorDef::lane_wait_s);
+// it is crossed when someone left it this recently, and the crossing is
+// not held again for kCross_s.
+constexpr double kLaneAhead_m = 0.6;
+constexpr double kJustLeft_s = 3.0;
+constexpr double kCross_s = 10.0;
 // A probe move stops for an echo within this of the robot's front and this
 // of its sides.
 constexpr double kProbeStop_m = 0.25;
@@ -386,7 +392,9 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
   double deadline = robot_.now() + 3.0 * total / vmax + 15.0;
   std::size_t seg = 0;
   vfh_.reset();
-  double held_since = -1.0;  // Since when every direction has been blocked (< 0: not).
+  double held_since = -1.0;     // Since when every direction has been blocked (< 0: not).
+  double lane_since = -1.0;     // Since when it holds at a lane's edge (< 0: not).
+  double cross_until = -1e300;  // Crossing a lane: no hold before this.
   // The point at arc length s from the current segment on (the end beyond it).
   const auto point_at = [&](double s) {
     for (std::size_t i = seg; i + 1 < path.size(); ++i)
@@ -437,6 +445,38 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         best = dist;
         s_proj = cum[i] + t * len;
         if (i > seg && t > 0.0) seg = i;
+      }
+    }
+    if (def_.lane_wait_s > 0.0 && !in_traffic(pos) && o.t_s >= cross_until) {
+      // A lane people walk ahead: cross it right after someone has left it
+      // (the window before the next one comes is then the longest), or
+      // after holding at its edge for lane_wait_s with no one seen leaving.
+      // Measured on the office with people: a walker stepping out of a
+      // doorway is heard about a second before it reaches the corridor,
+      // too late to get out of its way; one seen going back is not coming.
+      // (Not holding while something is within kYield_m, for the steering
+      // to give way to it, measured the same there and cost the cluttered
+      // room a run: docs/navigation.md.)
+      std::optional<Vec2> lane;
+      for (double a = 0.0; a <= kLaneAhead_m && !lane; a += 0.05) {
+        const Vec2 q = point_at(s_proj + a);
+        if (in_traffic(q)) lane = q;
+      }
+      if (!lane) {
+        lane_since = -1.0;
+      } else {
+        const double reach = robot_.description().radius_m + kTrafficClear_m;
+        const double left = o.t_s - layer_.last_vacated(*lane, o.t_s, reach);
+        if (lane_since < 0.0) lane_since = o.t_s;
+        if (left <= kJustLeft_s || o.t_s - lane_since >= def_.lane_wait_s) {
+          cross_until = o.t_s + kCross_s;
+          lane_since = -1.0;
+        } else {
+          robot_.command_velocity(0.0, 0.0);
+          deadline += kPeriod;  // the hold is not the drive's
+          robot_.wait_until(o.t_s + kPeriod);
+          continue;
+        }
       }
     }
     const double to_end = norm(end - pos);

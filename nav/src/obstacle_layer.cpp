@@ -258,6 +258,19 @@ double ObstacleLayer::nearest_traffic(Vec2 p, double t_s, double within_m) const
   return best <= within_m ? best : kInf;
 }
 
+double ObstacleLayer::last_vacated(Vec2 p, double t_s, double within_m) const {
+  double latest = -kInf;
+  if (def_.traffic_memory_s <= 0.0) return latest;
+  const auto [x0, x1, y0, y1] = span(p - Vec2{within_m, within_m}, p + Vec2{within_m, within_m});
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      const double v = cells_[static_cast<std::size_t>(iy * nx_ + ix)].vacated_s;
+      if (t_s - v <= def_.traffic_memory_s && norm(center_of(ix, iy) - p) <= within_m)
+        latest = std::max(latest, v);
+    }
+  return latest;
+}
+
 bool ObstacleLayer::new_confirmed_within(Vec2 p, double t_s, double within_m,
                                          const std::vector<Vec2>& known) const {
   if (active_ == 0) return false;

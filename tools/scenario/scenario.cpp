@@ -457,7 +457,7 @@ nav::NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double sc
   r.expect_map(n, "navigator",
                {"strategy", "interval", "max_subgoal_distance", "goal_tolerance", "goal_ellipse",
                 "max_speed", "lookahead", "max_iterations", "max_time", "scan_steps", "backoff",
-                "blocked_radius", "local_controller", "relocalize_after", "traffic"});
+                "blocked_radius", "local_controller", "relocalize_after", "traffic", "lane_wait"});
   nav::NavigatorDef d;
   if (const YAML::Node s = n["local_controller"]) {
     const std::string t = r.text(s, "navigator.local_controller");
@@ -498,6 +498,8 @@ nav::NavigatorDef read_navigator(const Reader& r, const YAML::Node& n, double sc
   d.scan_steps = optional_int(r, n, "scan_steps", "navigator.scan_steps", d.scan_steps, 0, 3600);
   d.relocalize_after = optional_int(r, n, "relocalize_after", "navigator.relocalize_after",
                                     d.relocalize_after, 0, 1000);
+  d.lane_wait_s = optional_number(r, n, "lane_wait", "navigator.lane_wait", d.lane_wait_s,
+                                  Bounds{0, 3600, false, false, "a time in seconds, 0 to 3600"});
   return d;
 }
 

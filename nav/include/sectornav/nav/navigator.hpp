@@ -57,6 +57,13 @@ struct NavigatorDef {
   /// lane people walk): no stop there, and a robot standing in it backs out
   /// before it scans or waits (false: the layer keeps no traffic).
   bool avoid_traffic = true;
+  /// A lane people walk (traffic) on the path ahead is crossed right after
+  /// someone has left it — the obstacle layer vacated a cell of it within
+  /// the last 3 s, when the window before the next one comes is the
+  /// longest — or after holding at its edge this long with no one seen
+  /// leaving; 0 crosses at once. Measured on the office with people
+  /// (docs/navigation.md).
+  double lane_wait_s = 15.0;
   /// Failed (or unexplained) cycles in a row before global relocalization (0: never).
   int relocalize_after = 1;
 };

@@ -113,6 +113,9 @@ class ObstacleLayer {
   /// Distance from p to the nearest traffic cell's centre (a cell vacated
   /// within `traffic_memory_s` of `t_s`; infinity: none within `within_m`).
   double nearest_traffic(Vec2 p, double t_s, double within_m) const;
+  /// When the traffic cells within `within_m` of p were last vacated (the
+  /// latest; -infinity: none within traffic_memory_s of `t_s`).
+  double last_vacated(Vec2 p, double t_s, double within_m) const;
   /// True when a confirmed cell not in `known` (centres in the order
   /// confirmed() gives them: by y, then x) lies within `within_m` of p.
   bool new_confirmed_within(Vec2 p, double t_s, double within_m,
