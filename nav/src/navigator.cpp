@@ -424,7 +424,8 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
     }
     const Pose2 pose = estimate(o.pose);
     const Vec2 pos = pose.position();
-    if (doubt_ >= kDoubt && !in_traffic(pos)) {
+    const bool traffic = in_traffic(pos);  // the layer does not change within the step
+    if (doubt_ >= kDoubt && !traffic) {
       // The sonar hears past walls the map has: something pushed the robot
       // (a person walking into it) and the odometry does not know. Stop
       // before the belief drives it into a wall, and let the cycle scan —
@@ -447,7 +448,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         if (i > seg && t > 0.0) seg = i;
       }
     }
-    if (def_.lane_wait_s > 0.0 && !in_traffic(pos) && o.t_s >= cross_until) {
+    if (def_.lane_wait_s > 0.0 && !traffic && o.t_s >= cross_until) {
       // A lane people walk ahead: cross it right after someone has left it
       // (the window before the next one comes is then the longest), or
       // after holding at its edge for lane_wait_s with no one seen leaving.
@@ -510,7 +511,6 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
         const double nearest = layer_.nearest_confirmed(pos, o.t_s, kYield_m);
         const bool behind_free = !vfh_.blocked()[static_cast<std::size_t>(
             vfh_.sector_of(pose.heading_rad + std::numbers::pi))];
-        const bool traffic = in_traffic(pos);
         const bool give_way = std::isfinite(nearest) || traffic;
         robot_.command_velocity(
             give_way && behind_free ? (traffic ? -kLeaveTraffic_mps : -kCrawl_mps) : 0.0, 0.0);
@@ -572,7 +572,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
       // density in the chosen direction (VFH+'s speed rule) — but not in
       // traffic: a lane people walk is crossed at cruise speed, since
       // crawling across it is what gets the robot walked into.
-      if (!in_traffic(pos)) {
+      if (!traffic) {
         const double near = layer_.nearest_confirmed(pos, o.t_s, kSlowWithin_m);
         if (std::isfinite(near))
           v = std::min(v,
