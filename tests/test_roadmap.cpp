@@ -260,6 +260,38 @@ TEST_F(LabRoadmap, PlansAValidPathAndRoutesAroundBlockedSpots) {
   }
 }
 
+TEST(Roadmap, AWayOutOfADoorwayKeepsItsClearancePastTheJamb) {
+  // From the middle of the office's goal-room doorway (0.9 m wide, in a
+  // 0.1 m wall at y = 3.45..3.55) to the goal at a slant beyond it: the
+  // straight segment is valid but passes the east jamb with a few
+  // centimetres, where no uncertainty ellipse fits.
+  const Scenario sc = office();
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const Roadmap rm = Roadmap::build(sc.map, sm, 0.18, nav::PlannerDef{}, 1);
+  const FreeSpace& free = rm.free_space();
+  const Vec2 from{6.45, 3.5}, to = sc.robot.goal;
+  const double r = free.radius_m();
+  ASSERT_TRUE(free.segment_valid(from, to));
+  ASSERT_LT(free.segment_wall_distance(from, to), r + 0.1);
+  const auto p = rm.plan(from, to);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->points.front(), from);
+  EXPECT_EQ(p->points.back(), to);
+  // Out of the doorway the path keeps at least the clearance the robot has
+  // in its middle (0.45 m less the radius).
+  const double start_clearance = free.clearance(from) - r;
+  for (std::size_t i = 1; i < p->points.size(); ++i) {
+    EXPECT_TRUE(free.segment_valid(p->points[i - 1], p->points[i]));
+    EXPECT_GE(free.segment_wall_distance(p->points[i - 1], p->points[i]) - r,
+              std::min(start_clearance, 0.2) - 0.02)
+        << "segment " << i;
+  }
+  // In the open the straight segment is the path.
+  const auto open = rm.plan({7.5, 4.5}, to);
+  ASSERT_TRUE(open);
+  EXPECT_EQ(open->points.size(), 2u);
+}
+
 TEST(Roadmap, NoPathThroughADoorwayNarrowerThanTheRobot) {
   // Two rooms joined by a 0.3 m doorway: a 0.36 m robot cannot pass.
   const Map map({{0, 0},

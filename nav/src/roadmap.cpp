@@ -495,7 +495,21 @@ bool Roadmap::edge_open(std::uint32_t a, std::uint32_t b) const {
 
 std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance_m) const {
   const double r = space_.radius_m();
-  if (space_.segment_valid(from, to)) return Path{{from, to}};
+  // A straight way that keeps the smoothing clearance is the way. One that
+  // keeps only the radius (from a doorway to a goal beyond it, grazing the
+  // jamb) is taken only where the roadmap's way is half again as long or
+  // there is none: with a few centimetres to spare no uncertainty ellipse
+  // fits past the jamb, and the subgoals shrink to nothing there.
+  const bool straight = space_.segment_valid(from, to);
+  if (straight && space_.segment_valid(from, to, r + smoothing_clearance_m))
+    return Path{{from, to}};
+  const std::optional<Path> via = via_roadmap(from, to, smoothing_clearance_m);
+  if (straight && (!via || via->length_m() > 1.5 * norm(to - from))) return Path{{from, to}};
+  return via;
+}
+
+std::optional<Path> Roadmap::via_roadmap(Vec2 from, Vec2 to, double smoothing_clearance_m) const {
+  const double r = space_.radius_m();
   const std::size_t n = nodes_.size();
   // Entry and exit: the nearest nodes reachable by a valid segment.
   // An escape from inside a blocked spot's reach must not get nearer to it.

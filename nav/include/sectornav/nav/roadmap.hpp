@@ -156,7 +156,9 @@ class Roadmap {
   /// shortened where a straight segment keeps that clearance; empty when
   /// there is none. A `from` too near a wall
   /// (after a bump) is joined to the roadmap by a segment that only has to
-  /// stay out of the walls.
+  /// stay out of the walls. The straight segment from `from` to `to` is the
+  /// path when it keeps that clearance, or when it keeps the radius and the
+  /// roadmap's way is half again as long (or there is none).
   std::optional<Path> plan(Vec2 from, Vec2 to, double smoothing_clearance_m = 0.2) const;
 
   /// plan(), and where the roadmap has no way around the blocked spots (or
@@ -187,6 +189,8 @@ class Roadmap {
   const PlannerDef& def() const { return def_; }
 
  private:
+  /// plan() through the roadmap's nodes, without the straight segment.
+  std::optional<Path> via_roadmap(Vec2 from, Vec2 to, double smoothing_clearance_m) const;
   Roadmap(const Map& map, double radius_m) : space_(map, radius_m) {}
   bool edge_open(std::uint32_t a, std::uint32_t b) const;
   std::vector<Vec2> centre_in_passages(const std::vector<Vec2>& path, double wanted_m) const;
