@@ -247,27 +247,28 @@ double ObstacleLayer::nearest_confirmed(Vec2 p, double t_s, double within_m) con
   return best <= within_m ? best : kInf;
 }
 
-double ObstacleLayer::nearest_traffic(Vec2 p, double t_s, double within_m) const {
-  if (def_.traffic_memory_s <= 0.0) return kInf;
-  const auto [x0, x1, y0, y1] = span(p - Vec2{within_m, within_m}, p + Vec2{within_m, within_m});
-  double best = kInf;
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix)
-      if (t_s - cells_[static_cast<std::size_t>(iy * nx_ + ix)].vacated_s <= def_.traffic_memory_s)
-        best = std::min(best, norm(center_of(ix, iy) - p));
-  return best <= within_m ? best : kInf;
-}
-
-double ObstacleLayer::last_vacated(Vec2 p, double t_s, double within_m) const {
-  double latest = -kInf;
-  if (def_.traffic_memory_s <= 0.0) return latest;
+template <class F>
+void ObstacleLayer::for_traffic_within(Vec2 p, double t_s, double within_m, F&& f) const {
+  if (def_.traffic_memory_s <= 0.0) return;
   const auto [x0, x1, y0, y1] = span(p - Vec2{within_m, within_m}, p + Vec2{within_m, within_m});
   for (int iy = y0; iy <= y1; ++iy)
     for (int ix = x0; ix <= x1; ++ix) {
       const double v = cells_[static_cast<std::size_t>(iy * nx_ + ix)].vacated_s;
-      if (t_s - v <= def_.traffic_memory_s && norm(center_of(ix, iy) - p) <= within_m)
-        latest = std::max(latest, v);
+      if (t_s - v > def_.traffic_memory_s) continue;
+      const double d = norm(center_of(ix, iy) - p);
+      if (d <= within_m) f(d, v);
     }
+}
+
+double ObstacleLayer::nearest_traffic(Vec2 p, double t_s, double within_m) const {
+  double best = kInf;
+  for_traffic_within(p, t_s, within_m, [&](double d, double) { best = std::min(best, d); });
+  return best;
+}
+
+double ObstacleLayer::last_vacated(Vec2 p, double t_s, double within_m) const {
+  double latest = -kInf;
+  for_traffic_within(p, t_s, within_m, [&](double, double v) { latest = std::max(latest, v); });
   return latest;
 }
 

@@ -144,6 +144,11 @@ double Path::length_m() const {
 
 namespace {
 
+// A way that keeps only the robot's radius (a link to the roadmap, the
+// straight way) costs this much its length against one that keeps the
+// smoothing clearance.
+constexpr double kTightCost = 1.5;
+
 Vec2 position(const ob::State* s) {
   const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
   return {v->values[0], v->values[1]};
@@ -504,7 +509,7 @@ std::optional<Path> Roadmap::plan(Vec2 from, Vec2 to, double smoothing_clearance
   if (straight && space_.segment_valid(from, to, r + smoothing_clearance_m))
     return Path{{from, to}};
   const std::optional<Path> via = via_roadmap(from, to, smoothing_clearance_m);
-  if (straight && (!via || via->length_m() > 1.5 * norm(to - from))) return Path{{from, to}};
+  if (straight && (!via || via->length_m() > kTightCost * norm(to - from))) return Path{{from, to}};
   return via;
 }
 
@@ -547,7 +552,7 @@ std::optional<Path> Roadmap::via_roadmap(Vec2 from, Vec2 to, double smoothing_cl
   // saves a detour.
   const auto best_links = [&](Vec2 p, bool may_escape) {
     auto l = links(p, smoothing_clearance_m, false);
-    for (auto [i, d] : links(p, 0.0, false)) l.emplace_back(i, 1.5 * d);
+    for (auto [i, d] : links(p, 0.0, false)) l.emplace_back(i, kTightCost * d);
     if (l.empty() && may_escape) l = links(p, 0.0, true);
     return l;
   };

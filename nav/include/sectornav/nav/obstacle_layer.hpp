@@ -168,6 +168,11 @@ class ObstacleLayer {
   /// `range_m`: f(index, distance of the centre).
   template <class F>
   void for_cells_in_cone(Vec2 origin, double axis, double half_angle, double range_m, F&& f) const;
+  /// Visits the traffic cells (vacated within traffic_memory_s of `t_s`)
+  /// whose centres lie within `within_m` of p: f(distance of the centre,
+  /// when the cell was vacated).
+  template <class F>
+  void for_traffic_within(Vec2 p, double t_s, double within_m, F&& f) const;
 
   const Map& map_;
   ObstacleLayerDef def_;
