@@ -164,6 +164,61 @@ TEST(GlobalLocalizer, AProbeMoveTellsTwoLookAlikeRoomsApartByTheirDoorways) {
                         << end.x << ", " << end.y << ")";
 }
 
+TEST(GlobalLocalizer, AnUnlikelyLookAlikeDoesNotHoldBackTheMoveThatTellsTheLikelyApart) {
+  // Office floor, seed 1 trial 60 of eval-localize --global: three rooms'
+  // corners alike after two scans (cost 5.2 each), and the top-left room's
+  // (11.2: e^-3 of their likelihood, 1.6 % of the whole), whose desk blocks
+  // the move that tells the three apart.
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/office_floor.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const auto hypothesis = [](double x, double y, double heading_deg, double cost) {
+    PoseHypothesis h;
+    h.belief = Belief::at({x, y, heading_deg * kDeg}, 0.02, 0.02);
+    h.kind = LocalizationKind::Precise;
+    h.cost = cost;
+    h.scans = 2;
+    return h;
+  };
+  const std::vector<PoseHypothesis> h{
+      hypothesis(9.45, 4.48, -70, 5.2), hypothesis(4.40, 0.93, -70, 5.2),
+      hypothesis(0.55, 1.52, 110, 5.2), hypothesis(0.55, 5.07, 110, 11.2)};
+  sim::SimRobot robot{sim_robot_def(sc)};
+  // How many of the six ordered pairs of the likely three the first move
+  // tells apart: the robot at one's end hears a scan that costs at least a
+  // dropout (6, less rounding) more at the other's.
+  const auto pairs_told = [&](double blocked_share) {
+    GlobalLocalizerDef def;
+    def.blocked_share = blocked_share;
+    const GlobalLocalizer g{sm, sc.map, sc.localizer, def};
+    const std::vector<ProbeMove> moves = g.probes(h, nullptr);
+    if (moves.empty()) return -1;
+    const ProbeMove m = moves.front();
+    std::vector<Pose2> end;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Pose2 p = h[i].belief.pose();
+      if (g.clear_part(p, m).forward_m < m.forward_m - 1e-9) return -1;  // not free for it
+      const double heading = p.heading_rad + m.turn_rad;
+      const Vec2 e = p.position() + Vec2{std::cos(heading), std::sin(heading)} * m.forward_m;
+      end.push_back({e.x, e.y, heading});
+    }
+    int told = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      robot.place(end[i]);
+      const robot::Scan scan = robot::scan(robot);
+      const std::vector<MeasuredFeature> measured = extract_features(scan, sc.localizer.rcd);
+      const double own = scan_mismatch(sm, end[i], measured, scan.start.heading_rad);
+      for (std::size_t j = 0; j < 3; ++j)
+        told += j != i && scan_mismatch(sm, end[j], measured, scan.start.heading_rad) - own >= 5.9;
+    }
+    return told;
+  };
+  EXPECT_EQ(pairs_told(GlobalLocalizerDef{}.blocked_share), 6);
+  // Held back by the look-alike (a share below its 1.6 %), the move keeps
+  // clear of the desk and leaves pairs untold.
+  EXPECT_LT(pairs_told(0.01), 6);
+}
+
 TEST(GlobalLocalizer, ProbeMovesKeepClearanceGrowingAlongThePath) {
   Lab lab;
   const Box2 b = lab.sc.map.bounds();
@@ -190,6 +245,39 @@ TEST(GlobalLocalizer, ProbeMovesKeepClearanceGrowingAlongThePath) {
     // turn towards the open side).
     EXPECT_TRUE(kept) << "from (" << p.x << ", " << p.y << "), turn " << m.turn_rad / kDeg
                       << " deg, " << m.forward_m << " m";
+    ++checked;
+  }
+}
+
+TEST(GlobalLocalizer, AProbeMoveLeavesTheWallTheRobotStandsBeside) {
+  // A robot that stands nearer a wall than the probe moves' clearance (the
+  // AmigoBot's 0.18 m radius, and 0.5-2 cm): every hypothesis stands as near
+  // one of the walls, and a move must still be found, one that leaves the
+  // wall (before, none was: the scan that followed never came).
+  Lab lab;
+  const Box2 b = lab.sc.map.bounds();
+  Rng rng(8);
+  int checked = 0;
+  while (checked < 20) {
+    const Vec2 p{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                 b.min.y + rng.uniform() * (b.max.y - b.min.y)};
+    const double c = lab.sc.map.in_free_space(p) ? lab.sc.map.clearance(p) : 0.0;
+    if (c < 0.185 || c > 0.199) continue;
+    PoseHypothesis h;
+    h.belief = Belief::at({p.x, p.y, 2 * std::numbers::pi * rng.uniform()}, 0.05, 0.05);
+    h.kind = LocalizationKind::Precise;
+    const std::vector<ProbeMove> moves = lab.g.probes({h}, nullptr);
+    ASSERT_FALSE(moves.empty()) << "from (" << p.x << ", " << p.y << "), " << c << " m from a wall";
+    const ProbeMove& m = moves.front();
+    const Vec2 d{std::cos(h.belief.mean.z() + m.turn_rad),
+                 std::sin(h.belief.mean.z() + m.turn_rad)};
+    bool kept = true;
+    for (double s = 0.0; s <= m.forward_m; s += 0.01)
+      kept = kept && lab.sc.map.clearance(p + d * s) >=
+                         std::min(0.2 + 0.12 * s, c + 0.5 * s) - 0.03;  // the check's 0.1 m steps
+    EXPECT_TRUE(kept) << "from (" << p.x << ", " << p.y << "), turn " << m.turn_rad / kDeg
+                      << " deg, " << m.forward_m << " m";
+    EXPECT_GT(lab.sc.map.clearance(p + d * m.forward_m), c + 0.1) << "it leaves the wall";
     ++checked;
   }
 }

@@ -302,10 +302,14 @@ bool GlobalLocalizer::same_place(const Pose2& a, const Pose2& b) const {
 }
 
 double GlobalLocalizer::free_to_sample(Vec2 from, Vec2 d, double max_m) const {
+  // Where the robot stands nearer a wall than the clearance, a move that
+  // leaves the wall steeply enough is clear up to where the clearance is met.
+  const double here = map_.clearance(from);
   double s = 0.0;
   for (; s <= max_m + 1e-9; s += 0.1)
     if (!map_.in_free_space(from + d * s) ||
-        map_.clearance(from + d * s) < def_.clearance_m + def_.clearance_per_m * s)
+        map_.clearance(from + d * s) <
+            std::min(def_.clearance_m + def_.clearance_per_m * s, here + def_.leave_per_m * s))
       break;
   return s;
 }
@@ -428,16 +432,13 @@ double echo_distance(const std::vector<Echo>& a, const std::vector<Echo>& b) {
 std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>& hypotheses,
                                                const robot::Scan* scan) const {
   // How likely each hypothesis is against the best: the cost is minus twice
-  // a log-likelihood, so exp(-(cost - best) / 2); those beyond the decision
-  // margin are as good as gone (the next scan that fits the best as well
-  // decides) and neither restrict nor steer the move.
+  // a log-likelihood, so exp(-(cost - best) / 2).
   const double best_cost = hypotheses.empty() ? 0.0 : hypotheses.front().cost;
   std::vector<double> weight;
-  std::size_t plausible = 0;
+  double all_weight = 0.0;
   for (const PoseHypothesis& h : hypotheses) {
-    const double excess = std::max(0.0, h.cost - best_cost);
-    weight.push_back(std::exp(-0.5 * excess));
-    plausible += excess <= def_.plausible_margin;
+    weight.push_back(std::exp(-0.5 * std::max(0.0, h.cost - best_cost)));
+    all_weight += weight.back();
   }
   struct Candidate {
     ProbeMove move;
@@ -465,13 +466,14 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
       if (scan && heard_ahead(*scan, scan->start.heading_rad + turn, forward + 0.35)) continue;
       std::vector<std::vector<Echo>> heard;
       bool best_free = true;
-      std::size_t free_count = 0, plausible_free = 0;
+      std::size_t free_count = 0;
+      double blocked_weight = 0.0;  // of the hypotheses the move takes into a wall
       for (std::size_t i = 0; i < hypotheses.size(); ++i) {
         const Pose2 p = hypotheses[i].belief.pose();
         const bool free = free_to[i] > forward + 1e-9;
         if (i == 0) best_free = free;
         free_count += free;
-        plausible_free += free && i < plausible;
+        if (!free) blocked_weight += weight[i];
         // A hypothesis the move would take into a wall is told apart from
         // every other (the robot moved freely, so it goes): it hears nothing.
         if (free) {
@@ -500,13 +502,16 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
                        : 1.0 - std::exp(-echo_distance(heard[i], heard[j]) / def_.telling_cost));
         }
       const double told_apart = all_pairs > 0.0 ? apart / all_pairs : 0.0;
-      // Free for every plausible hypothesis first (whichever of them is
-      // true, the robot touches nothing), then for the most likely, then
-      // telling apart, then free for the others; the shorter where equal.
+      // Safe first: the hypotheses it would take into a wall hold at most
+      // blocked_share of the likelihood (whichever of the others is true, the
+      // robot touches nothing; a look-alike that unlikely must not hold back
+      // the move that tells the likely ones apart); then free for the most
+      // likely, then telling apart, then free for the others; the shorter
+      // where equal.
+      const bool safe = blocked_weight <= def_.blocked_share * all_weight;
       c.push_back({{turn, forward},
-                   10000.0 * (plausible_free == plausible) + 1000.0 * best_free +
-                       100.0 * told_apart + static_cast<double>(free_count) -
-                       (forward > 0.7 ? 0.5 : 0.0)});
+                   10000.0 * safe + 1000.0 * best_free + 100.0 * told_apart +
+                       static_cast<double>(free_count) - (forward > 0.7 ? 0.5 : 0.0)});
     }
   }
   std::stable_sort(c.begin(), c.end(),

@@ -27,7 +27,7 @@
 ///    a wall (the robot moved freely) or whose localization fails go, and
 ///    each keeps the sum of its scans' costs. The move is chosen among a few
 ///    turns and short drives, free of walls (with a clearance growing along
-///    the path) for every plausible hypothesis, else for the best, so that
+///    the path) for all but the unlikely hypotheses, else for the best, so that
 ///    the likely survivors would hear the next scan as differently as
 ///    possible (each pair weighed by the product of their likelihoods).
 /// 5. A scan that proposes nothing (a single wall or corner in range, or
@@ -63,10 +63,19 @@ struct GlobalLocalizerDef {
   /// slips by several degrees that the odometry does not see).
   double clearance_m = 0.2;
   double clearance_per_m = 0.12;
-  /// Probe moves: hypotheses whose cost exceeds the best's by more than this
-  /// (minus twice a log-likelihood ratio) neither restrict the move to one
-  /// free for them nor steer it.
-  double plausible_margin = 20.0;
+  /// From a pose nearer a wall than that clearance (the robot stands there),
+  /// the path needs only the clearance where it starts plus leave_per_m * s:
+  /// a move that leaves the wall at 30 degrees or more (sin 30 = 0.5) is
+  /// clear, one along it is not.
+  double leave_per_m = 0.5;
+  /// Probe moves: a move that takes hypotheses holding more than this share
+  /// of the likelihood (each exp(-(cost - best) / 2)) into a wall comes after
+  /// every move that does not. Measured on the lab and the office floor
+  /// (docs/localization.md): 0.05, 0.1 and 0.2 alike within the scatter;
+  /// requiring a move free for every hypothesis within 20 of the best cost
+  /// instead (as before), one at 6 above the best (e^-3 of its likelihood)
+  /// held back the move that told three look-alike rooms apart.
+  double blocked_share = 0.1;
   /// Probe moves: two hypotheses whose scans after a move would differ by
   /// this much cost are told apart by it with weight 1 - 1/e (a dropout
   /// costs 6, a region no feature explains 9). Measured on the lab and the
@@ -129,8 +138,8 @@ class GlobalLocalizer {
 
   /// Moves that tell `hypotheses` (best first) apart, best first: among
   /// turns by multiples of 22.5 degrees followed by 0.6, 1 or 1.5 m straight,
-  /// those free (with clearance) for some hypothesis; those free for every
-  /// plausible one (cost within `plausible_margin` of the best) first, then
+  /// those free (with clearance) for some hypothesis; those that take at most
+  /// `blocked_share` of the likelihood into a wall first, then
   /// those free for the best, then by how surely they tell the hypotheses
   /// apart — over the pairs, 1 - exp(-D / telling_cost), D the cost by which
   /// what the two would hear after the move differs (1 where the move takes
@@ -149,7 +158,8 @@ class GlobalLocalizer {
   /// hall wider than twice the range, short moves stay where nothing is heard.
   std::vector<ProbeMove> explore(const robot::Scan& scan) const;
   /// The part of `move` from `pose` that keeps a probe move's clearance
-  /// (clearance_m + clearance_per_m · s from the walls at s metres along,
+  /// (clearance_m + clearance_per_m · s from the walls at s metres along, or
+  /// from a pose nearer a wall its clearance there + leave_per_m · s,
   /// sampled every 0.1 m): the whole move, or up to its last clear sample
   /// (0: not even the first).
   ProbeMove clear_part(const Pose2& pose, const ProbeMove& move) const;
@@ -162,7 +172,7 @@ class GlobalLocalizer {
   std::vector<PoseHypothesis> refine_and_merge(std::vector<PoseHypothesis> h) const;
   /// The first sample (every 0.1 m from `from` along `d`, up to the first
   /// beyond `max_m`) that is not in free space with the probe moves'
-  /// clearance there.
+  /// clearance there (see clear_part).
   double free_to_sample(Vec2 from, Vec2 d, double max_m) const;
   /// Two poses within merge_m and merge_rad of each other: one hypothesis.
   bool same_place(const Pose2& a, const Pose2& b) const;
