@@ -58,6 +58,68 @@ TEST(SectorLocalizer, LeastSquaresRecoversTheExactPose) {
   EXPECT_LT(r.belief.ellipse(3).semi_major_m, 0.1);
 }
 
+// A wall's region cut on one side (by the wall's end, or a nearer echo
+// beside it) is centred off the wall's normal by half of what was cut: its
+// bearing gets the corner's noise, and the heading comes from the whole
+// region of the other wall while the cut wall's range still fixes the
+// position. Taken at a whole wall's noise instead, its bearing is 6 sigma
+// off and the residual test drops the match: no precise localization.
+TEST(SectorLocalizer, ACutWallRegionGivesACornersBearing) {
+  const Map room({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, {});
+  const SonarDef sonar = SonarDef::limits(0.1, 3.0, 15 * kDeg);
+  const sectors::SectorMap sm = sectors::SectorMap::build(room, sonar);
+  const Pose2 truth{1.3, 1.1, 0.4};
+  const double odom_heading = 0.25;
+  auto rel = [&](double world_bearing) {
+    return wrap_angle(world_bearing - truth.heading_rad + odom_heading);
+  };
+  // A whole wall's region: the beam holds a direction within the incidence
+  // limit of the normal, either side.
+  const double whole = sonar.beam_half_angle_rad + sonar.max_incidence_rad;
+  const auto region = [](double range, double from, double to) {
+    MeasuredFeature f;
+    f.range_m = range;
+    f.bearing_from_rad = wrap_angle(from);
+    f.bearing_to_rad = wrap_angle(to);
+    f.bearing_rad = wrap_angle(0.5 * (from + to));
+    f.readings = 30;
+    return f;
+  };
+  const double down = rel(-std::numbers::pi / 2), left = rel(std::numbers::pi);
+  const std::vector<MeasuredFeature> m{
+      // The bottom wall, its region cut 20 degrees short of a whole one on
+      // one side: its centre 10 degrees off the normal.
+      region(1.1, down - whole, down + whole - 20 * kDeg),
+      region(1.3, left - whole, left + whole),  // the left wall, whole
+  };
+  ASSERT_NEAR(m[0].width_rad(), 2 * whole - 20 * kDeg, 1e-9);
+  ASSERT_NEAR(m[1].width_rad(), 2 * whole, 1e-9);
+  const auto localize = [&](double cut_region_share) {
+    LocalizerDef def;
+    def.cut_region_share = cut_region_share;
+    const SectorLocalizer loc(sm, def);
+    return loc.localize(Belief::at({1.25, 1.15, 0.4 + 2 * kDeg}, 0.1, 5 * kDeg), m, odom_heading);
+  };
+  const auto wall = std::find_if(sm.features().begin(), sm.features().end(),
+                                 [](const auto& f) { return f.kind == FeatureKind::Wall; });
+  ASSERT_NE(wall, sm.features().end());
+  const LocalizerDef def;
+  EXPECT_EQ(detail::bearing_sigma_at(def, sonar, *wall, m[0], truth.position()),
+            def.corner_bearing_sigma_rad)
+      << "a region 20 degrees short of a whole wall's";
+  EXPECT_EQ(detail::bearing_sigma_at(def, sonar, *wall, m[1], truth.position()),
+            def.bearing_sigma_rad)
+      << "a whole wall's region";
+  const Localization r = localize(def.cut_region_share);
+  ASSERT_EQ(r.kind, LocalizationKind::Precise);
+  EXPECT_EQ(r.matches.size(), 2u);
+  EXPECT_NEAR(r.belief.mean.x(), truth.x_m, 0.01);
+  EXPECT_NEAR(r.belief.mean.y(), truth.y_m, 0.01);
+  EXPECT_LT(std::abs(wrap_angle(r.belief.mean.z() - truth.heading_rad)), 1.5 * kDeg);
+  EXPECT_NE(localize(0.0).kind, LocalizationKind::Precise)
+      << "the cut region taken at a whole wall's noise";
+}
+
 // The Jacobian's bearing row: the analytic gradient of the predicted centre
 // of every feature of the lab, against central differences (1e-6 m) at
 // random points of its sectors, away from the kinks (an end reaching the

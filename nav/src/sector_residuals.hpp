@@ -101,14 +101,20 @@ inline double widest_region(const sectors::Feature& f, const SonarDef& sonar, co
 // degrees at the incidence limit, and its region is cut as unevenly as a
 // corner's; a region wider than one wall can be is two features run
 // together (a wall and the corner at its end, at nearly the same range),
-// and its centre is off the wall's normal. Both get the corner's noise.
+// and its centre is off the wall's normal; a region narrower than
+// `cut_region_share` of a whole wall's (the beam holding a direction within
+// max_incidence of the normal, either side) was cut — by the wall's end, a
+// nearer echo beside it — on one side or both, and its centre is off the
+// normal by as much as was cut. All three get the corner's noise.
 inline double bearing_sigma_at(const LocalizerDef& def, const SonarDef& sonar,
                                const sectors::Feature& f, const MeasuredFeature& m, Vec2 p) {
   if (f.kind == FeatureKind::Corner) return def.corner_bearing_sigma_rad;
   bool on_line = false;
   echo_point(f, p, &on_line);
   const bool merged = m.width_rad() > widest_region(f, sonar, def.rcd);
-  return on_line && !merged ? def.bearing_sigma_rad : def.corner_bearing_sigma_rad;
+  const bool cut = m.width_rad() < def.cut_region_share * 2.0 *
+                                       (sonar.beam_half_angle_rad + sonar.max_incidence_rad);
+  return on_line && !merged && !cut ? def.bearing_sigma_rad : def.corner_bearing_sigma_rad;
 }
 
 // Direction in which a match constrains position.
