@@ -14,6 +14,7 @@
 #include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/core/stats.hpp"
+#include "sectornav/nav/global_localizer.hpp"
 #include "sectornav/nav/localizer.hpp"
 #include "sectornav/nav/mcl.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
@@ -103,7 +104,8 @@ TEST(SectorLocalizer, ACutWallRegionGivesACornersBearing) {
   const auto wall = std::find_if(sm.features().begin(), sm.features().end(),
                                  [](const auto& f) { return f.kind == FeatureKind::Wall; });
   ASSERT_NE(wall, sm.features().end());
-  const LocalizerDef def;
+  LocalizerDef def;  // as the global localizer refines
+  def.cut_region_share = GlobalLocalizerDef{}.cut_region_share;
   EXPECT_EQ(detail::bearing_sigma_at(def, sonar, *wall, m[0], truth.position()),
             def.corner_bearing_sigma_rad)
       << "a region 20 degrees short of a whole wall's";

@@ -127,7 +127,11 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
     : sectors_(sectors),
       map_(map),
       walls_(map, 0.02, def.score_cap_m, 0.5),
-      local_(sectors, local),
+      local_(sectors,
+             [&] {
+               local.cut_region_share = def.cut_region_share;
+               return local;
+             }()),
       def_(def) {
   // Features that some sector sees together: the only pairs a scan can hold.
   const std::size_t n = sectors.features().size();

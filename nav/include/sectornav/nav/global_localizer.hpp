@@ -76,6 +76,13 @@ struct GlobalLocalizerDef {
   /// instead (as before), one at 6 above the best (e^-3 of its likelihood)
   /// held back the move that told three look-alike rooms apart.
   double blocked_share = 0.1;
+  /// The refinement's LocalizerDef::cut_region_share: a wall's region
+  /// narrower than this share of a whole wall's gets the corner's bearing
+  /// noise. Measured (docs/localization.md): 0.7, 0.85 and 0.95 against none
+  /// on the lab, the office floor and AMROffice, every wall's region so
+  /// worse; in tracking the same share made a box the map lacks in a
+  /// corridor look like traffic to the obstacle layer, so tracking keeps 0.
+  double cut_region_share = 0.85;
   /// Probe moves: two hypotheses whose scans after a move would differ by
   /// this much cost are told apart by it with weight 1 - 1/e (a dropout
   /// costs 6, a region no feature explains 9). Measured on the lab and the

@@ -54,10 +54,10 @@ struct LocalizerDef {
   double corner_bearing_sigma_rad = 0.15;
   /// A wall's region narrower than this share of a whole wall's (2 (beam
   /// half-angle + max incidence): 60 degrees with the paper's sonar) was cut
-  /// on a side, and its centre bearing has the corner's noise. Measured
-  /// (docs/localization.md): 0.7, 0.85 and 0.95 against none; every wall's
-  /// region so is worse.
-  double cut_region_share = 0.85;
+  /// on a side, and its centre bearing has the corner's noise. 0 (none) for
+  /// tracking; the global localizer refines with its own share
+  /// (GlobalLocalizerDef::cut_region_share, docs/localization.md).
+  double cut_region_share = 0.0;
   double chi2_quantile = 0.99;     ///< Residual test: reject above this chi-square quantile.
   double min_independence = 0.35;  ///< |sin| of the angle between two constraint directions.
   RcdDef rcd;                      ///< How regions of constant depth are grouped.
