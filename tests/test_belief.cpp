@@ -149,5 +149,57 @@ sonar: {min_range: 0.1, max_range: 3, max_incidence: 15}
   EXPECT_GT(mahalanobis2 / steps, 0.5);
 }
 
+// Two independent estimates of a pose: their product is the weighted mean
+// with the summed information (analytic for diagonal covariances), the
+// heading averaged across the wrap at pi; estimates that disagree beyond
+// the chi-square test leave the fix as it was. Against a Monte Carlo
+// reference: the fused mean of n noisy fixes of one pose has the variance
+// the fused covariance says.
+TEST(Belief, FusingTwoEstimatesMultipliesTheirGaussians) {
+  Belief a = Belief::at({1.0, 2.0, std::numbers::pi - 0.02}, 0.04, 0.1);
+  Belief b = Belief::at({1.03, 1.96, -std::numbers::pi + 0.04}, 0.02, 0.05);
+  Belief f = b;
+  ASSERT_TRUE(fuse_agreeing(a, f));
+  // Weights by information: x: (1/16 * 1.0 + 1/4 * 1.03) / (1/16 + 1/4).
+  EXPECT_NEAR(f.mean.x(), (1.0 / 16 + 1.03 / 4) / (1.0 / 16 + 1.0 / 4), 1e-12);
+  EXPECT_NEAR(f.mean.y(), (2.0 / 16 + 1.96 / 4) / (1.0 / 16 + 1.0 / 4), 1e-12);
+  EXPECT_NEAR(f.cov(0, 0), 0.04 * 0.04 * 0.02 * 0.02 / (0.04 * 0.04 + 0.02 * 0.02), 1e-15);
+  // Headings pi - 0.02 and -pi + 0.04 (0.06 apart across the wrap), weights 1 : 4.
+  EXPECT_NEAR(wrap_angle(f.mean.z() - (std::numbers::pi - 0.02 + 0.8 * 0.06)), 0.0, 1e-12);
+  EXPECT_NEAR(f.cov(2, 2), 0.01 * 0.0025 / (0.01 + 0.0025), 1e-15);
+
+  // 0.3 m apart with centimetre sigmas: not the same pose; the fix stays.
+  Belief far = Belief::at({1.3, 2.0, std::numbers::pi - 0.02}, 0.04, 0.1);
+  Belief g = b;
+  EXPECT_FALSE(fuse_agreeing(far, g));
+  EXPECT_EQ(g.mean, b.mean);
+  EXPECT_EQ(g.cov, b.cov);
+
+  // n fixes of the true pose, each with its own noise, fused in turn: the
+  // spread of the result over many repetitions is the fused covariance
+  // (over the repetitions where every step agreed; one that did not starts
+  // afresh from its fix, with the fix's covariance).
+  Rng rng(7);
+  const int n = 5, reps = 4000;
+  const double sigma = 0.045;
+  double sum2 = 0.0;
+  int fused_all = 0;
+  for (int r = 0; r < reps; ++r) {
+    Belief est = Belief::at({rng.normal() * sigma, rng.normal() * sigma, 0.0}, sigma, 0.05);
+    bool all = true;
+    for (int i = 1; i < n; ++i) {
+      Belief fix = Belief::at({rng.normal() * sigma, rng.normal() * sigma, 0.0}, sigma, 0.05);
+      all = fuse_agreeing(est, fix) && all;
+      est = fix;
+    }
+    if (!all) continue;
+    ++fused_all;
+    EXPECT_NEAR(est.cov(0, 0), sigma * sigma / n, 1e-12);
+    sum2 += est.mean.x() * est.mean.x();
+  }
+  EXPECT_GE(fused_all, reps * 95 / 100);  // 99 % agree per step
+  EXPECT_NEAR(sum2 / fused_all / (sigma * sigma / n), 1.0, 0.1);
+}
+
 }  // namespace
 }  // namespace sectornav::nav

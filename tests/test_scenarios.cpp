@@ -522,6 +522,36 @@ navigator: {max_time: 900}
   EXPECT_EQ(r.contacts.known.count, 0);
 }
 
+// A goal 2.3 m from the only two walls in range, with a goal ellipse of
+// 0.1 m: each fix there (two walls near the sonar's range) is about 3 cm in
+// sigma, 0.1-0.13 m at 3 sigma, so that a fix alone rarely meets the
+// ellipse; standing at the goal again, the robot fuses each new fix with
+// the one before (Navigator::localize_here), and the belief tightens until
+// it does. Before the fusion no run of seeds 1-6 reached the goal (the
+// five attempts each started afresh; AMRISim's AMROffice, whose goal hears
+// two short walls at 2.0 and 2.7 m, reached it in none of 20 runs, in all
+// of them since, docs/maps.md).
+TEST(Scenarios, AGoalWhoseFixesAreLooserThanItsEllipseIsReachedByFusingThem) {
+  const Scenario sc = parse_scenario(R"(units: m
+map: {boundary: [[0,0],[7,0],[7,7],[0,7]]}
+robot: {start: [1.0, 1.2, 45], goal: [2.35, 2.3]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+navigator: {goal_ellipse: 0.1}
+)",
+                                     "far_goal.yaml");
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const SimRun r = run_seed(sc, seed);
+    ASSERT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
+    EXPECT_LT(norm(r.truth.position() - sc.robot.goal), 3 * kInch) << "seed " << seed;
+    // Reached after more than one attempt, with a fused fix on the way.
+    int fused = 0;
+    for (const nav::IterationRecord& it : r.rec.iterations)
+      if (it.note.find("fused with the fix before it at the goal") != std::string::npos) ++fused;
+    EXPECT_GE(fused, 1) << "seed " << seed;
+    EXPECT_LE(r.rec.final_belief.ellipse(sc.localizer.k).semi_major_m, 0.1) << "seed " << seed;
+  }
+}
+
 // A start anywhere in a 10 m square room with a small triangle near its
 // middle: most scans hear one wall or none, and the moves of global
 // localization, chosen blind, would run the robot into the walls and the

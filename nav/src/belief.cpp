@@ -13,6 +13,18 @@ Belief Belief::at(const Pose2& p, double sxy, double sh) {
   return b;
 }
 
+bool fuse_agreeing(const Belief& estimate, Belief& fix) {
+  Eigen::Vector3d d = estimate.mean - fix.mean;
+  d.z() = wrap_angle(d.z());
+  const Eigen::Matrix3d s = estimate.cov + fix.cov;
+  if (!(d.dot(s.ldlt().solve(d)) < 11.34)) return false;  // 99 % of chi-square, 3 dof
+  const Eigen::Matrix3d gain = fix.cov * s.inverse();
+  fix.mean = fix.mean + gain * d;
+  fix.mean.z() = wrap_angle(fix.mean.z());
+  fix.cov = (Eigen::Matrix3d::Identity() - gain) * fix.cov;
+  return true;
+}
+
 Ellipse sigma_ellipse(const Eigen::Matrix2d& cov, Vec2 center, double k) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (cov + cov.transpose()));
   const Eigen::Vector2d ev = es.eigenvalues().cwiseMax(0.0);  // ascending

@@ -358,17 +358,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
     // A precise fix and the moved estimate of the scans before are two
     // independent measurements of the pose: their product, where they agree.
     Belief fused = l.belief;
-    if (l.kind == LocalizationKind::Precise) {
-      Eigen::Vector3d d = h.belief.mean - l.belief.mean;
-      d.z() = wrap_angle(d.z());
-      const Eigen::Matrix3d s = h.belief.cov + l.belief.cov;
-      if (d.dot(s.ldlt().solve(d)) < 11.34) {  // 99 % of chi-square with 3 degrees of freedom
-        const Eigen::Matrix3d gain = l.belief.cov * s.inverse();
-        fused.mean = l.belief.mean + gain * d;
-        fused.mean.z() = wrap_angle(fused.mean.z());
-        fused.cov = (Eigen::Matrix3d::Identity() - gain) * l.belief.cov;
-      }
-    }
+    if (l.kind == LocalizationKind::Precise) fuse_agreeing(h.belief, fused);
     h.belief = fused;
     h.kind = l.kind;
     h.cost += mismatch(sectors_, h.belief.pose(), measured, scan.start.heading_rad);

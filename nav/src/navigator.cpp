@@ -593,7 +593,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
   return out;
 }
 
-bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
+bool Navigator::localize_here(IterationRecord& it, RunRecord& rec, bool again_at_goal) {
   robot::ScanDef sd;
   sd.steps = def_.scan_steps;
   sd.progress = hooks_.scan_progress;
@@ -610,6 +610,15 @@ bool Navigator::localize_here(IterationRecord& it, RunRecord& rec) {
     if (kind != LocalizationKind::Failed) {
       (kind == LocalizationKind::Precise ? rec.precise : rec.relaxed)++;
       belief_ = it.localization.belief;
+      // Standing at the goal again: the fix before, moved by the odometry
+      // (a few centimetres and a scan's turn), is a second independent
+      // measurement of where the robot stands. Where a place's features
+      // give fixes too loose for the goal's tolerance and ellipse (a goal
+      // at the edge of sonar range), each attempt so tightens the belief
+      // instead of starting afresh.
+      if (again_at_goal && kind == LocalizationKind::Precise &&
+          fuse_agreeing(it.belief_at_scan, belief_))
+        it.note += "fused with the fix before it at the goal; ";
       it.explained = explained_share(sectors_, belief_.pose(), it.localization.measured,
                                      it.scan.start.heading_rad);
       ref_belief_ = belief_.pose();
@@ -1178,7 +1187,9 @@ void Navigator::scan_cycle(IterationRecord& it, RunRecord& rec, const DriveOutco
   if (skip_scan) it.note += "no scan (belief still tight); ";
   if (skip_scan || def_.strategy == NavigatorDef::Strategy::DeadReckoning) return;
   leave_traffic(it, rec);
-  const bool localized = localize_here(it, rec);
+  const bool again_at_goal =
+      progress.goal_attempts > 0 && !progress.recovery && it.subgoal.reason == SubgoalReason::Goal;
+  const bool localized = localize_here(it, rec, again_at_goal);
   const bool heard_past = localized && it.heard_past > kHeardPastShare;
   const bool unexplained = localized && (it.explained < kLostShare || heard_past);
   if (unexplained)

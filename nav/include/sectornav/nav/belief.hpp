@@ -35,6 +35,13 @@ struct Belief {
   double heading_sigma_rad() const { return std::sqrt(std::max(0.0, cov(2, 2))); }
 };
 
+/// The product of two independent estimates of the same pose (a precise fix
+/// and the moved estimate of the scans before it), where they agree: their
+/// difference (heading wrapped) within 99 % of chi-square with 3 degrees of
+/// freedom under the sum of their covariances. `fix` unchanged otherwise;
+/// false then.
+bool fuse_agreeing(const Belief& estimate, Belief& fix);
+
 /// The k-sigma ellipse of a 2x2 position covariance about `center`.
 Ellipse sigma_ellipse(const Eigen::Matrix2d& cov, Vec2 center, double k);
 

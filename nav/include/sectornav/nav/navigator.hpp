@@ -247,7 +247,10 @@ class Navigator {
   DriveOutcome follow(const std::vector<Vec2>& path, RunRecord& rec,
                       const std::vector<Vec2>& known);
   void sample_trail(RunRecord& rec, const robot::Odometry& o);
-  bool localize_here(IterationRecord& it, RunRecord& rec);
+  /// Scans (twice if the first localization fails) and localizes from the
+  /// belief. `again_at_goal`: the robot stands at the goal after a cycle
+  /// that ended there; a precise fix is fused with the belief before it.
+  bool localize_here(IterationRecord& it, RunRecord& rec, bool again_at_goal);
   /// A probe or exploring move of global localization: the turn, then the
   /// drive, at most 0.2 m/s; a bump or an echo in the robot's way within
   /// 0.25 m of its front ends it early (the odometry says how far).
