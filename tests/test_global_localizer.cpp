@@ -435,5 +435,45 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   }
 }
 
+// Two pillars whose faces stand 2.6 m from the robot, beyond the sonar's
+// 2.54 m from the centre but within it from the transducers, which sit
+// 0.1-0.15 m ahead of the centre along their beams: the scan hears both,
+// and the map explains them, in the sectors the transducers stand in. The
+// share explained at the true pose was 0 when only the centre's sector
+// counted, and a navigator at such a goal took itself for lost.
+TEST(GlobalLocalizer, AWallHeardFromTheTransducersBeyondTheCentresRangeIsExplained) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[7,0],[7,7],[0,7]]
+  obstacles:
+    - [[0.6,3.35],[0.9,3.35],[0.9,3.65],[0.6,3.65]]
+    - [[3.35,0.6],[3.65,0.6],[3.65,0.9],[3.35,0.9]]
+robot: {start: [2.0, 2.0, 45], goal: [3.5, 3.5]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "pillars.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  sim::SimRobot robot(sim_robot_def(sc));
+  for (const double heading : {0.0, 30 * kDeg, 135 * kDeg, -100 * kDeg}) {
+    const Pose2 truth{3.5, 3.5, heading};
+    robot.place(truth);
+    const robot::Scan scan = robot::scan(robot);
+    std::vector<MeasuredFeature> measured = extract_features(scan, sc.localizer.rcd);
+    // Both faces heard, 2.6 m from the centre, from transducers ahead of it.
+    int far = 0;
+    for (const MeasuredFeature& m : measured)
+      if (m.range_m > sc.sonar.max_range_m) {
+        ++far;
+        EXPECT_GT(m.origin_along_m, 0.08);
+        EXPECT_LT(m.origin_along_m, 0.16);
+      }
+    EXPECT_EQ(far, 2) << "heading " << heading;
+    EXPECT_GE(explained_share(sm, truth, measured, scan.start.heading_rad), 0.9);
+    // At the centre alone nothing explains them (the old measure).
+    for (MeasuredFeature& m : measured) m.origin_along_m = 0.0;
+    EXPECT_EQ(explained_share(sm, truth, measured, scan.start.heading_rad), 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace sectornav::nav

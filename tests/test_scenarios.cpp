@@ -552,6 +552,31 @@ navigator: {goal_ellipse: 0.1}
   }
 }
 
+// A goal whose only echoes are two pillars' faces 2.6 m away, heard from
+// the transducers (0.1-0.15 m ahead of the centre) though beyond the sonar's
+// range from the centre: the map explains them there, and the robot does
+// not take itself for lost. Before (only the centre's sector counted) 17 of
+// seeds 1-20 relocalized at the goal, drove off and did not finish, and the
+// 3 that reached it believed themselves there 0.8-0.95 m off.
+TEST(Scenarios, EchoesFromBeyondTheCentresRangeDoNotMakeTheRobotLost) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[7,0],[7,7],[0,7]]
+  obstacles:
+    - [[0.6,3.35],[0.9,3.35],[0.9,3.65],[0.6,3.65]]
+    - [[3.35,0.6],[3.65,0.6],[3.65,0.9],[3.35,0.9]]
+robot: {start: [2.0, 2.0, 45], goal: [3.5, 3.5]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "pillars.yaml");
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const SimRun r = run_seed(sc, seed);
+    ASSERT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
+    EXPECT_EQ(r.rec.relocalizations, 0) << "seed " << seed;
+    EXPECT_LT(norm(r.truth.position() - sc.robot.goal), 3 * kInch) << "seed " << seed;
+  }
+}
+
 // A start anywhere in a 10 m square room with a small triangle near its
 // middle: most scans hear one wall or none, and the moves of global
 // localization, chosen blind, would run the robot into the walls and the

@@ -569,13 +569,25 @@ double explained_share(const sectors::SectorMap& sectors, const Pose2& pose,
                        const std::vector<MeasuredFeature>& measured, double odometry_heading_rad) {
   const auto sector = sectors.locate(pose.position());
   if (!sector) return 0.0;
-  std::vector<Echo> echoes;
+  std::vector<Echo> echoes, ahead;
   echoes_at(sectors, sectors.sectors()[*sector].features, pose.position(), echoes);
   double all = 0.0, explained = 0.0;
   for (const MeasuredFeature& m : measured) {
     const double beta = pose.heading_rad + (m.bearing_rad - odometry_heading_rad);
     all += m.readings;
-    if (nearest_echo(echoes, m, beta).second < echoes.size()) explained += m.readings;
+    bool heard = nearest_echo(echoes, m, beta).second < echoes.size();
+    if (!heard && m.origin_along_m > 0.0) {
+      // The transducers stand ahead of the centre and the range counts from
+      // them: a wall up to max_range + origin_along_m from the centre is
+      // heard, and is scannable in the sector where they stand, not the
+      // centre's.
+      const auto there = sectors.locate(pose.position() + dir(beta) * m.origin_along_m);
+      if (there && *there != *sector) {
+        echoes_at(sectors, sectors.sectors()[*there].features, pose.position(), ahead);
+        heard = nearest_echo(ahead, m, beta).second < ahead.size();
+      }
+    }
+    if (heard) explained += m.readings;
   }
   return all > 0.0 ? explained / all : 1.0;
 }

@@ -93,6 +93,12 @@ class RegionGrower {
       if (merged[g]) groups.erase(groups.begin() + static_cast<long>(g));
   }
 
+  // The upper median (of an even count, the larger middle element).
+  static double median(std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  }
+
   MeasuredFeature summary(const Group& g) const {
     const Item& first = items_[g.front()];
     const Item& last = items_[g.back()];
@@ -110,16 +116,16 @@ class RegionGrower {
     // would lift a median over the whole region by about half the noise.
     const Vec2 c{std::cos(f.bearing_rad), std::sin(f.bearing_rad)};
     const double quarter = 0.25 * f.width_rad();
-    std::vector<double> ranges, central;
+    std::vector<double> ranges, central, along;
     for (const std::size_t k : g) {
       const double r = items_[k].raw + dot(items_[k].offset, c);
       ranges.push_back(r);
       if (std::abs(wrap_angle(items_[k].bearing - f.bearing_rad)) <= quarter) central.push_back(r);
+      along.push_back(dot(items_[k].offset, c));
     }
     if (static_cast<int>(central.size()) >= def_.min_readings) ranges.swap(central);
-    std::nth_element(ranges.begin(), ranges.begin() + static_cast<long>(ranges.size() / 2),
-                     ranges.end());
-    f.range_m = ranges[ranges.size() / 2];
+    f.range_m = median(ranges);
+    f.origin_along_m = median(along);
     return f;
   }
 

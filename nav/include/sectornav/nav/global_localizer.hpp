@@ -220,6 +220,9 @@ double scan_mismatch(const sectors::SectorMap& sectors, const Pose2& pose,
 /// `pose`: regions within 3 normalised units (8 cm, 0.15 rad) of the echo
 /// of a feature scannable there. Near 1 where the pose is right and the map
 /// true; low where the robot is elsewhere than the pose says (kidnapped).
+/// A region beyond the pose's features may be explained by those of the
+/// sector its transducers stood in (`origin_along_m` ahead along its
+/// bearing): the range counts from them.
 /// An empty scan: 1; a pose outside every sector: 0.
 double explained_share(const sectors::SectorMap& sectors, const Pose2& pose,
                        const std::vector<MeasuredFeature>& measured, double odometry_heading_rad);

@@ -33,6 +33,11 @@ struct MeasuredFeature {
   double bearing_to_rad = 0.0;    ///< ...to (odometry frame of the scan).
   double bearing_rad = 0.0;       ///< Bearing of the centre of the interval.
   int readings = 0;
+  /// How far ahead of the scan's centre, along the centre bearing, the
+  /// region's transducers stood (the median over its readings; 0.1-0.15 m
+  /// on the AmigoBot): the sonar's range counts from there, so a feature up
+  /// to max_range + this from the centre is heard.
+  double origin_along_m = 0.0;
   double width_rad() const;
 };
 
