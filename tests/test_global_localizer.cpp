@@ -442,16 +442,7 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 // share explained at the true pose was 0 when only the centre's sector
 // counted, and a navigator at such a goal took itself for lost.
 TEST(GlobalLocalizer, AWallHeardFromTheTransducersBeyondTheCentresRangeIsExplained) {
-  const Scenario sc = parse_scenario(R"(units: m
-map:
-  boundary: [[0,0],[7,0],[7,7],[0,7]]
-  obstacles:
-    - [[0.6,3.35],[0.9,3.35],[0.9,3.65],[0.6,3.65]]
-    - [[3.35,0.6],[3.65,0.6],[3.65,0.9],[3.35,0.9]]
-robot: {start: [2.0, 2.0, 45], goal: [3.5, 3.5]}
-sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
-)",
-                                     "pillars.yaml");
+  const Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/tests/data/pillars.yaml");
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
   sim::SimRobot robot(sim_robot_def(sc));
   for (const double heading : {0.0, 30 * kDeg, 135 * kDeg, -100 * kDeg}) {

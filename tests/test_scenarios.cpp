@@ -559,16 +559,7 @@ navigator: {goal_ellipse: 0.1}
 // seeds 1-20 relocalized at the goal, drove off and did not finish, and the
 // 3 that reached it believed themselves there 0.8-0.95 m off.
 TEST(Scenarios, EchoesFromBeyondTheCentresRangeDoNotMakeTheRobotLost) {
-  const Scenario sc = parse_scenario(R"(units: m
-map:
-  boundary: [[0,0],[7,0],[7,7],[0,7]]
-  obstacles:
-    - [[0.6,3.35],[0.9,3.35],[0.9,3.65],[0.6,3.65]]
-    - [[3.35,0.6],[3.65,0.6],[3.65,0.9],[3.35,0.9]]
-robot: {start: [2.0, 2.0, 45], goal: [3.5, 3.5]}
-sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
-)",
-                                     "pillars.yaml");
+  const Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/tests/data/pillars.yaml");
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const SimRun r = run_seed(sc, seed);
     ASSERT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
