@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
@@ -64,6 +65,35 @@ TEST(FreeSpace, SegmentValidityMatchesBruteForceAcrossAThinWall) {
   // The random segments exercise both outcomes, including wall crossings.
   EXPECT_GT(valid, 20);
   EXPECT_GT(crossing, 50);
+}
+
+// The culled test (walls whose box lies beyond the radius skipped) gives
+// the measured test's answer for every segment: random segments of the
+// office floor (short ones, where culling skips the most, and long ones),
+// radii from 0 to 0.5 m, and radii equal to the measured distance itself,
+// where the answer turns.
+TEST(FreeSpace, ASegmentsClearanceTestSkipsFarWallsAndAnswersAsTheMeasureDoes) {
+  const Scenario sc = office();
+  const FreeSpace space(sc.map, 0.18);
+  const Box2 box = sc.map.bounds();
+  Rng rng(3);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
+  int clear = 0, blocked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 a{uniform(box.min.x, box.max.x), uniform(box.min.y, box.max.y)};
+    const double len = i % 2 ? uniform(0.0, 0.5) : uniform(0.0, 8.0);
+    const double th = uniform(-std::numbers::pi, std::numbers::pi);
+    const Vec2 b = a + Vec2{std::cos(th), std::sin(th)} * len;
+    const double d = space.segment_wall_distance(a, b);
+    for (const double r : {0.0, uniform(0.0, 0.5), d, std::nextafter(d, 1.0)}) {
+      const bool want = d >= r;
+      ASSERT_EQ(space.segment_clear(a, b, r), want) << i << ": r " << r << ", distance " << d;
+      (want ? clear : blocked)++;
+    }
+  }
+  // Both answers were asked for many times.
+  EXPECT_GT(clear, 20000);
+  EXPECT_GT(blocked, 10000);
 }
 
 TEST(FreeSpace, ASegmentThroughTheThinWallIsInvalidWhateverItsLength) {

@@ -78,6 +78,24 @@ double FreeSpace::segment_wall_distance(Vec2 a, Vec2 b) const {
   return best;
 }
 
+bool FreeSpace::segment_clear(Vec2 a, Vec2 b, double radius) const {
+  // A wall whose box is more than `reach` from the segment's along x or y
+  // is farther than `radius` from it (the margin covers the rounding of the
+  // distance computed for it).
+  const double reach = radius + 1e-9;
+  const double x0 = std::min(a.x, b.x) - reach, x1 = std::max(a.x, b.x) + reach;
+  const double y0 = std::min(a.y, b.y) - reach, y1 = std::max(a.y, b.y) + reach;
+  for (const Ring& ring : map_.rings())
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Vec2 p = ring[i], q = ring[(i + 1) % ring.size()];
+      if (std::max(p.x, q.x) < x0 || std::min(p.x, q.x) > x1 || std::max(p.y, q.y) < y0 ||
+          std::min(p.y, q.y) > y1)
+        continue;
+      if (segment_distance(a, b, p, q) < radius) return false;
+    }
+  return true;
+}
+
 bool FreeSpace::segment_valid(Vec2 a, Vec2 b, double radius) const {
   if (radius < 0.0) radius = radius_m_;
   if (!map_.in_free_space(a) || !map_.in_free_space(b)) return false;
@@ -85,7 +103,7 @@ bool FreeSpace::segment_valid(Vec2 a, Vec2 b, double radius) const {
     if (distance_to_segment(s.center, a, b) < s.radius_m + radius) return false;
   // Both ends in free space and the segment at a positive distance from every
   // wall: the whole segment is in free space.
-  return segment_wall_distance(a, b) >= radius;
+  return segment_clear(a, b, radius);
 }
 
 std::optional<Vec2> retract_to_medial_axis(const FreeSpace& space, Vec2 p, double tolerance_m) {
@@ -691,7 +709,7 @@ void Roadmap::grow_along(const std::vector<Vec2>& path) {
   const auto map_valid = [&](Vec2 a, Vec2 b) {
     return space_.wall_distance(a) >= r && space_.wall_distance(b) >= r &&
            space_.map().in_free_space(a) && space_.map().in_free_space(b) &&
-           space_.segment_wall_distance(a, b) >= r;
+           space_.segment_clear(a, b, r);
   };
   std::int64_t last = -1;
   for (std::size_t i = 1; i + 1 < path.size(); ++i) {

@@ -85,6 +85,11 @@ class FreeSpace {
   bool segment_valid(Vec2 a, Vec2 b, double radius = -1.0) const;
   /// The smallest distance from the segment [a, b] to a wall.
   double segment_wall_distance(Vec2 a, Vec2 b) const;
+  /// segment_wall_distance(a, b) >= radius, the same answer bit for bit,
+  /// without measuring the walls whose bounding box lies farther than
+  /// `radius` from the segment's (on a scanned building's hundreds of walls,
+  /// most of them).
+  bool segment_clear(Vec2 a, Vec2 b, double radius) const;
 
   void add_blocked(const BlockedSpot& s) { blocked_.push_back(s); }
   /// Replaces every blocked spot (the obstacle layer's confirmed cells).
