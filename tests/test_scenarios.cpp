@@ -532,13 +532,8 @@ navigator: {max_time: 900}
 // two short walls at 2.0 and 2.7 m, reached it in none of 20 runs, in all
 // of them since, docs/maps.md).
 TEST(Scenarios, AGoalWhoseFixesAreLooserThanItsEllipseIsReachedByFusingThem) {
-  const Scenario sc = parse_scenario(R"(units: m
-map: {boundary: [[0,0],[7,0],[7,7],[0,7]]}
-robot: {start: [1.0, 1.2, 45], goal: [2.35, 2.3]}
-sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
-navigator: {goal_ellipse: 0.1}
-)",
-                                     "far_goal.yaml");
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/tests/data/far_goal.yaml");
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const SimRun r = run_seed(sc, seed);
     ASSERT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
