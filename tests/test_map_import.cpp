@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -247,6 +248,44 @@ TEST(ImportRings, AreCheckedAsTheFileWillHoldThem) {
   // Vertices that round to one are one.
   const Ring twice{{0, 0}, {1, 0}, {1.0001, 0.0001}, {1, 1}, {0, 1}, {0.0001, 0}};
   EXPECT_EQ(as_written(twice, LengthUnit::Metre).size(), 4u);
+}
+
+// A building's map may hold goals the robot's free space does not reach
+// (AMRISim's columbia.map: its first Goal lies outdoors): the first Goal
+// that lies in the start's free space is the scenario's, and the summary
+// says which; a map whose Goals all lie outside it is refused at the first.
+TEST(ImportArMap, TheGoalIsTheFirstOfTheMapsGoalsTheStartCanReach) {
+  const std::string head =
+      "2D-Map\nCairn: RobotHome 1000 1000 0 \"\" ICON \"\"\n"
+      "Cairn: Goal 6000 1000 0 \"\" ICON \"outdoors\"\n"          // line 3: beyond the east wall
+      "Cairn: Goal 2000 -500 0 \"\" ICON \"below\"\n";            // line 4: beyond the south wall
+  const std::string walls = "LINES\n0 0 4000 0\n4000 0 4000 3000\n4000 3000 0 3000\n0 3000 0 0\n";
+  const fs::path file = scratch("goals.map");
+  write(file, head + "Cairn: GoalWithHeading 3000 2000 90 \"\" ICON \"desk\"\n" +  // line 5
+                  "Cairn: Goal 1500 2500 0 \"\" ICON \"door\"\n" + walls);
+  const MapSource src = read_map_file(file.string());
+  ASSERT_EQ(src.goals.size(), 4u);
+  EXPECT_EQ(src.goals[2].line, 5);
+  const ImportedMap m = import_map(src, ImportDef{});
+  EXPECT_DOUBLE_EQ(m.goal.x, 3.0);
+  EXPECT_DOUBLE_EQ(m.goal.y, 2.0);
+  ASSERT_TRUE(m.goal_heading_rad);
+  EXPECT_NEAR(*m.goal_heading_rad, std::numbers::pi / 2, 1e-12);
+  EXPECT_EQ(m.goal_line, 5);
+  EXPECT_EQ(m.goals_skipped, 2u);
+  EXPECT_FALSE(m.goal_chosen);
+  const Scenario sc = parse_scenario(scenario_yaml(m, LengthUnit::Metre, "goals", "t"), "t.yaml");
+  EXPECT_TRUE(sc.map.in_free_space(sc.robot.goal));
+  // --goal overrides the map's Goals, and is held to the start's free space.
+  ImportDef given;
+  given.goal = Vec2{6.0, 1.0};
+  EXPECT_NE(error_of(head + walls, "given.map", given)
+                .find("the goal (6.00, 1.00) m is not in the free space that holds the start"),
+            std::string::npos);
+  // None reachable: the error names the first Goal's line.
+  EXPECT_EQ(error_of(head + walls, "none.map"),
+            ":3:1: none of the map's 2 goals is in the free space that holds the start (this one "
+            "at (6.00, 1.00) m is the first); give --goal X,Y");
 }
 
 TEST(ImportErrors, EachWithItsFileLineAndColumn) {

@@ -28,6 +28,16 @@ struct ImportMapOptions {
 
 namespace fs = std::filesystem;
 
+// Where the goal came from, for the summary line.
+std::string goal_origin(const ImportedMap& m) {
+  if (m.goal_chosen) return " (farthest reachable)";
+  if (m.goal_line == 0) return "";
+  std::string s = " (the map's goal on line " + std::to_string(m.goal_line);
+  if (m.goals_skipped > 0)
+    s += "; " + std::to_string(m.goals_skipped) + " before it outside the start's free space";
+  return s + ")";
+}
+
 int run_import_map(const ImportMapOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::optional<LengthUnit> units = parse_length_unit(o.units);
@@ -87,7 +97,7 @@ int run_import_map(const ImportMapOptions& o) {
       o.file.c_str(), src.format == "armap" ? "ArMap" : "ROS map", m.raster_cols, m.raster_rows,
       m.boundary.size(), m.obstacles.size(), m.dropped_obstacles, def.min_area_m2, m.objects.size(),
       m.dropped_objects, walls, corners, sc.map.free_area(), m.start.x_m, m.start.y_m, m.goal.x,
-      m.goal.y, m.goal_chosen ? " (farthest reachable)" : "", o.out.c_str(), s);
+      m.goal.y, goal_origin(m).c_str(), o.out.c_str(), s);
   return 0;
 }
 

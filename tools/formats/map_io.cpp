@@ -173,9 +173,10 @@ MapSource read_armap(const std::string& path, const std::string& text) {
       m.home = Pose2{pose[0] * kMm, pose[1] * kMm, wrap_angle(pose[2] * kDeg)};
     } else if (type == "Dock" && !dock) {
       dock = Pose2{pose[0] * kMm, pose[1] * kMm, wrap_angle(pose[2] * kDeg)};
-    } else if ((type == "Goal" || type == "GoalWithHeading") && !m.goal) {
-      m.goal = Vec2{pose[0] * kMm, pose[1] * kMm};
-      if (type == "GoalWithHeading") m.goal_heading_rad = wrap_angle(pose[2] * kDeg);
+    } else if (type == "Goal" || type == "GoalWithHeading") {
+      MapGoal goal{Vec2{pose[0] * kMm, pose[1] * kMm}, std::nullopt, line_no};
+      if (type == "GoalWithHeading") goal.heading_rad = wrap_angle(pose[2] * kDeg);
+      m.goals.push_back(goal);
     } else if (type == "ForbiddenLine") {
       const auto v = extras("the forbidden line's x1 y1 x2 y2 after its label");
       m.lines.push_back({{v[0] * kMm, v[1] * kMm}, {v[2] * kMm, v[3] * kMm}});
@@ -600,14 +601,36 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
 
   // The goal: given, the map's, or the reachable point farthest from the start
   // with room for the robot.
-  if (def.goal || src.goal) {
-    out.goal = def.goal ? *def.goal : *src.goal;
-    if (!def.goal) out.goal_heading_rad = src.goal_heading_rad;
-    const cv::Point c = g.cell(out.goal);
-    if (!g.inside(c) || !region.at<unsigned char>(c))
+  const auto reachable = [&](Vec2 p) {
+    const cv::Point c = g.cell(p);
+    return g.inside(c) && region.at<unsigned char>(c) != 0;
+  };
+  if (def.goal) {
+    out.goal = *def.goal;
+    if (!reachable(out.goal))
       throw ScenarioError(
           src.file, 0, 0,
           "the goal " + metres(out.goal) + " is not in the free space that holds the start");
+  } else if (!src.goals.empty()) {
+    // A building's map may hold goals in places the robot's free space does
+    // not reach (outdoors, behind a closed door): the first one it does.
+    const auto taken = std::find_if(src.goals.begin(), src.goals.end(),
+                                    [&](const MapGoal& goal) { return reachable(goal.point); });
+    if (taken == src.goals.end()) {
+      const MapGoal& first = src.goals.front();
+      throw ScenarioError(
+          src.file, first.line, 1,
+          src.goals.size() == 1
+              ? "the map's goal " + metres(first.point) +
+                    " is not in the free space that holds the start; give --goal X,Y"
+              : "none of the map's " + std::to_string(src.goals.size()) +
+                    " goals is in the free space that holds the start (this one at " +
+                    metres(first.point) + " is the first); give --goal X,Y");
+    }
+    out.goal = taken->point;
+    out.goal_heading_rad = taken->heading_rad;
+    out.goal_line = taken->line;
+    out.goals_skipped = static_cast<std::size_t>(taken - src.goals.begin());
   } else {
     const cv::Point best = farthest_reachable(region, g, s);
     out.goal = g.centre(best.x, best.y);

@@ -10,6 +10,14 @@
 
 namespace sectornav::tools {
 
+/// A Goal or GoalWithHeading cairn: where, its heading (GoalWithHeading),
+/// and the file's line that gives it.
+struct MapGoal {
+  Vec2 point;
+  std::optional<double> heading_rad;
+  int line = 0;
+};
+
 /// What a map file holds, in metres in the file's frame.
 struct MapSource {
   std::string file;
@@ -19,8 +27,7 @@ struct MapSource {
   std::vector<Ring> filled;                  ///< ForbiddenArea cairns (rectangles).
   std::vector<Ring> objects;                 ///< Sim.BoxObstacle cairns: the world's boxes.
   std::optional<Pose2> home;                 ///< RobotHome, else Dock.
-  std::optional<Vec2> goal;                  ///< The first Goal or GoalWithHeading.
-  std::optional<double> goal_heading_rad;    ///< Of a GoalWithHeading.
+  std::vector<MapGoal> goals;                ///< Goal and GoalWithHeading cairns, in file order.
   // A ROS map: the occupancy image (row 0 at the top), 255 where occupied,
   // 128 unknown, 0 free; `origin` is the lower-left corner of pixel
   // (rows - 1, 0), `resolution_m` its side.
@@ -43,7 +50,7 @@ struct ImportDef {
   double simplify_m = 0.05;    ///< Douglas–Peucker tolerance.
   double min_area_m2 = 0.02;   ///< Obstacles smaller than this are dropped (stray points).
   std::optional<Pose2> start;  ///< Overrides the map's RobotHome / Dock.
-  std::optional<Vec2> goal;    ///< Overrides the map's Goal.
+  std::optional<Vec2> goal;    ///< Overrides the map's Goals.
   /// The unit the scenario is written in: the rings are checked as the file
   /// will hold them, rounded to the digits scenario_yaml() writes.
   LengthUnit units = LengthUnit::Metre;
@@ -58,6 +65,10 @@ struct ImportedMap {
   Vec2 goal;
   std::optional<double> goal_heading_rad;
   bool goal_chosen = false;  ///< The goal was picked as the farthest reachable point.
+  /// The goal is the map's: the Goal cairn's line, and how many Goals before
+  /// it lie outside the free space that holds the start (skipped).
+  int goal_line = 0;
+  std::size_t goals_skipped = 0;
   /// Length of the shortest 4-connected way through the raster's free cells
   /// from the start to the goal, metres (at least the straight line's; a
   /// route's budget: scenario_yaml() writes navigator limits from it).
@@ -68,9 +79,12 @@ struct ImportedMap {
 };
 
 /// Rasterizes, closes gaps, takes the free region that holds the start,
-/// traces and simplifies it. Throws ScenarioError (naming `src.file`) for a
-/// start outside free space, a free region that reaches the edge of the map,
-/// or no start at all.
+/// traces and simplifies it. The goal: ImportDef::goal, else the first of
+/// the map's Goals in the free space that holds the start, else the
+/// reachable point farthest from the start. Throws ScenarioError (naming
+/// `src.file`) for a start outside free space, a free region that reaches
+/// the edge of the map, no start at all, a given goal outside the start's
+/// free space, or a map whose Goals all lie outside it.
 ImportedMap import_map(const MapSource& src, const ImportDef& def);
 
 /// The scenario text of an imported map, in `units`, with the sonar of the
