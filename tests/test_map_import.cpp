@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -196,6 +196,36 @@ TEST(ImportRos, AKnownPolygonMapComesBack) {
   EXPECT_EQ(walls_and_corners(sc.map), walls_and_corners(lab.map));
   EXPECT_LE(hausdorff(sc.map, lab.map), 2 * res + 0.01);
   EXPECT_NEAR(sc.map.free_area(), lab.map.free_area(), 0.05 * lab.map.free_area());
+
+  // The same map in the other forms map_server reads gives the same walls:
+  // negated (negate: true, white occupied), an RGBA PNG (the mean of the
+  // colours; alpha is no colour), mode: scale, and mode: raw (the pixel is
+  // the occupancy value: 0 free, 100 occupied, 255 unknown).
+  const std::string where = "resolution: 0.02\norigin: [" + std::to_string(b.min.x) + ", " +
+                            std::to_string(b.min.y) + ", 0.0]\n";
+  const auto same = [&](const std::string& name, const cv::Mat& image, const std::string& ext,
+                        const std::string& keys) {
+    ASSERT_TRUE(cv::imwrite(scratch(name + ext).string(), image)) << name;
+    write(scratch(name + ".yaml"), "image: " + name + ext + "\n" + where + keys);
+    const Scenario other = imported(scratch(name + ".yaml").string(), def);
+    EXPECT_EQ(other.map.boundary(), sc.map.boundary()) << name;
+    ASSERT_EQ(other.map.obstacle_count(), sc.map.obstacle_count()) << name;
+    for (std::size_t k = 0; k < sc.map.obstacle_count(); ++k)
+      EXPECT_EQ(other.map.obstacle(k), sc.map.obstacle(k)) << name;
+  };
+  same("negated", 255 - img, ".pgm", "negate: true\n");
+  cv::Mat rgba;
+  cv::cvtColor(img, rgba, cv::COLOR_GRAY2BGRA);
+  std::vector<cv::Mat> planes;
+  cv::split(rgba, planes);
+  planes[3].setTo(0, img == 205);  // unknown ground transparent, as some editors save it
+  cv::merge(planes, rgba);
+  same("rgba", rgba, ".png", "negate: 0\nmode: trinary\n");
+  same("scale", img, ".pgm", "mode: scale\n");
+  cv::Mat raw(img.size(), CV_8U, cv::Scalar(255));
+  raw.setTo(0, img == 254);
+  raw.setTo(100, img == 0);
+  same("raw", raw, ".png", "mode: raw\n");
 }
 
 TEST(ExportImport, RoundTripGivesTheSameWallsWithinTheResolution) {
@@ -257,8 +287,8 @@ TEST(ImportRings, AreCheckedAsTheFileWillHoldThem) {
 TEST(ImportArMap, TheGoalIsTheFirstOfTheMapsGoalsTheStartCanReach) {
   const std::string head =
       "2D-Map\nCairn: RobotHome 1000 1000 0 \"\" ICON \"\"\n"
-      "Cairn: Goal 6000 1000 0 \"\" ICON \"outdoors\"\n"          // line 3: beyond the east wall
-      "Cairn: Goal 2000 -500 0 \"\" ICON \"below\"\n";            // line 4: beyond the south wall
+      "Cairn: Goal 6000 1000 0 \"\" ICON \"outdoors\"\n"  // line 3: beyond the east wall
+      "Cairn: Goal 2000 -500 0 \"\" ICON \"below\"\n";    // line 4: beyond the south wall
   const std::string walls = "LINES\n0 0 4000 0\n4000 0 4000 3000\n4000 3000 0 3000\n0 3000 0 0\n";
   const fs::path file = scratch("goals.map");
   write(file, head + "Cairn: GoalWithHeading 3000 2000 90 \"\" ICON \"desk\"\n" +  // line 5
@@ -314,6 +344,10 @@ TEST(ImportErrors, EachWithItsFileLineAndColumn) {
             ":1:8: the image " + scratch("nowhere.pgm").string() + " does not load (PGM or PNG)");
   EXPECT_EQ(error_of("image: a.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "res.yaml"),
             ":2:13: resolution must be positive (metres per pixel) and at most 10");
+  EXPECT_EQ(error_of("image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: binary\n", "mode.yaml"),
+            ":4:7: mode must be trinary, scale or raw, got 'binary'");
+  EXPECT_EQ(error_of("image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 2\n", "neg.yaml"),
+            ":4:9: negate must be 0 or 1");
 }
 
 }  // namespace

@@ -242,25 +242,67 @@ MapSource read_ros(const std::string& path, const std::string& text) {
   if (!(free_t >= 0.0 && free_t < occ_t && occ_t <= 1.0))
     fail(root["occupied_thresh"] ? root["occupied_thresh"] : root,
          "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
-  const int negate = root["negate"] ? static_cast<int>(num(root["negate"], "negate")) : 0;
-  if (root["mode"] && root["mode"].as<std::string>() != "trinary")
-    fail(root["mode"], "only mode: trinary is supported");
+  // negate: 0 or 1 as map_server writes it; true or false as YAML people write.
+  bool negate = false;
+  if (const YAML::Node n = root["negate"]) {
+    const std::string t = n.IsScalar() ? n.Scalar() : std::string();
+    if (t == "true" || t == "false") {
+      negate = t == "true";
+    } else {
+      const double v = num(n, "negate");
+      if (v != 0.0 && v != 1.0) fail(n, "negate must be 0 or 1");
+      negate = v == 1.0;
+    }
+  }
+  // mode: trinary (the default) and scale give the same walls (scale's
+  // shades between the thresholds are neither free nor occupied); raw takes
+  // the pixel as map_server's occupancy value, 0-100, anything else unknown.
+  enum class Mode { Trinary, Scale, Raw } mode = Mode::Trinary;
+  if (const YAML::Node n = root["mode"]) {
+    const std::string t = n.IsScalar() ? n.Scalar() : std::string();
+    if (t == "scale")
+      mode = Mode::Scale;
+    else if (t == "raw")
+      mode = Mode::Raw;
+    else if (t != "trinary")
+      fail(n, "mode must be trinary, scale or raw, got '" + t + "'");
+  }
   fs::path img = image.as<std::string>();
   if (img.is_relative()) img = fs::path(path).parent_path() / img;
-  const cv::Mat gray = cv::imread(img.string(), cv::IMREAD_GRAYSCALE);
-  if (gray.empty()) fail(image, "the image " + img.string() + " does not load (PGM or PNG)");
-  m.rows = gray.rows;
-  m.cols = gray.cols;
+  cv::Mat pixels = cv::imread(img.string(), cv::IMREAD_UNCHANGED);
+  if (pixels.empty()) fail(image, "the image " + img.string() + " does not load (PGM or PNG)");
+  if (pixels.depth() == CV_16U) pixels.convertTo(pixels, CV_8U, 1.0 / 257.0);
+  if (pixels.depth() != CV_8U)
+    fail(image, "the image " + img.string() + " has neither 8 nor 16 bits a channel");
+  // As map_server: the mean of the colour channels (an alpha channel, the
+  // last of two or four, is not one of them).
+  const int channels = pixels.channels();
+  const int colours = channels == 2 || channels == 4 ? channels - 1 : channels;
+  m.rows = pixels.rows;
+  m.cols = pixels.cols;
   m.cells.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols));
-  for (int r = 0; r < m.rows; ++r)
+  for (int r = 0; r < m.rows; ++r) {
+    const unsigned char* row = pixels.ptr<unsigned char>(r);
     for (int c = 0; c < m.cols; ++c) {
-      const double v = gray.at<unsigned char>(r, c) / 255.0;
-      const double p = negate ? v : 1.0 - v;  // occupancy probability
+      int sum = 0;
+      for (int k = 0; k < colours; ++k) sum += row[c * channels + k];
+      double v = static_cast<double>(sum) / colours;
+      if (negate) v = 255.0 - v;
+      unsigned char cell = 128;
+      if (mode == Mode::Raw) {
+        const long value = std::lround(v);
+        if (value <= 100) {
+          const double p = value / 100.0;
+          cell = p > occ_t ? 255 : p < free_t ? 0 : 128;
+        }
+      } else {
+        const double p = (255.0 - v) / 255.0;  // occupancy probability
+        cell = p > occ_t ? 255 : p < free_t ? 0 : 128;
+      }
       m.cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols) +
-              static_cast<std::size_t>(c)] = p > occ_t    ? 255
-                                             : p < free_t ? 0
-                                                          : 128;
+              static_cast<std::size_t>(c)] = cell;
     }
+  }
   return m;
 }
 
