@@ -343,7 +343,9 @@ TEST(ImportErrors, EachWithItsFileLineAndColumn) {
   EXPECT_EQ(error_of("image: nowhere.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n", "noimg.yaml"),
             ":1:8: the image " + scratch("nowhere.pgm").string() + " does not load (PGM or PNG)");
   EXPECT_EQ(error_of("image: a.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "res.yaml"),
-            ":2:13: resolution must be positive (metres per pixel) and at most 10");
+            ":2:13: resolution must be from 0.005 to 10 (metres per pixel)");
+  EXPECT_EQ(error_of("image: a.pgm\nresolution: 1e-9\norigin: [0, 0, 0]\n", "fine.yaml"),
+            ":2:13: resolution must be from 0.005 to 10 (metres per pixel)");
   EXPECT_EQ(error_of("image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: binary\n", "mode.yaml"),
             ":4:7: mode must be trinary, scale or raw, got 'binary'");
   EXPECT_EQ(error_of("image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 2\n", "neg.yaml"),

@@ -227,8 +227,10 @@ MapSource read_ros(const std::string& path, const std::string& text) {
   const YAML::Node image = need("image");
   if (!image.IsScalar()) fail(image, "image must be a file name");
   m.resolution_m = num(need("resolution"), "resolution");
-  if (!(m.resolution_m > 0.0 && m.resolution_m <= 10.0))
-    fail(root["resolution"], "resolution must be positive (metres per pixel) and at most 10");
+  // As --resolution's lower bound: finer, the gap-closing disc alone would
+  // take gigabytes (a 1e-9 m resolution ran OpenCV out of memory).
+  if (!(m.resolution_m >= 0.005 && m.resolution_m <= 10.0))
+    fail(root["resolution"], "resolution must be from 0.005 to 10 (metres per pixel)");
   const YAML::Node origin = need("origin");
   if (!origin.IsSequence() || origin.size() != 3)
     fail(origin, "origin must be [x, y, yaw] (metres, radians)");
@@ -240,7 +242,9 @@ MapSource read_ros(const std::string& path, const std::string& text) {
       root["occupied_thresh"] ? num(root["occupied_thresh"], "occupied_thresh") : 0.65;
   const double free_t = root["free_thresh"] ? num(root["free_thresh"], "free_thresh") : 0.196;
   if (!(free_t >= 0.0 && free_t < occ_t && occ_t <= 1.0))
-    fail(root["occupied_thresh"] ? root["occupied_thresh"] : root,
+    fail(root["occupied_thresh"] ? root["occupied_thresh"]
+         : root["free_thresh"]   ? root["free_thresh"]
+                                 : root,
          "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
   // negate: 0 or 1 as map_server writes it; true or false as YAML people write.
   bool negate = false;
@@ -265,7 +269,8 @@ MapSource read_ros(const std::string& path, const std::string& text) {
     else if (t == "raw")
       mode = Mode::Raw;
     else if (t != "trinary")
-      fail(n, "mode must be trinary, scale or raw, got '" + t + "'");
+      fail(n, "mode must be trinary, scale or raw" +
+                  (n.IsScalar() ? ", got '" + t + "'" : std::string(" (a word)")));
   }
   fs::path img = image.as<std::string>();
   if (img.is_relative()) img = fs::path(path).parent_path() / img;
