@@ -106,5 +106,65 @@ TEST(Simplify, FilletedRoomCornersAreRestored) {
   EXPECT_EQ(restore_corners(notch, 0.4, 0.4).size(), notch.size());
 }
 
+// A wall traced from scan points as facets that turn by a few degrees each
+// way (a 4 m wall in 0.3 m pieces, its vertices up to 4 cm off the line):
+// the facets merge into the wall, the room's right angles and a 0.1 m door
+// jamb stay, and every vertex dropped lies within the tolerance of the
+// result (checked against the input vertex by vertex).
+TEST(Simplify, AJaggedWallsFacetsMergeIntoOneWallAndCornersStay) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> off(-0.04, 0.04);
+  Ring ring{{0, 0}};
+  for (int k = 1; k < 13; ++k) ring.push_back({0.3 * k, off(rng)});  // the jagged south wall
+  // The room's east side with a jamb: 0.1 m in and out at right angles.
+  for (const Vec2 v :
+       std::vector<Vec2>{{4, 0}, {4, 1}, {3.9, 1}, {3.9, 1.9}, {4, 1.9}, {4, 3}, {0, 3}})
+    ring.push_back(v);
+  const double turn = 30.0 * std::numbers::pi / 180.0, tol = 0.15;
+  const Ring s = merge_shallow_turns(ring, turn, tol);
+  EXPECT_FALSE(check_ring(s, 1e-9));
+  // The south wall is one edge from (0, 0) to (4, 0); then the jamb's four
+  // vertices and the room's other three corners: eight in all.
+  ASSERT_EQ(s.size(), 8u);
+  EXPECT_EQ(s[0], (Vec2{0, 0}));
+  EXPECT_EQ(s[1], (Vec2{4, 0}));
+  for (const Vec2 v : ring) EXPECT_LE(distance_to_ring(s, v), tol + 1e-12);
+  // Turns sharper than the limit stay at any tolerance.
+  const Ring zig{{0, 0}, {1, 0}, {1.05, 0.05}, {1.1, 0}, {3, 0}, {3, 2}, {0, 2}};
+  EXPECT_EQ(merge_shallow_turns(zig, turn, 1.0).size(), zig.size());
+  // A tolerance of nothing drops only vertices on the line.
+  const Ring flat{{0, 0}, {1, 0}, {2, 0}, {2, 0.01}, {3, 0}, {3, 2}, {0, 2}};
+  const Ring kept = merge_shallow_turns(flat, turn, 0.0);
+  EXPECT_EQ(kept.size(), flat.size() - 1);
+
+  // Random jagged rooms: whatever is merged, every input vertex stays within
+  // the tolerance of the output ring, and the output's vertices are input
+  // vertices in order.
+  for (int trial = 0; trial < 50; ++trial) {
+    std::uniform_real_distribution<double> jitter(-0.03, 0.03);
+    Ring room;
+    const Vec2 c[4] = {{0, 0}, {5, 0}, {5, 4}, {0, 4}};
+    for (int k = 0; k < 4; ++k)
+      for (int i = 0; i < 20; ++i) {
+        const Vec2 p = c[k] + (c[(k + 1) % 4] - c[k]) * (i / 20.0);
+        room.push_back(i == 0 ? p : p + Vec2{jitter(rng), jitter(rng)});
+      }
+    const Ring m = merge_shallow_turns(room, turn, 0.05);
+    EXPECT_GE(m.size(), 4u);
+    EXPECT_LT(m.size(), room.size());
+    for (const Vec2 v : room) EXPECT_LE(distance_to_ring(m, v), 0.05 + 1e-12) << trial;
+    std::size_t at = 0;
+    for (const Vec2 v : m) {
+      while (at < room.size() && !(room[at] == v)) ++at;
+      EXPECT_LT(at, room.size()) << "an output vertex not in the input, in order";
+    }
+    for (const Vec2 corner : c) {
+      double nearest = 1e9;
+      for (const Vec2 v : m) nearest = std::min(nearest, norm(v - corner));
+      EXPECT_LT(nearest, 1e-12) << "a room corner went";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sectornav

@@ -2,9 +2,12 @@
 
 #include "sectornav/core/map.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <tuple>
+#include <vector>
 
 namespace sectornav {
 
@@ -397,6 +400,58 @@ Ring offset_ring(const Ring& ring, double d_m) {
     if (ok) cur[i] = out[i];
   }
   return cur;
+}
+
+}  // namespace sectornav
+
+namespace sectornav {
+
+Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance_m) {
+  const std::size_t n = ring.size();
+  if (n <= 3) return ring;
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  // For each kept vertex, the vertices dropped after it (up to the next kept
+  // one), so that a merge is checked against every vertex it replaces.
+  std::vector<std::vector<Vec2>> dropped(n);
+  std::vector<std::size_t> next(n), prev(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    next[i] = (i + 1) % n;
+    prev[i] = (i + n - 1) % n;
+  }
+  // The deviation that dropping vertex i would cost (infinite: it may not go).
+  const auto cost = [&](std::size_t i) {
+    const std::size_t a = prev[i], b = next[i];
+    const Vec2 u = ring[i] - ring[a], v = ring[b] - ring[i];
+    if (norm(u) <= 0.0 || norm(v) <= 0.0) return 0.0;
+    if (std::abs(std::atan2(cross(u, v), dot(u, v))) > max_turn_rad) return kNever;
+    double worst = distance_to_segment(ring[i], ring[a], ring[b]);
+    for (const std::size_t k : {a, i})
+      for (const Vec2 p : dropped[k])
+        worst = std::max(worst, distance_to_segment(p, ring[a], ring[b]));
+    return worst <= tolerance_m ? worst : kNever;
+  };
+  std::vector<double> costs(n);
+  for (std::size_t i = 0; i < n; ++i) costs[i] = cost(i);
+  std::vector<bool> alive(n, true);
+  for (std::size_t count = n; count > 3; --count) {
+    // The least deviation first; ties to the lower index (deterministic).
+    std::size_t best = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (alive[i] && costs[i] < kNever && (best == n || costs[i] < costs[best])) best = i;
+    if (best == n) break;
+    const std::size_t a = prev[best], b = next[best];
+    dropped[a].push_back(ring[best]);
+    dropped[a].insert(dropped[a].end(), dropped[best].begin(), dropped[best].end());
+    alive[best] = false;
+    next[a] = b;
+    prev[b] = a;
+    costs[a] = cost(a);
+    costs[b] = cost(b);
+  }
+  Ring out;
+  for (std::size_t i = 0; i < n; ++i)
+    if (alive[i]) out.push_back(ring[i]);
+  return out;
 }
 
 }  // namespace sectornav
