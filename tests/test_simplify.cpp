@@ -121,7 +121,7 @@ TEST(Simplify, AJaggedWallsFacetsMergeIntoOneWallAndCornersStay) {
        std::vector<Vec2>{{4, 0}, {4, 1}, {3.9, 1}, {3.9, 1.9}, {4, 1.9}, {4, 3}, {0, 3}})
     ring.push_back(v);
   const double turn = 30.0 * std::numbers::pi / 180.0, tol = 0.15;
-  const Ring s = merge_shallow_turns(ring, turn, tol);
+  const Ring s = merge_shallow_turns(ring, turn, tol, 0.05);
   EXPECT_FALSE(check_ring(s, 1e-9));
   // The south wall is one edge from (0, 0) to (4, 0); then the jamb's four
   // vertices and the room's other three corners: eight in all.
@@ -131,10 +131,22 @@ TEST(Simplify, AJaggedWallsFacetsMergeIntoOneWallAndCornersStay) {
   for (const Vec2 v : ring) EXPECT_LE(distance_to_ring(s, v), tol + 1e-12);
   // Turns sharper than the limit stay at any tolerance.
   const Ring zig{{0, 0}, {1, 0}, {1.05, 0.05}, {1.1, 0}, {3, 0}, {3, 2}, {0, 2}};
-  EXPECT_EQ(merge_shallow_turns(zig, turn, 1.0).size(), zig.size());
+  EXPECT_EQ(merge_shallow_turns(zig, turn, 1.0, 1.0).size(), zig.size());
+  // A round pillar drawn as a 16-gon (0.3 m radius: turns of 22.5 degrees;
+  // dropping a vertex moves the outline 2.3 cm) turns one way only: it is
+  // held to the one-way tolerance, not the zigzags' 0.15 m.
+  Ring pillar;
+  for (int k = 0; k < 16; ++k) {
+    const double a = k * std::numbers::pi / 8.0;
+    pillar.push_back({2.0 + 0.3 * std::cos(a), 1.5 + 0.3 * std::sin(a)});
+  }
+  EXPECT_EQ(merge_shallow_turns(pillar, turn, tol, 0.01).size(), pillar.size());
+  const Ring coarser = merge_shallow_turns(pillar, turn, tol, 0.05);
+  EXPECT_LT(coarser.size(), pillar.size());
+  for (const Vec2 v : pillar) EXPECT_LE(distance_to_ring(coarser, v), 0.05 + 1e-12);
   // A tolerance of nothing drops only vertices on the line.
   const Ring flat{{0, 0}, {1, 0}, {2, 0}, {2, 0.01}, {3, 0}, {3, 2}, {0, 2}};
-  const Ring kept = merge_shallow_turns(flat, turn, 0.0);
+  const Ring kept = merge_shallow_turns(flat, turn, 0.0, 0.0);
   EXPECT_EQ(kept.size(), flat.size() - 1);
 
   // Random jagged rooms: whatever is merged, every input vertex stays within
@@ -149,7 +161,7 @@ TEST(Simplify, AJaggedWallsFacetsMergeIntoOneWallAndCornersStay) {
         const Vec2 p = c[k] + (c[(k + 1) % 4] - c[k]) * (i / 20.0);
         room.push_back(i == 0 ? p : p + Vec2{jitter(rng), jitter(rng)});
       }
-    const Ring m = merge_shallow_turns(room, turn, 0.05);
+    const Ring m = merge_shallow_turns(room, turn, 0.05, 0.05);
     EXPECT_GE(m.size(), 4u);
     EXPECT_LT(m.size(), room.size());
     for (const Vec2 v : room) EXPECT_LE(distance_to_ring(m, v), 0.05 + 1e-12) << trial;

@@ -406,7 +406,12 @@ Ring offset_ring(const Ring& ring, double d_m) {
 
 namespace sectornav {
 
-Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance_m) {
+// A turn this small is no corner of any shape: a vertex there may go
+// wherever the outline turns next.
+constexpr double kNearlyStraight_rad = 3.0 * std::numbers::pi / 180.0;
+
+Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance_m,
+                         double one_way_tolerance_m) {
   const std::size_t n = ring.size();
   if (n <= 3) return ring;
   constexpr double kNever = std::numeric_limits<double>::infinity();
@@ -419,16 +424,28 @@ Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance
     prev[i] = (i + n - 1) % n;
   }
   // The deviation that dropping vertex i would cost (infinite: it may not go).
+  // The signed turn of the outline at vertex i (its neighbours as they are).
+  const auto turn_at = [&](std::size_t i) {
+    const Vec2 u = ring[i] - ring[prev[i]], v = ring[next[i]] - ring[i];
+    return std::atan2(cross(u, v), dot(u, v));
+  };
   const auto cost = [&](std::size_t i) {
     const std::size_t a = prev[i], b = next[i];
     const Vec2 u = ring[i] - ring[a], v = ring[b] - ring[i];
     if (norm(u) <= 0.0 || norm(v) <= 0.0) return 0.0;
-    if (std::abs(std::atan2(cross(u, v), dot(u, v))) > max_turn_rad) return kNever;
+    const double turn = turn_at(i);
+    if (std::abs(turn) > max_turn_rad) return kNever;
+    // A zigzag, or nearly straight: a wall traced through noise turns one
+    // way and back. Where the outline keeps turning one way (a round
+    // pillar drawn as a polygon, a curved wall), its vertices stay.
+    const bool zigzag =
+        turn * turn_at(a) < 0.0 || turn * turn_at(b) < 0.0 || std::abs(turn) <= kNearlyStraight_rad;
+    const double limit = zigzag ? tolerance_m : one_way_tolerance_m;
     double worst = distance_to_segment(ring[i], ring[a], ring[b]);
     for (const std::size_t k : {a, i})
       for (const Vec2 p : dropped[k])
         worst = std::max(worst, distance_to_segment(p, ring[a], ring[b]));
-    return worst <= tolerance_m ? worst : kNever;
+    return worst <= limit ? worst : kNever;
   };
   std::vector<double> costs(n);
   for (std::size_t i = 0; i < n; ++i) costs[i] = cost(i);
@@ -445,8 +462,7 @@ Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance
     alive[best] = false;
     next[a] = b;
     prev[b] = a;
-    costs[a] = cost(a);
-    costs[b] = cost(b);
+    for (const std::size_t k : {prev[a], a, b, next[b]}) costs[k] = cost(k);
   }
   Ring out;
   for (std::size_t i = 0; i < n; ++i)

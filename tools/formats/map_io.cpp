@@ -37,9 +37,11 @@ constexpr double kCyclesPerWayMetre = 1.5;
 // The largest raster an import makes (cells): 400 m x 400 m at 2.5 cm.
 constexpr double kMaxCells = 256e6;
 // Where a traced wall turns by at most this, its facets merge into one wall
-// while every vertex they had stays within this many --simplify of it.
+// while every vertex they had stays within this many --simplify of it (a
+// zigzag: an outline that keeps turning one way, within --simplify, as
+// Douglas-Peucker keeps it).
 // Measured on AMRISim's scanned maps (docs/maps.md): AMROffice's global
-// localization 49.0 -> 52.7 % over three seeds, columbia's 64 -> 72 %.
+// localization 49.0 -> 51.0 % over three seeds, columbia's 64 -> 72 %.
 constexpr double kShallowTurn_rad = 30.0 * std::numbers::pi / 180.0;
 constexpr double kShallowTolerance = 3.0;
 
@@ -378,7 +380,7 @@ Ring simplified(const Ring& raw, double tol, double close_m, double res, double 
   if (level == 0) {
     // The facets of a jagged scanned wall, one wall (docs/maps.md).
     const Ring walls = merge_shallow_turns(vectorize_ring(raw, tol, close_m, 0.5 * close_m),
-                                           kShallowTurn_rad, kShallowTolerance * tol);
+                                           kShallowTurn_rad, kShallowTolerance * tol, tol);
     if (Ring s = untangle_ring(offset_ring(walls, offset)); valid(s)) return s;
     if (valid(walls)) return walls;
   }

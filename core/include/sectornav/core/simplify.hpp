@@ -33,11 +33,15 @@ Ring restore_corners(const Ring& ring, double max_chamfer_m, double min_wall_m);
 Ring vectorize_ring(const Ring& traced, double tolerance_m, double max_chamfer_m,
                     double min_wall_m);
 
-/// Drops vertices where the ring turns by at most `max_turn_rad`, while every
-/// vertex a merged edge replaces lies within `tolerance_m` of it (the least
-/// deviation first): the facets of a jagged traced wall become one wall;
-/// corners that turn more stay, however short their edges.
-Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance_m);
+/// Drops vertices where the ring turns by at most `max_turn_rad`, the least
+/// deviation first, while every vertex a merged edge replaces lies within
+/// `tolerance_m` of it where the turn is a zigzag (next to a turn the other
+/// way, or under 3 degrees), within `one_way_tolerance_m` where the outline
+/// keeps turning one way (a round pillar drawn as a polygon, a curved wall):
+/// the facets of a jagged traced wall become one wall; corners that turn
+/// more stay, however short their edges.
+Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance_m,
+                         double one_way_tolerance_m);
 
 /// The ring without the small loops that moving vertices ties into it:
 /// where an edge crosses one of the next seven, the vertices between become
