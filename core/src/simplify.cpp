@@ -402,10 +402,6 @@ Ring offset_ring(const Ring& ring, double d_m) {
   return cur;
 }
 
-}  // namespace sectornav
-
-namespace sectornav {
-
 // A turn this small is no corner of any shape: a vertex there may go
 // wherever the outline turns next.
 constexpr double kNearlyStraight_rad = 3.0 * std::numbers::pi / 180.0;
@@ -423,12 +419,12 @@ Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance
     next[i] = (i + 1) % n;
     prev[i] = (i + n - 1) % n;
   }
-  // The deviation that dropping vertex i would cost (infinite: it may not go).
   // The signed turn of the outline at vertex i (its neighbours as they are).
   const auto turn_at = [&](std::size_t i) {
     const Vec2 u = ring[i] - ring[prev[i]], v = ring[next[i]] - ring[i];
     return std::atan2(cross(u, v), dot(u, v));
   };
+  // The deviation that dropping vertex i would cost (infinite: it may not go).
   const auto cost = [&](std::size_t i) {
     const std::size_t a = prev[i], b = next[i];
     const Vec2 u = ring[i] - ring[a], v = ring[b] - ring[i];
@@ -436,8 +432,8 @@ Ring merge_shallow_turns(const Ring& ring, double max_turn_rad, double tolerance
     const double turn = turn_at(i);
     if (std::abs(turn) > max_turn_rad) return kNever;
     // A zigzag, or nearly straight: a wall traced through noise turns one
-    // way and back. Where the outline keeps turning one way (a round
-    // pillar drawn as a polygon, a curved wall), its vertices stay.
+    // way and back. An outline that keeps turning one way (a round pillar
+    // drawn as a polygon, a curved wall) is held to the tighter tolerance.
     const bool zigzag =
         turn * turn_at(a) < 0.0 || turn * turn_at(b) < 0.0 || std::abs(turn) <= kNearlyStraight_rad;
     const double limit = zigzag ? tolerance_m : one_way_tolerance_m;

@@ -37,9 +37,9 @@ constexpr double kCyclesPerWayMetre = 1.5;
 // The largest raster an import makes (cells): 400 m x 400 m at 2.5 cm.
 constexpr double kMaxCells = 256e6;
 // Where a traced wall turns by at most this, its facets merge into one wall
-// while every vertex they had stays within this many --simplify of it (a
-// zigzag: an outline that keeps turning one way, within --simplify, as
-// Douglas-Peucker keeps it).
+// while every vertex they had stays within this many --simplify of it where
+// the turns zigzag (an outline that keeps turning one way stays within
+// --simplify, as Douglas-Peucker keeps it).
 // Measured on AMRISim's scanned maps (docs/maps.md): AMROffice's global
 // localization 49.0 -> 51.0 % over three seeds, columbia's 64 -> 72 %.
 constexpr double kShallowTurn_rad = 30.0 * std::numbers::pi / 180.0;
