@@ -118,10 +118,11 @@ class RegionGrower {
     const double quarter = 0.25 * f.width_rad();
     std::vector<double> ranges, central, along;
     for (const std::size_t k : g) {
-      const double r = items_[k].raw + dot(items_[k].offset, c);
+      const double ahead = dot(items_[k].offset, c);
+      const double r = items_[k].raw + ahead;
       ranges.push_back(r);
       if (std::abs(wrap_angle(items_[k].bearing - f.bearing_rad)) <= quarter) central.push_back(r);
-      along.push_back(dot(items_[k].offset, c));
+      along.push_back(ahead);
     }
     if (static_cast<int>(central.size()) >= def_.min_readings) ranges.swap(central);
     f.range_m = median(ranges);

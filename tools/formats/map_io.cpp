@@ -301,19 +301,17 @@ MapSource read_ros(const std::string& path, const std::string& text) {
       for (int k = 0; k < colours; ++k) sum += row[c * channels + k];
       double v = static_cast<double>(sum) / colours;
       if (negate) v = 255.0 - v;
-      unsigned char cell = 128;
-      if (mode == Mode::Raw) {
-        const long value = std::lround(v);
-        if (value <= 100) {
-          const double p = value / 100.0;
-          cell = p > occ_t ? 255 : p < free_t ? 0 : 128;
-        }
-      } else {
-        const double p = (255.0 - v) / 255.0;  // occupancy probability
-        cell = p > occ_t ? 255 : p < free_t ? 0 : 128;
-      }
+      // The occupancy probability; none where raw says unknown.
+      std::optional<double> p;
+      if (mode != Mode::Raw)
+        p = (255.0 - v) / 255.0;
+      else if (const long value = std::lround(v); value <= 100)
+        p = value / 100.0;
       m.cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols) +
-              static_cast<std::size_t>(c)] = cell;
+              static_cast<std::size_t>(c)] = !p            ? 128
+                                             : *p > occ_t  ? 255
+                                             : *p < free_t ? 0
+                                                           : 128;
     }
   }
   return m;
