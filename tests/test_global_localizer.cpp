@@ -331,15 +331,32 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   EXPECT_TRUE(g.propose(silent).empty());
   const std::vector<ProbeMove> explore = g.explore(silent);
   ASSERT_FALSE(explore.empty());
-  const double far = 2.54 - GlobalLocalizerDef{}.explore_margin_m;
-  EXPECT_NEAR(explore.front().forward_m, far, 1e-12);
-  EXPECT_NEAR(explore.front().turn_rad, 0.0, 1e-12);
+  // First the exploring drives, on until an echo is heard near (ahead,
+  // then to either side); then, where none can start, fixed moves as far
+  // as the range allows.
+  const GlobalLocalizerDef def;
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_LT(i, explore.size());
+    EXPECT_EQ(explore[i].until_echo_m, def.explore_stop_m);
+    EXPECT_GE(explore[i].forward_m, def.explore_reach_m);
+    EXPECT_NEAR(std::abs(wrap_angle(explore[i].turn_rad)), i == 0 ? 0.0 : std::numbers::pi / 2,
+                1e-12);
+  }
+  const auto fixed = std::find_if(explore.begin(), explore.end(),
+                                  [](const ProbeMove& m) { return m.until_echo_m == 0.0; });
+  ASSERT_NE(fixed, explore.end());
+  const double far = 2.54 - def.explore_margin_m;
+  EXPECT_NEAR(fixed->forward_m, far, 1e-12);
+  EXPECT_NEAR(fixed->turn_rad, 0.0, 1e-12);
   // The move, then a scan that hears the end wall 1.96 m ahead.
   const Pose2 after{2.9, 4.0 - far, -90 * kDeg};
   robot.place(after);
   const robot::Scan heard = robot::scan(robot);
-  for (const ProbeMove& m : g.explore(heard)) EXPECT_LE(m.forward_m, 1.0);  // not silent
-  const EarlierScan earlier{silent, {explore.front().turn_rad, far, 0.0}};
+  for (const ProbeMove& m : g.explore(heard)) {  // not silent
+    EXPECT_LE(m.forward_m, 1.0);
+    EXPECT_EQ(m.until_echo_m, 0.0);
+  }
+  const EarlierScan earlier{silent, {fixed->turn_rad, far, 0.0}};
   const std::vector<PoseHypothesis> h = g.propose(heard, &earlier);
   ASSERT_FALSE(h.empty());
   int paid = 0;

@@ -1,6 +1,7 @@
 #include "sectornav/nav/global_localizer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -321,7 +322,8 @@ double GlobalLocalizer::free_to_sample(Vec2 from, Vec2 d, double max_m) const {
 ProbeMove GlobalLocalizer::clear_part(const Pose2& pose, const ProbeMove& move) const {
   const double s =
       free_to_sample(pose.position(), dir(pose.heading_rad + move.turn_rad), move.forward_m);
-  return {move.turn_rad, s > move.forward_m + 1e-9 ? move.forward_m : std::max(0.0, s - 0.1)};
+  return {move.turn_rad, s > move.forward_m + 1e-9 ? move.forward_m : std::max(0.0, s - 0.1),
+          move.until_echo_m};
 }
 
 std::vector<PoseHypothesis> GlobalLocalizer::refine_and_merge(std::vector<PoseHypothesis> h) const {
@@ -526,8 +528,10 @@ std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan) const {
       away = wrap_angle(m.bearing_rad - scan.start.heading_rad + std::numbers::pi);
     }
   // Nothing heard in a whole turn: no wall's normal meets it within the
-  // range, so the way is clear but for a wall's end; go as far as that
-  // allows, where something can be heard.
+  // range, so the way is clear but for a wall's end. First an exploring
+  // drive, on until an echo is heard near (a hall's middle can be farther
+  // from its walls than a fixed move goes); where none can start, as far
+  // as the range allows.
   const bool silent =
       scan.complete && std::none_of(scan.readings.begin(), scan.readings.end(),
                                     [](const robot::ScanReading& r) { return r.reading.range_m; });
@@ -535,7 +539,12 @@ std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan) const {
   std::vector<ProbeMove> out;
   const std::vector<double> lengths =
       silent ? std::vector<double>{far, 1.0} : std::vector<double>{1.0, 0.6};
-  for (const double turn : {0.0, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi})
+  const std::array<double, 3> turns{0.0, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi};
+  if (silent && def_.explore_stop_m > 0.0)
+    for (const double turn : turns)
+      out.push_back(
+          {wrap_angle(away + turn), std::max(far, def_.explore_reach_m), def_.explore_stop_m});
+  for (const double turn : turns)
     for (const double forward : lengths) out.push_back({wrap_angle(away + turn), forward});
   return out;
 }

@@ -652,11 +652,12 @@ void Navigator::probe_move(RunRecord& rec, const ProbeMove& move) {
   // The move is chosen blind to what the map lacks, and an exploring move
   // blind to the map too: the sonar, firing on the way, stops it short of
   // an echo in the robot's way (its body's width, kProbeStop_m beyond its
-  // front), as a bump would; the odometry says how far it went.
+  // front), as a bump would; an exploring drive ends at the first echo
+  // within its until_echo_m. The odometry says how far it went.
   const robot::RobotDescription& d = robot_.description();
   const double way = move.forward_m >= 0.0 ? 1.0 : -1.0;
   md.halt = [&] {
-    bool in_the_way = false;
+    bool halt = false;
     for (const robot::SonarReading& r : robot_.take_sonar()) {
       if (!r.range_m || r.sonar < 0 || static_cast<std::size_t>(r.sonar) >= d.sonars.size())
         continue;
@@ -664,11 +665,15 @@ void Navigator::probe_move(RunRecord& rec, const ProbeMove& move) {
       // The echo in the robot's frame.
       const Vec2 p =
           m.position() + Vec2{std::cos(m.heading_rad), std::sin(m.heading_rad)} * *r.range_m;
-      in_the_way = in_the_way || (p.x * way > 0.0 && std::abs(p.x) < d.radius_m + kProbeStop_m &&
-                                  std::abs(p.y) < d.radius_m + kProbeSide_m);
+      halt = halt ||
+             (p.x * way > 0.0 && std::abs(p.x) < d.radius_m + kProbeStop_m &&
+              std::abs(p.y) < d.radius_m + kProbeSide_m) ||
+             *r.range_m <= move.until_echo_m;
     }
-    return in_the_way;
+    return halt;
   };
+  // What the turn heard is not on the exploring drive's way.
+  if (move.until_echo_m > 0.0) robot_.take_sonar();
   robot::drive_straight(robot_, move.forward_m, md);
   robot::stop_and_settle(robot_);
   sample_trail(rec, robot_.odometry());
@@ -716,6 +721,11 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     h = lost ? g.propose(scan, &earlier) : g.confirm(h, earlier.step, setup_.motion, scan);
   }
   if (h.empty()) return false;
+  // At a start anywhere, scans that only ever fixed the robot along a wall
+  // (poses along every wall of a hall that no second wall's echo tells
+  // apart) found no pose: the next round goes on from there.
+  if (!on_the_way && !GlobalLocalizer::decided(h) && h.front().kind != LocalizationKind::Precise)
+    return false;
   // Lost on the way: the most likely hypothesis with a prior on how far
   // the robot can be from the old belief, carried by the odometry to the
   // last scan (a push or a slip, not a kidnapping: one of the look-alike

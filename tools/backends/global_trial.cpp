@@ -22,6 +22,12 @@
 
 namespace sectornav::tools {
 
+namespace {
+// An exploring drive's step between firings of the transducers: the
+// AmigoBot's 8 fire in about 0.3 s, 6 cm at a probe move's 0.2 m/s.
+constexpr double kExploreStep_m = 0.06;
+}  // namespace
+
 // --true must be where the robot can stand.
 void check_truth(const Scenario& sc, const sim::SimRobot& robot, const Pose2& truth) {
   if (!sc.map.in_free_space(truth.position()))
@@ -58,14 +64,39 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
     Pose2 next;
     for (const nav::ProbeMove& move : moves) {
       const double heading = wrap_angle(truth.heading_rad + move.turn_rad + kDeg * rng.normal());
-      const double forward = move.forward_m * (1.0 + 0.02 * rng.normal());
+      const double scale = 1.0 + 0.02 * rng.normal();
+      const auto at = [&](double s) {
+        return Pose2{truth.x_m + s * scale * std::cos(heading),
+                     truth.y_m + s * scale * std::sin(heading), heading};
+      };
+      if (move.until_echo_m > 0.0) {
+        // An exploring drive: on, every transducer firing each step, until
+        // one hears an echo that near, or the next step would touch
+        // something (the sonar or a bump stops it); the odometry says how
+        // far it went.
+        double s = 0.0;
+        for (; s + kExploreStep_m <= move.forward_m; s += kExploreStep_m) {
+          if (robot.world().collides(at(s + 2.0 * kExploreStep_m))) break;
+          robot.place(at(s));
+          bool heard = false;
+          for (std::size_t i = 0; i < robot.description().sonars.size(); ++i) {
+            const sim::Echo e = robot.world().fire(static_cast<int>(i));
+            heard = heard || (e.range_m && *e.range_m <= move.until_echo_m);
+          }
+          if (heard) break;
+        }
+        if (s < kExploreStep_m) continue;
+        next = at(s);
+        made = nav::ProbeMove{move.turn_rad, s};
+        break;
+      }
+      const double forward = move.forward_m * scale;
       bool blocked = false;
       for (double s = 0.0; s <= forward && !blocked; s += 0.05)
         blocked = robot.world().collides(
             {truth.x_m + s * std::cos(heading), truth.y_m + s * std::sin(heading), heading});
       if (blocked) continue;
-      next = {truth.x_m + forward * std::cos(heading), truth.y_m + forward * std::sin(heading),
-              heading};
+      next = at(move.forward_m);
       made = move;
       break;
     }

@@ -32,7 +32,7 @@
 ///    possible (each pair weighed by the product of their likelihoods).
 /// 5. A scan that proposes nothing (a single wall or corner in range, or
 ///    none): explore() moves away from the nearest echo — a scan that heard
-///    nothing at all, as far as the sonar's range says is clear — and the
+///    nothing at all, on until the sonar hears something near — and the
 ///    next scan proposes afresh; the scan that proposed nothing still
 ///    weighs its poses (EarlierScan): a pose whose way back leads where that
 ///    scan would have heard walls is unlikely.
@@ -95,6 +95,12 @@ struct GlobalLocalizerDef {
   /// have echoed, so only a wall's end can stand nearer; the clearance and
   /// the robot's stopping distance.
   double explore_margin_m = 0.5;
+  /// After a silent scan the exploring drive goes on, its sonar firing,
+  /// until an echo this near is heard (up to `explore_reach_m`): a hall
+  /// wider than twice the range is crossed to where its walls are heard,
+  /// instead of spending scans in its silent middle.
+  double explore_stop_m = 0.8;
+  double explore_reach_m = 10.0;
 };
 
 /// One pose the robot may be at, with its evidence.
@@ -115,7 +121,11 @@ struct EarlierScan {
 /// A short move of a confirmation: turn, then drive straight.
 struct ProbeMove {
   double turn_rad = 0.0;
-  double forward_m = 0.0;
+  double forward_m = 0.0;  ///< The drive; with `until_echo_m`, its longest.
+  /// Above 0: an exploring drive that ends where any transducer, firing on
+  /// the way, hears an echo this near (or where the way is blocked): the
+  /// odometry says how far it went.
+  double until_echo_m = 0.0;
 };
 
 class GlobalLocalizer {
@@ -160,9 +170,11 @@ class GlobalLocalizer {
 
   /// Where to go when a scan proposes nothing (a single wall or corner in
   /// range, or none): moves away from the nearest echo, then across it,
-  /// best first. After a scan that heard nothing at all the moves are as
-  /// long as the sonar's range less `explore_margin_m` (at least 1 m): in a
-  /// hall wider than twice the range, short moves stay where nothing is heard.
+  /// best first. After a scan that heard nothing at all they are exploring
+  /// drives (`until_echo_m` = `explore_stop_m`, up to `explore_reach_m`),
+  /// then moves as long as the sonar's range less `explore_margin_m` (at
+  /// least 1 m): in a hall wider than twice the range, short moves stay
+  /// where nothing is heard.
   std::vector<ProbeMove> explore(const robot::Scan& scan) const;
   /// The part of `move` from `pose` that keeps a probe move's clearance
   /// (clearance_m + clearance_per_m · s from the walls at s metres along, or
