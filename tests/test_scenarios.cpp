@@ -555,6 +555,37 @@ TEST(Scenarios, AGoalWhoseFixesAreLooserThanItsEllipseIsReachedByFusingThem) {
   }
 }
 
+// A goal in a room's corner, 0.25 m from both walls (import-map's default
+// goal, the reachable point farthest from the start, lies so): the belief
+// the subgoal chooser predicts there does not keep its ellipse clear of the
+// walls, so every subgoal is an ellipse limit at the robot, pushed on to
+// the path's end. Before, a subgoal pushed on to the goal kept its reason:
+// the robot stood within a centimetre of the goal, scanning, until the
+// 1200 s limit (seeds 1-3, 33-34 cycles each; a ROS map of a small arena
+// imported with its farthest point as the goal reached it in 6 of 10
+// runs). Pushed on to the path's end, a subgoal is the goal: its attempts
+// count and the run ends there.
+TEST(Scenarios, ASubgoalPushedOnToThePathsEndIsTheGoal) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[4,0],[4,3],[0,3]]
+  obstacles: [[[1.8,1.2],[2.2,1.2],[2.2,1.6],[1.8,1.6]]]
+robot: {start: [0.6, 0.6, 0], goal: [3.75, 2.75]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "corner.yaml");
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const SimRun r = run_seed(sc, seed);
+    ASSERT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
+    EXPECT_EQ(r.rec.reason, "goal reached") << "seed " << seed;
+    EXPECT_LT(norm(r.truth.position() - sc.robot.goal), 3 * kInch) << "seed " << seed;
+    EXPECT_LE(r.rec.iterations.size(), 10u) << "seed " << seed;
+    // The last cycle's subgoal is the goal itself.
+    ASSERT_FALSE(r.rec.iterations.empty());
+    EXPECT_EQ(r.rec.iterations.back().subgoal.reason, nav::SubgoalReason::Goal) << "seed " << seed;
+  }
+}
+
 // A goal whose only echoes are two pillars' faces 2.6 m away, heard from
 // the transducers (0.1-0.15 m ahead of the centre) though beyond the sonar's
 // range from the centre: the map explains them there, and the robot does

@@ -1142,6 +1142,12 @@ void Navigator::set_subgoal(IterationRecord& it, const Path& path, Progress& pro
     it.subgoal.point = it.subgoal.path.back();
     it.note += "no progress: subgoal pushed on; ";
   }
+  // Pushed on to the path's end: that is the goal (its attempts count, and
+  // a fix there is fused with the one before).
+  if (it.subgoal.along_m >= total && it.subgoal.reason != SubgoalReason::Goal) {
+    it.subgoal.reason = SubgoalReason::Goal;
+    it.subgoal.point = path.points.back();
+  }
 }
 
 void Navigator::after_drive(IterationRecord& it, RunRecord& rec, const DriveOutcome& drive,
