@@ -40,7 +40,7 @@ struct Lab {
     robot::Scan scan = robot::scan(robot);
     std::vector<PoseHypothesis> h = g.propose(scan);
     for (int k = 1; k < scans && (h.empty() || !GlobalLocalizer::decided(h)); ++k) {
-      const bool lost = h.empty();
+      const bool lost = GlobalLocalizer::lost(h);
       bool moved = false;
       for (const ProbeMove& m : lost ? g.explore(scan) : g.probes(h, &scan)) {
         const double heading = wrap_angle(truth.heading_rad + m.turn_rad);
@@ -352,9 +352,11 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   const Pose2 after{2.9, 4.0 - far, -90 * kDeg};
   robot.place(after);
   const robot::Scan heard = robot::scan(robot);
-  for (const ProbeMove& m : g.explore(heard)) {  // not silent
-    EXPECT_LE(m.forward_m, 1.0);
-    EXPECT_EQ(m.until_echo_m, 0.0);
+  for (const ProbeMove& m : g.explore(heard)) {  // not silent: along the wall heard, or short
+    if (m.until_echo_m > 0.0)
+      EXPECT_TRUE(m.until_ahead);
+    else
+      EXPECT_LE(m.forward_m, 1.0);
   }
   const EarlierScan earlier{silent, {fixed->turn_rad, far, 0.0}};
   const std::vector<PoseHypothesis> h = g.propose(heard, &earlier);
@@ -385,6 +387,45 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
                                 std::abs(wrap_angle(best.heading_rad + after.heading_rad)) < 0.1;
   EXPECT_TRUE(facing_this_end || facing_the_other)
       << "best (" << best.x_m << ", " << best.y_m << ")";
+}
+
+// One wall heard, in a 10 m x 8 m room, 1.2 m from its south wall and
+// metres from the others: the poses along every wall of the room fit the
+// scan, and none is precise — nothing to confirm (lost). Exploring then
+// drives along the wall first, on until an echo ahead (the wall followed
+// beside the robot does not end it): the room's corners are at the wall's
+// ends. Checked against the room's geometry: the drive's direction is the
+// wall's.
+TEST(GlobalLocalizer, OneWallHeardIsNothingToConfirmAndTheDriveGoesAlongIt) {
+  const Scenario sc = parse_scenario(R"(units: m
+map: {boundary: [[0,0],[10,0],[10,8],[0,8]]}
+robot: {start: [5, 1.2, 30], goal: [1, 1]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "room.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const GlobalLocalizer g(sm, sc.map, sc.localizer);
+  sim::SimRobot robot(sim_robot_def(sc));
+  const Pose2 truth{5.0, 1.2, 30 * kDeg};
+  robot.place(truth);
+  const robot::Scan scan = robot::scan(robot);
+  const std::vector<PoseHypothesis> h = g.propose(scan);
+  for (const PoseHypothesis& x : h) EXPECT_NE(x.kind, LocalizationKind::Precise);
+  EXPECT_TRUE(GlobalLocalizer::lost(h));
+  const std::vector<ProbeMove> moves = g.explore(scan);
+  ASSERT_GE(moves.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(moves[i].until_echo_m, GlobalLocalizerDef{}.explore_stop_m);
+    EXPECT_TRUE(moves[i].until_ahead);
+    // The turn is relative to the scan's start heading, the truth's.
+    const double way = truth.heading_rad + moves[i].turn_rad;
+    EXPECT_LT(std::abs(std::sin(way)), std::sin(10 * kDeg)) << "along the south wall";
+  }
+  // Precise hypotheses are something to confirm.
+  PoseHypothesis precise;
+  precise.kind = LocalizationKind::Precise;
+  EXPECT_FALSE(GlobalLocalizer::lost({h.empty() ? precise : h.front(), precise}));
+  EXPECT_TRUE(GlobalLocalizer::lost({}));
 }
 
 // A robot 0.3 m from a room's wall, near its end: the room's corners at

@@ -495,13 +495,17 @@ TEST(Scenarios, AStartAnywhereOnTheOfficeFloorScansOnUntilTheLookAlikesAreToldAp
 // the exploring drive goes on, its sonar firing, until an echo within
 // 0.8 m (up to 10 m at a time): the robot crosses the hall to a wall
 // without touching it (a silent scan says no wall's normal meets the robot
-// within the range). There one wall is heard at a time, and the poses along
-// every wall of a plain rectangle are never told apart: each round of
-// kStartAnywhereScans ends with no precise pose, and after
-// kStartAnywhereRounds rounds the run ends saying so, rather than set off
-// on a guess (before the exploring drives, 2.04 m moves kept the robot in
-// the silent middle for the whole first round).
-TEST(Scenarios, AStartAnywhereThatHearsNothingMovesOnAndTriesAgain) {
+// within the range). There one wall is heard, which fixes no pose (poses
+// along every wall fit it), and the next drive goes along that wall, on
+// until an echo ahead: to a corner, where two walls and the corner fix the
+// pose — up to the hall's half-turn symmetry, which no scan can tell
+// apart. Checked against the hall's geometry: the belief when the first
+// cycle starts is the truth or its mirror through the hall's centre.
+// (Before the drives along a wall, every round ended with poses along
+// the walls and no precise one, and the run with "no pose"; before the
+// exploring drives, 2.04 m moves kept the robot in the silent middle for
+// the whole first round.)
+TEST(Scenarios, AStartAnywhereThatHearsNothingCrossesTheHallToACorner) {
   constexpr double kW = 30.0, kH = 26.0;
   Scenario sc = parse_scenario(R"(units: m
 map: {boundary: [[0,0],[30,0],[30,26],[0,26]]}
@@ -511,22 +515,24 @@ navigator: {max_time: 900}
 )",
                                "hall.yaml");
   const SimRun r = run_seed(sc, 1, nav::Navigator::kStartAnywhereScans);
-  // Every round, and no more than the rounds allow.
-  EXPECT_EQ(r.rec.global_scans,
-            nav::Navigator::kStartAnywhereScans * nav::Navigator::kStartAnywhereRounds);
-  EXPECT_FALSE(r.rec.reached);
-  EXPECT_EQ(r.rec.reason, "global localization: no pose of the map explains the scans");
-  // Across the hall, to a wall: the truth's trail comes within a metre of
-  // one (the hall's geometry), metres from the start.
-  double farthest = 0.0, nearest_wall = kW;
+  // Found in the first round.
+  EXPECT_LE(r.rec.global_scans, nav::Navigator::kStartAnywhereScans);
+  ASSERT_FALSE(r.rec.iterations.empty()) << r.rec.reason;
+  const nav::IterationRecord& first = r.rec.iterations.front();
+  ASSERT_TRUE(first.true_at_scan.has_value());
+  const Vec2 believed = first.belief_before.pose().position();
+  // Where the cycle began: the truth's trail at its start.
+  std::optional<Vec2> truth;
   for (const nav::TrailPoint& p : r.rec.trail)
-    if (p.true_pose) {
-      const Vec2 q = p.true_pose->position();
-      farthest = std::max(farthest, norm(q - sc.robot.start.position()));
-      nearest_wall = std::min({nearest_wall, q.x, kW - q.x, q.y, kH - q.y});
-    }
-  EXPECT_GT(farthest, 10.0);
-  EXPECT_LT(nearest_wall, 1.0);
+    if (p.true_pose && p.t_s <= first.t_start_s) truth = p.true_pose->position();
+  ASSERT_TRUE(truth.has_value());
+  const Vec2 mirror{kW - truth->x, kH - truth->y};
+  EXPECT_LT(std::min(norm(believed - *truth), norm(believed - mirror)), 0.2)
+      << "believed (" << believed.x << ", " << believed.y << "), truth (" << truth->x << ", "
+      << truth->y << ")";
+  // At a corner: within the sonar's range of two walls.
+  const double dx = std::min(truth->x, kW - truth->x), dy = std::min(truth->y, kH - truth->y);
+  EXPECT_LT(std::max(dx, dy), 2.54) << "(" << truth->x << ", " << truth->y << ")";
   EXPECT_EQ(r.contacts.known.count, 0);
 }
 

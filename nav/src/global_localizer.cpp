@@ -544,6 +544,11 @@ std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan) const {
     for (const double turn : turns)
       out.push_back(
           {wrap_angle(away + turn), std::max(far, def_.explore_reach_m), def_.explore_stop_m});
+  // Something heard: along it (a wall's corners are at its ends), on until
+  // an echo ahead.
+  if (!silent && !measured.empty() && def_.explore_stop_m > 0.0)
+    for (const double turn : {0.5 * std::numbers::pi, -0.5 * std::numbers::pi})
+      out.push_back({wrap_angle(away + turn), def_.explore_reach_m, def_.explore_stop_m, true});
   for (const double turn : turns)
     for (const double forward : lengths) out.push_back({wrap_angle(away + turn), forward});
   return out;
@@ -561,6 +566,11 @@ std::size_t most_likely_near(const std::vector<PoseHypothesis>& hypotheses, Vec2
     }
   }
   return pick;
+}
+
+bool GlobalLocalizer::lost(const std::vector<PoseHypothesis>& h) {
+  return std::none_of(h.begin(), h.end(),
+                      [](const PoseHypothesis& x) { return x.kind == LocalizationKind::Precise; });
 }
 
 bool GlobalLocalizer::decided(const std::vector<PoseHypothesis>& h, double margin) {

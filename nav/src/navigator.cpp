@@ -668,7 +668,8 @@ void Navigator::probe_move(RunRecord& rec, const ProbeMove& move) {
       halt = halt ||
              (p.x * way > 0.0 && std::abs(p.x) < d.radius_m + kProbeStop_m &&
               std::abs(p.y) < d.radius_m + kProbeSide_m) ||
-             *r.range_m <= move.until_echo_m;
+             (*r.range_m <= move.until_echo_m &&
+              (!move.until_ahead || std::abs(m.heading_rad) <= ProbeMove::kAhead_rad));
     }
     return halt;
   };
@@ -694,7 +695,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   scans = 1;
   while (scans < max_scans && (h.empty() || !GlobalLocalizer::decided(h))) {
     if (hooks_.interrupted && hooks_.interrupted()) return false;
-    const bool lost = h.empty();
+    const bool lost = GlobalLocalizer::lost(h);
     std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
     if (moves.empty()) break;
     // An exploring move is chosen blind (no hypothesis to keep it clear of

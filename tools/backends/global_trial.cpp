@@ -54,7 +54,7 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
   while (static_cast<int>(t.scans.size()) < max_scans &&
          (h.empty() || !nav::GlobalLocalizer::decided(h))) {
     // Nothing proposed: go where more can be heard and start again.
-    const bool lost = h.empty();
+    const bool lost = nav::GlobalLocalizer::lost(h);
     const std::vector<nav::ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
     t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // The first move the robot can make (where the best hypothesis is wrong,
@@ -81,7 +81,10 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
           bool heard = false;
           for (std::size_t i = 0; i < robot.description().sonars.size(); ++i) {
             const sim::Echo e = robot.world().fire(static_cast<int>(i));
-            heard = heard || (e.range_m && *e.range_m <= move.until_echo_m);
+            const bool counts =
+                !move.until_ahead ||
+                std::abs(robot.description().sonars[i].heading_rad) <= nav::ProbeMove::kAhead_rad;
+            heard = heard || (counts && e.range_m && *e.range_m <= move.until_echo_m);
           }
           if (heard) break;
         }

@@ -126,6 +126,10 @@ struct ProbeMove {
   /// the way, hears an echo this near (or where the way is blocked): the
   /// odometry says how far it went.
   double until_echo_m = 0.0;
+  /// With until_echo_m: only the transducers that face within kAhead_rad
+  /// of the way count (a wall followed beside the robot does not end it).
+  bool until_ahead = false;
+  static constexpr double kAhead_rad = 0.87;  // 50 degrees
 };
 
 class GlobalLocalizer {
@@ -183,6 +187,10 @@ class GlobalLocalizer {
   /// (0: not even the first).
   ProbeMove clear_part(const Pose2& pose, const ProbeMove& move) const;
 
+  /// Nothing to confirm: no hypothesis, or none precise (one wall heard
+  /// proposes poses along every wall of the map, too many to keep them
+  /// all; the next scan proposes afresh, weighed by this one).
+  static bool lost(const std::vector<PoseHypothesis>& hypotheses);
   /// Whether the best hypothesis is decided: the only one, or far better
   /// than the next (by `margin` in cost) after at least two scans.
   static bool decided(const std::vector<PoseHypothesis>& hypotheses, double margin = 20.0);
