@@ -695,8 +695,17 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   scans = 1;
   while (scans < max_scans && (h.empty() || !GlobalLocalizer::decided(h))) {
     if (hooks_.interrupted && hooks_.interrupted()) return false;
-    const bool lost = GlobalLocalizer::lost(h);
+    // On the way the hypotheses near the old belief are worth confirming,
+    // however loose (a corridor's, along it): only none is nothing to
+    // confirm there, and the exploring drives along a wall are left to a
+    // start anywhere (on the corridor with boxes and the kidnapped lab they
+    // took relocalizations to look-alikes metres off).
+    const bool lost = on_the_way ? h.empty() : GlobalLocalizer::lost(h);
     std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
+    if (on_the_way)
+      moves.erase(std::remove_if(moves.begin(), moves.end(),
+                                 [](const ProbeMove& m) { return m.until_ahead; }),
+                  moves.end());
     if (moves.empty()) break;
     // An exploring move is chosen blind (no hypothesis to keep it clear of
     // the walls): on the way, the old belief does — the first move whose
