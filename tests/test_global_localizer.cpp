@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
@@ -26,11 +27,19 @@ bool near(const PoseHypothesis& h, const Pose2& truth) {
          std::abs(wrap_angle(h.belief.mean.z() - truth.heading_rad)) <= 3 * kDeg;
 }
 
-struct Lab {
-  Scenario sc = load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
-  sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  GlobalLocalizer g{sm, sc.map, sc.localizer};
-  sim::SimRobot robot{sim_robot_def(sc)};
+// A map with its sectors, global localizer and simulated robot (by
+// default the paper's lab).
+struct Site {
+  explicit Site(Scenario s = load_scenario(std::string(SECTORNAV_SOURCE_DIR) +
+                                           "/scenarios/paper_lab.yaml"))
+      : sc(std::move(s)),
+        sm(sectors::SectorMap::build(sc.map, sc.sonar)),
+        g(sm, sc.map, sc.localizer),
+        robot(sim_robot_def(sc)) {}
+  Scenario sc;
+  sectors::SectorMap sm;
+  GlobalLocalizer g;
+  sim::SimRobot robot;
 
   // Scans at `truth`, then probe moves (placing the robot) and scans until
   // decided or `scans` are taken; returns the best hypothesis and where the
@@ -65,7 +74,7 @@ struct Lab {
 };
 
 TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTellThemApart) {
-  Lab lab;
+  Site lab;
   const Pose2 truth{30 * kIn, 30 * kIn, 0.0};
   lab.robot.place(truth);
   const std::vector<PoseHypothesis> h = lab.g.propose(robot::scan(lab.robot));
@@ -220,7 +229,7 @@ TEST(GlobalLocalizer, AnUnlikelyLookAlikeDoesNotHoldBackTheMoveThatTellsTheLikel
 }
 
 TEST(GlobalLocalizer, ProbeMovesKeepClearanceGrowingAlongThePath) {
-  Lab lab;
+  Site lab;
   const Box2 b = lab.sc.map.bounds();
   Rng rng(5);
   int checked = 0;
@@ -254,7 +263,7 @@ TEST(GlobalLocalizer, AProbeMoveLeavesTheWallTheRobotStandsBeside) {
   // AmigoBot's 0.18 m radius, and 0.5-2 cm): every hypothesis stands as near
   // one of the walls, and a move must still be found, one that leaves the
   // wall (before, none was: the scan that followed never came).
-  Lab lab;
+  Site lab;
   const Box2 b = lab.sc.map.bounds();
   Rng rng(8);
   int checked = 0;
@@ -284,7 +293,7 @@ TEST(GlobalLocalizer, AProbeMoveLeavesTheWallTheRobotStandsBeside) {
 
 TEST(GlobalLocalizer, RandomFreePosesOfTheLab) {
   // A floor under the 96-97.5 % measured over 200 poses (docs/localization.md).
-  Lab lab;
+  Site lab;
   Rng rng(21);
   const Box2 b = lab.sc.map.bounds();
   int trials = 0, success = 0;
@@ -316,15 +325,15 @@ TEST(GlobalLocalizer, RandomFreePosesOfTheLab) {
 // each wall's normal lies on it).
 TEST(GlobalLocalizer, ASilentScanInAHallMovesAsFarAsTheRangeAllowsAndStillWeighs) {
   constexpr double kW = 5.8, kH = 12.0;
-  const Scenario sc = parse_scenario(R"(units: m
+  Site hall(parse_scenario(R"(units: m
 map: {boundary: [[0,0],[5.8,0],[5.8,12],[0,12]]}
 robot: {start: [2.9, 4, -90], goal: [1, 1]}
 sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 )",
-                                     "hall.yaml");
-  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  const GlobalLocalizer g(sm, sc.map, sc.localizer);
-  sim::SimRobot robot(sim_robot_def(sc));
+                           "hall.yaml"));
+  const Scenario& sc = hall.sc;
+  const GlobalLocalizer& g = hall.g;
+  sim::SimRobot& robot = hall.robot;
   robot.place({2.9, 4.0, -90 * kDeg});
   const robot::Scan silent = robot::scan(robot);
   for (const robot::ScanReading& r : silent.readings) ASSERT_FALSE(r.reading.range_m);
@@ -397,15 +406,14 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 // ends. Checked against the room's geometry: the drive's direction is the
 // wall's.
 TEST(GlobalLocalizer, OneWallHeardIsNothingToConfirmAndTheDriveGoesAlongIt) {
-  const Scenario sc = parse_scenario(R"(units: m
+  Site room(parse_scenario(R"(units: m
 map: {boundary: [[0,0],[10,0],[10,8],[0,8]]}
 robot: {start: [5, 1.2, 30], goal: [1, 1]}
 sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 )",
-                                     "room.yaml");
-  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  const GlobalLocalizer g(sm, sc.map, sc.localizer);
-  sim::SimRobot robot(sim_robot_def(sc));
+                           "room.yaml"));
+  const GlobalLocalizer& g = room.g;
+  sim::SimRobot& robot = room.robot;
   const Pose2 truth{5.0, 1.2, 30 * kDeg};
   robot.place(truth);
   const robot::Scan scan = robot::scan(robot);

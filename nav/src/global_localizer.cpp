@@ -517,7 +517,7 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
   return out;
 }
 
-std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan) const {
+std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan, bool along_wall) const {
   // Away from the nearest echo, then across it, a metre or less.
   const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
   double away = 0.0;
@@ -546,7 +546,7 @@ std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan) const {
           {wrap_angle(away + turn), std::max(far, def_.explore_reach_m), def_.explore_stop_m});
   // Something heard: along it (a wall's corners are at its ends), on until
   // an echo ahead.
-  if (!silent && !measured.empty() && def_.explore_stop_m > 0.0)
+  if (along_wall && !silent && !measured.empty() && def_.explore_stop_m > 0.0)
     for (const double turn : {0.5 * std::numbers::pi, -0.5 * std::numbers::pi})
       out.push_back({wrap_angle(away + turn), def_.explore_reach_m, def_.explore_stop_m, true});
   for (const double turn : turns)

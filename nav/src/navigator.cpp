@@ -701,11 +701,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     // start anywhere (on the corridor with boxes and the kidnapped lab they
     // took relocalizations to look-alikes metres off).
     const bool lost = on_the_way ? h.empty() : GlobalLocalizer::lost(h);
-    std::vector<ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
-    if (on_the_way)
-      moves.erase(std::remove_if(moves.begin(), moves.end(),
-                                 [](const ProbeMove& m) { return m.until_ahead; }),
-                  moves.end());
+    std::vector<ProbeMove> moves = lost ? g.explore(scan, !on_the_way) : g.probes(h, &scan);
     if (moves.empty()) break;
     // An exploring move is chosen blind (no hypothesis to keep it clear of
     // the walls): on the way, the old belief does — the first move whose

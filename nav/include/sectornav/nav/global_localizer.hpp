@@ -179,7 +179,10 @@ class GlobalLocalizer {
   /// then moves as long as the sonar's range less `explore_margin_m` (at
   /// least 1 m): in a hall wider than twice the range, short moves stay
   /// where nothing is heard.
-  std::vector<ProbeMove> explore(const robot::Scan& scan) const;
+  /// With `along_wall`, a scan that heard something is followed first by
+  /// drives along the nearest echo's wall, on until an echo ahead
+  /// (`until_ahead`).
+  std::vector<ProbeMove> explore(const robot::Scan& scan, bool along_wall = true) const;
   /// The part of `move` from `pose` that keeps a probe move's clearance
   /// (clearance_m + clearance_per_m · s from the walls at s metres along, or
   /// from a pose nearer a wall its clearance there + leave_per_m · s,
