@@ -28,4 +28,19 @@ for method, s in summary.items():
     for r in mine if method in ("sectors", "ekf") else []:
         if r["kind"] == "precise":
             assert len(r["matched_features"].split()) >= 2, r
+# The scans a trial took and whether one hypothesis was decided: a tracking
+# trial is one scan and decides nothing; a global one takes 1 to 3 (the
+# default --scans), the same for every global method (they share the scans
+# and moves), and a decided one is precise (GlobalLocalizer::decided asks
+# for a precise best hypothesis).
+scans_of = {}
+for r in rows:
+    scans, decided = int(r["scans"]), int(r["decided"])
+    if not r["method"].startswith("global-"):
+        assert (scans, decided) == (1, 0), r
+        continue
+    assert 1 <= scans <= 3 and decided in (0, 1), r
+    assert scans_of.setdefault(r["trial"], scans) == scans, r
+    if decided and r["method"] == "global-sectors":
+        assert r["kind"] == "precise", r
 print("ok")

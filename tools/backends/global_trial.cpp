@@ -120,6 +120,7 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
   }
   t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.truth = truth;
+  t.decided = !h.empty() && nav::GlobalLocalizer::decided(h);
   if (!h.empty()) {
     t.kind = h.front().kind;
     t.belief = h.front().belief;

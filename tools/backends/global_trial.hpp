@@ -20,6 +20,7 @@ struct GlobalTrial {
   nav::Belief belief;
   Pose2 truth;                           // where the robot ended (the estimate is of this pose)
   std::size_t hypotheses = 0;            // after the first scan
+  bool decided = false;                  // one hypothesis was decided (else the scans ran out)
   double compute_s = 0.0;                // proposals, confirmations and move choices
   std::vector<robot::Scan> scans;        // as taken, for other methods on the same trial
   std::vector<nav::OdometryStep> steps;  // the odometry between them

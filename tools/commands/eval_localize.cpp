@@ -202,6 +202,7 @@ struct Trial {
   const nav::Belief* prior = nullptr;  // none: global
   std::uint32_t sector = 0;
   std::size_t visibility = 0;
+  const GlobalTrial* global = nullptr;  // its scans, when global
 };
 
 // One method's result `r` of a trial whose truth at its end is `at`, into
@@ -240,7 +241,9 @@ void count_trial(MethodStats& st, const nav::Localization& r, const Pose2& at, c
   out << "," << trial.sector << "," << trial.visibility << "," << r.measured.size() << ","
       << nav::kind_name(r.kind) << "," << r.belief.mean.x() / u << "," << r.belief.mean.y() / u
       << "," << r.belief.mean.z() / kDeg << "," << pe / u << "," << he / kDeg << "," << inside
-      << "," << r.hypotheses.size() << "," << ids << "\n";
+      << "," << r.hypotheses.size() << "," << ids << ","
+      << (trial.global ? trial.global->scans.size() : 1) << ","
+      << (trial.global ? static_cast<int>(trial.global->decided) : 0) << "\n";
 }
 
 // The table (after its `header`), the CSV and JSON of the methods'
@@ -314,7 +317,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   std::ostringstream trials_csv;
   trials_csv << "trial,method,true_x,true_y,true_heading,believed_x,believed_y,believed_heading,"
                 "sector,visibility_number,regions,kind,estimate_x,estimate_y,estimate_heading,"
-                "position_error,heading_error,inside,hypotheses,matched_features\n";
+                "position_error,heading_error,inside,hypotheses,matched_features,scans,decided\n";
   for (int done = 0; done < o.trials; ++done) {
     const auto [truth, sector] = truths.next(rng);
     robot.place(truth);
@@ -333,7 +336,7 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
       global_scans += static_cast<int>(g->scans.size());
     }
     const Trial trial{done, o.global ? nullptr : &prior, sector,
-                      sm.sectors()[sector].visibility_number()};
+                      sm.sectors()[sector].visibility_number(), g ? &*g : nullptr};
     for (MethodStats& st : stats) {
       const auto [r, at] = estimate(st, sc, sm, field, trial_seed, truth, prior, scan, g);
       count_trial(st, r, at, trial, o, def.k, std::min(sxy, syy), u,
