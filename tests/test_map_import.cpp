@@ -228,6 +228,46 @@ TEST(ImportRos, AKnownPolygonMapComesBack) {
   same("raw", raw, ".png", "mode: raw\n");
 }
 
+// A ROS map whose free space runs to its image's edge (a map cropped close,
+// a simulator's world drawn to its frame): beyond the image the map knows
+// nothing, as beyond its unknown cells, so the region closes there. A
+// 4 m x 3 m room, 5 cm a pixel, walls on three sides and free to the
+// image's right edge: the boundary is the room, its right side at the
+// image's outermost pixels (they count as occupied); a room the walls
+// enclose says nothing of the edge.
+TEST(ImportRos, FreeSpaceToTheImagesEdgeIsClosedThere) {
+  const double res = 0.05;
+  const int cols = 80, rows = 60;  // 4 m x 3 m
+  cv::Mat img(rows, cols, CV_8U, cv::Scalar(254));
+  cv::rectangle(img, cv::Rect{0, 0, cols, 2}, 0, cv::FILLED);         // top wall
+  cv::rectangle(img, cv::Rect{0, rows - 2, cols, 2}, 0, cv::FILLED);  // bottom wall
+  cv::rectangle(img, cv::Rect{0, 0, 2, rows}, 0, cv::FILLED);         // left wall
+  ASSERT_TRUE(cv::imwrite(scratch("open_right.pgm").string(), img));
+  write(scratch("open_right.yaml"),
+        "image: open_right.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  ImportDef def;
+  def.start = Pose2{1.0, 1.5, 0.0};
+  const ImportedMap m = import_map(read_map_file(scratch("open_right.yaml").string()), def);
+  EXPECT_TRUE(m.closed_at_image_edge);
+  const Scenario sc = parse_scenario(scenario_yaml(m, LengthUnit::Metre, "t", "test"), "t.yaml");
+  // The free cells: x from 0.1 m to the last column's edge, 3.95 m, y from
+  // 0.1 to 2.9 m.
+  const Map truth({{0.1, 0.1}, {3.95, 0.1}, {3.95, 2.9}, {0.1, 2.9}}, {});
+  EXPECT_EQ(sc.map.boundary().size(), 4u);
+  EXPECT_LE(hausdorff(sc.map, truth), 2 * res);
+  EXPECT_NEAR(sc.map.bounds().max.x, 3.95, res);
+  EXPECT_NEAR(sc.map.free_area(), truth.free_area(), 0.05 * truth.free_area());
+  EXPECT_NE(scenario_yaml(m, LengthUnit::Metre, "t", "test").find("reached the image's edge"),
+            std::string::npos);
+  // Walled on the right too: enclosed, nothing closed at the edge.
+  cv::rectangle(img, cv::Rect{cols - 2, 0, 2, rows}, 0, cv::FILLED);
+  ASSERT_TRUE(cv::imwrite(scratch("open_right.pgm").string(), img));
+  const ImportedMap walled = import_map(read_map_file(scratch("open_right.yaml").string()), def);
+  EXPECT_FALSE(walled.closed_at_image_edge);
+  EXPECT_EQ(walled.boundary.size(), 4u);
+}
+
 TEST(ExportImport, RoundTripGivesTheSameWallsWithinTheResolution) {
   for (const char* name : {"paper_lab", "office_floor", "doorway_cabinet"}) {
     const Scenario sc =

@@ -98,6 +98,11 @@ int run_import_map(const ImportMapOptions& o) {
       m.boundary.size(), m.obstacles.size(), m.dropped_obstacles, def.min_area_m2, m.objects.size(),
       m.dropped_objects, walls, corners, sc.map.free_area(), m.start.x_m, m.start.y_m, m.goal.x,
       m.goal.y, goal_origin(m).c_str(), o.out.c_str(), s);
+  if (m.closed_at_image_edge)
+    std::printf(
+        "import-map %s: the free space reaches the image's edge; closed there (beyond the image "
+        "the map knows nothing, as beyond its unknown cells)\n",
+        o.file.c_str());
   return 0;
 }
 

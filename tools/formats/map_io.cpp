@@ -418,7 +418,8 @@ namespace {
 
 // The occupancy raster of the source (its cells and their placement in `g`):
 // lines, points and areas drawn at the import's resolution, or the ROS image.
-cv::Mat occupancy(const MapSource& src, const ImportDef& def, const Pose2& start, Grid& g) {
+cv::Mat occupancy(const MapSource& src, const ImportDef& def, const Pose2& start, Grid& g,
+                  cv::Mat* edge_free) {
   cv::Mat occ;
   if (src.format == "ros") {
     g.res = src.resolution_m;
@@ -426,8 +427,17 @@ cv::Mat occupancy(const MapSource& src, const ImportDef& def, const Pose2& start
     g.rows = src.rows;
     g.cols = src.cols;
     g.top = src.origin.y + src.rows * g.res;
-    // Unknown cells are no free space: the region ends where the mapping did.
+    // Unknown cells are no free space: the region ends where the mapping did,
+    // and so at the image's edge, beyond which the map knows nothing (a map
+    // cropped close, a simulator's world drawn to its frame): the image's
+    // outermost cells count as occupied, which changes nothing where the
+    // mapping ended inside the image. `edge_free` keeps those that were free.
     occ = cv::Mat(src.rows, src.cols, CV_8U, const_cast<unsigned char*>(src.cells.data())) != 0;
+    *edge_free = cv::Mat::zeros(occ.size(), CV_8U);
+    cv::Mat ring = edge_free->clone();
+    cv::rectangle(ring, cv::Rect{0, 0, occ.cols, occ.rows}, 255, 1);
+    edge_free->setTo(255, (occ == 0) & (ring != 0));
+    occ.setTo(255, ring);
   } else {
     g.res = def.resolution_m;
     Box2 b{{1e300, 1e300}, {-1e300, -1e300}};
@@ -648,10 +658,17 @@ ImportedMap import_map(const MapSource& src, const ImportDef& def) {
     throw ScenarioError(src.file, 0, 0,
                         "no start: the map has no RobotHome or Dock cairn; give --start X,Y,H");
   Grid g;
-  const cv::Mat occ = occupancy(src, def, *start, g);
+  cv::Mat edge_free;
+  const cv::Mat occ = occupancy(src, def, *start, g, &edge_free);
   out.raster_cols = g.cols;
   out.raster_rows = g.rows;
   const cv::Mat region = free_region(src, def, g, occ, *start);
+  if (!edge_free.empty()) {
+    // The region beside an edge cell that was free: closed at the image's edge.
+    cv::Mat near;
+    cv::dilate(region, near, cv::Mat::ones(3, 3, CV_8U));
+    out.closed_at_image_edge = cv::countNonZero(near & edge_free) > 0;
+  }
   const cv::Point s = g.cell(start->position());
 
   // The goal: given, the map's, or the reachable point farthest from the start
@@ -750,6 +767,8 @@ std::string scenario_yaml(const ImportedMap& m, LengthUnit units, const std::str
   };
   std::ostringstream y;
   y << "# " << from << "\n";
+  if (m.closed_at_image_edge)
+    y << "# The free space reached the image's edge: the boundary closes it there.\n";
   y << "name: " << name << "\n";
   y << "units: " << unit_name(units) << "\n";
   y << "map:\n  boundary: " << ring(m.boundary, "    ") << "\n";

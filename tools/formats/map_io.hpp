@@ -76,6 +76,8 @@ struct ImportedMap {
   int raster_cols = 0, raster_rows = 0;
   std::size_t dropped_obstacles = 0;  ///< Smaller than min_area.
   std::size_t dropped_objects = 0;    ///< Boxes outside free space.
+  /// A ROS map's free region met the image's edge and was closed there.
+  bool closed_at_image_edge = false;
 };
 
 /// Rasterizes, closes gaps, takes the free region that holds the start,
@@ -83,8 +85,10 @@ struct ImportedMap {
 /// the map's Goals in the free space that holds the start, else the
 /// reachable point farthest from the start. Throws ScenarioError (naming
 /// `src.file`) for a start outside free space, a free region that reaches
-/// the edge of the map, no start at all, a given goal outside the start's
-/// free space, or a map whose Goals all lie outside it.
+/// the edge of an ArMap's raster (a gap in its walls: beyond them the
+/// region leaks to infinity; a ROS map's region is closed at its image's
+/// edge instead, as at its unknown cells), no start at all, a given goal
+/// outside the start's free space, or a map whose Goals all lie outside it.
 ImportedMap import_map(const MapSource& src, const ImportDef& def);
 
 /// The scenario text of an imported map, in `units`, with the sonar of the
