@@ -262,6 +262,11 @@ set_tests_properties(cli.import_map_lab PROPERTIES DEPENDS cli.export_map_lab)
 sectornav_cli_test(sectors_imported_lab 0 "walls 30, corners 9"
   "sectors;${CMAKE_CURRENT_BINARY_DIR}/lab_import.yaml")
 set_tests_properties(cli.sectors_imported_lab PROPERTIES DEPENDS cli.import_map_lab)
+# A start in free space but within the robot's reach of a wall: refused by
+# the import, not by the first run.
+sectornav_cli_test(import_map_start_footprint 2 "lab_export.map: the robot's footprint at the start \\(0.08, 1.52\\) m overlaps a wall or an obstacle"
+  "import-map;${CMAKE_CURRENT_BINARY_DIR}/lab_export.map;--units;inch;--close;0.25;--start;3,60,0;--out;${CMAKE_CURRENT_BINARY_DIR}/never.yaml")
+set_tests_properties(cli.import_map_start_footprint PROPERTIES DEPENDS cli.export_map_lab)
 sectornav_cli_test(import_map_leaky 2 "leaky_room.map: the free space around the start \\(1.00, 1.00\\) m is not enclosed"
   "import-map;tests/data/leaky_room.map;--out;${CMAKE_CURRENT_BINARY_DIR}/never.yaml")
 sectornav_cli_test(import_map_bad_line 2 "bad_line.map:5:13: expected a line x1 y1 x2 y2 in mm \\(a number\\), got '3x00'"

@@ -10,6 +10,7 @@
 #include "cli/common.hpp"
 #include "formats/map_io.hpp"
 #include "sectornav/core/features.hpp"
+#include "sectornav/sim/sim_robot.hpp"
 
 namespace sectornav::tools {
 
@@ -83,6 +84,20 @@ int run_import_map(const ImportMapOptions& o) {
   } catch (const ScenarioError& e) {
     throw std::runtime_error(std::string("the imported scenario does not pass the loader: ") +
                              e.what());
+  }
+  // ... and a start where the robot fits, as run and batch ask: a start in
+  // free space within its body's reach of a wall (a Dock against one) is
+  // refused here, not by the first run.
+  {
+    const sim::SimRobot robot(sim_robot_def(sc));
+    if (robot.world().collides(sc.robot.start))
+      throw ScenarioError(
+          o.file, 0, 0,
+          "the robot's footprint at the start (" + fixed(m.start.x_m, 2) + ", " +
+              fixed(m.start.y_m, 2) + ") m overlaps a wall or an obstacle (the nearest wall is " +
+              fixed(sc.map.clearance(sc.robot.start.position()), 2) +
+              " m from it; the robot reaches " + fixed(robot.description().radius_m, 2) +
+              " m from its centre): give --start X,Y,H where it fits");
   }
   write_text(o.out, yaml);
   std::size_t walls = 0, corners = 0;
