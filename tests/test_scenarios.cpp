@@ -592,6 +592,31 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   }
 }
 
+// A goal 0.15 m from a wall, nearer than the planner's disc (the robot's
+// 0.18 m radius and the roadmap's 3 cm margin) may stand: the plans end
+// where the robot fits nearest it, within the 3 in a run must come, and
+// the run reaches it. Before, every run ended at once with "no path".
+TEST(Scenarios, AGoalNearerAWallThanTheRobotFitsIsReachedFromBesideIt) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[4,0],[4,3],[0,3]]
+  obstacles: [[[1.8,1.2],[2.2,1.2],[2.2,1.6],[1.8,1.6]]]
+robot: {start: [0.6, 0.6, 0], goal: [3.85, 1.5]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "near_wall.yaml");
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  ASSERT_FALSE(roadmap_of(sc, sm).free_space().valid(sc.robot.goal));
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const SimRun r = run_seed(sc, seed);
+    ASSERT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
+    EXPECT_LT(norm(r.truth.position() - sc.robot.goal), 3 * kInch) << "seed " << seed;
+    EXPECT_EQ(r.contacts.known.count, 0) << "seed " << seed;
+    ASSERT_FALSE(r.rec.iterations.empty());
+    EXPECT_NE(r.rec.iterations.front().note.find("nearer than the robot fits"), std::string::npos);
+  }
+}
+
 // A goal whose only echoes are two pillars' faces 2.6 m away, heard from
 // the transducers (0.1-0.15 m ahead of the centre) though beyond the sonar's
 // range from the centre: the map explains them there, and the robot does

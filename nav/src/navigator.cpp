@@ -173,6 +173,28 @@ Belief with_mean(Belief b, const Pose2& p) {
   return b;
 }
 
+// A goal the robot cannot stand on (nearer a wall than the planner's disc)
+// is reached from where it fits within this of it: the 3 in that success
+// asks of a run.
+constexpr double kGoalReach_m = 3 * 0.0254;
+
+// The point nearest `p` within `within_m` where the planner's disc fits (p
+// itself where it does): a goal nearer a wall than the robot's radius and
+// margin is still reached within the goal's tolerance from there. p itself
+// where no such point is near (then there is no way to the goal).
+Vec2 nearest_valid(const FreeSpace& space, Vec2 p, double within_m) {
+  if (space.valid(p)) return p;
+  constexpr double kStep_m = 0.005;
+  constexpr int kDirections = 72;
+  for (double r = kStep_m; r <= within_m + 1e-12; r += kStep_m)
+    for (int k = 0; k < kDirections; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / kDirections;
+      const Vec2 q = p + Vec2{std::cos(a), std::sin(a)} * r;
+      if (space.valid(q)) return q;
+    }
+  return p;
+}
+
 }  // namespace
 
 struct Navigator::DriveOutcome {
@@ -214,7 +236,8 @@ Navigator::Navigator(robot::Robot& robot, const Map& map, const NavigatorSetup& 
       hooks_(std::move(hooks)),
       localizer_(make_localizer(setup.localizer.method, sectors, setup.localizer, MclDef{})),
       layer_(map, sectors.sonar(), layer_def(setup.navigator)),
-      vfh_(robot.description().radius_m) {}
+      vfh_(robot.description().radius_m),
+      plan_goal_(nearest_valid(roadmap.free_space(), setup.task.goal, kGoalReach_m)) {}
 
 Pose2 Navigator::estimate(const Pose2& odometry) const {
   const Pose2 p = robot::compose(ref_belief_, robot::between(ref_odometry_, odometry));
@@ -960,7 +983,7 @@ void Navigator::leave_traffic(IterationRecord& it, RunRecord& rec) {
 }
 
 bool Navigator::goal_reached() const {
-  const double off = norm(Vec2{belief_.mean.x(), belief_.mean.y()} - setup_.task.goal);
+  const double off = norm(Vec2{belief_.mean.x(), belief_.mean.y()} - plan_goal_);
   if (off > def_.goal_tolerance_m) return false;
   if (def_.strategy == NavigatorDef::Strategy::DeadReckoning) return true;
   return belief_.ellipse(setup_.localizer.k).semi_major_m <= def_.goal_ellipse_m;
@@ -1058,7 +1081,7 @@ std::optional<Path> Navigator::wait_for_way(IterationRecord& it, RunRecord& rec,
     for (const Vec2 c : it.obstacles)
       appeared += !std::binary_search(before.begin(), before.end(), c, order);
     if (appeared >= kMovingCells) wait_limit = kWaitsMoving;
-    path = roadmap_.plan_or_grow(from, setup_.task.goal);
+    path = roadmap_.plan_or_grow(from, plan_goal_);
     it.note += path ? "waited for the way to clear; " : "";
   }
   return path;
@@ -1066,7 +1089,7 @@ std::optional<Path> Navigator::wait_for_way(IterationRecord& it, RunRecord& rec,
 
 std::optional<Path> Navigator::plan_cycle(IterationRecord& it, RunRecord& rec, Progress& progress,
                                           Vec2& from) {
-  const Vec2 goal = setup_.task.goal;
+  const Vec2 goal = plan_goal_;
   update_blocked(it);
   auto path = roadmap_.plan_or_grow(from, progress.recovery.value_or(goal));
   if (!path && progress.recovery) {
@@ -1273,6 +1296,12 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       it.index = i;
       it.t_start_s = robot_.now();
       it.belief_before = belief_;
+      if (i == 0 && plan_goal_ != setup_.task.goal)
+        it.note +=
+            "the goal lies " +
+            format_length(roadmap_.free_space().clearance(setup_.task.goal), setup_.task.units) +
+            " from a wall, nearer than the robot fits: the plans end " +
+            format_length(norm(plan_goal_ - setup_.task.goal), setup_.task.units) + " from it; ";
       Vec2 from{belief_.mean.x(), belief_.mean.y()};
       const std::optional<Path> path = plan_cycle(it, rec, progress, from);
       if (!path) {

@@ -350,6 +350,10 @@ class Navigator {
   Vec2 still_at_;                               ///< Where the robot has stood (odometry)...
   double still_since_ = ObstacleLayer::kNever;  ///< ...since then, for the layer's traffic.
   VfhPlus vfh_;                                 ///< The local controller.
+  /// Where the plans end: the goal, or where the robot fits nearest it
+  /// within the goal's tolerance (a goal nearer a wall than the robot's
+  /// radius and the roadmap's margin).
+  Vec2 plan_goal_;
   double doubt_ = 0.0;  ///< Leaky count of readings that heard past a wall facing them squarely.
   /// Built at the first global localization (its tables and distance field
   /// cost milliseconds on a large map), then kept for every relocalization.
