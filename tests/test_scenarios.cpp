@@ -571,15 +571,21 @@ TEST(Scenarios, AGoalWhoseFixesAreLooserThanItsEllipseIsReachedByFusingThem) {
 // imported with its farthest point as the goal reached it in 6 of 10
 // runs). Pushed on to the path's end, a subgoal is the goal: its attempts
 // count and the run ends there.
-TEST(Scenarios, ASubgoalPushedOnToThePathsEndIsTheGoal) {
-  const Scenario sc = parse_scenario(R"(units: m
+// A 4 m x 3 m room with a box near its middle, the robot starting at
+// (0.6, 0.6) m, with `goal`.
+Scenario room_with_goal(const std::string& goal) {
+  return parse_scenario(R"(units: m
 map:
   boundary: [[0,0],[4,0],[4,3],[0,3]]
   obstacles: [[[1.8,1.2],[2.2,1.2],[2.2,1.6],[1.8,1.6]]]
-robot: {start: [0.6, 0.6, 0], goal: [3.75, 2.75]}
 sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
-)",
-                                     "corner.yaml");
+robot: {start: [0.6, 0.6, 0], goal: )" +
+                            goal + "}\n",
+                        "room.yaml");
+}
+
+TEST(Scenarios, ASubgoalPushedOnToThePathsEndIsTheGoal) {
+  const Scenario sc = room_with_goal("[3.75, 2.75]");
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const SimRun r = run_seed(sc, seed);
     ASSERT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
@@ -597,14 +603,7 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 // where the robot fits nearest it, within the 3 in a run must come, and
 // the run reaches it. Before, every run ended at once with "no path".
 TEST(Scenarios, AGoalNearerAWallThanTheRobotFitsIsReachedFromBesideIt) {
-  const Scenario sc = parse_scenario(R"(units: m
-map:
-  boundary: [[0,0],[4,0],[4,3],[0,3]]
-  obstacles: [[[1.8,1.2],[2.2,1.2],[2.2,1.6],[1.8,1.6]]]
-robot: {start: [0.6, 0.6, 0], goal: [3.85, 1.5]}
-sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
-)",
-                                     "near_wall.yaml");
+  const Scenario sc = room_with_goal("[3.85, 1.5]");
   const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
   ASSERT_FALSE(roadmap_of(sc, sm).free_space().valid(sc.robot.goal));
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
