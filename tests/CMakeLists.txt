@@ -245,6 +245,8 @@ sectornav_cli_test(run_bad_strategy 2 "--strategy must be"
   "run;scenarios/paper_lab.yaml;--strategy;teleport")
 sectornav_cli_test(plan_lab 0 "path from .30.0, 30.0. to .220.0, 240.0.: [0-9]+ waypoints"
   "plan;scenarios/paper_lab.yaml;--png;${CMAKE_CURRENT_BINARY_DIR}/plan_lab.png")
+sectornav_cli_test(plan_goal_near_wall 0 "ending 0.065 m from the goal, which lies nearer a wall than the robot fits"
+  "plan;tests/data/near_wall_goal.yaml")
 sectornav_cli_test(plan_bad_sampler 2 "bad_sampler.yaml:5:12: unknown planner.sampler 'grid'"
   "plan;tests/data/bad_sampler.yaml")
 

@@ -119,6 +119,23 @@ TEST(FreeSpace, BlockedSpotsInvalidatePointsAndSegments) {
   EXPECT_NEAR(space.clearance({2.0, 0.25}), 0.1, 1e-12);
 }
 
+// The valid point nearest a point too near a wall: in a 4 m x 3 m room with
+// a disc of 0.2 m, from 0.15 m off the west wall the nearest is 0.05 m
+// straight out (within the search's 5 mm rings); a valid point is itself;
+// from a corner's 0.05 m x 0.05 m nothing lies within 0.1 m (the nearest,
+// (0.2, 0.2), is 0.21 m away).
+TEST(FreeSpace, TheNearestValidPointToOneTooNearAWallLiesStraightOut) {
+  const Map map({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, {});
+  const FreeSpace space(map, 0.2);
+  const std::optional<Vec2> q = space.nearest_valid({0.15, 1.5}, 0.0762);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_TRUE(space.valid(*q));
+  EXPECT_NEAR(q->x, 0.2, 0.005 + 1e-9);
+  EXPECT_NEAR(q->y, 1.5, 1e-9);
+  EXPECT_EQ(space.nearest_valid({1.0, 1.0}, 0.0762), std::optional<Vec2>(Vec2{1.0, 1.0}));
+  EXPECT_FALSE(space.nearest_valid({0.05, 0.05}, 0.1).has_value());
+}
+
 // The medial axis: a point with two distinct nearest wall points.
 void expect_on_medial_axis(const FreeSpace& s, Vec2 x, double tol) {
   const Vec2 q1 = s.nearest_wall_point(x);

@@ -173,28 +173,6 @@ Belief with_mean(Belief b, const Pose2& p) {
   return b;
 }
 
-// A goal the robot cannot stand on (nearer a wall than the planner's disc)
-// is reached from where it fits within this of it: the 3 in that success
-// asks of a run.
-constexpr double kGoalReach_m = 3 * 0.0254;
-
-// The point nearest `p` within `within_m` where the planner's disc fits (p
-// itself where it does): a goal nearer a wall than the robot's radius and
-// margin is still reached within the goal's tolerance from there. p itself
-// where no such point is near (then there is no way to the goal).
-Vec2 nearest_valid(const FreeSpace& space, Vec2 p, double within_m) {
-  if (space.valid(p)) return p;
-  constexpr double kStep_m = 0.005;
-  constexpr int kDirections = 72;
-  for (double r = kStep_m; r <= within_m + 1e-12; r += kStep_m)
-    for (int k = 0; k < kDirections; ++k) {
-      const double a = 2.0 * std::numbers::pi * k / kDirections;
-      const Vec2 q = p + Vec2{std::cos(a), std::sin(a)} * r;
-      if (space.valid(q)) return q;
-    }
-  return p;
-}
-
 }  // namespace
 
 struct Navigator::DriveOutcome {
@@ -237,7 +215,9 @@ Navigator::Navigator(robot::Robot& robot, const Map& map, const NavigatorSetup& 
       localizer_(make_localizer(setup.localizer.method, sectors, setup.localizer, MclDef{})),
       layer_(map, sectors.sonar(), layer_def(setup.navigator)),
       vfh_(robot.description().radius_m),
-      plan_goal_(nearest_valid(roadmap.free_space(), setup.task.goal, kGoalReach_m)) {}
+      plan_goal_(roadmap.free_space()
+                     .nearest_valid(setup.task.goal, kGoalReach_m)
+                     .value_or(setup.task.goal)) {}
 
 Pose2 Navigator::estimate(const Pose2& odometry) const {
   const Pose2 p = robot::compose(ref_belief_, robot::between(ref_odometry_, odometry));

@@ -20,6 +20,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <numeric>
 #include <queue>
 
@@ -94,6 +95,19 @@ bool FreeSpace::segment_clear(Vec2 a, Vec2 b, double radius) const {
       if (segment_distance(a, b, p, q) < radius) return false;
     }
   return true;
+}
+
+std::optional<Vec2> FreeSpace::nearest_valid(Vec2 p, double within_m) const {
+  if (valid(p)) return p;
+  constexpr double kStep_m = 0.005;
+  constexpr int kDirections = 72;
+  for (double r = kStep_m; r <= within_m + 1e-12; r += kStep_m)
+    for (int k = 0; k < kDirections; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / kDirections;
+      const Vec2 q = p + Vec2{std::cos(a), std::sin(a)} * r;
+      if (valid(q)) return q;
+    }
+  return std::nullopt;
 }
 
 bool FreeSpace::segment_valid(Vec2 a, Vec2 b, double radius) const {

@@ -38,7 +38,12 @@ int run_plan(const PlanOptions& o) {
   if (o.seed) sc.sim.seed = *o.seed;
   const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
   const nav::Roadmap rm = build_roadmap(sc, sm);
-  const auto path = rm.plan(sc.robot.start.position(), sc.robot.goal);
+  // As the navigator plans: to where the robot fits nearest a goal that
+  // lies nearer a wall than the roadmap's disc may stand.
+  const Vec2 to = rm.free_space()
+                      .nearest_valid(sc.robot.goal, nav::Navigator::kGoalReach_m)
+                      .value_or(sc.robot.goal);
+  const auto path = rm.plan(sc.robot.start.position(), to);
   const nav::RoadmapStats& st = rm.stats();
   std::ostringstream text;
   text << "roadmap of " << sc.name << ": " << rm.nodes().size() << " nodes, " << rm.edges().size()
@@ -63,7 +68,11 @@ int run_plan(const PlanOptions& o) {
   if (path) {
     text << "path from " << format_point(sc.robot.start.position(), sc.units) << " to "
          << format_point(sc.robot.goal, sc.units) << ": " << path->points.size() << " waypoints, "
-         << format_length(path->length_m(), sc.units) << "\n";
+         << format_length(path->length_m(), sc.units);
+    if (to != sc.robot.goal)
+      text << " (ending " << format_length(norm(to - sc.robot.goal), sc.units)
+           << " from the goal, which lies nearer a wall than the robot fits)";
+    text << "\n";
   } else {
     text << "no path from " << format_point(sc.robot.start.position(), sc.units) << " to "
          << format_point(sc.robot.goal, sc.units) << " " << unit_name(sc.units) << "\n";

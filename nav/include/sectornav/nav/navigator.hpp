@@ -198,6 +198,10 @@ class Navigator {
   /// before the layer knew the boxes), and 0.25 cost that room two runs of
   /// 100.
   static constexpr double kHeardPastShare = 0.4;
+  /// A goal nearer a wall than the roadmap's disc may stand is planned to
+  /// the nearest point where it fits within this of it (the 3 in a run's
+  /// success asks), and the goal's tolerance is judged there.
+  static constexpr double kGoalReach_m = 3 * 0.0254;
 
  private:
   struct DriveOutcome;

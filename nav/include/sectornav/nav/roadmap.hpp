@@ -80,6 +80,11 @@ class FreeSpace {
   double blocked_clearance(Vec2 p) const;
   /// p in free space with clearance >= radius.
   bool valid(Vec2 p) const { return clearance(p) >= radius_m_; }
+  /// The valid point nearest p within `within_m` (p itself where it is
+  /// valid), searched on rings 5 mm apart, 5 degrees round; none when no
+  /// such point is near. A goal nearer a wall than the disc may stand is
+  /// reached from there.
+  std::optional<Vec2> nearest_valid(Vec2 p, double within_m) const;
   /// Both ends valid and every point of [a, b] at least `radius` from every
   /// wall and blocked spot (`radius` < 0: the robot's).
   bool segment_valid(Vec2 a, Vec2 b, double radius = -1.0) const;
