@@ -322,8 +322,9 @@ double GlobalLocalizer::free_to_sample(Vec2 from, Vec2 d, double max_m) const {
 ProbeMove GlobalLocalizer::clear_part(const Pose2& pose, const ProbeMove& move) const {
   const double s =
       free_to_sample(pose.position(), dir(pose.heading_rad + move.turn_rad), move.forward_m);
-  return {move.turn_rad, s > move.forward_m + 1e-9 ? move.forward_m : std::max(0.0, s - 0.1),
-          move.until_echo_m};
+  ProbeMove part = move;  // an exploring drive stays one, and ahead-only stays so
+  if (s <= move.forward_m + 1e-9) part.forward_m = std::max(0.0, s - 0.1);
+  return part;
 }
 
 std::vector<PoseHypothesis> GlobalLocalizer::refine_and_merge(std::vector<PoseHypothesis> h) const {

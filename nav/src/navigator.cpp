@@ -1277,11 +1277,12 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       it.t_start_s = robot_.now();
       it.belief_before = belief_;
       if (i == 0 && plan_goal_ != setup_.task.goal)
-        it.note +=
-            "the goal lies " +
-            format_length(roadmap_.free_space().clearance(setup_.task.goal), setup_.task.units) +
-            " from a wall, nearer than the robot fits: the plans end " +
-            format_length(norm(plan_goal_ - setup_.task.goal), setup_.task.units) + " from it; ";
+        it.note += "the goal lies " +
+                   format_length(roadmap_.free_space().wall_distance(setup_.task.goal),
+                                 setup_.task.units) +
+                   " from a wall, nearer than the robot fits: the plans end " +
+                   format_length(norm(plan_goal_ - setup_.task.goal), setup_.task.units) +
+                   " from it; ";
       Vec2 from{belief_.mean.x(), belief_.mean.y()};
       const std::optional<Path> path = plan_cycle(it, rec, progress, from);
       if (!path) {
