@@ -170,6 +170,57 @@ TEST(SectorLocalizer, PredictedBearingGradientIsTheCentralDifference) {
 // An extra region that fits the bearing window of a wall but not the
 // geometry (as an unknown obstacle's echo would) is rejected by the residual
 // test and does not move the estimate.
+
+// The global localizer's WallView: the centre of a wall's echo region from
+// the wall's own frame, against predicted_centre's bearings, at random
+// points in front of every wall of the lab (cut by an end or not, the
+// nearer end alone), and one cut wall by hand.
+TEST(SectorLocalizer, AWallViewsCentreIsThePredictedCentre) {
+  const Scenario sc = lab();
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const double lim = sc.sonar.max_incidence_rad;
+  Rng rng(5);
+  int on_normal = 0, cut = 0, from_an_end = 0;
+  for (const sectors::Feature& f : sm.features()) {
+    if (f.kind != sectors::FeatureKind::Wall) continue;
+    const detail::WallView view(f, lim);
+    const double len = norm(f.b - f.a), back = bearing(-f.normal);
+    for (int k = 0; k < 400; ++k) {
+      // From a wall's length before its start to one past its end, up to
+      // the sonar's range in front.
+      const double s = (3.0 * rng.uniform() - 1.0) * len, off = 0.01 + 2.5 * rng.uniform();
+      const Vec2 p = f.a + view.along() * s + f.normal * off;
+      const double c = view.centre(p), expected = detail::predicted_centre(f, p, lim);
+      ASSERT_NEAR(wrap_angle(c - expected), 0.0, 1e-12)
+          << "wall " << f.id << " at " << s << ", " << off;
+      if (c == back)
+        ++on_normal;
+      else if (std::abs(wrap_angle(c - back)) < lim)
+        ++cut;
+      else
+        ++from_an_end;
+    }
+  }
+  // All three cases were met.
+  EXPECT_GT(on_normal, 100);
+  EXPECT_GT(cut, 100);
+  EXPECT_GT(from_an_end, 100);
+
+  // A wall from (0, 0) to (1, 0) facing +y, seen from (0.9, 1): its end 0.1
+  // m beyond the normal's foot cuts the directions at atan(0.1), the other
+  // side at the limit: the centre lies (limit - atan 0.1) / 2 clockwise of
+  // the normal.
+  sectors::Feature w;
+  w.kind = sectors::FeatureKind::Wall;
+  w.a = {0.0, 0.0};
+  w.b = {1.0, 0.0};
+  w.normal = {0.0, 1.0};
+  const detail::WallView one(w, lim);
+  EXPECT_NEAR(one.centre({0.9, 1.0}), -std::numbers::pi / 2 - 0.5 * (lim - std::atan(0.1)), 1e-12);
+  EXPECT_EQ(one.centre({0.5, 1.0}), -std::numbers::pi / 2);  // uncut: the normal's exactly
+  EXPECT_TRUE(one.foot_on({1.05, 2.0}, 0.1));
+  EXPECT_FALSE(one.foot_on({1.15, 2.0}, 0.1));
+}
 TEST(SectorLocalizer, ResidualTestRejectsAnInconsistentMatch) {
   const Map room({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, {});
   const sectors::SectorMap sm =

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <unordered_set>
+#include "sector_residuals.hpp"
 
 namespace sectornav::nav {
 
@@ -25,12 +26,49 @@ bool free_way(const Map& map, Vec2 from, Vec2 d, double length_m) {
   return true;
 }
 
-// Whether the foot of p on wall f lies on the wall (with a margin).
-bool foot_on_wall(const sectors::Feature& f, Vec2 p, double margin) {
-  const Vec2 u = f.b - f.a;
-  const double t = dot(p - f.a, u) / dot(u, u);
-  const double m = margin / norm(u);
-  return t >= -m && t <= 1 + m;
+// The cells that hold a proposal already: open addressing with linear
+// probing in one array. A scan proposes 10^4 to 10^6 poses, many in one
+// cell; a node per cell (std::unordered_set) cost more to free than the
+// proposals cost to make.
+class CellSet {
+ public:
+  CellSet() { slots_.assign(std::size_t{1} << bits_, kEmpty); }
+  /// Whether `key` was not there before.
+  bool insert(long long key) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    for (std::size_t i = slot(key);; i = (i + 1) & (slots_.size() - 1)) {
+      if (slots_[i] == key) return false;
+      if (slots_[i] == kEmpty) {
+        slots_[i] = key;
+        ++size_;
+        return true;
+      }
+    }
+  }
+
+ private:
+  static constexpr long long kEmpty = std::numeric_limits<long long>::min();
+  std::size_t slot(long long key) const {
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ULL) >>
+                                    (64 - bits_));
+  }
+  void grow() {
+    std::vector<long long> old(std::size_t{1} << ++bits_, kEmpty);
+    old.swap(slots_);
+    size_ = 0;
+    for (const long long key : old)
+      if (key != kEmpty) insert(key);
+  }
+  int bits_ = 12;
+  std::size_t size_ = 0;
+  std::vector<long long> slots_;
+};
+
+// Whether the foot of p on a wall from `a`, `length_m` along the unit
+// vector `along`, lies on it (with a margin).
+bool foot_on_wall(Vec2 a, Vec2 along, double length_m, Vec2 p, double margin) {
+  const double s = dot(p - a, along);
+  return s >= -margin && s <= length_m + margin;
 }
 
 // The echo of each feature of `ids` at p (the foot of a wall's normal, a
@@ -142,7 +180,13 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
       for (const std::uint32_t b : sec.features) together[a][b] = 1;
   seen_with_.resize(n);
   echo_bearing_.resize(n);
-  for (const sectors::Feature& f : sectors.features()) echo_bearing_[f.id] = bearing(-f.normal);
+  length_.resize(n);
+  along_.resize(n);
+  for (const sectors::Feature& f : sectors.features()) {
+    echo_bearing_[f.id] = bearing(-f.normal);
+    length_[f.id] = norm(f.b - f.a);
+    if (length_[f.id] > 0.0) along_[f.id] = (f.b - f.a) * (1.0 / length_[f.id]);
+  }
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b)
       if (a != b && together[a][b]) seen_with_[a].push_back(static_cast<std::uint32_t>(b));
@@ -174,53 +218,62 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     return measured[a].readings > measured[b].readings;
   });
   const auto& features = sectors_.features();
-  // Proposals, one per 5 cm and 2 degrees. Every proposal of an anchor and
-  // a wall has the same heading: its cell and its cosine and sine once.
-  struct Heading {
-    double rad;
-    long long cell;
-    Vec2 cos_sin;
-  };
+  // Proposals, one per 5 cm and 2 degrees.
   std::vector<Pose2> poses;
   std::vector<Vec2> cos_sin;  // of each proposal's heading
-  std::unordered_set<long long> seen;
-  seen.reserve(4096);
-  const auto add = [&](Vec2 p, const Heading& h) {
+  CellSet seen;
+  double last_heading = std::numeric_limits<double>::quiet_NaN();
+  Vec2 last_cos_sin;
+  const auto add = [&](Vec2 p, double heading) {
     // The cell first: the free-space test costs more than the look-up.
     const long long key = (static_cast<long long>(std::floor(p.x / 0.05)) * 1000003LL +
                            static_cast<long long>(std::floor(p.y / 0.05))) *
                               181LL +
-                          h.cell;
-    if (seen.insert(key).second && map_.in_free_space(p)) {
-      poses.push_back({p.x, p.y, h.rad});
-      cos_sin.push_back(h.cos_sin);
+                          static_cast<long long>(std::floor(heading / 0.035));
+    if (seen.insert(key) && map_.in_free_space(p)) {
+      // Most proposals in a row share their heading: its cosine and sine once.
+      if (heading != last_heading) {
+        last_heading = heading;
+        last_cos_sin = {std::cos(heading), std::sin(heading)};
+      }
+      poses.push_back({p.x, p.y, heading});
+      cos_sin.push_back(last_cos_sin);
     }
   };
+  const double max_incidence = sectors_.sonar().max_incidence_rad;
   const std::size_t anchors =
       std::min<std::size_t>(order.size(), static_cast<std::size_t>(def_.anchors));
   for (std::size_t ai = 0; ai < anchors; ++ai) {
     const MeasuredFeature& m1 = measured[order[ai]];
     for (const sectors::Feature& w : features) {
       if (w.kind != FeatureKind::Wall) continue;
-      // Heard along the normal: the echo comes from -normal.
-      const double heading = echo_bearing_[w.id] - (m1.bearing_rad - odo);
-      const double wrapped = wrap_angle(heading);
-      const Heading turn{wrapped,
-                         static_cast<long long>(std::floor(wrapped / 0.035)),
-                         {std::cos(wrapped), std::sin(wrapped)}};
+      // The region taken for w's echo is centred, seen from p, in the middle
+      // of the directions in which w echoes (detail::predicted_centre): on
+      // its normal where the incidence limit bounds them on both sides, off
+      // it towards the wall's middle where an end cuts them short (most
+      // walls of a scanned building are short). The heading follows.
+      const detail::WallView view(w, max_incidence);
+      const double relative = m1.bearing_rad - odo;
+      const double normal_heading = wrap_angle(echo_bearing_[w.id] - relative);
+      const auto heading_at = [&](Vec2 p) {
+        const double c = view.centre(p);
+        return c == echo_bearing_[w.id] ? normal_heading : wrap_angle(c - relative);
+      };
       // Along the wall every 10 cm: where no second region fixes the
       // position (a corridor's parallel walls, one wall in range).
-      const double len = norm(w.b - w.a);
-      for (double s = 0.05; s < len; s += 0.1)
-        add(w.a + (w.b - w.a) * (s / len) + w.normal * m1.range_m, turn);
+      for (double s = 0.05; s < view.length_m(); s += 0.1) {
+        const Vec2 p = w.a + view.along() * s + w.normal * m1.range_m;
+        add(p, heading_at(p));
+      }
       for (std::size_t j = 0; j < measured.size(); ++j) {
         if (j == order[ai]) continue;
         const MeasuredFeature& m2 = measured[j];
-        const double b2 = heading + (m2.bearing_rad - odo);
+        const double b2 = normal_heading + (m2.bearing_rad - odo);
         const Vec2 toward2 = dir(b2);
         for (const std::uint32_t fid : seen_with_[w.id]) {
           const sectors::Feature& f = features[fid];
           Vec2 p;
+          double heading;
           if (f.kind == FeatureKind::Wall) {
             if (std::abs(wrap_angle(b2 - echo_bearing_[fid])) > def_.bearing_tol_rad) continue;
             // n_w . (p - w.a) = r1, n_f . (p - f.a) = r2.
@@ -229,14 +282,26 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
             const double c1 = m1.range_m + dot(w.normal, w.a), c2 = m2.range_m + dot(f.normal, f.a);
             p = {(c1 * f.normal.y - c2 * w.normal.y) / det,
                  (w.normal.x * c2 - f.normal.x * c1) / det};
-            if (!foot_on_wall(f, p, 0.1)) continue;
+            if (!foot_on_wall(f.a, along_[fid], length_[fid], p, 0.1) || !view.foot_on(p, 0.1))
+              continue;
+            heading = heading_at(p);
           } else {
             p = f.a - toward2 * m2.range_m;
+            // Where w's region is centred off its normal, the corner's
+            // bearing puts p elsewhere: once more from the heading there.
+            // Where any of w's echoing directions meets it, that turns p
+            // about the corner by the incidence limit at most, which moves
+            // it along w by r2 times that at most: a p farther off w's ends
+            // could come onto w only by a heading from w's nearer end,
+            // which a pose with its foot on w does not hear alone.
+            if (!view.foot_on(p, 0.1 + m2.range_m * max_incidence)) continue;
+            heading = heading_at(p);
+            if (heading != normal_heading)
+              p = f.a - dir(heading + (m2.bearing_rad - odo)) * m2.range_m;
             // The corner within its wedge as seen from p.
-            if (dot(p - f.a, f.normal) <= 0.0) continue;
+            if (dot(p - f.a, f.normal) <= 0.0 || !view.foot_on(p, 0.1)) continue;
           }
-          if (!foot_on_wall(w, p, 0.1)) continue;
-          add(p, turn);
+          add(p, heading);
         }
       }
     }

@@ -60,6 +60,55 @@ inline double predicted_centre(const sectors::Feature& f, Vec2 p, double max_inc
   return wrap_angle(back + 0.5 * (lo + hi));
 }
 
+// predicted_centre for many poses of one wall (the global localizer's
+// proposals): no bearing where the incidence limit bounds the directions in
+// which the wall echoes on both sides (the normal's, most poses), an
+// arctangent per end that cuts them, the same as predicted_centre within
+// rounding. In the wall's frame (x towards it, y along it) the direction
+// to its point t along it, seen from p at s along and `off` in front, is
+// atan((t - s) side / off).
+class WallView {
+ public:
+  WallView(const sectors::Feature& f, double max_incidence)
+      : f_(f),
+        length_(norm(f.b - f.a)),
+        along_((f.b - f.a) * (1.0 / length_)),
+        side_(dot(along_, perp_left(-f.normal))),
+        back_(bearing(-f.normal)),
+        max_incidence_(max_incidence),
+        tan_incidence_(std::tan(max_incidence)) {}
+
+  double length_m() const { return length_; }
+  Vec2 along() const { return along_; }
+  /// Whether p's foot on the wall's line lies on the wall (with a margin).
+  bool foot_on(Vec2 p, double margin) const {
+    const double s = dot(p - f_.a, along_);
+    return s >= -margin && s <= length_ + margin;
+  }
+  /// The world bearing of the wall's echo region seen from p: exactly the
+  /// normal's (bearing(-normal)) where neither end cuts it.
+  double centre(Vec2 p) const {
+    const double s = dot(p - f_.a, along_), off = dot(p - f_.a, f_.normal);
+    const double half = off * tan_incidence_;
+    if (off > 0.0 && s >= half && length_ - s >= half) return back_;
+    if (off <= 0.0) return predicted_centre(f_, p, max_incidence_);  // behind its line
+    const double ta = -s * side_ / off, tb = (length_ - s) * side_ / off;
+    const double t_lo = std::min(ta, tb), t_hi = std::max(ta, tb);
+    // No direction within the limit: the nearer end echoes.
+    if (t_lo >= tan_incidence_ || t_hi <= -tan_incidence_)
+      return wrap_angle(back_ + std::atan(t_lo > 0.0 ? t_lo : t_hi));
+    const double lo = t_lo > -tan_incidence_ ? std::atan(t_lo) : -max_incidence_;
+    const double hi = t_hi < tan_incidence_ ? std::atan(t_hi) : max_incidence_;
+    return wrap_angle(back_ + 0.5 * (lo + hi));
+  }
+
+ private:
+  const sectors::Feature& f_;
+  double length_;
+  Vec2 along_;
+  double side_, back_, max_incidence_, tan_incidence_;
+};
+
 struct Residuals {
   std::vector<double> r;
   std::vector<Eigen::RowVector3d> j;

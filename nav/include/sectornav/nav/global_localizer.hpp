@@ -5,10 +5,12 @@
 ///
 /// 1. Proposals. Each of the scan's strongest regions of constant depth is
 ///    taken for the echo of each wall, which gives the heading (a wall is
-///    heard along its normal) and a line of positions; each other region,
-///    taken for the echo of a wall that some sector sees together with the
-///    first, not parallel to it (and heard
-///    along its normal) or of a concave corner, fixes the position. Poses in
+///    heard along its normal, or off it where an end of the wall cuts the
+///    directions in which it echoes: the heading at which the region is
+///    centred at each proposed position) and a line of positions; each
+///    other region, taken for the echo of a wall that some sector sees
+///    together with the first, not parallel to it (and heard along its
+///    normal) or of a concave corner, fixes the position. Poses in
 ///    free space whose echo points lie on their features are kept, one per
 ///    5 cm and 2 degrees.
 /// 2. Pre-scores. A proposal is scored by how well the map explains every
@@ -211,6 +213,8 @@ class GlobalLocalizer {
   std::vector<std::vector<std::uint32_t>>
       seen_with_;                     // feature -> features some sector sees with it
   std::vector<double> echo_bearing_;  // feature -> bearing(-normal): a wall's echo comes from there
+  std::vector<double> length_;        // feature -> a wall's length
+  std::vector<Vec2> along_;           // feature -> a wall's unit direction from a to b
   LikelihoodField walls_;             // the distance to the nearest wall, for the pre-score
   SectorLocalizer local_;
   GlobalLocalizerDef def_;
