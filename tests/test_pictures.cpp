@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <set>
 
 #include "backends/robots.hpp"
@@ -385,6 +387,71 @@ TEST(Pictures, TextStaysInsideThePicture) {
       draw_plan_scene(p, *sc, sm, rm, path ? &*path : nullptr);
       expect_inside(p, sc->name + " plan PNG");
     }
+  }
+}
+
+// A map with more features than its picture has room for ids (a 12 x 8 m
+// hall with 96 small boxes, 392 features, drawn 800 x 600): the ids drawn
+// keep apart, every feature is named at most once, and the legend says how
+// many of them are (on the lab, with room, all but one).
+TEST(Pictures, FeatureIdsThatWouldOverlapAreLeftOutAndCounted) {
+  std::string yaml = "units: m\nmap:\n  boundary: [[0,0],[12,0],[12,8],[0,8]]\n  obstacles:\n";
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 8; ++j) {
+      const double x = 0.4 + i, y = 0.4 + j;
+      char box[160];
+      std::snprintf(box, sizeof box, "    - [[%g,%g],[%g,%g],[%g,%g],[%g,%g]]\n", x, y, x + 0.2, y,
+                    x + 0.2, y + 0.2, x, y + 0.2);
+      yaml += box;
+    }
+  yaml +=
+      "robot: {start: [0.2, 0.2, 0], goal: [11.8, 7.8]}\n"
+      "sonar: {min_range: 0.1, max_range: 2.5, max_incidence: 15}\n";
+  const Scenario boxes = parse_scenario(yaml, "boxes.yaml");
+  const Scenario lab = scenario("paper_lab.yaml");
+  for (const Scenario* sc : {&boxes, &lab}) {
+    const sectors::SectorMap sm = sectors::SectorMap::build(sc->map, sc->sonar);
+    OpenCvCanvas inner(800, 600, sc->map.bounds(), 270, true, style::kTitlePx);
+    RecordingCanvas c(inner);
+    draw_sector_scene(c, *sc, sm);
+    // An id is drawn as nine texts, its halo and itself, at one place; keep
+    // the last of each (itself). The ids are the numbers over the map (the
+    // legend's column to its right has numbers too).
+    const double map_right = c.to_screen(sc->map.bounds().max).x;
+    const auto is_id = [&](const RecordingCanvas::TextBox& t) {
+      return !t.s.empty() && std::all_of(t.s.begin(), t.s.end(), ::isdigit) && t.x0 < map_right;
+    };
+    std::map<std::string, RecordingCanvas::TextBox> ids;
+    std::string fit;
+    for (const RecordingCanvas::TextBox& t : c.texts) {
+      if (is_id(t)) ids[t.s] = t;
+      if (t.s.rfind("ids where they fit: ", 0) == 0) fit = t.s;
+    }
+    // Halo copies of one id stand 1.5 px apart: the same id twice in one
+    // place counts once, elsewhere it would be a second label.
+    for (const RecordingCanvas::TextBox& t : c.texts)
+      if (is_id(t)) {
+        EXPECT_LT(std::abs(t.x0 - ids[t.s].x0), 3.0) << sc->name << " id " << t.s;
+      }
+    for (auto a = ids.begin(); a != ids.end(); ++a)
+      for (auto b = std::next(a); b != ids.end(); ++b) {
+        const RecordingCanvas::TextBox &p = a->second, &q = b->second;
+        EXPECT_FALSE(p.x0 < q.x1 && q.x0 < p.x1 && p.y0 < q.y1 && q.y0 < p.y1)
+            << sc->name << ": ids " << a->first << " and " << b->first << " overlap";
+      }
+    const std::size_t n = sm.features().size();
+    if (sc == &boxes) {
+      EXPECT_EQ(n, 8u + 96u * 4u);  // the hall's 4 walls and 4 corners, each box's 4 walls
+      EXPECT_LT(ids.size(), n);
+      EXPECT_GT(ids.size(), 30u);
+    } else {
+      EXPECT_GE(ids.size(), n - 1);
+    }
+    if (ids.size() < n)
+      EXPECT_EQ(fit,
+                "ids where they fit: " + std::to_string(ids.size()) + " of " + std::to_string(n));
+    else
+      EXPECT_TRUE(fit.empty());
   }
 }
 

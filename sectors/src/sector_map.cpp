@@ -46,7 +46,12 @@ std::vector<PolygonWH> to_polygons_with_holes(const std::vector<Cycle>& cycles) 
     for (std::size_t i = 0; i < outers.size(); ++i) {
       bool in = false;
       for (const Point& v : h.container()) {
-        const auto side = outers[i].bounded_side(v);
+        // The crossing test itself, as Polygon_2::bounded_side runs it
+        // without CGAL's checks (a release build): with them it first asks
+        // for a strictly simple polygon, and an outer boundary that a hole
+        // touches is only weakly simple (a hall of 96 small boxes made one).
+        const auto side =
+            CGAL::bounded_side_2(outers[i].vertices_begin(), outers[i].vertices_end(), v, K());
         if (side == CGAL::ON_UNBOUNDED_SIDE) {
           in = false;
           break;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "sectornav/core/length_text.hpp"
 
@@ -87,14 +88,51 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
     for (const Ring& r : rings_of(s.polygon)) c.line(r, true, style::kPaper, 1);
   draw_map(c, sc, true);
   constexpr Rgb kWallId{0, 60, 140}, kCornerId{150, 20, 20};
+  std::size_t ids_drawn = 0;
   if (feature_ids) {
     // Beside the feature, on the free side: a wall's id off its middle, a
-    // corner's off its vertex along the bisector, each on a white halo.
+    // corner's off its vertex along the bisector, each on a white halo. An
+    // id that would overlap one drawn before is left out (a scanned
+    // building's thousands of features would bury the picture under them).
     const double off = 1.1 * l.text_px / c.scale_px_per_m();
+    const double h = l.text_px * 0.9, bucket = 4.0 * h;
+    struct Box {
+      double x, y, w;
+    };
+    std::map<std::pair<long, long>, std::vector<Box>> drawn;
+    const auto key = [&](double x, double y) {
+      return std::pair<long, long>{static_cast<long>(std::floor(x / bucket)),
+                                   static_cast<long>(std::floor(y / bucket))};
+    };
+    const auto overlaps = [&](const Box& box) {
+      const auto [bx, by] = key(box.x, box.y);
+      for (long i = bx - 1; i <= bx + 1; ++i)
+        for (long j = by - 1; j <= by + 1; ++j) {
+          const auto it = drawn.find({i, j});
+          if (it == drawn.end()) continue;
+          for (const Box& o : it->second)
+            if (box.x < o.x + o.w + 2 && o.x < box.x + box.w + 2 && std::abs(box.y - o.y) < h + 2)
+              return true;
+        }
+      return false;
+    };
     for (const sectors::Feature& f : sm.features()) {
       const bool wall = f.kind == sectors::FeatureKind::Wall;
-      const Vec2 at = (wall ? (f.a + f.b) * 0.5 : f.a) + f.normal * (wall ? off : 1.7 * off);
-      style::halo_text(c, at, std::to_string(f.id), wall ? kWallId : kCornerId, l.text_px * 0.9);
+      const std::string id = std::to_string(f.id);
+      const double w = c.screen_text_width_px(id, h);
+      // Every id is narrower than a bucket: the neighbouring buckets hold
+      // all that can overlap it. Where it would, once more twice as far out.
+      for (const double out : {1.0, 2.0}) {
+        const Vec2 at =
+            (wall ? (f.a + f.b) * 0.5 : f.a) + f.normal * (out * (wall ? off : 1.7 * off));
+        const Vec2 px = c.to_screen(at);
+        const Box box{px.x, px.y, w};
+        if (overlaps(box)) continue;
+        drawn[key(box.x, box.y)].push_back(box);
+        style::halo_text(c, at, id, wall ? kWallId : kCornerId, h);
+        ++ids_drawn;
+        break;
+      }
     }
   }
   const double mark = l.row_px * 1.1;
@@ -117,6 +155,9 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
                                "obstacle of the map", "12  wall id", "7  corner id"};
   for (std::size_t k = 0; k < hist.size(); ++k)
     all.push_back(std::to_string(k) + "  (" + std::to_string(hist[k]) + " sectors)");
+  const std::string ids_fit = "ids where they fit: " + std::to_string(ids_drawn) + " of " +
+                              std::to_string(sm.features().size());
+  if (feature_ids && ids_drawn < sm.features().size()) all.push_back(ids_fit);
   const style::Layout cl =
       style::Layout::with_text(style::fitting_text_px(c, all, column - l.row_px - 8, l.text_px));
   style::column_text(c, x0, y, "sectors by visibility number", style::kText, column, cl.text_px);
@@ -142,6 +183,10 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
     style::column_text(c, x0, y + 2, "12  wall id", kWallId, column, cl.text_px);
     style::column_text(c, x0, y + 2 + cl.row_px, "7  corner id", kCornerId, column, cl.text_px);
     y += 2 * cl.row_px;
+    if (ids_drawn < sm.features().size()) {
+      style::column_text(c, x0, y + 2, ids_fit, style::kText, column, cl.text_px);
+      y += cl.row_px;
+    }
   }
   draw_scale_bar(c, sc, x0, y + cl.row_px * 0.5, cl);
   return entries;
