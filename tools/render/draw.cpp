@@ -92,8 +92,9 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
   if (feature_ids) {
     // Beside the feature, on the free side: a wall's id off its middle, a
     // corner's off its vertex along the bisector, each on a white halo. An
-    // id that would overlap one drawn before is left out (a scanned
-    // building's thousands of features would bury the picture under them).
+    // id that would overlap one drawn before is moved twice as far out, and
+    // where it still would, left out (a scanned building's thousands of
+    // features would bury the picture under them).
     const double off = 1.1 * l.text_px / c.scale_px_per_m();
     const double h = l.text_px * 0.9, bucket = 4.0 * h;
     struct Box {
@@ -121,7 +122,7 @@ std::vector<style::LegendEntry> draw_sector_scene(Canvas& c, const Scenario& sc,
       const std::string id = std::to_string(f.id);
       const double w = c.screen_text_width_px(id, h);
       // Every id is narrower than a bucket: the neighbouring buckets hold
-      // all that can overlap it. Where it would, once more twice as far out.
+      // all that can overlap it.
       for (const double out : {1.0, 2.0}) {
         const Vec2 at =
             (wall ? (f.a + f.b) * 0.5 : f.a) + f.normal * (out * (wall ? off : 1.7 * off));
