@@ -64,13 +64,6 @@ class CellSet {
   std::vector<long long> slots_;
 };
 
-// Whether the foot of p on a wall from `a`, `length_m` along the unit
-// vector `along`, lies on it (with a margin).
-bool foot_on_wall(Vec2 a, Vec2 along, double length_m, Vec2 p, double margin) {
-  const double s = dot(p - a, along);
-  return s >= -margin && s <= length_m + margin;
-}
-
 // The echo of each feature of `ids` at p (the foot of a wall's normal, a
 // corner itself): its range and world bearing, computed once per pose for
 // every region of the scan.
@@ -282,7 +275,8 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
             const double c1 = m1.range_m + dot(w.normal, w.a), c2 = m2.range_m + dot(f.normal, f.a);
             p = {(c1 * f.normal.y - c2 * w.normal.y) / det,
                  (w.normal.x * c2 - f.normal.x * c1) / det};
-            if (!foot_on_wall(f.a, along_[fid], length_[fid], p, 0.1) || !view.foot_on(p, 0.1))
+            if (!detail::foot_on_wall(f.a, along_[fid], length_[fid], p, 0.1) ||
+                !view.foot_on(p, 0.1))
               continue;
             heading = heading_at(p);
           } else {

@@ -60,6 +60,13 @@ inline double predicted_centre(const sectors::Feature& f, Vec2 p, double max_inc
   return wrap_angle(back + 0.5 * (lo + hi));
 }
 
+// Whether the foot of p on a wall from `a`, `length_m` along the unit
+// vector `along`, lies on it (with a margin).
+inline bool foot_on_wall(Vec2 a, Vec2 along, double length_m, Vec2 p, double margin) {
+  const double s = dot(p - a, along);
+  return s >= -margin && s <= length_m + margin;
+}
+
 // predicted_centre for many poses of one wall (the global localizer's
 // proposals): no bearing where the incidence limit bounds the directions in
 // which the wall echoes on both sides (the normal's, most poses), an
@@ -82,8 +89,7 @@ class WallView {
   Vec2 along() const { return along_; }
   /// Whether p's foot on the wall's line lies on the wall (with a margin).
   bool foot_on(Vec2 p, double margin) const {
-    const double s = dot(p - f_.a, along_);
-    return s >= -margin && s <= length_ + margin;
+    return foot_on_wall(f_.a, along_, length_, p, margin);
   }
   /// The world bearing of the wall's echo region seen from p: exactly the
   /// normal's (bearing(-normal)) where neither end cuts it.
