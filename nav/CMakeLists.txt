@@ -5,7 +5,7 @@ find_package(ompl REQUIRED)
 
 add_library(sectornav_nav src/def_names.cpp src/belief.cpp src/scan_features.cpp src/localizer.cpp src/sector_localizer.cpp src/ekf_localizer.cpp src/mcl.cpp
             src/roadmap.cpp src/subgoal.cpp src/navigator.cpp src/obstacle_layer.cpp
-            src/local_controller.cpp src/global_localizer.cpp src/likelihood_field.cpp)
+            src/local_controller.cpp src/global_localizer.cpp src/likelihood_field.cpp src/expected_regions.cpp)
 add_library(sectornav::nav ALIAS sectornav_nav)
 target_include_directories(sectornav_nav PUBLIC include)
 target_include_directories(sectornav_nav SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -154,6 +154,7 @@ set(SECTORNAV_TEST_LIBS sectornav::nav sectornav::sim)
 sectornav_test(test_belief test_belief.cpp)
 sectornav_test(test_scan_features test_scan_features.cpp)
 sectornav_test(test_sector_localizer test_sector_localizer.cpp)
+sectornav_test(test_expected_regions test_expected_regions.cpp)
 sectornav_test(test_global_localizer test_global_localizer.cpp)
 sectornav_cli_test(localize_global_lab 0 "localize --global in paper-lab .*within 3 in and 3 deg"
   "localize;scenarios/paper_lab.yaml;--global;--true;30,30,0")

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -498,9 +499,12 @@ TEST(Scenarios, AStartAnywhereOnTheOfficeFloorScansOnUntilTheLookAlikesAreToldAp
 // within the range). There one wall is heard, which fixes no pose (poses
 // along every wall fit it), and the next drive goes along that wall, on
 // until an echo ahead: to a corner, where two walls and the corner fix the
-// pose — up to the hall's half-turn symmetry, which no scan can tell
-// apart. Checked against the hall's geometry: the belief when the first
-// cycle starts is the truth or its mirror through the hall's centre.
+// pose — up to what no scan can tell apart: with 2.54 m of range a corner
+// of the hall sounds like any other turned onto it (the hall's half-turn,
+// and a quarter turn with the two walls' distances swapped). Checked
+// against the hall's geometry: the belief when the first cycle starts is
+// where the truth is relative to its corner, relative to some corner
+// (each corner's frame along one wall, the other wall counter-clockwise).
 // (Before the drives along a wall, every round ended with poses along
 // the walls and no precise one, and the run with "no pose"; before the
 // exploring drives, 2.04 m moves kept the robot in the silent middle for
@@ -526,8 +530,18 @@ navigator: {max_time: 900}
   for (const nav::TrailPoint& p : r.rec.trail)
     if (p.true_pose && p.t_s <= first.t_start_s) truth = p.true_pose->position();
   ASSERT_TRUE(truth.has_value());
-  const Vec2 mirror{kW - truth->x, kH - truth->y};
-  EXPECT_LT(std::min(norm(believed - *truth), norm(believed - mirror)), 0.2)
+  // A position in the frame of the hall's nearest corner: its origin, the
+  // wall along u, the other along v = u turned a quarter counter-clockwise.
+  const auto at_corner = [&](Vec2 p) {
+    const std::array<std::pair<Vec2, Vec2>, 4> corners{
+        {{{0, 0}, {1, 0}}, {{kW, 0}, {0, 1}}, {{kW, kH}, {-1, 0}}, {{0, kH}, {0, -1}}}};
+    const auto& [c, u] = *std::min_element(
+        corners.begin(), corners.end(),
+        [&](const auto& a, const auto& b) { return norm(p - a.first) < norm(p - b.first); });
+    const Vec2 v{-u.y, u.x};
+    return Vec2{dot(p - c, u), dot(p - c, v)};
+  };
+  EXPECT_LT(norm(at_corner(believed) - at_corner(*truth)), 0.2)
       << "believed (" << believed.x << ", " << believed.y << "), truth (" << truth->x << ", "
       << truth->y << ")";
   // At a corner: within the sonar's range of two walls.

@@ -162,6 +162,7 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
       local_(sectors,
              [&] {
                local.cut_region_share = def.cut_region_share;
+               local.expected_regions = true;
                return local;
              }()),
       def_(def) {
@@ -404,8 +405,9 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
                                                      const OdometryStep& step,
                                                      const MotionModelDef& motion,
                                                      const robot::Scan& scan) const {
-  std::vector<PoseHypothesis> out;
   const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
+  // Each hypothesis moved by the step, before this scan's fix.
+  std::vector<PoseHypothesis> moved;
   for (PoseHypothesis h : hypotheses) {
     // The robot moved freely: a hypothesis whose path meets a wall goes.
     const Pose2 from = h.belief.pose();
@@ -415,8 +417,14 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
     // A little room for the slip the motion model may not cover.
     h.belief.cov += Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.03 * 0.03).asDiagonal();
     if (!map_.in_free_space(h.belief.pose().position())) continue;
-    const Localization l = local_.localize(h.belief, measured, scan.start.heading_rad);
-    if (l.kind == LocalizationKind::Failed) continue;
+    moved.push_back(h);
+  }
+  // The fix of a moved hypothesis by this scan; with `whole`, by the
+  // localizer's model of the whole scan (its expected regions).
+  const auto fix = [&](PoseHypothesis h,
+                       const robot::Scan* whole) -> std::optional<PoseHypothesis> {
+    const Localization l = local_.localize(h.belief, measured, scan.start.heading_rad, whole);
+    if (l.kind == LocalizationKind::Failed) return std::nullopt;
     // A precise fix and the moved estimate of the scans before are two
     // independent measurements of the pose: their product, where they agree.
     Belief fused = l.belief;
@@ -425,7 +433,23 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
     h.kind = l.kind;
     h.cost += mismatch(sectors_, h.belief.pose(), measured, scan.start.heading_rad);
     ++h.scans;
-    out.push_back(h);
+    return h;
+  };
+  std::vector<std::pair<PoseHypothesis, std::size_t>> fixed;  // and which moved one
+  for (std::size_t i = 0; i < moved.size(); ++i)
+    if (auto h = fix(moved[i], nullptr)) fixed.emplace_back(*h, i);
+  // The best few again with the expected regions, which cost too much for
+  // every hypothesis: they give the heading (docs/localization.md).
+  std::stable_sort(fixed.begin(), fixed.end(),
+                   [](const auto& a, const auto& b) { return a.first.cost < b.first.cost; });
+  std::vector<PoseHypothesis> out;
+  for (std::size_t k = 0; k < fixed.size(); ++k) {
+    if (static_cast<int>(k) < def_.polish)
+      if (auto h = fix(moved[fixed[k].second], &scan)) {
+        out.push_back(*h);
+        continue;
+      }
+    out.push_back(fixed[k].first);
   }
   return refine_and_merge(std::move(out));
 }

@@ -16,10 +16,11 @@ double ccw(double from, double to) {  // angle from `from` to `to`, in [0, 2 pi)
 }
 
 struct Item {
-  double bearing;  // [0, 2 pi)
-  double raw;      // the reading's range, from its transducer
-  Vec2 offset;     // transducer position relative to the scan centre
-  double range;    // from the centre along the beam axis
+  double bearing;       // [0, 2 pi)
+  double raw;           // the reading's range, from its transducer
+  Vec2 offset;          // transducer position relative to the scan centre
+  double range;         // from the centre along the beam axis
+  std::size_t reading;  // index into the scan's readings
 };
 
 // A region being grown: its readings (indices into the sorted items).
@@ -198,16 +199,23 @@ double MeasuredFeature::width_rad() const {
 }
 
 std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const RcdDef& def) {
+  return extract_features(scan, def, nullptr);
+}
+
+std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const RcdDef& def,
+                                              std::vector<std::vector<std::size_t>>* members) {
   const Vec2 centre = scan.start.position();
   std::vector<Item> items;
-  for (const robot::ScanReading& r : scan.readings) {
+  for (std::size_t i = 0; i < scan.readings.size(); ++i) {
+    const robot::ScanReading& r = scan.readings[i];
     if (!r.reading.range_m) continue;  // dropouts: the bearing gap rule splits regions
     const Vec2 dir{std::cos(r.bearing_rad), std::sin(r.bearing_rad)};
     const Vec2 offset = r.origin - centre;
     items.push_back({ccw(0.0, r.bearing_rad), *r.reading.range_m, offset,
-                     *r.reading.range_m + dot(offset, dir)});
+                     *r.reading.range_m + dot(offset, dir), i});
   }
   std::vector<MeasuredFeature> out;
+  if (members) members->clear();
   if (items.empty()) return out;
   std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
     return a.bearing < b.bearing || (a.bearing == b.bearing && a.range < b.range);
@@ -218,13 +226,22 @@ std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const Rcd
   std::vector<MeasuredFeature> summaries;
   for (const Group& g : groups) summaries.push_back(grower.summary(g));
   grower.join_side_by_side(groups, summaries);
+  std::vector<std::pair<MeasuredFeature, std::vector<std::size_t>>> kept;
   for (std::size_t g = 0; g < groups.size(); ++g)
     if (static_cast<int>(groups[g].size()) >= def.min_readings &&
-        summaries[g].width_rad() >= def.min_width_rad)
-      out.push_back(summaries[g]);
-  std::sort(out.begin(), out.end(), [](const MeasuredFeature& a, const MeasuredFeature& b) {
-    return a.bearing_from_rad < b.bearing_from_rad;
+        summaries[g].width_rad() >= def.min_width_rad) {
+      std::vector<std::size_t> readings;
+      if (members)
+        for (const std::size_t k : groups[g]) readings.push_back(items[k].reading);
+      kept.emplace_back(summaries[g], std::move(readings));
+    }
+  std::stable_sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) {
+    return a.first.bearing_from_rad < b.first.bearing_from_rad;
   });
+  for (auto& [region, readings] : kept) {
+    out.push_back(region);
+    if (members) members->push_back(std::move(readings));
+  }
   return out;
 }
 

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 
+#include "expected_regions.hpp"
 #include "sector_residuals.hpp"
 #include "sectornav/core/stats.hpp"
 
@@ -117,7 +119,7 @@ SectorLocalizer::SectorLocalizer(const sectors::SectorMap& map, LocalizerDef def
     : map_(map), def_(def) {}
 
 Localization SectorLocalizer::localize(const Belief& prior, const robot::Scan& scan) const {
-  return localize(prior, extract_features(scan, def_.rcd), scan.start.heading_rad);
+  return localize(prior, extract_features(scan, def_.rcd), scan.start.heading_rad, &scan);
 }
 
 namespace {
@@ -129,14 +131,25 @@ struct ScanFrame {
   const LocalizerDef& def;
   const Belief& prior;
   double odometry_heading;
-  Vec2 p0;          ///< The prior's mean position.
-  double sigma_th;  ///< The prior's heading sigma.
+  const robot::Scan* scan;  ///< The scan the regions came from, if known.
+  Vec2 p0;                  ///< The prior's mean position.
+  double sigma_th;          ///< The prior's heading sigma.
+  /// The expected scans computed so far (least squares starts every
+  /// hypothesis from the prior's mean): pose, its sector, the regions.
+  struct Expected {
+    Eigen::Vector3d at;
+    std::uint32_t sector;
+    std::vector<ExpectedRegion> regions;
+  };
+  mutable std::vector<Expected> expected;
 
-  ScanFrame(const sectors::SectorMap& m, const LocalizerDef& d, const Belief& b, double heading)
+  ScanFrame(const sectors::SectorMap& m, const LocalizerDef& d, const Belief& b, double heading,
+            const robot::Scan* sc)
       : map(m),
         def(d),
         prior(b),
         odometry_heading(heading),
+        scan(sc),
         p0{b.mean.x(), b.mean.y()},
         sigma_th(b.heading_sigma_rad()) {}
 
@@ -235,18 +248,102 @@ std::vector<Hypothesis> propose(const ScanFrame& fr, const std::vector<std::uint
   return out;
 }
 
+/// Expected regions are taken again where the pose has moved more than this
+/// from where they were.
+constexpr double kOffsetsStale_m = 0.02, kOffsetsStale_rad = 0.02;
+
+/// A match's bearing model from its expected twin: the residual is
+/// measured centre - (predicted_centre + offset), with noise sigma (0: the
+/// feature's usual noise, bearing_sigma_at).
+struct BearingModel {
+  double offset = 0.0;
+  double sigma = 0.0;
+};
+
+/// For each match, its bearing model at x from the region its feature gives
+/// in the expected scan there (detail::expected_regions), the twin: where
+/// both edges of the measured region lie within expected_edge_rad of the
+/// twin's, the twin's centre with the wall's bearing noise, corner or wall;
+/// where one does, that edge with expected_edge_sigma_rad; else (and where
+/// the scan is not known, the sector at x not found or there is no twin)
+/// the bare feature's predicted centre with its usual noise.
+std::vector<BearingModel> bearing_models(const ScanFrame& fr, const std::vector<Match>& matches,
+                                         const Eigen::Vector3d& x) {
+  std::vector<BearingModel> models(matches.size());
+  if (!fr.scan || !fr.def.expected_regions) return models;
+  const Vec2 p{x.x(), x.y()};
+  const std::optional<std::uint32_t> s = fr.map.locate(p);
+  if (!s) return models;
+  const auto same = [&](const ScanFrame::Expected& e) {
+    return e.sector == *s && (e.at - x).head<2>().norm() <= kOffsetsStale_m &&
+           std::abs(wrap_angle(e.at.z() - x.z())) <= kOffsetsStale_rad;
+  };
+  auto it = std::find_if(fr.expected.begin(), fr.expected.end(), same);
+  if (it == fr.expected.end()) {
+    fr.expected.push_back(
+        {x, *s, expected_regions(fr.map, fr.map.features_of(*s), *fr.scan, x, fr.def.rcd)});
+    it = fr.expected.end() - 1;
+  }
+  const std::vector<ExpectedRegion>& expected = it->regions;
+  const double mi = fr.map.sonar().max_incidence_rad;
+  const double edge = fr.def.expected_edge_rad;
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    const Match& m = matches[i];
+    // The twin: of the expected regions near the measured one, the one
+    // with most readings of the feature (it may hear a neighbour too).
+    const ExpectedRegion* twin = nullptr;
+    int most = 0;
+    for (const ExpectedRegion& e : expected) {
+      const int n = e.readings_of(m.feature);
+      if (n > most && std::abs(wrap_angle(e.region.bearing_rad - m.measured.bearing_rad)) <=
+                          fr.def.expected_region_gap_rad) {
+        most = n;
+        twin = &e;
+      }
+    }
+    if (!twin) continue;
+    const double from = wrap_angle(m.measured.bearing_from_rad - twin->region.bearing_from_rad);
+    const double to = wrap_angle(m.measured.bearing_to_rad - twin->region.bearing_to_rad);
+    double wanted = 0.0;  // the residual at x
+    if (std::abs(from) <= edge && std::abs(to) <= edge) {
+      wanted = wrap_angle(m.measured.bearing_rad - twin->region.bearing_rad);
+      models[i].sigma = fr.def.bearing_sigma_rad;
+    } else if (std::abs(from) <= edge || std::abs(to) <= edge) {
+      wanted = std::abs(from) <= edge ? from : to;
+      models[i].sigma = fr.def.expected_edge_sigma_rad;
+    } else {
+      continue;
+    }
+    const double measured = x.z() + (m.measured.bearing_rad - fr.odometry_heading);
+    models[i].offset =
+        wrap_angle(measured - predicted_centre(fr.feature(m.feature), p, mi) - wanted);
+  }
+  return models;
+}
+
 /// Gauss-Newton from the prior mean over the matches: false when the normal
 /// equations are singular; else `x`, the normal matrix and the residuals.
 bool least_squares(const ScanFrame& fr, const std::vector<Match>& matches, Eigen::Vector3d& x,
                    Eigen::Matrix3d& jtj, Residuals& res) {
   x = fr.prior.mean;
+  Eigen::Vector3d offsets_at = x;
+  std::vector<BearingModel> models = bearing_models(fr, matches, x);
   for (int it = 0; it < 15; ++it) {
+    if ((x.head<2>() - offsets_at.head<2>()).norm() > kOffsetsStale_m ||
+        std::abs(wrap_angle(x.z() - offsets_at.z())) > kOffsetsStale_rad) {
+      offsets_at = x;
+      models = bearing_models(fr, matches, x);
+    }
     res = {};
-    for (const Match& m : matches)
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+      const Match& m = matches[i];
+      const double sb = models[i].sigma > 0.0
+                            ? models[i].sigma
+                            : fr.bearing_sigma(m.feature, m.measured, {x.x(), x.y()});
       add_match(res, fr.feature(m.feature), x, m.measured.range_m,
-                m.measured.bearing_rad - fr.odometry_heading, fr.sigma_r(m.measured.range_m),
-                fr.bearing_sigma(m.feature, m.measured, {x.x(), x.y()}),
-                fr.map.sonar().max_incidence_rad);
+                m.measured.bearing_rad - fr.odometry_heading, fr.sigma_r(m.measured.range_m), sb,
+                fr.map.sonar().max_incidence_rad, models[i].offset);
+    }
     jtj.setZero();
     Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < res.r.size(); ++i) {
@@ -417,11 +514,11 @@ void refine_relaxed(const ScanFrame& fr, Hypothesis& h) {
 
 Localization SectorLocalizer::localize(const Belief& prior,
                                        const std::vector<MeasuredFeature>& measured,
-                                       double odometry_heading) const {
+                                       double odometry_heading, const robot::Scan* scan) const {
   Localization out;
   out.measured = measured;
   out.belief = prior;
-  const ScanFrame frame(map_, def_, prior, odometry_heading);
+  const ScanFrame frame(map_, def_, prior, odometry_heading, scan);
   const Ellipse region = prior.ellipse(def_.k);
   out.candidate_sectors = map_.sectors_in(region);
 

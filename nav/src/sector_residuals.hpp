@@ -121,8 +121,8 @@ struct Residuals {
 };
 
 inline void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Vector3d& x,
-                      double range, double rel_bearing, double sr, double sb,
-                      double max_incidence) {
+                      double range, double rel_bearing, double sr, double sb, double max_incidence,
+                      double centre_offset = 0.0) {
   const Vec2 p{x.x(), x.y()};
   bool on_line = false;
   const Vec2 q = echo_point(f, p, &on_line);
@@ -138,7 +138,7 @@ inline void add_match(Residuals& out, const sectors::Feature& f, const Eigen::Ve
   }
   // Bearing of the region's centre and its gradient.
   Vec2 dc;
-  const double c = predicted_centre(f, p, max_incidence, &dc);
+  const double c = predicted_centre(f, p, max_incidence, &dc) + centre_offset;
   out.r.push_back(wrap_angle(x.z() + rel_bearing - c) / sb);
   out.j.emplace_back(-dc.x / sb, -dc.y / sb, 1.0 / sb);
 }

@@ -53,5 +53,9 @@ struct MeasuredFeature {
 /// median), along the region's centre bearing, the direction from which a
 /// wall's or a corner's echo returns.
 std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const RcdDef& def = {});
+/// The same, and with `members` the readings of each region (indices into
+/// scan.readings, in bearing order), region by region.
+std::vector<MeasuredFeature> extract_features(const robot::Scan& scan, const RcdDef& def,
+                                              std::vector<std::vector<std::size_t>>* members);
 
 }  // namespace sectornav::nav

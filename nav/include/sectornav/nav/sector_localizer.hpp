@@ -60,7 +60,20 @@ struct LocalizerDef {
   double cut_region_share = 0.0;
   double chi2_quantile = 0.99;     ///< Residual test: reject above this chi-square quantile.
   double min_independence = 0.35;  ///< |sin| of the angle between two constraint directions.
-  RcdDef rcd;                      ///< How regions of constant depth are grouped.
+  /// Precise localization compares a region's bearing with that of the
+  /// region its feature gives in the scan expected at the estimate (the
+  /// scan's own transducer positions, the map's features only), where the
+  /// scan is known: a region cut by a nearer echo or run into a neighbour's
+  /// is expected so too (docs/localization.md, "Expected regions").
+  bool expected_regions = false;
+  /// The expected region of a match's feature is its twin when its centre
+  /// is this near the measured region's.
+  double expected_region_gap_rad = 0.35;
+  /// A measured region's edge is its twin's where they are this near; its
+  /// bearing then has this noise when the other edge is not.
+  double expected_edge_rad = 0.07;
+  double expected_edge_sigma_rad = 0.05;
+  RcdDef rcd;  ///< How regions of constant depth are grouped.
 };
 
 /// The paper's localizer (method "sectors"): hypotheses from the sectors
@@ -76,9 +89,11 @@ class SectorLocalizer final : public Localizer {
   Localization localize(const Belief& prior, const robot::Scan& scan) const override;
   const char* name() const override { return "sectors"; }
   /// The same from already extracted features; `odometry_heading_rad` is the
-  /// odometry heading at the scan's start (bearings are relative to it).
+  /// odometry heading at the scan's start (bearings are relative to it);
+  /// `scan`, when given, is the scan they came from (for the expected
+  /// regions, LocalizerDef::expected_regions).
   Localization localize(const Belief& prior, const std::vector<MeasuredFeature>& measured,
-                        double odometry_heading_rad) const;
+                        double odometry_heading_rad, const robot::Scan* scan = nullptr) const;
 
   const LocalizerDef& def() const { return def_; }
   const sectors::SectorMap& map() const { return map_; }
