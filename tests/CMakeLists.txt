@@ -114,6 +114,8 @@ add_test(NAME cli.eval_localize_csv
          COMMAND python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); assert [x['method'] for x in r]==['sectors','ekf','mcl-field']; assert all(int(x['trials'])==5 and 0<=float(x['inside_rate'])<=1 for x in r)"
                  ${CMAKE_CURRENT_BINARY_DIR}/eval.csv)
 set_tests_properties(cli.eval_localize_csv PROPERTIES DEPENDS cli.eval_localize)
+sectornav_cli_test(eval_localize_expected_regions 0 "sectors .*ekf "
+  "eval-localize;scenarios/paper_lab.yaml;--trials;5;--methods;sectors,ekf;--expected-regions")
 sectornav_cli_test(eval_localize_no_unknown 2 "has no world.unknown_obstacles"
   "eval-localize;scenarios/sweep_room.yaml;--unknown-in-view")
 sectornav_cli_test(eval_localize_bad_visibility 2 "exceeds the largest visibility number"

@@ -33,7 +33,8 @@ struct EvalLocalizeOptions {
   std::vector<std::string> methods;  // none: all tracking methods, or global-sectors with --global
   std::vector<double> sigma;  // SX,SY,SHEADING (unit, unit, deg); default 0.15 m, 0.15 m, 5 deg
   int min_visibility = 0;
-  bool unknown_in_view = false;  // only poses that see an unknown obstacle within range
+  bool unknown_in_view = false;   // only poses that see an unknown obstacle within range
+  bool expected_regions = false;  // tracking compares regions with the expected scan's
   std::optional<std::uint64_t> seed;
   std::string csv, json;
   std::string trials_csv;  // one row per trial and method
@@ -281,6 +282,7 @@ void write_results(const EvalLocalizeOptions& o, const Scenario& sc,
 int run_eval_localize(const EvalLocalizeOptions& o) {
   Scenario sc = load_scenario(o.scenario);
   if (o.seed) sc.sim.seed = *o.seed;
+  if (o.expected_regions) sc.localizer.expected_regions = true;
   const double u = sc.unit_m();
   const double sxy = o.sigma.empty() ? 0.15 : o.sigma[0] * u;
   const double syy = o.sigma.empty() ? 0.15 : o.sigma[1] * u;
@@ -392,6 +394,10 @@ const CommandRegistration kRegistered{
            ->capture_default_str();
        c.add_flag("--unknown-in-view", o->unknown_in_view,
                   "Only true poses that see an unknown obstacle within sonar range");
+       c.add_flag("--expected-regions", o->expected_regions,
+                  "Tracking (sectors, ekf): regions compared with those of the scan expected at "
+                  "the estimate, not with the bare features' bearings (global localization "
+                  "always refines so; docs/localization.md)");
        add_seed(c, o->seed, "Override sim.seed (poses, beliefs, noise)");
        c.add_option("--csv", o->csv, "Write the table as CSV")->check(output_file({}));
        c.add_option("--trials-csv", o->trials_csv,
