@@ -9,6 +9,7 @@
 
 #include <numbers>
 
+#include "../nav/src/expected_regions.hpp"
 #include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/nav/global_localizer.hpp"
@@ -162,6 +163,27 @@ void BM_ExtractFeaturesLab(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(nav::extract_features(cases[k++ % 20].scan));
 }
 BENCHMARK(BM_ExtractFeaturesLab)->Unit(benchmark::kMicrosecond);
+
+// The scan expected at a pose (the belief's mean, near the truth), as the
+// global localizer's confirming scans compute it for their best hypotheses:
+// every reading's first echo from the sector's features, grouped into
+// regions.
+void BM_ExpectedRegionsLab(benchmark::State& state) {
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const std::vector<Case> cases = lab_cases(sc, 50);
+  std::vector<std::uint32_t> sector_of;
+  for (const Case& c : cases)
+    sector_of.push_back(sm.locate({c.prior.mean.x(), c.prior.mean.y()}).value_or(0));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const std::size_t i = k++ % cases.size();
+    benchmark::DoNotOptimize(nav::detail::expected_regions(
+        sm, sm.features_of(sector_of[i]), cases[i].scan, cases[i].prior.mean, nav::RcdDef{}));
+  }
+}
+BENCHMARK(BM_ExpectedRegionsLab)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

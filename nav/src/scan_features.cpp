@@ -11,7 +11,9 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 double ccw(double from, double to) {  // angle from `from` to `to`, in [0, 2 pi)
-  double d = std::fmod(to - from, kTwoPi);
+  double d = to - from;
+  // Within a turn either way the remainder is d itself (exact): no call.
+  if (!(d >= -kTwoPi && d < kTwoPi)) d = std::fmod(d, kTwoPi);
   return d < 0 ? d + kTwoPi : d;
 }
 
