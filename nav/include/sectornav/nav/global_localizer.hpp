@@ -57,7 +57,7 @@ struct GlobalLocalizerDef {
   int keep = 16;  ///< Hypotheses kept after a scan.
   /// A confirming scan fixes this many of the best hypotheses once more with
   /// the localizer's expected regions (LocalizerDef::expected_regions).
-  int polish = 3;
+  int polish = 2;
   double bearing_tol_rad = 0.3;  ///< A wall is heard within this of its normal.
   double score_cap_m = 0.15;     ///< Proposals: a region no wall explains costs this much.
   double merge_m = 0.15;         ///< Hypotheses closer than this (and merge_rad) are one.
