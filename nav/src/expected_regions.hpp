@@ -5,8 +5,8 @@
 // here, not with the bare feature's. A region is cut by a nearer echo beside
 // it, or runs into a neighbour at nearly its range (a wall and the corner at
 // its end), and so is its expected twin: on a scanned building's short walls
-// and dense corners the bare prediction was off by 5-15 degrees in one
-// region of three (docs/localization.md, "Expected regions").
+// and dense corners such regions put the bare prediction 5-15 degrees off,
+// and the heading with it (docs/localization.md, "Expected regions").
 
 #include <Eigen/Dense>
 #include <cstdint>

@@ -250,7 +250,7 @@ std::vector<Hypothesis> propose(const ScanFrame& fr, const std::vector<std::uint
 
 /// Expected regions are taken again where the pose has moved more than this
 /// from where they were.
-constexpr double kOffsetsStale_m = 0.02, kOffsetsStale_rad = 0.02;
+constexpr double kExpectedStale_m = 0.02, kExpectedStale_rad = 0.02;
 
 /// A match's bearing model from its expected twin: the residual is
 /// measured centre - (predicted_centre + offset), with noise sigma (0: the
@@ -275,8 +275,8 @@ std::vector<BearingModel> bearing_models(const ScanFrame& fr, const std::vector<
   const std::optional<std::uint32_t> s = fr.map.locate(p);
   if (!s) return models;
   const auto same = [&](const ScanFrame::Expected& e) {
-    return e.sector == *s && (e.at - x).head<2>().norm() <= kOffsetsStale_m &&
-           std::abs(wrap_angle(e.at.z() - x.z())) <= kOffsetsStale_rad;
+    return e.sector == *s && (e.at - x).head<2>().norm() <= kExpectedStale_m &&
+           std::abs(wrap_angle(e.at.z() - x.z())) <= kExpectedStale_rad;
   };
   auto it = std::find_if(fr.expected.begin(), fr.expected.end(), same);
   if (it == fr.expected.end()) {
@@ -326,12 +326,12 @@ std::vector<BearingModel> bearing_models(const ScanFrame& fr, const std::vector<
 bool least_squares(const ScanFrame& fr, const std::vector<Match>& matches, Eigen::Vector3d& x,
                    Eigen::Matrix3d& jtj, Residuals& res) {
   x = fr.prior.mean;
-  Eigen::Vector3d offsets_at = x;
+  Eigen::Vector3d models_at = x;
   std::vector<BearingModel> models = bearing_models(fr, matches, x);
   for (int it = 0; it < 15; ++it) {
-    if ((x.head<2>() - offsets_at.head<2>()).norm() > kOffsetsStale_m ||
-        std::abs(wrap_angle(x.z() - offsets_at.z())) > kOffsetsStale_rad) {
-      offsets_at = x;
+    if ((x.head<2>() - models_at.head<2>()).norm() > kExpectedStale_m ||
+        std::abs(wrap_angle(x.z() - models_at.z())) > kExpectedStale_rad) {
+      models_at = x;
       models = bearing_models(fr, matches, x);
     }
     res = {};

@@ -64,7 +64,9 @@ struct LocalizerDef {
   /// region its feature gives in the scan expected at the estimate (the
   /// scan's own transducer positions, the map's features only), where the
   /// scan is known: a region cut by a nearer echo or run into a neighbour's
-  /// is expected so too (docs/localization.md, "Expected regions").
+  /// is expected so too (docs/localization.md, "Expected regions"). Off
+  /// for tracking, where it costs four times the localization; the global
+  /// localizer turns it on for the hypotheses it fixes again.
   bool expected_regions = false;
   /// The expected region of a match's feature is its twin when its centre
   /// is this near the measured region's.
