@@ -12,8 +12,14 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 double ccw(double from, double to) {  // angle from `from` to `to`, in [0, 2 pi)
   double d = to - from;
-  // Within a turn either way the remainder is d itself (exact): no call.
-  if (!(d >= -kTwoPi && d < kTwoPi)) d = std::fmod(d, kTwoPi);
+  // Within two turns either way the remainder is d itself or d -+ 2 pi,
+  // exact (Sterbenz): no call.
+  if (d >= kTwoPi && d < 2.0 * kTwoPi)
+    d -= kTwoPi;
+  else if (d < -kTwoPi && d >= -2.0 * kTwoPi)
+    d += kTwoPi;
+  else if (!(d >= -kTwoPi && d < kTwoPi))
+    d = std::fmod(d, kTwoPi);
   return d < 0 ? d + kTwoPi : d;
 }
 
@@ -49,7 +55,7 @@ class RegionGrower {
       const double lo = std::min(span[g].first, range), hi = std::max(span[g].second, range);
       return hi - lo <= tolerance(lo);
     };
-    std::vector<std::size_t> open;
+    std::vector<std::size_t> open, fits;
     for (std::size_t i = 0; i < items_.size(); ++i) {
       const double b = items_[i].bearing;
       open.erase(std::remove_if(open.begin(), open.end(),
@@ -57,7 +63,7 @@ class RegionGrower {
                                   return b - items_[groups[g].back()].bearing > def_.max_gap_rad;
                                 }),
                  open.end());
-      std::vector<std::size_t> fits;
+      fits.clear();
       for (const std::size_t g : open)
         if (!def_.constant_depth || spans_within(g, items_[i].range)) fits.push_back(g);
       std::size_t best = nearest_linking(groups, fits, items_[i].range, true);
@@ -119,7 +125,11 @@ class RegionGrower {
     // would lift a median over the whole region by about half the noise.
     const Vec2 c{std::cos(f.bearing_rad), std::sin(f.bearing_rad)};
     const double quarter = 0.25 * f.width_rad();
-    std::vector<double> ranges, central, along;
+    // Buffers kept between calls: a scan's groups are summarised many times.
+    thread_local std::vector<double> ranges, central, along;
+    ranges.clear();
+    central.clear();
+    along.clear();
     for (const std::size_t k : g) {
       const double ahead = dot(items_[k].offset, c);
       const double r = items_[k].raw + ahead;
