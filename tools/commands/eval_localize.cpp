@@ -395,9 +395,10 @@ const CommandRegistration kRegistered{
        c.add_flag("--unknown-in-view", o->unknown_in_view,
                   "Only true poses that see an unknown obstacle within sonar range");
        c.add_flag("--expected-regions", o->expected_regions,
-                  "Tracking (sectors, ekf): regions compared with those of the scan expected at "
-                  "the estimate, not with the bare features' bearings (global localization "
-                  "always refines so; docs/localization.md)");
+                  "Tracking: the sector localizer compares regions with those of the scan "
+                  "expected at the estimate, not with the bare features' bearings (the EKF "
+                  "takes its matches from it; global localization always refines so; "
+                  "docs/localization.md)");
        add_seed(c, o->seed, "Override sim.seed (poses, beliefs, noise)");
        c.add_option("--csv", o->csv, "Write the table as CSV")->check(output_file({}));
        c.add_option("--trials-csv", o->trials_csv,
