@@ -5,6 +5,7 @@
 #include <map>
 #include <numbers>
 
+#include "sector_residuals.hpp"
 #include "sectornav/nav/sector_localizer.hpp"
 
 namespace sectornav::nav::detail {
@@ -35,9 +36,7 @@ std::pair<double, double> axis_window(const sectors::Feature& f, const SonarDef&
     return {b - h - slack, 2.0 * (h + slack)};
   }
   const double back = bearing(-f.normal), mi = sonar.max_incidence_rad;
-  double lo = wrap_angle(bearing(f.a - centre) - back),
-         hi = wrap_angle(bearing(f.b - centre) - back);
-  if (lo > hi) std::swap(lo, hi);
+  auto [lo, hi] = end_angles(f, centre, back);
   lo = std::max(lo, -mi) - h - slack;
   hi = std::min(hi, mi) + h + slack;
   if (lo > hi) lo = hi = 0.5 * (lo + hi);
@@ -58,9 +57,7 @@ double expected_echo(const std::vector<sectors::Feature>& all,
     const double d = dot(origin - f.a, f.normal);
     if (d <= 0.0) continue;  // behind the wall's line
     const double back = bearing(-f.normal);
-    double lo = wrap_angle(bearing(f.a - origin) - back);
-    double hi = wrap_angle(bearing(f.b - origin) - back);
-    if (lo > hi) std::swap(lo, hi);
+    auto [lo, hi] = end_angles(f, origin, back);
     const double rel = wrap_angle(axis_rad - back);
     lo = std::max({lo, -mi, rel - h});
     hi = std::min({hi, mi, rel + h});
@@ -126,9 +123,7 @@ std::vector<ExpectedRegion> expected_regions(const sectors::SectorMap& map,
     const double axis = r.bearing_rad + turn;
     candidates.clear();
     for (std::size_t j = 0; j < features.size(); ++j) {
-      double off = std::fmod(axis - windows[j].first, 2.0 * std::numbers::pi);
-      if (off < 0.0) off += 2.0 * std::numbers::pi;
-      if (off <= windows[j].second) candidates.push_back(features[j]);
+      if (ccw_angle(windows[j].first, axis) <= windows[j].second) candidates.push_back(features[j]);
     }
     const double range =
         expected_echo(map.features(), candidates, map.sonar(), origin, axis, heard[i]);

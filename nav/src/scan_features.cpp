@@ -8,20 +8,9 @@ namespace sectornav::nav {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-double ccw(double from, double to) {  // angle from `from` to `to`, in [0, 2 pi)
-  double d = to - from;
-  // Within two turns either way the remainder is d itself or d -+ 2 pi,
-  // exact (Sterbenz): no call.
-  if (d >= kTwoPi && d < 2.0 * kTwoPi)
-    d -= kTwoPi;
-  else if (d < -kTwoPi && d >= -2.0 * kTwoPi)
-    d += kTwoPi;
-  else if (!(d >= -kTwoPi && d < kTwoPi))
-    d = std::fmod(d, kTwoPi);
-  return d < 0 ? d + kTwoPi : d;
-}
+double ccw(double from, double to) {
+  return ccw_angle(from, to);
+}  // in [0, 2 pi)
 
 struct Item {
   double bearing;       // [0, 2 pi)

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "sectornav/core/geometry.hpp"
@@ -15,6 +16,16 @@
 namespace sectornav::nav::detail {
 
 using sectors::FeatureKind;
+
+// The directions of wall f's ends seen from p, relative to `back` (the
+// direction back along its normal), the smaller first; *swapped when that
+// is the end b's.
+inline std::pair<double, double> end_angles(const sectors::Feature& f, Vec2 p, double back,
+                                            bool* swapped = nullptr) {
+  const double a = wrap_angle(bearing(f.a - p) - back), b = wrap_angle(bearing(f.b - p) - back);
+  if (swapped) *swapped = a > b;
+  return a > b ? std::pair{b, a} : std::pair{a, b};
+}
 
 // The bearing at which a region of constant depth of feature f is centred,
 // seen from p: the middle of the directions in which f echoes (for a wall,
@@ -36,15 +47,13 @@ inline double predicted_centre(const sectors::Feature& f, Vec2 p, double max_inc
     return bearing(f.a - p);
   }
   const double back = bearing(-f.normal);
-  double lo = wrap_angle(bearing(f.a - p) - back), hi = wrap_angle(bearing(f.b - p) - back);
+  bool swapped = false;
+  auto [lo, hi] = end_angles(f, p, back, &swapped);
   Vec2 g_lo, g_hi;
   if (gradient) {
     g_lo = toward(f.a);
     g_hi = toward(f.b);
-  }
-  if (lo > hi) {
-    std::swap(lo, hi);
-    std::swap(g_lo, g_hi);
+    if (swapped) std::swap(g_lo, g_hi);
   }
   if (lo < -max_incidence) g_lo = {0.0, 0.0};
   if (hi > max_incidence) g_hi = {0.0, 0.0};

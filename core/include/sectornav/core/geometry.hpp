@@ -69,6 +69,22 @@ inline double wrap_angle(double a_rad) {
   return wrap_angle_slow(a_rad);
 }
 
+/// The angle counter-clockwise from `from_rad` to `to_rad`, in [0, 2 pi):
+/// the remainder by 2 pi, lifted when negative. Within two turns either way
+/// the remainder is the difference itself or it -+ 2 pi, exact (Sterbenz),
+/// without the library call.
+inline double ccw_angle(double from_rad, double to_rad) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  double d = to_rad - from_rad;
+  if (d >= two_pi && d < 2.0 * two_pi)
+    d -= two_pi;
+  else if (d < -two_pi && d >= -2.0 * two_pi)
+    d += two_pi;
+  else if (!(d >= -two_pi && d < two_pi))
+    d = std::fmod(d, two_pi);
+  return d < 0 ? d + two_pi : d;
+}
+
 /// A planar pose: position in metres and heading in radians.
 struct Pose2 {
   double x_m = 0.0;
