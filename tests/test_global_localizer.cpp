@@ -370,8 +370,13 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   const EarlierScan earlier{silent, {fixed->turn_rad, far, 0.0}};
   const std::vector<PoseHypothesis> h = g.propose(heard, &earlier);
   ASSERT_FALSE(h.empty());
+  // The weighing, over more hypotheses than are refined and kept (the best
+  // may all come from the silent middle).
+  GlobalLocalizerDef wide;
+  wide.refine = wide.refine_max = wide.keep = 100;
+  const GlobalLocalizer every(hall.sm, sc.map, sc.localizer, wide);
   int paid = 0;
-  for (const PoseHypothesis& x : h) {
+  for (const PoseHypothesis& x : every.propose(heard, &earlier)) {
     const Pose2 p = x.belief.pose();
     const Vec2 back = p.position() - Vec2{std::cos(p.heading_rad), std::sin(p.heading_rad)} * far;
     EXPECT_EQ(x.scans, 2);

@@ -5,11 +5,19 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include "sector_residuals.hpp"
 
 namespace sectornav::nav {
+
+namespace detail {
+// Each feature's view for the echoes' bearings (none for a corner).
+struct WallViews {
+  std::vector<std::optional<WallView>> of;
+};
+}  // namespace detail
 
 namespace {
 
@@ -64,19 +72,24 @@ class CellSet {
   std::vector<long long> slots_;
 };
 
-// The echo of each feature of `ids` at p (the foot of a wall's normal, a
-// corner itself): its range and world bearing, computed once per pose for
-// every region of the scan.
+// The echo of each feature of `ids` at p, computed once per pose for every
+// region of the scan: the range to its echo point (a wall's point nearest
+// p, a corner itself) and the world bearing at which its region is centred
+// (detail::predicted_centre; with `views`, a wall's by its WallView, the
+// normal's without an arctangent where neither end cuts it).
 struct Echo {
   double range_m, bearing_rad;
 };
 void echoes_at(const sectors::SectorMap& sm, const std::vector<std::uint32_t>& ids, Vec2 p,
-               std::vector<Echo>& out) {
+               std::vector<Echo>& out, const detail::WallViews* views = nullptr) {
   out.clear();
   for (const std::uint32_t id : ids) {
     const sectors::Feature& f = sm.features()[id];
-    const Vec2 q = f.kind == FeatureKind::Wall ? p - f.normal * dot(p - f.a, f.normal) : f.a;
-    out.push_back({norm(q - p), bearing(q - p)});
+    const Vec2 q = echo_point(f, p);
+    const double centre = views && views->of[id]
+                              ? views->of[id]->centre(p)
+                              : detail::predicted_centre(f, p, sm.sonar().max_incidence_rad);
+    out.push_back({norm(q - p), centre});
   }
 }
 
@@ -114,15 +127,17 @@ std::pair<double, std::size_t> nearest_echo(const std::vector<Echo>& echoes,
 // (range and bearing) is nearest, costing its squared normalised distance
 // (8 cm, 0.15 rad); a region that none explains costs 9 (an unknown
 // obstacle, a ghost), a feature that no region explains 6 (a dropout) —
-// unless its echo lies among a region's bearings at its range (heard in it).
+// unless its echo lies among a region's bearings at its range (heard in it)
+// or beyond it (masked: a transducer reports the first echo).
 double mismatch(const sectors::SectorMap& sm, const Pose2& p,
-                const std::vector<MeasuredFeature>& measured, double odo) {
+                const std::vector<MeasuredFeature>& measured, double odo,
+                const detail::WallViews* views = nullptr) {
   const auto sector = sm.locate(p.position());
   if (!sector) return 1e6;
   // A scan that heard nothing: every feature scannable there is a dropout.
   if (measured.empty()) return 6.0 * static_cast<double>(sm.sectors()[*sector].features.size());
   thread_local std::vector<Echo> echoes;
-  echoes_at(sm, sm.sectors()[*sector].features, p.position(), echoes);
+  echoes_at(sm, sm.sectors()[*sector].features, p.position(), echoes, views);
   thread_local std::vector<char> heard;
   heard.assign(echoes.size(), 0);
   double cost = 0.0;
@@ -134,11 +149,14 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
   }
   // A feature whose echo falls within a region's bearings at its range was
   // heard in it: a corner at a wall's end, a short wall beside a long one,
-  // merge into one region of constant depth under the wide beam.
+  // merge into one region of constant depth under the wide beam. One
+  // farther was masked by the region's nearer echo: the wide beam held both,
+  // and each reading is the first echo (measured on AMROffice: a corner or
+  // a wall behind a nearer short wall cost the true pose 6 each).
   for (std::size_t k = 0; k < echoes.size(); ++k) {
     if (heard[k]) continue;
     for (const MeasuredFeature& m : measured) {
-      if (std::abs(echoes[k].range_m - m.range_m) > kMergedRange_m) continue;
+      if (echoes[k].range_m - m.range_m < -kMergedRange_m) continue;
       // Counter-clockwise from the region's first bearing.
       double ahead = wrap_angle(echoes[k].bearing_rad - (p.heading_rad + m.bearing_from_rad - odo));
       if (ahead < 0.0) ahead += 2.0 * std::numbers::pi;
@@ -172,10 +190,17 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
   for (const sectors::Sector& sec : sectors.sectors())
     for (const std::uint32_t a : sec.features)
       for (const std::uint32_t b : sec.features) together[a][b] = 1;
-  seen_with_.resize(n);
+  walls_with_.resize(n);
+  corners_with_.resize(n);
   echo_bearing_.resize(n);
   length_.resize(n);
   along_.resize(n);
+  auto views = std::make_shared<detail::WallViews>();
+  for (const sectors::Feature& f : sectors.features())
+    views->of.push_back(f.kind == FeatureKind::Wall && f.length_m() > 0.0
+                            ? std::optional{detail::WallView(f, sectors.sonar().max_incidence_rad)}
+                            : std::nullopt);
+  views_ = std::move(views);
   for (const sectors::Feature& f : sectors.features()) {
     echo_bearing_[f.id] = bearing(-f.normal);
     length_[f.id] = norm(f.b - f.a);
@@ -183,7 +208,27 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
   }
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b)
-      if (a != b && together[a][b]) seen_with_[a].push_back(static_cast<std::uint32_t>(b));
+      if (a != b && together[a][b])
+        (sectors.features()[b].kind == FeatureKind::Wall ? walls_with_ : corners_with_)[a]
+            .push_back(static_cast<std::uint32_t>(b));
+  // The walls by the bearing of their echo, for a window of bearings; a
+  // wall's corners by how far along it they lie, for a window of positions.
+  for (auto& ids : walls_with_)
+    std::stable_sort(ids.begin(), ids.end(), [&](std::uint32_t x, std::uint32_t y) {
+      return echo_bearing_[x] < echo_bearing_[y];
+    });
+  corner_along_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const sectors::Feature& w = sectors.features()[a];
+    if (w.kind != FeatureKind::Wall) continue;
+    const auto along = [&](std::uint32_t c) {
+      return dot(sectors.features()[c].a - w.a, along_[a]);
+    };
+    std::vector<std::uint32_t>& ids = corners_with_[a];
+    std::stable_sort(ids.begin(), ids.end(),
+                     [&](std::uint32_t x, std::uint32_t y) { return along(x) < along(y); });
+    for (const std::uint32_t c : ids) corner_along_[a].push_back(along(c));
+  }
 }
 
 std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
@@ -204,7 +249,8 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     const Pose2 then{now.x_m - d.x * step.trans_m, now.y_m - d.y * step.trans_m,
                      wrap_angle(along - step.rot1_rad)};
     if (!map_.in_free_space(then.position())) return std::nullopt;
-    return mismatch(sectors_, then, measured_earlier, earlier->scan.start.heading_rad);
+    return mismatch(sectors_, then, measured_earlier, earlier->scan.start.heading_rad,
+                    views_.get());
   };
   std::vector<std::size_t> order(measured.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -264,38 +310,66 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
         const MeasuredFeature& m2 = measured[j];
         const double b2 = normal_heading + (m2.bearing_rad - odo);
         const Vec2 toward2 = dir(b2);
-        for (const std::uint32_t fid : seen_with_[w.id]) {
+        // The walls heard along their normal within bearing_tol_rad of b2:
+        // a window of the walls sorted by echo bearing (two where it wraps).
+        const std::vector<std::uint32_t>& walls = walls_with_[w.id];
+        const auto from_bearing = [&](double b) {
+          return std::lower_bound(walls.begin(), walls.end(), b, [&](std::uint32_t id, double v) {
+            return echo_bearing_[id] < v;
+          });
+        };
+        const double lo = b2 - def_.bearing_tol_rad, hi = b2 + def_.bearing_tol_rad;
+        const auto pair_wall = [&](std::uint32_t fid) {
+          if (std::abs(wrap_angle(b2 - echo_bearing_[fid])) > def_.bearing_tol_rad) return;
           const sectors::Feature& f = features[fid];
-          Vec2 p;
-          double heading;
-          if (f.kind == FeatureKind::Wall) {
-            if (std::abs(wrap_angle(b2 - echo_bearing_[fid])) > def_.bearing_tol_rad) continue;
-            // n_w . (p - w.a) = r1, n_f . (p - f.a) = r2.
-            const double det = cross(w.normal, f.normal);
-            if (std::abs(det) < 0.35) continue;
-            const double c1 = m1.range_m + dot(w.normal, w.a), c2 = m2.range_m + dot(f.normal, f.a);
-            p = {(c1 * f.normal.y - c2 * w.normal.y) / det,
-                 (w.normal.x * c2 - f.normal.x * c1) / det};
-            if (!detail::foot_on_wall(f.a, along_[fid], length_[fid], p, 0.1) ||
-                !view.foot_on(p, 0.1))
-              continue;
-            heading = heading_at(p);
-          } else {
-            p = f.a - toward2 * m2.range_m;
-            // Where w's region is centred off its normal, the corner's
-            // bearing puts p elsewhere: once more from the heading there.
-            // Where any of w's echoing directions meets it, that turns p
-            // about the corner by the incidence limit at most, which moves
-            // it along w by r2 times that at most: a p farther off w's ends
-            // could come onto w only by a heading from w's nearer end,
-            // which a pose with its foot on w does not hear alone.
-            if (!view.foot_on(p, 0.1 + m2.range_m * max_incidence)) continue;
-            heading = heading_at(p);
-            if (heading != normal_heading)
-              p = f.a - dir(heading + (m2.bearing_rad - odo)) * m2.range_m;
-            // The corner within its wedge as seen from p.
-            if (dot(p - f.a, f.normal) <= 0.0 || !view.foot_on(p, 0.1)) continue;
-          }
+          // n_w . (p - w.a) = r1, n_f . (p - f.a) = r2.
+          const double det = cross(w.normal, f.normal);
+          if (std::abs(det) < 0.35) return;
+          const double c1 = m1.range_m + dot(w.normal, w.a), c2 = m2.range_m + dot(f.normal, f.a);
+          const Vec2 p{(c1 * f.normal.y - c2 * w.normal.y) / det,
+                       (w.normal.x * c2 - f.normal.x * c1) / det};
+          if (!detail::foot_on_wall(f.a, along_[fid], length_[fid], p, 0.1) ||
+              !view.foot_on(p, 0.1))
+            return;
+          add(p, heading_at(p));
+        };
+        const auto pair_window = [&](double a, double b) {
+          for (auto it = from_bearing(a); it != walls.end() && echo_bearing_[*it] <= b; ++it)
+            pair_wall(*it);
+        };
+        // echo_bearing_ lies in [-pi, pi]: the window, or its two parts.
+        const double pi = std::numbers::pi;
+        const double wlo = wrap_angle(lo), whi = wrap_angle(hi);
+        if (wlo <= whi) {
+          pair_window(wlo, whi);
+        } else {
+          pair_window(wlo, pi);
+          pair_window(-pi, whi);
+        }
+        // The corners whose p (below) may have its foot on w: p lies
+        // r2 * (toward2 . along) before the corner along w.
+        const std::vector<double>& at = corner_along_[w.id];
+        const double back_along = m2.range_m * dot(toward2, view.along());
+        const double margin = 0.1 + m2.range_m * max_incidence;
+        const auto first = std::lower_bound(at.begin(), at.end(), back_along - margin);
+        const auto last = std::upper_bound(first, at.end(), view.length_m() + margin + back_along);
+        for (auto it = first; it != last; ++it) {
+          const std::uint32_t fid = corners_with_[w.id][static_cast<std::size_t>(it - at.begin())];
+          const sectors::Feature& f = features[fid];
+          Vec2 p = f.a - toward2 * m2.range_m;
+          // Where w's region is centred off its normal, the corner's
+          // bearing puts p elsewhere: once more from the heading there.
+          // Where any of w's echoing directions meets it, that turns p
+          // about the corner by the incidence limit at most, which moves
+          // it along w by r2 times that at most: a p farther off w's ends
+          // could come onto w only by a heading from w's nearer end,
+          // which a pose with its foot on w does not hear alone.
+          if (!view.foot_on(p, 0.1 + m2.range_m * max_incidence)) continue;
+          const double heading = heading_at(p);
+          if (heading != normal_heading)
+            p = f.a - dir(heading + (m2.bearing_rad - odo)) * m2.range_m;
+          // The corner within its wedge as seen from p.
+          if (dot(p - f.a, f.normal) <= 0.0 || !view.foot_on(p, 0.1)) continue;
           add(p, heading);
         }
       }
@@ -327,13 +401,21 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
   // Screen: the best by the scan-to-sector mismatch, which knows what is
   // scannable where (the echo points of a pose turned by 90 degrees in a
   // rectangular room lie on walls too, but at angles no sonar hears).
-  const std::size_t screened =
-      std::min<std::size_t>(scored.size(), static_cast<std::size_t>(def_.screen));
+  // A larger building holds more look-alike poses, as good by each measure
+  // as the true one: both stages take a share of the proposals, within
+  // bounds.
+  const double proposals = static_cast<double>(scored.size());
+  const auto share = [&](int at_least, double of, int at_most) {
+    const double want =
+        std::clamp(of * proposals, static_cast<double>(at_least), static_cast<double>(at_most));
+    return std::min(scored.size(), static_cast<std::size_t>(want));
+  };
+  const std::size_t screened = share(def_.screen, def_.screen_share, def_.screen_max);
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(screened), scored.end());
   scored.resize(screened);
   for (auto& [cost, i] : scored)
-    cost = mismatch(sectors_, poses[i], measured, odo) + (earlier ? before[i] : 0.0);
-  const std::size_t n = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(def_.refine));
+    cost = mismatch(sectors_, poses[i], measured, odo, views_.get()) + (earlier ? before[i] : 0.0);
+  const std::size_t n = share(def_.refine, def_.refine_share, def_.refine_max);
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(n), scored.end());
   // Refined: the best proposals but those within merge_m and merge_rad of
   // one refined before (on a 5 cm and 2 degree grid, the best few are
@@ -354,7 +436,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     h.kind = l.kind;
     const std::optional<double> before = earlier_cost(h.belief.pose());
     if (!before) continue;
-    h.cost = mismatch(sectors_, h.belief.pose(), measured, odo) + *before;
+    h.cost = mismatch(sectors_, h.belief.pose(), measured, odo, views_.get()) + *before;
     h.scans = earlier ? 2 : 1;
     out.push_back(h);
   }
@@ -431,7 +513,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
     if (l.kind == LocalizationKind::Precise) fuse_agreeing(h.belief, fused);
     h.belief = fused;
     h.kind = l.kind;
-    h.cost += mismatch(sectors_, h.belief.pose(), measured, scan.start.heading_rad);
+    h.cost += mismatch(sectors_, h.belief.pose(), measured, scan.start.heading_rad, views_.get());
     ++h.scans;
     return h;
   };
@@ -473,11 +555,12 @@ bool heard_ahead(const robot::Scan& scan, double direction_rad, double reach_m) 
 // The echoes a scan at p would hear, in the robot's frame: range and
 // bearing relative to the heading of each feature scannable there (none
 // outside every sector).
-std::vector<Echo> predicted_echoes(const sectors::SectorMap& sm, const Pose2& p) {
+std::vector<Echo> predicted_echoes(const sectors::SectorMap& sm, const Pose2& p,
+                                   const detail::WallViews* views) {
   std::vector<Echo> out;
   const auto sector = sm.locate(p.position());
   if (!sector) return out;
-  echoes_at(sm, sm.sectors()[*sector].features, p.position(), out);
+  echoes_at(sm, sm.sectors()[*sector].features, p.position(), out, views);
   for (Echo& e : out) e.bearing_rad = wrap_angle(e.bearing_rad - p.heading_rad);
   return out;
 }
@@ -558,7 +641,8 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
         // every other (the robot moved freely, so it goes): it hears nothing.
         if (free) {
           const Vec2 end = p.position() + heading_to[i] * forward;
-          heard.push_back(predicted_echoes(sectors_, {end.x, end.y, p.heading_rad + turn}));
+          heard.push_back(
+              predicted_echoes(sectors_, {end.x, end.y, p.heading_rad + turn}, views_.get()));
         } else {
           heard.emplace_back();
         }

@@ -24,6 +24,8 @@
 ///    regions — each region costs its squared normalised distance (8 cm,
 ///    0.15 rad) to the nearest predicted echo, 9 if none is near (an unknown
 ///    obstacle, a ghost), each feature that no region explains 6 (a dropout).
+///    A larger building screens and refines more proposals (a
+///    share of them, within bounds): it holds more look-alike poses.
 /// 4. Confirmation. After a short move, every hypothesis is moved by the
 ///    odometry and localized again from the new scan; those whose path meets
 ///    a wall (the robot moved freely) or whose localization fails go, and
@@ -39,6 +41,7 @@
 ///    weighs its poses (EarlierScan): a pose whose way back leads where that
 ///    scan would have heard walls is unlikely.
 
+#include <memory>
 #include <vector>
 
 #include "sectornav/core/map.hpp"
@@ -47,13 +50,29 @@
 
 namespace sectornav::nav {
 
+namespace detail {
+struct WallViews;
+}
+
 struct GlobalLocalizerDef {
-  int anchors = 4;   ///< Regions taken for a wall's echo to propose poses.
-  int screen = 800;  ///< Best proposals (by the distance of their echo points to the walls)
-                     ///< screened by the scan-to-sector mismatch.
+  int anchors = 4;  ///< Regions taken for a wall's echo to propose poses.
+  /// Proposals screened by the scan-to-sector mismatch: the best by the
+  /// distance of their echo points to the walls, screen_share of them, at
+  /// least `screen` and at most `screen_max`. A larger building holds more
+  /// look-alike poses as good by that distance as the true one (on a 5 cm
+  /// and 2 degree grid, the proposal nearest the truth is up to 2.5 cm and 1
+  /// degree off): measured on AMROffice (docs/localization.md), the true
+  /// pose ranked up to 12 000th of 14 000 there, within the first 61 on the
+  /// lab.
+  int screen = 800;
+  double screen_share = 0.2;
+  int screen_max = 3000;
   /// Best screened proposals refined by the sector localizer, but those
-  /// within merge_m and merge_rad of one refined before.
-  int refine = 24;
+  /// within merge_m and merge_rad of one refined before: refine_share of
+  /// the proposals, at least `refine`, at most `refine_max`.
+  int refine = 16;
+  double refine_share = 0.007;
+  int refine_max = 40;
   int keep = 16;  ///< Hypotheses kept after a scan.
   /// A confirming scan fixes this many of the best hypotheses once more with
   /// the localizer's expected regions (LocalizerDef::expected_regions).
@@ -213,12 +232,15 @@ class GlobalLocalizer {
   bool same_place(const Pose2& a, const Pose2& b) const;
   const sectors::SectorMap& sectors_;
   const Map& map_;
-  std::vector<std::vector<std::uint32_t>>
-      seen_with_;                     // feature -> features some sector sees with it
+  // feature -> the walls (by their echo's bearing) and the corners some
+  // sector sees with it
+  std::vector<std::vector<std::uint32_t>> walls_with_, corners_with_;
+  std::vector<std::vector<double>> corner_along_;  // wall -> how far along it each corner lies
   std::vector<double> echo_bearing_;  // feature -> bearing(-normal): a wall's echo comes from there
   std::vector<double> length_;        // feature -> a wall's length
   std::vector<Vec2> along_;           // feature -> a wall's unit direction from a to b
   LikelihoodField walls_;             // the distance to the nearest wall, for the pre-score
+  std::shared_ptr<const detail::WallViews> views_;  // feature -> a wall's view, for its echo
   SectorLocalizer local_;
   GlobalLocalizerDef def_;
 };
@@ -236,13 +258,17 @@ std::size_t most_likely_near(const std::vector<PoseHypothesis>& hypotheses, Vec2
 /// How far a scan's regions of constant depth are from what the map
 /// predicts at `pose` (the cost of a hypothesis; minus twice a
 /// log-likelihood): the features of the sector that holds the pose against
-/// the regions. Each region costs its squared normalised distance (8 cm,
-/// 0.15 rad) to the nearest predicted echo, 9 if none is near (an unknown
-/// obstacle, a ghost), in proportion to its readings below 20; each feature
-/// that no region explains costs 6 (a dropout), unless its echo lies among a
-/// region's bearings within 16 cm of its range: heard in it (the beam is
-/// wide; a corner at a wall's end, a short wall beside a long one, merge
-/// into one region). 1e6 outside every sector.
+/// the regions. A feature's predicted echo is the range to its echo point
+/// (a wall's point nearest the pose, a corner) at the bearing where its
+/// region is centred (the middle of the directions in which it echoes, as
+/// the sector localizer predicts it). Each region costs its squared
+/// normalised distance (8 cm, 0.15 rad) to the nearest predicted echo, 9 if
+/// none is near (an unknown obstacle, a ghost), in proportion to its
+/// readings below 20; each feature that no region explains costs 6 (a
+/// dropout), unless its echo lies among a region's bearings within 16 cm of
+/// its range or beyond: heard in it (the beam is wide; a corner at a wall's
+/// end, a short wall beside a long one, merge into one region) or masked by
+/// its nearer echo. 1e6 outside every sector.
 double scan_mismatch(const sectors::SectorMap& sectors, const Pose2& pose,
                      const std::vector<MeasuredFeature>& measured, double odometry_heading_rad);
 
