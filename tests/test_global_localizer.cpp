@@ -537,5 +537,99 @@ TEST(GlobalLocalizer, AWallHeardFromTheTransducersBeyondTheCentresRangeIsExplain
   }
 }
 
+// The mismatch's predicted echo of each feature scannable at a pose,
+// against a brute-force one: a wall sampled every 0.1 mm, its range the
+// nearest sample's, its bearing the middle of the directions to the
+// samples within the incidence limit of its normal (the nearest sample's
+// where none is); a corner's own range and bearing. Regions made at those
+// echoes cost next to nothing — also for a short face of a box whose
+// normal's foot misses it (the old model took the foot). A feature left
+// without its region is a dropout (6), unless a nearer region's bearings
+// hold its echo: the wide beam held both, and each reading is the first
+// echo, so it was masked.
+TEST(GlobalLocalizer, TheMismatchPredictsEachEchoAsTheSonarHearsItAndMasksWhatIsBehind) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[6,0],[6,4],[0,4]]
+  obstacles: [[[2.0,2.6],[2.3,2.6],[2.3,2.75],[2.0,2.75]]]
+robot: {start: [1.5, 1.5, 0], goal: [5, 3]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "box.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const double mi = sc.sonar.max_incidence_rad;
+  for (const Pose2 pose : {Pose2{1.85, 1.5, 0.0}, Pose2{2.15, 2.0, 0.0}, Pose2{0.8, 0.9, 0.0}}) {
+    const auto sector = sm.locate(pose.position());
+    ASSERT_TRUE(sector);
+    const std::vector<std::uint32_t>& ids = sm.sectors()[*sector].features;
+    ASSERT_GE(ids.size(), 3u) << "at (" << pose.x_m << ", " << pose.y_m << ")";
+    std::vector<MeasuredFeature> regions;
+    int foot_off = 0;  // walls whose foot misses them, heard elsewhere than the foot
+    for (const std::uint32_t id : ids) {
+      const sectors::Feature& f = sm.features()[id];
+      double range = norm(f.a - pose.position()), centre = bearing(f.a - pose.position());
+      if (f.kind == FeatureKind::Wall) {
+        const double back = bearing(-f.normal);
+        double lo = 1e9, hi = -1e9;
+        const int n = static_cast<int>(std::ceil(f.length_m() / 1e-4));
+        for (int k = 0; k <= n; ++k) {
+          const Vec2 q = f.a + (f.b - f.a) * (static_cast<double>(k) / n);
+          const double r = norm(q - pose.position());
+          if (r < range) {
+            range = r;
+            if (lo > hi) centre = bearing(q - pose.position());
+          }
+          const double rel = wrap_angle(bearing(q - pose.position()) - back);
+          if (std::abs(rel) <= mi) {
+            lo = std::min(lo, rel);
+            hi = std::max(hi, rel);
+          }
+        }
+        if (lo <= hi) centre = wrap_angle(back + 0.5 * (lo + hi));
+        const double foot = dot(pose.position() - f.a, f.normal);
+        const double s = dot(pose.position() - f.a, (f.b - f.a) * (1.0 / f.length_m()));
+        const double old = std::hypot((range - foot) / 0.08, wrap_angle(centre - back) / 0.15);
+        foot_off += (s < 0.0 || s > f.length_m()) && old > 1.0;
+      }
+      MeasuredFeature m;
+      m.range_m = range;
+      m.bearing_rad = centre;
+      m.bearing_from_rad = wrap_angle(centre - 0.05);
+      m.bearing_to_rad = wrap_angle(centre + 0.05);
+      m.readings = 20;
+      regions.push_back(m);
+    }
+    EXPECT_LT(scan_mismatch(sm, pose, regions, 0.0), 0.02 * static_cast<double>(ids.size()))
+        << "at (" << pose.x_m << ", " << pose.y_m << ")";
+    if (pose.x_m == 1.85) {
+      EXPECT_GE(foot_off, 1) << "the box's short faces are seen off their foot";
+    }
+    // The farthest feature whose echo no other region holds, left unheard.
+    std::size_t far = regions.size();
+    for (std::size_t k = 0; k < regions.size(); ++k) {
+      bool held = false;
+      for (std::size_t j = 0; j < regions.size(); ++j)
+        held =
+            held || (j != k && regions[j].range_m < regions[k].range_m + 0.16 &&
+                     std::abs(wrap_angle(regions[k].bearing_rad - regions[j].bearing_rad)) < 0.06);
+      if (!held && (far == regions.size() || regions[k].range_m > regions[far].range_m)) far = k;
+    }
+    ASSERT_LT(far, regions.size());
+    std::vector<MeasuredFeature> without = regions;
+    without.erase(without.begin() + static_cast<long>(far));
+    EXPECT_GE(scan_mismatch(sm, pose, without, 0.0), 6.0);
+    // The nearest region widened over the far feature's echo masks it.
+    std::size_t near = 0;
+    for (std::size_t k = 0; k < without.size(); ++k)
+      if (without[k].range_m < without[near].range_m) near = k;
+    ASSERT_LT(without[near].range_m, regions[far].range_m - 0.2);
+    const double spread =
+        std::abs(wrap_angle(regions[far].bearing_rad - without[near].bearing_rad)) + 0.05;
+    without[near].bearing_from_rad = wrap_angle(without[near].bearing_rad - spread);
+    without[near].bearing_to_rad = wrap_angle(without[near].bearing_rad + spread);
+    EXPECT_LT(scan_mismatch(sm, pose, without, 0.0), 6.0);
+  }
+}
+
 }  // namespace
 }  // namespace sectornav::nav
