@@ -286,13 +286,13 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
   for (std::size_t ai = 0; ai < anchors; ++ai) {
     const MeasuredFeature& m1 = measured[order[ai]];
     for (const sectors::Feature& w : features) {
-      if (w.kind != FeatureKind::Wall) continue;
+      if (!views_->of[w.id]) continue;  // a corner (or a wall of no length)
       // The region taken for w's echo is centred, seen from p, in the middle
       // of the directions in which w echoes (detail::predicted_centre): on
       // its normal where the incidence limit bounds them on both sides, off
       // it towards the wall's middle where an end cuts them short (most
       // walls of a scanned building are short). The heading follows.
-      const detail::WallView view(w, max_incidence);
+      const detail::WallView& view = *views_->of[w.id];
       const double relative = m1.bearing_rad - odo;
       const double normal_heading = wrap_angle(echo_bearing_[w.id] - relative);
       const auto heading_at = [&](Vec2 p) {
