@@ -631,5 +631,43 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   }
 }
 
+// A wall echoes from where the incidence limit reaches it, also from a
+// pose whose foot lies beyond its end (up to its distance times tan 15
+// degrees there). In a hall too wide to hear, the robot stands beyond the
+// ends of both inner faces of an L-shaped cabinet, 1.75 m from each and
+// 0.35 m past their ends, and hears them and the L's inner corner, nothing
+// else: the truth is the best hypothesis. (Proposals whose foot had to lie
+// on the wall came no nearer than 0.33 m and 6 degrees here; the
+// refinement still reached the truth from them in this empty hall, as it
+// did not in many poses of the scanned buildings, docs/localization.md.)
+TEST(GlobalLocalizer, AWallHeardBeyondItsEndProposesThePoseTogetherWithACorner) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[14,0],[14,16],[0,16]]
+  obstacles: [[[5,7],[6.6,7],[6.6,7.2],[5.2,7.2],[5.2,8.6],[5,8.6]]]
+robot: {start: [6.95, 8.95, 0], goal: [10, 3]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                                     "cabinet.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const GlobalLocalizer g(sm, sc.map, sc.localizer);
+  sim::SimRobot robot(sim_robot_def(sc));
+  for (const double heading : {0.0, 70 * kDeg, -135 * kDeg}) {
+    const Pose2 truth{6.95, 8.95, heading};
+    robot.place(truth);
+    const robot::Scan scan = robot::scan(robot);
+    const std::vector<MeasuredFeature> measured = extract_features(scan, sc.localizer.rcd);
+    // Two faces at 1.785 m (the ends' distance) and the corner at 2.47 m.
+    ASSERT_EQ(measured.size(), 3u) << "heading " << heading / kDeg;
+    int faces = 0;
+    for (const MeasuredFeature& m : measured) faces += std::abs(m.range_m - 1.785) < 0.05;
+    EXPECT_EQ(faces, 2);
+    const std::vector<PoseHypothesis> h = g.propose(scan);
+    ASSERT_FALSE(h.empty());
+    EXPECT_TRUE(near(h.front(), truth))
+        << "heading " << heading / kDeg << ": " << h.front().belief.mean.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace sectornav::nav

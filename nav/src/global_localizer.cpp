@@ -218,6 +218,7 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
       return echo_bearing_[x] < echo_bearing_[y];
     });
   corner_along_.resize(n);
+  corner_off_.resize(n);
   for (std::size_t a = 0; a < n; ++a) {
     const sectors::Feature& w = sectors.features()[a];
     if (w.kind != FeatureKind::Wall) continue;
@@ -227,7 +228,10 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
     std::vector<std::uint32_t>& ids = corners_with_[a];
     std::stable_sort(ids.begin(), ids.end(),
                      [&](std::uint32_t x, std::uint32_t y) { return along(x) < along(y); });
-    for (const std::uint32_t c : ids) corner_along_[a].push_back(along(c));
+    for (const std::uint32_t c : ids) {
+      corner_along_[a].push_back(along(c));
+      corner_off_[a].push_back(dot(sectors.features()[c].a - w.a, w.normal));
+    }
   }
 }
 
@@ -281,6 +285,12 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     }
   };
   const double max_incidence = sectors_.sonar().max_incidence_rad;
+  // A wall echoes wherever the incidence limit reaches it, also from a pose
+  // whose foot lies beyond an end, by up to its distance times the limit's
+  // tangent: the proposals' foot on a wall may lie that far (and 0.1 m)
+  // past its ends.
+  const double tan_incidence = std::tan(max_incidence);
+  const auto reach = [&](double range_m) { return 0.1 + range_m * tan_incidence; };
   const std::size_t anchors =
       std::min<std::size_t>(order.size(), static_cast<std::size_t>(def_.anchors));
   for (std::size_t ai = 0; ai < anchors; ++ai) {
@@ -328,8 +338,8 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
           const double c1 = m1.range_m + dot(w.normal, w.a), c2 = m2.range_m + dot(f.normal, f.a);
           const Vec2 p{(c1 * f.normal.y - c2 * w.normal.y) / det,
                        (w.normal.x * c2 - f.normal.x * c1) / det};
-          if (!detail::foot_on_wall(f.a, along_[fid], length_[fid], p, 0.1) ||
-              !view.foot_on(p, 0.1))
+          if (!detail::foot_on_wall(f.a, along_[fid], length_[fid], p, reach(m2.range_m)) ||
+              !view.foot_on(p, reach(m1.range_m)))
             return;
           add(p, heading_at(p));
         };
@@ -350,11 +360,22 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
         // r2 * (toward2 . along) before the corner along w.
         const std::vector<double>& at = corner_along_[w.id];
         const double back_along = m2.range_m * dot(toward2, view.along());
-        const double margin = 0.1 + m2.range_m * max_incidence;
+        const double margin = reach(m1.range_m) + m2.range_m * max_incidence;
         const auto first = std::lower_bound(at.begin(), at.end(), back_along - margin);
         const auto last = std::upper_bound(first, at.end(), view.length_m() + margin + back_along);
+        // p must lie as far from w as w's echo: the corner's bearing noise
+        // moves p sideways, by pair_range_tol_per_m per metre of its range.
+        // First from the corner's distance in front of w's line, before its
+        // feature is looked at (w's heading may turn p by up to the
+        // incidence limit, below), then from w's echo at p itself.
+        const double tol = def_.pair_range_tol_m + m2.range_m * def_.pair_range_tol_per_m;
+        const double off_before = m1.range_m + m2.range_m * dot(toward2, w.normal);
+        const double off_tol = tol + m2.range_m * max_incidence;
+        const std::vector<double>& off = corner_off_[w.id];
         for (auto it = first; it != last; ++it) {
-          const std::uint32_t fid = corners_with_[w.id][static_cast<std::size_t>(it - at.begin())];
+          const std::size_t k = static_cast<std::size_t>(it - at.begin());
+          if (std::abs(off[k] - off_before) > off_tol) continue;
+          const std::uint32_t fid = corners_with_[w.id][k];
           const sectors::Feature& f = features[fid];
           Vec2 p = f.a - toward2 * m2.range_m;
           // Where w's region is centred off its normal, the corner's
@@ -364,12 +385,13 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
           // it along w by r2 times that at most: a p farther off w's ends
           // could come onto w only by a heading from w's nearer end,
           // which a pose with its foot on w does not hear alone.
-          if (!view.foot_on(p, 0.1 + m2.range_m * max_incidence)) continue;
+          if (!view.foot_on(p, margin)) continue;
           const double heading = heading_at(p);
           if (heading != normal_heading)
             p = f.a - dir(heading + (m2.bearing_rad - odo)) * m2.range_m;
           // The corner within its wedge as seen from p.
-          if (dot(p - f.a, f.normal) <= 0.0 || !view.foot_on(p, 0.1)) continue;
+          if (dot(p - f.a, f.normal) <= 0.0 || !view.foot_on(p, reach(m1.range_m))) continue;
+          if (std::abs(norm(echo_point(w, p) - p) - m1.range_m) > tol) continue;
           add(p, heading);
         }
       }
@@ -440,7 +462,14 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     h.scans = earlier ? 2 : 1;
     out.push_back(h);
   }
-  return refine_and_merge(std::move(out));
+  out = refine_and_merge(std::move(out));
+  // A decided pose is fixed once more with the expected regions, which give
+  // the heading (as a confirming scan's best do); the ranking stays.
+  if (def_.polish > 0 && decided(out)) {
+    const Localization l = local_.localize(out.front().belief, measured, odo, &scan);
+    if (l.kind == LocalizationKind::Precise) out.front().belief = l.belief;
+  }
+  return out;
 }
 
 bool GlobalLocalizer::same_place(const Pose2& a, const Pose2& b) const {

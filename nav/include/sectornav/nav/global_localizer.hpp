@@ -78,8 +78,18 @@ struct GlobalLocalizerDef {
   /// the localizer's expected regions (LocalizerDef::expected_regions).
   int polish = 2;
   double bearing_tol_rad = 0.3;  ///< A wall is heard within this of its normal.
-  double score_cap_m = 0.15;     ///< Proposals: a region no wall explains costs this much.
-  double merge_m = 0.15;         ///< Hypotheses closer than this (and merge_rad) are one.
+  /// A corner heard with a wall proposes the pose its range and bearing
+  /// give, from the heading the wall's normal gives, only where the wall's
+  /// echo from there is as far as heard: within pair_range_tol_m plus
+  /// pair_range_tol_per_m per metre of the corner's range (its bearing's
+  /// noise moves the pose sideways). Measured (docs/localization.md): the
+  /// corner pairs made most proposals on the scanned buildings (columbia's
+  /// proposals took 38 ms a scan, 10 ms without them); 90 % of those
+  /// within 0.1 m and 3 degrees of the truth lay within 0.084 m.
+  double pair_range_tol_m = 0.1;
+  double pair_range_tol_per_m = 0.1;
+  double score_cap_m = 0.15;  ///< Proposals: a region no wall explains costs this much.
+  double merge_m = 0.15;      ///< Hypotheses closer than this (and merge_rad) are one.
   double merge_rad = 0.1;
   /// A probe move's path keeps clearance_m + clearance_per_m * s from the
   /// walls at s metres along it: the AmigoBot's 0.18 m radius and 2 cm where
@@ -236,6 +246,7 @@ class GlobalLocalizer {
   // sector sees with it
   std::vector<std::vector<std::uint32_t>> walls_with_, corners_with_;
   std::vector<std::vector<double>> corner_along_;  // wall -> how far along it each corner lies
+  std::vector<std::vector<double>> corner_off_;    // ... and how far in front of its line
   std::vector<double> echo_bearing_;  // feature -> bearing(-normal): a wall's echo comes from there
   std::vector<double> length_;        // feature -> a wall's length
   std::vector<Vec2> along_;           // feature -> a wall's unit direction from a to b
