@@ -85,7 +85,7 @@ struct GlobalLocalizerDef {
   /// noise moves the pose sideways). Measured (docs/localization.md): the
   /// corner pairs made most proposals on the scanned buildings (columbia's
   /// proposals took 38 ms a scan, 10 ms without them); 90 % of those
-  /// within 0.1 m and 3 degrees of the truth lay within 0.084 m.
+  /// within 0.1 m and 0.05 rad of the truth lay within 0.084 m.
   double pair_range_tol_m = 0.1;
   double pair_range_tol_per_m = 0.1;
   double score_cap_m = 0.15;  ///< Proposals: a region no wall explains costs this much.
