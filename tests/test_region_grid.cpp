@@ -4,6 +4,8 @@
 // points a hair off every wall; and the grid answers most points itself.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <random>
 
 #include "random_maps.hpp"
@@ -47,14 +49,108 @@ TEST(RegionGrid, FreeSpaceIsTheRingsAnswerEverywhere) {
   }
 }
 
+// A square cut by its diagonal and by the line x = 1 into four regions (0
+// to 3), 9 outside: the borders' answer in cells they meet, against the
+// regions' definition, at random points and about every vertex where two,
+// three or four borders meet, down to 1e-5 m; the answer yields to the exact
+// test (kMixed) on the borders and is given nearly everywhere else.
+TEST(RegionGrid, TheBordersAnswerInTheirCellsAndAboutTheirVertices) {
+  const Ring square{{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  const auto truth = [&](Vec2 p) {
+    if (!inside_ring(square, p)) return 9;
+    return 2 * (p.y > p.x) + (p.x > 1.0);
+  };
+  const std::vector<RegionGrid::Border> borders{{{0, 0}, {1, 0}, 0, 9}, {{1, 0}, {2, 0}, 1, 9},
+                                                {{2, 0}, {2, 2}, 1, 9}, {{2, 2}, {1, 2}, 3, 9},
+                                                {{1, 2}, {0, 2}, 2, 9}, {{0, 2}, {0, 0}, 2, 9},
+                                                {{1, 0}, {1, 1}, 0, 1}, {{1, 1}, {1, 2}, 2, 3},
+                                                {{0, 0}, {1, 1}, 2, 0}, {{1, 1}, {2, 2}, 3, 1}};
+  int asked = 0;
+  const RegionGrid g({{-0.5, -0.5}, {2.5, 2.5}}, 0.1, 1'000'000, borders, [&](Vec2 p) {
+    ++asked;
+    return truth(p);
+  });
+  EXPECT_EQ(asked, 5);  // one exact answer per region: the grid's runs
+  // The borders' distance, for the points the definition cannot be sure of.
+  const auto off_borders = [&](Vec2 p) {
+    double d = 1e300;
+    for (const RegionGrid::Border& b : borders) d = std::min(d, distance_to_segment(p, b.a, b.b));
+    return d;
+  };
+  int given = 0, yielded = 0;
+  const auto check = [&](Vec2 p) {
+    const std::int32_t got = g.locate(p);
+    if (got == RegionGrid::kMixed) {
+      ++yielded;
+      return;
+    }
+    ++given;
+    EXPECT_EQ(got, truth(p)) << "(" << p.x << ", " << p.y << ")";
+  };
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.3, 2.3), turn(0.0, 2 * std::numbers::pi);
+  for (int i = 0; i < 20000; ++i) check({u(rng), u(rng)});
+  for (const Vec2 v :
+       {Vec2{0, 0}, Vec2{1, 0}, Vec2{2, 0}, Vec2{2, 2}, Vec2{1, 2}, Vec2{0, 2}, Vec2{1, 1}})
+    for (const double r : {1e-5, 1e-4, 1e-3, 0.01, 0.05, 0.12})
+      for (int k = 0; k < 200; ++k) {
+        const double a = turn(rng);
+        const Vec2 p = v + Vec2{std::cos(a), std::sin(a)} * r;
+        if (off_borders(p) > 1e-7) check(p);
+      }
+  EXPECT_GT(given, 25000);
+  EXPECT_LT(yielded, given / 1000);
+  // On a border, at a vertex, a hair off a corner (where the corner itself is
+  // the nearest point), outside the grid.
+  for (const Vec2 p : {Vec2{0.5, 0.0}, Vec2{1.0, 1.5}, Vec2{1.0, 1.0}, Vec2{-5e-8, 2.0 + 5e-8},
+                       Vec2{0.7, 0.7}, Vec2{50.0, 1.0}})
+    EXPECT_EQ(g.locate(p), RegionGrid::kMixed) << "(" << p.x << ", " << p.y << ")";
+}
+
+// The free space of random maps from the rings' borders (free space on their
+// left) against the rings' own test, about every vertex of every ring.
+TEST(RegionGrid, TheRingsBordersGiveFreeSpaceAboutEveryVertex) {
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    const Map m = testing::random_map(seed, 40 + 60 * seed, 10, 12.0);
+    std::vector<RegionGrid::Border> borders;
+    for (const Ring& r : m.rings())
+      for (std::size_t i = 0; i < r.size(); ++i)
+        borders.push_back({r[i], r[(i + 1) % r.size()], 1, 0});
+    const RegionGrid g(m.bounds(), 0.02, 1'000'000, borders,
+                       [&](Vec2 p) { return free_by_rings(m, p) ? 1 : 0; });
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> turn(0.0, 2 * std::numbers::pi);
+    int given = 0, yielded = 0;
+    for (const Ring& r : m.rings())
+      for (const Vec2 v : r)
+        for (const double d : {1e-5, 1e-3, 0.015}) {
+          const double a = turn(rng);
+          const Vec2 p = v + Vec2{std::cos(a), std::sin(a)} * d;
+          double off = 1e300;
+          for (const Ring& q : m.rings()) off = std::min(off, distance_to_ring(q, p));
+          if (off < 1e-7) continue;
+          const std::int32_t got = g.locate(p);
+          if (got == RegionGrid::kMixed) {
+            ++yielded;
+            continue;
+          }
+          ++given;
+          ASSERT_EQ(got, free_by_rings(m, p) ? 1 : 0)
+              << "seed " << seed << " (" << p.x << ", " << p.y << ")";
+        }
+    EXPECT_GT(given, 100);
+    EXPECT_LE(yielded, given / 100) << "seed " << seed;
+  }
+}
+
 // A ring and the grid over it: every cell the grid labels holds points of
 // that label only (sampled densely), the walls' cells are left mixed, and
 // most of the plane is answered by the grid.
 TEST(RegionGrid, LabelledCellsHoldOneRegionAndWallsStayMixed) {
   const Ring square{{0, 0}, {2, 0}, {2, 2}, {0, 2}};
-  std::vector<std::pair<Vec2, Vec2>> walls;
+  std::vector<RegionGrid::Border> walls;  // counter-clockwise: inside on the left
   for (std::size_t i = 0; i < square.size(); ++i)
-    walls.emplace_back(square[i], square[(i + 1) % square.size()]);
+    walls.push_back({square[i], square[(i + 1) % square.size()], 1, 0});
   int asked = 0;
   const RegionGrid g({{-1, -1}, {3, 3}}, 0.1, 1'000'000, walls, [&](Vec2 p) {
     ++asked;

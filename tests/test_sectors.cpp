@@ -143,9 +143,10 @@ Scenario* LabQueries::scenario_ = nullptr;
 SectorMap* LabQueries::map_ = nullptr;
 
 // Point location answers from a grid where a cell meets no edge of the
-// overlay: against the sectors' polygons everywhere, right up to the borders
-// (0.1 mm to either side of every border edge, and random points), not only
-// where the test above looks.
+// overlay, and from the edges where one does: against the sectors' polygons
+// everywhere, right up to the borders (0.1 mm to either side of every border
+// edge, 0.3 mm about its vertices, and random points), not only where the
+// test above looks.
 TEST_F(LabQueries, LocateAgreesWithThePolygonsUpToTheBorders) {
   const auto brute = [](Vec2 p) {
     int id = -1;
@@ -172,6 +173,12 @@ TEST_F(LabQueries, LocateAgreesWithThePolygonsUpToTheBorders) {
         for (const double t : {0.25, 0.5, 0.75}) {
           checked += check(a + (b - a) * t + n);
           checked += check(a + (b - a) * t - n);
+        }
+        // About the vertex, where two or more borders meet (the grid's
+        // answer there is the wedge between them).
+        for (int k = 0; k < 7; ++k) {
+          const double turn = 0.3 + k * 2 * std::numbers::pi / 7;
+          checked += check(a + Vec2{std::cos(turn), std::sin(turn)} * 3e-4);
         }
       }
   }

@@ -118,7 +118,11 @@ Map::Map(Ring boundary, std::vector<Ring> obstacles) {
   for (const Ring& r : rings_)
     for (std::size_t i = 0; i < r.size(); ++i) walls_.emplace_back(r[i], r[(i + 1) % r.size()]);
   grid_.build(bounds(), walls_);
-  free_ = RegionGrid(bounds(), kFreeCell_m, kFreeCells, walls_,
+  // The rings run with free space on their left (the boundary
+  // counter-clockwise, the obstacles clockwise).
+  std::vector<RegionGrid::Border> borders;
+  for (const auto& [a, b] : walls_) borders.push_back({a, b, 1, 0});
+  free_ = RegionGrid(bounds(), kFreeCell_m, kFreeCells, std::move(borders),
                      [this](Vec2 p) { return in_free_space_exact(p) ? 1 : 0; });
 }
 
@@ -197,7 +201,7 @@ bool Map::in_closed_free_space(Vec2 p) const {
 }
 
 bool Map::in_free_space(Vec2 p) const {
-  if (const std::int32_t inside = free_.at(p); inside != RegionGrid::kMixed) return inside == 1;
+  if (const std::int32_t inside = free_.locate(p); inside != RegionGrid::kMixed) return inside == 1;
   return in_free_space_exact(p);
 }
 

@@ -175,17 +175,21 @@ struct SectorMap::Locator {
   std::int32_t exact(Vec2 p) const;
 
   /// The overlay's faces on a grid of 2 cm cells (RegionGrid), in front of
-  /// the landmarks: the same answers, without the search for the points of
-  /// cells no edge meets. Built by index().
+  /// the landmarks: the same answers, without the search, for the points of
+  /// cells no edge meets and, by the edges and the faces on their sides,
+  /// for all but those a hair from an edge. Built by index().
   RegionGrid cells;
   void index(const Box2& bounds);
 };
 
 void SectorMap::Locator::index(const Box2& bounds) {
-  std::vector<std::pair<Vec2, Vec2>> edges;
+  // A halfedge's face lies to its left; each face holds its sector's id.
+  std::vector<RegionGrid::Border> edges;
   for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
-    edges.emplace_back(to_double(e->source()->point()), to_double(e->target()->point()));
-  cells = RegionGrid(bounds, 0.02, 4'000'000, edges, [this](Vec2 p) { return exact(p); });
+    edges.push_back({to_double(e->source()->point()), to_double(e->target()->point()),
+                     e->face()->data(), e->twin()->face()->data()});
+  cells =
+      RegionGrid(bounds, 0.02, 4'000'000, std::move(edges), [this](Vec2 p) { return exact(p); });
 }
 
 namespace {
@@ -355,7 +359,7 @@ std::optional<std::uint32_t> SectorMap::locate(Vec2 p) const {
       if (s.bounds.contains(p) && inside(s.polygon, p)) return s.id;
     return std::nullopt;
   }
-  std::int32_t id = locator_->cells.at(p);
+  std::int32_t id = locator_->cells.locate(p);
   if (id == RegionGrid::kMixed) id = locator_->exact(p);
   if (id < 0) return std::nullopt;
   return static_cast<std::uint32_t>(id);
