@@ -107,6 +107,40 @@ TEST(RegionGrid, TheBordersAnswerInTheirCellsAndAboutTheirVertices) {
     EXPECT_EQ(g.locate(p), RegionGrid::kMixed) << "(" << p.x << ", " << p.y << ")";
 }
 
+// A border of no length (two end points that round to one) has no sides:
+// about it the answer yields to the exact test, and elsewhere stays right.
+TEST(RegionGrid, ABorderOfNoLengthLeavesItsVertexToTheExactTest) {
+  const Ring square{{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  std::vector<RegionGrid::Border> borders;
+  for (std::size_t i = 0; i < square.size(); ++i)
+    borders.push_back({square[i], square[(i + 1) % square.size()], 1, 0});
+  borders.push_back({{2, 2}, {2, 2}, 7, 7});
+  const RegionGrid g({{-1, -1}, {3, 3}}, 0.1, 1'000'000, borders,
+                     [&](Vec2 p) { return inside_ring(square, p) ? 1 : 0; });
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> turn(0.0, 2 * std::numbers::pi);
+  int yielded = 0;
+  for (int k = 0; k < 500; ++k) {
+    const double a = turn(rng);
+    for (const double r : {1e-4, 0.01}) {
+      const Vec2 p = Vec2{2, 2} + Vec2{std::cos(a), std::sin(a)} * r;
+      if (std::abs(p.x - 2.0) < 1e-7 || std::abs(p.y - 2.0) < 1e-7) continue;
+      const std::int32_t got = g.locate(p);
+      if (got == RegionGrid::kMixed) {
+        ++yielded;
+        continue;
+      }
+      ASSERT_EQ(got, inside_ring(square, p) ? 1 : 0) << "(" << p.x << ", " << p.y << ")";
+    }
+  }
+  // Outside the corner, where the corner itself is the nearest point (a
+  // quarter of the points): elsewhere the sides answer.
+  EXPECT_GT(yielded, 100);
+  EXPECT_LT(yielded, 400);
+  EXPECT_EQ(g.locate({1.0, 1.99}), 1);
+  EXPECT_EQ(g.locate({1.0, 2.01}), 0);
+}
+
 // The free space of random maps from the rings' borders (free space on their
 // left) against the rings' own test, about every vertex of every ring.
 TEST(RegionGrid, TheRingsBordersGiveFreeSpaceAboutEveryVertex) {

@@ -95,8 +95,9 @@ Foot foot(Vec2 p, const RegionGrid::Border& s) {
   constexpr double k2 = RegionGrid::kNearBorder_m * RegionGrid::kNearBorder_m;
   const Vec2 d = s.b - s.a;
   const double len2 = dot(d, d);
-  const double along = dot(p - s.a, d);  // |d| times the foot's distance from a
-  const double rest = len2 - along;      // |d| times its distance from b
+  if (len2 == 0.0) return {dot(p - s.a, p - s.a), 1};  // no way along it: locate() yields
+  const double along = dot(p - s.a, d);                // |d| times the foot's distance from a
+  const double rest = len2 - along;                    // |d| times its distance from b
   if (along < 0.0 || along * along < k2 * len2) return {dot(p - s.a, p - s.a), 1};
   if (rest < 0.0 || rest * rest < k2 * len2) return {dot(p - s.b, p - s.b), 2};
   const Vec2 q = s.a + d * (along / len2);
