@@ -641,28 +641,25 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 // refinement still reached the truth from them in this empty hall, as it
 // did not in many poses of the scanned buildings, docs/localization.md.)
 TEST(GlobalLocalizer, AWallHeardBeyondItsEndProposesThePoseTogetherWithACorner) {
-  const Scenario sc = parse_scenario(R"(units: m
+  Site site(parse_scenario(R"(units: m
 map:
   boundary: [[0,0],[14,0],[14,16],[0,16]]
   obstacles: [[[5,7],[6.6,7],[6.6,7.2],[5.2,7.2],[5.2,8.6],[5,8.6]]]
 robot: {start: [6.95, 8.95, 0], goal: [10, 3]}
 sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 )",
-                                     "cabinet.yaml");
-  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
-  const GlobalLocalizer g(sm, sc.map, sc.localizer);
-  sim::SimRobot robot(sim_robot_def(sc));
+                           "cabinet.yaml"));
   for (const double heading : {0.0, 70 * kDeg, -135 * kDeg}) {
     const Pose2 truth{6.95, 8.95, heading};
-    robot.place(truth);
-    const robot::Scan scan = robot::scan(robot);
-    const std::vector<MeasuredFeature> measured = extract_features(scan, sc.localizer.rcd);
+    site.robot.place(truth);
+    const robot::Scan scan = robot::scan(site.robot);
+    const std::vector<MeasuredFeature> measured = extract_features(scan, site.sc.localizer.rcd);
     // Two faces at 1.785 m (the ends' distance) and the corner at 2.47 m.
     ASSERT_EQ(measured.size(), 3u) << "heading " << heading / kDeg;
     int faces = 0;
     for (const MeasuredFeature& m : measured) faces += std::abs(m.range_m - 1.785) < 0.05;
     EXPECT_EQ(faces, 2);
-    const std::vector<PoseHypothesis> h = g.propose(scan);
+    const std::vector<PoseHypothesis> h = site.g.propose(scan);
     ASSERT_FALSE(h.empty());
     EXPECT_TRUE(near(h.front(), truth))
         << "heading " << heading / kDeg << ": " << h.front().belief.mean.transpose();
