@@ -28,6 +28,16 @@ for method, s in summary.items():
     for r in mine if method in ("sectors", "ekf") else []:
         if r["kind"] == "precise":
             assert len(r["matched_features"].split()) >= 2, r
+# The true pose a trial started from: a tracking trial does not move, nor
+# does a global one that decided at its first scan; its sector and
+# visibility number are the start's.
+for r in rows:
+    start = [float(r[k]) for k in ("start_x", "start_y", "start_heading")]
+    true = [float(r[k]) for k in ("true_x", "true_y", "true_heading")]
+    if not r["method"].startswith("global-") or int(r["scans"]) == 1:
+        assert start == true, r
+    else:
+        assert start != true, r
 # The scans a trial took and whether one hypothesis was decided: a tracking
 # trial is one scan and decides nothing; a global one takes 1 to 3 (the
 # default --scans), the same for every global method (they share the scans

@@ -204,6 +204,7 @@ struct Trial {
   std::uint32_t sector = 0;
   std::size_t visibility = 0;
   const GlobalTrial* global = nullptr;  // its scans, when global
+  Pose2 start;                          // the true pose it started from
 };
 
 // One method's result `r` of a trial whose truth at its end is `at`, into
@@ -244,7 +245,8 @@ void count_trial(MethodStats& st, const nav::Localization& r, const Pose2& at, c
       << "," << r.belief.mean.z() / kDeg << "," << pe / u << "," << he / kDeg << "," << inside
       << "," << r.hypotheses.size() << "," << ids << ","
       << (trial.global ? trial.global->scans.size() : 1) << ","
-      << (trial.global ? static_cast<int>(trial.global->decided) : 0) << "\n";
+      << (trial.global ? static_cast<int>(trial.global->decided) : 0) << "," << trial.start.x_m / u
+      << "," << trial.start.y_m / u << "," << trial.start.heading_rad / kDeg << "\n";
 }
 
 // The table (after its `header`), the CSV and JSON of the methods'
@@ -319,7 +321,8 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   std::ostringstream trials_csv;
   trials_csv << "trial,method,true_x,true_y,true_heading,believed_x,believed_y,believed_heading,"
                 "sector,visibility_number,regions,kind,estimate_x,estimate_y,estimate_heading,"
-                "position_error,heading_error,inside,hypotheses,matched_features,scans,decided\n";
+                "position_error,heading_error,inside,hypotheses,matched_features,scans,decided,"
+                "start_x,start_y,start_heading\n";
   for (int done = 0; done < o.trials; ++done) {
     const auto [truth, sector] = truths.next(rng);
     robot.place(truth);
@@ -337,8 +340,12 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
       g = localize_globally(robot, global, truth, o.scans, moves, sc.motion);
       global_scans += static_cast<int>(g->scans.size());
     }
-    const Trial trial{done, o.global ? nullptr : &prior, sector,
-                      sm.sectors()[sector].visibility_number(), g ? &*g : nullptr};
+    const Trial trial{done,
+                      o.global ? nullptr : &prior,
+                      sector,
+                      sm.sectors()[sector].visibility_number(),
+                      g ? &*g : nullptr,
+                      truth};
     for (MethodStats& st : stats) {
       const auto [r, at] = estimate(st, sc, sm, field, trial_seed, truth, prior, scan, g);
       count_trial(st, r, at, trial, o, def.k, std::min(sxy, syy), u,
