@@ -37,9 +37,11 @@ struct EvalLocalizeOptions {
   bool expected_regions = false;  // tracking compares regions with the expected scan's
   std::optional<std::uint64_t> seed;
   std::string csv, json;
-  std::string trials_csv;  // one row per trial and method
-  bool global = false;     // global localization (method global-sectors), no prior
-  int scans = 3;           // --global: scans at most, with probe moves between
+  std::string trials_csv;           // one row per trial and method
+  bool global = false;              // global localization (method global-sectors), no prior
+  int scans = 3;                    // --global: scans at most, with probe moves between
+  bool independent_trials = false;  // each trial on its own simulated robot
+  int first_trial = 0;              // with independent trials: the first one run
 };
 
 using nlohmann::json;
@@ -299,6 +301,10 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
   const nav::LocalizerDef& def = sc.localizer;
   const nav::GlobalLocalizer global(sm, sc.map, def);
   if (o.global && o.scans < 1) throw UsageError("--scans must be at least 1");
+  if (o.first_trial > 0 && !o.independent_trials)
+    throw UsageError(
+        "--first-trial needs --independent-trials (else a trial's noise depends "
+        "on the trials before it)");
   sim::SimRobot robot(sim_robot_def(sc));
   Rng rng = Rng(sc.sim.seed).stream(7);
   const std::vector<std::string> methods = chosen_methods(o);
@@ -323,21 +329,35 @@ int run_eval_localize(const EvalLocalizeOptions& o) {
                 "sector,visibility_number,regions,kind,estimate_x,estimate_y,estimate_heading,"
                 "position_error,heading_error,inside,hypotheses,matched_features,scans,decided,"
                 "start_x,start_y,start_heading\n";
-  for (int done = 0; done < o.trials; ++done) {
+  // The true poses and beliefs come from one stream, drawn the same whatever
+  // the trials do; the sonar's noise and the slips, from the robot's. With
+  // --independent-trials each trial has a robot of its own, seeded from the
+  // seed and its index, so that its result depends on it alone.
+  std::optional<sim::SimRobot> own;
+  for (int done = 0; done < o.first_trial + o.trials; ++done) {
     const auto [truth, sector] = truths.next(rng);
-    robot.place(truth);
-    const robot::Scan scan = robot::scan(robot);
     nav::Belief prior;
     prior.mean = {truth.x_m + sxy * rng.normal(), truth.y_m + syy * rng.normal(),
                   wrap_angle(truth.heading_rad + sh * rng.normal())};
     prior.cov = Eigen::Vector3d(sxy * sxy, syy * syy, sh * sh).asDiagonal();
+    if (done < o.first_trial) continue;
     const std::uint64_t trial_seed = sc.sim.seed * 1000003ULL + static_cast<std::uint64_t>(done);
+    sim::SimRobot* at = &robot;
+    if (o.independent_trials) {
+      sim::SimRobotDef d = sim_robot_def(sc);
+      d.sim.seed = Rng(trial_seed).stream(13).next();
+      own.reset();
+      at = &own.emplace(d);
+    }
+    sim::SimRobot& bot = *at;
+    bot.place(truth);
+    const robot::Scan scan = robot::scan(bot);
     // Global: the sector hypotheses choose the probe moves; every global
     // method gets the same scans and odometry.
     std::optional<GlobalTrial> g;
     if (o.global) {
       Rng moves = Rng(trial_seed).stream(11);
-      g = localize_globally(robot, global, truth, o.scans, moves, sc.motion);
+      g = localize_globally(bot, global, truth, o.scans, moves, sc.motion);
       global_scans += static_cast<int>(g->scans.size());
     }
     const Trial trial{done,
@@ -416,6 +436,14 @@ const CommandRegistration kRegistered{
                   "the sectors, confirmed by scans after probe moves");
        c.add_option("--scans", o->scans, "--global: scans at most per trial")
            ->capture_default_str();
+       c.add_flag("--independent-trials", o->independent_trials,
+                  "Each trial on a simulated robot of its own, seeded from the seed and the "
+                  "trial's index: a trial's result depends on it alone (two variants compare "
+                  "trial by trial; --first-trial repeats one)");
+       c.add_option("--first-trial", o->first_trial,
+                    "With --independent-trials: start at this trial (the ones before are "
+                    "drawn, not run)")
+           ->check(CLI::NonNegativeNumber);
        return [o](const std::vector<std::string>&) { return run_eval_localize(*o); };
      }}};
 
