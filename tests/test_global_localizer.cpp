@@ -98,6 +98,39 @@ TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTell
 // A robot lost on the way: of look-alike hypotheses of equal cost the one
 // nearest the old belief; one farther away only when it explains the scans
 // better by more than its distance costs, (d / sigma)^2.
+TEST(GlobalLocalizer, SettleTurnsADecidedPoseToItsScanAndLeavesOthersAsTheyAre) {
+  Site lab;
+  const Pose2 truth{60 * kIn, 40 * kIn, 20 * kDeg};
+  lab.robot.place(truth);
+  const robot::Scan scan = robot::scan(lab.robot);
+  const auto hypothesis = [&](Pose2 p) {
+    PoseHypothesis h;
+    h.belief = Belief::at(p, 0.05, 8 * kDeg);
+    h.kind = LocalizationKind::Precise;
+    h.scans = 2;
+    return h;
+  };
+  // Decided (the only one), its heading 6 degrees off: turned to the scan,
+  // its position kept within settle_m.
+  const Pose2 off{truth.x_m, truth.y_m, truth.heading_rad + 6 * kDeg};
+  std::vector<PoseHypothesis> one{hypothesis(off)};
+  lab.g.settle(one, scan);
+  EXPECT_LT(std::abs(wrap_angle(one.front().belief.mean.z() - truth.heading_rad)), 1.5 * kDeg);
+  EXPECT_LE(norm(one.front().belief.pose().position() - truth.position()), 0.04);
+  // Not decided (two alike, one scan each): as they were.
+  std::vector<PoseHypothesis> two{hypothesis(off), hypothesis({2.0, 1.0, 0.0})};
+  two[0].scans = two[1].scans = 1;
+  ASSERT_FALSE(GlobalLocalizer::decided(two));
+  lab.g.settle(two, scan);
+  EXPECT_EQ(two[0].belief.mean, hypothesis(off).belief.mean);
+  // A fix that moves a decided pose farther than settle_m is not taken:
+  // 0.15 m off, the scan would take it back.
+  const Pose2 far{truth.x_m + 0.15, truth.y_m, truth.heading_rad};
+  std::vector<PoseHypothesis> moved{hypothesis(far)};
+  lab.g.settle(moved, scan);
+  EXPECT_EQ(moved.front().belief.mean, hypothesis(far).belief.mean);
+}
+
 TEST(GlobalLocalizer, TheMostLikelyNearTheOldBeliefWeighsCostAgainstDistance) {
   const auto at = [](double x, double cost) {
     PoseHypothesis h;

@@ -183,6 +183,12 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
                local.expected_regions = true;
                return local;
              }()),
+      settle_(sectors,
+              [&] {
+                LocalizerDef d = local_.def();
+                d.expected_edge_consensus = true;
+                return d;
+              }()),
       def_(def) {
   // Features that some sector sees together: the only pairs a scan can hold.
   const std::size_t n = sectors.features().size();
@@ -470,6 +476,20 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     if (l.kind == LocalizationKind::Precise) out.front().belief = l.belief;
   }
   return out;
+}
+
+void GlobalLocalizer::settle(std::vector<PoseHypothesis>& hypotheses,
+                             const robot::Scan& scan) const {
+  if (hypotheses.empty() || !decided(hypotheses)) return;
+  PoseHypothesis& best = hypotheses.front();
+  const std::vector<MeasuredFeature> measured = extract_features(scan, settle_.def().rcd);
+  const Localization l = settle_.localize(best.belief, measured, scan.start.heading_rad, &scan);
+  if (l.kind != LocalizationKind::Precise) return;
+  const Pose2 a = l.belief.pose(), b = best.belief.pose();
+  if (norm(a.position() - b.position()) > def_.settle_m ||
+      std::abs(wrap_angle(a.heading_rad - b.heading_rad)) > def_.settle_rad)
+    return;
+  best.belief = l.belief;
 }
 
 bool GlobalLocalizer::same_place(const Pose2& a, const Pose2& b) const {

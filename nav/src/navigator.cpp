@@ -730,6 +730,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     h = lost ? g.propose(scan, &earlier) : g.confirm(h, earlier.step, setup_.motion, scan);
   }
   if (h.empty()) return false;
+  g.settle(h, scan);
   // At a start anywhere, scans that only ever fixed the robot along a wall
   // (poses along every wall of a hall that no second wall's echo tells
   // apart) found no pose: the next round goes on from there.

@@ -260,13 +260,49 @@ struct BearingModel {
   double sigma = 0.0;
 };
 
+/// The turn that most of the edge differences (`from`, `to` of each twin
+/// found) lie within `edge` of: 0 unless another gathers kConsensusMargin
+/// edges more; of those that gather as many, the smallest. (Measured on the
+/// office floor, trial by trial: a margin of one edge turned one decided
+/// pose 3° off, of two none; docs/localization.md.)
+constexpr int kConsensusMargin = 2;
+
+/// A match's twin (none: no expected region fits it) and how far the
+/// measured region's edges are from the twin's.
+struct TwinEdges {
+  const ExpectedRegion* region = nullptr;
+  double from = 0.0, to = 0.0;
+};
+
+double edge_consensus(const std::vector<TwinEdges>& twins, double edge) {
+  const auto agreeing = [&](double c) {
+    int n = 0;
+    for (const TwinEdges& t : twins)
+      if (t.region) n += (std::abs(t.from - c) <= edge) + (std::abs(t.to - c) <= edge);
+    return n;
+  };
+  int best = agreeing(0.0) + kConsensusMargin - 1;
+  double shift = 0.0;
+  for (const TwinEdges& t : twins)
+    if (t.region)
+      for (const double c : {t.from, t.to}) {
+        const int n = agreeing(c);
+        if (n > best || (n == best && shift != 0.0 && std::abs(c) < std::abs(shift))) {
+          best = n;
+          shift = c;
+        }
+      }
+  return shift;
+}
+
 /// For each match, its bearing model at x from the region its feature gives
 /// in the expected scan there (detail::expected_regions), the twin: where
 /// both edges of the measured region lie within expected_edge_rad of the
 /// twin's, the twin's centre with the wall's bearing noise, corner or wall;
 /// where one does, that edge with expected_edge_sigma_rad; else (and where
 /// the scan is not known, the sector at x not found or there is no twin)
-/// the bare feature's predicted centre with its usual noise.
+/// the bare feature's predicted centre with its usual noise. With
+/// expected_edge_consensus, "within" is of the edges' consensus turn.
 std::vector<BearingModel> bearing_models(const ScanFrame& fr, const std::vector<Match>& matches,
                                          const Eigen::Vector3d& x) {
   std::vector<BearingModel> models(matches.size());
@@ -287,29 +323,37 @@ std::vector<BearingModel> bearing_models(const ScanFrame& fr, const std::vector<
   const std::vector<ExpectedRegion>& expected = it->regions;
   const double mi = fr.map.sonar().max_incidence_rad;
   const double edge = fr.def.expected_edge_rad;
+  std::vector<TwinEdges> twins(matches.size());
   for (std::size_t i = 0; i < matches.size(); ++i) {
     const Match& m = matches[i];
     // The twin: of the expected regions near the measured one, the one
     // with most readings of the feature (it may hear a neighbour too).
-    const ExpectedRegion* twin = nullptr;
     int most = 0;
     for (const ExpectedRegion& e : expected) {
       const int n = e.readings_of(m.feature);
       if (n > most && std::abs(wrap_angle(e.region.bearing_rad - m.measured.bearing_rad)) <=
                           fr.def.expected_region_gap_rad) {
         most = n;
-        twin = &e;
+        twins[i].region = &e;
       }
     }
-    if (!twin) continue;
-    const double from = wrap_angle(m.measured.bearing_from_rad - twin->region.bearing_from_rad);
-    const double to = wrap_angle(m.measured.bearing_to_rad - twin->region.bearing_to_rad);
+    if (!twins[i].region) continue;
+    const MeasuredFeature& twin = twins[i].region->region;
+    twins[i].from = wrap_angle(m.measured.bearing_from_rad - twin.bearing_from_rad);
+    twins[i].to = wrap_angle(m.measured.bearing_to_rad - twin.bearing_to_rad);
+  }
+  const double shift = fr.def.expected_edge_consensus ? edge_consensus(twins, edge) : 0.0;
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    const Match& m = matches[i];
+    const TwinEdges& t = twins[i];
+    if (!t.region) continue;
+    const bool from_ok = std::abs(t.from - shift) <= edge, to_ok = std::abs(t.to - shift) <= edge;
     double wanted = 0.0;  // the residual at x
-    if (std::abs(from) <= edge && std::abs(to) <= edge) {
-      wanted = wrap_angle(m.measured.bearing_rad - twin->region.bearing_rad);
+    if (from_ok && to_ok) {
+      wanted = wrap_angle(m.measured.bearing_rad - t.region->region.bearing_rad);
       models[i].sigma = fr.def.bearing_sigma_rad;
-    } else if (std::abs(from) <= edge || std::abs(to) <= edge) {
-      wanted = std::abs(from) <= edge ? from : to;
+    } else if (from_ok || to_ok) {
+      wanted = from_ok ? t.from : t.to;
       models[i].sigma = fr.def.expected_edge_sigma_rad;
     } else {
       continue;

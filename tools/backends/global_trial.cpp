@@ -118,6 +118,7 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
       h = g.confirm(h, t.steps.back(), motion, scan);
     }
   }
+  g.settle(h, scan);
   t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.truth = truth;
   t.decided = !h.empty() && nav::GlobalLocalizer::decided(h);

@@ -91,6 +91,11 @@ struct GlobalLocalizerDef {
   double score_cap_m = 0.15;  ///< Proposals: a region no wall explains costs this much.
   double merge_m = 0.15;      ///< Hypotheses closer than this (and merge_rad) are one.
   double merge_rad = 0.1;
+  /// settle() moves a decided pose by at most these. Measured trial by
+  /// trial (docs/localization.md): with 0.15 m, two of AMROffice's 600
+  /// trials were taken beyond 3 in; with 0.04 m, none.
+  double settle_m = 0.04;
+  double settle_rad = 0.2;
   /// A probe move's path keeps clearance_m + clearance_per_m * s from the
   /// walls at s metres along it: the AmigoBot's 0.18 m radius and 2 cm where
   /// it stands, and room for the heading's error on the way (a scan's turn
@@ -224,6 +229,15 @@ class GlobalLocalizer {
   /// (0: not even the first).
   ProbeMove clear_part(const Pose2& pose, const ProbeMove& move) const;
 
+  /// A decided best hypothesis (decided()) fixed once more from `scan`, the
+  /// scan it was last fixed by, with the expected regions' edges taken by
+  /// the turn most of them agree on (LocalizerDef::expected_edge_consensus):
+  /// its heading, where the cut and run-together regions of a scanned
+  /// building's short walls had taken it several degrees off. The decision
+  /// and the ranking stay; a fix that is not precise, or that moves the pose
+  /// more than settle_m or settle_rad, is not taken.
+  void settle(std::vector<PoseHypothesis>& hypotheses, const robot::Scan& scan) const;
+
   /// Nothing to confirm: no hypothesis, or none precise (one wall heard
   /// proposes poses along every wall of the map, too many to keep them
   /// all; the next scan proposes afresh, weighed by this one).
@@ -253,6 +267,7 @@ class GlobalLocalizer {
   LikelihoodField walls_;             // the distance to the nearest wall, for the pre-score
   std::shared_ptr<const detail::WallViews> views_;  // feature -> a wall's view, for its echo
   SectorLocalizer local_;
+  SectorLocalizer settle_;  // local_ with the edges' consensus
   GlobalLocalizerDef def_;
 };
 

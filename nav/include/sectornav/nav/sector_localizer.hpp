@@ -75,6 +75,14 @@ struct LocalizerDef {
   /// bearing then has this noise when the other edge is not.
   double expected_edge_rad = 0.07;
   double expected_edge_sigma_rad = 0.05;
+  /// The edges are taken by the turn most of them agree on, not by their
+  /// agreement with the twins at the estimate: at an estimate whose heading
+  /// is off, every uncut edge is off its twin's by that error and the cut
+  /// ones by more. The shift that most edges lie within expected_edge_rad
+  /// of (0 unless another gathers more) says which edges to take. Mends a
+  /// heading several degrees off; used for a decided pose only
+  /// (GlobalLocalizer::settle, docs/localization.md).
+  bool expected_edge_consensus = false;
   RcdDef rcd;  ///< How regions of constant depth are grouped.
 };
 
