@@ -183,27 +183,21 @@ add_test(NAME cli.eval_localize_global_mcl_trials
                  ${CMAKE_CURRENT_BINARY_DIR}/eval_global_mcl.csv 5 0 0.0254)
 set_tests_properties(cli.eval_localize_global_mcl_trials PROPERTIES DEPENDS cli.eval_localize_global_mcl)
 # Independent trials: trials 3 and 4 run alone are those of a run from 0,
-# global (both methods) and tracking (all five).
-sectornav_cli_test(eval_localize_independent_global 0 "global-sectors .*global-mcl-field"
-  "eval-localize;scenarios/paper_lab.yaml;--global;--methods;global-sectors,global-mcl-field;--independent-trials;--trials;5;--trials-csv;${CMAKE_CURRENT_BINARY_DIR}/eval_independent_global.csv")
-sectornav_cli_test(eval_localize_independent_global_part 0 "global-sectors .*global-mcl-field"
-  "eval-localize;scenarios/paper_lab.yaml;--global;--methods;global-sectors,global-mcl-field;--independent-trials;--first-trial;3;--trials;2;--trials-csv;${CMAKE_CURRENT_BINARY_DIR}/eval_independent_global_part.csv")
-add_test(NAME cli.eval_localize_independent_global_same
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_independent_trials.py
-                 ${CMAKE_CURRENT_BINARY_DIR}/eval_independent_global.csv
-                 ${CMAKE_CURRENT_BINARY_DIR}/eval_independent_global_part.csv 3 2)
-set_tests_properties(cli.eval_localize_independent_global_same PROPERTIES
-                     DEPENDS "cli.eval_localize_independent_global;cli.eval_localize_independent_global_part")
-sectornav_cli_test(eval_localize_independent 0 "sectors .*ekf"
-  "eval-localize;scenarios/paper_lab.yaml;--independent-trials;--trials;5;--trials-csv;${CMAKE_CURRENT_BINARY_DIR}/eval_independent.csv")
-sectornav_cli_test(eval_localize_independent_part 0 "sectors .*ekf"
-  "eval-localize;scenarios/paper_lab.yaml;--independent-trials;--first-trial;3;--trials;2;--trials-csv;${CMAKE_CURRENT_BINARY_DIR}/eval_independent_part.csv")
-add_test(NAME cli.eval_localize_independent_same
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_independent_trials.py
-                 ${CMAKE_CURRENT_BINARY_DIR}/eval_independent.csv
-                 ${CMAKE_CURRENT_BINARY_DIR}/eval_independent_part.csv 3 2)
-set_tests_properties(cli.eval_localize_independent_same PROPERTIES
-                     DEPENDS "cli.eval_localize_independent;cli.eval_localize_independent_part")
+# global (both methods) and tracking (all five): cli.NAME, cli.NAME_part and
+# cli.NAME_same, the extra arguments given to both runs.
+function(eval_independent_test name regex)
+  set(full ${CMAKE_CURRENT_BINARY_DIR}/${name}.csv)
+  set(part ${CMAKE_CURRENT_BINARY_DIR}/${name}_part.csv)
+  set(run eval-localize scenarios/paper_lab.yaml ${ARGN} --independent-trials)
+  sectornav_cli_test(${name} 0 "${regex}" ${run} --trials 5 --trials-csv ${full})
+  sectornav_cli_test(${name}_part 0 "${regex}" ${run} --first-trial 3 --trials 2 --trials-csv ${part})
+  add_test(NAME cli.${name}_same
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_independent_trials.py ${full} ${part} 3 2)
+  set_tests_properties(cli.${name}_same PROPERTIES DEPENDS "cli.${name};cli.${name}_part")
+endfunction()
+eval_independent_test(eval_localize_independent_global "global-sectors .*global-mcl-field"
+                      --global --methods global-sectors,global-mcl-field)
+eval_independent_test(eval_localize_independent "sectors .*ekf")
 sectornav_cli_test(eval_localize_first_trial_needs_independent 2 "--first-trial needs --independent-trials"
   "eval-localize;scenarios/paper_lab.yaml;--first-trial;3;--trials;2")
 sectornav_cli_test(eval_localize_global_needs_flag 2 "a global method needs --global"
