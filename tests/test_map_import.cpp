@@ -226,6 +226,36 @@ TEST(ImportRos, AKnownPolygonMapComesBack) {
   raw.setTo(0, img == 254);
   raw.setTo(100, img == 0);
   same("raw", raw, ".png", "mode: raw\n");
+
+  // The same image with its origin turned (map_server's origin yaw: the
+  // image lies turned about its lower-left corner) gives the same walls
+  // turned so, up to the written digits (millimetres, tenths of a degree),
+  // from a start and a goal given in the map's frame; its start's heading is
+  // the one given.
+  for (const double yaw : {0.6, -2.0}) {
+    const auto turn = [&](Vec2 p) { return b.min + rotated(p - b.min, yaw); };
+    write(scratch("turned.yaml"), "image: lab.pgm\nresolution: 0.02\norigin: [" +
+                                      std::to_string(b.min.x) + ", " + std::to_string(b.min.y) +
+                                      ", " + std::to_string(yaw) + "]\n");
+    ImportDef at = def;
+    const Vec2 s = turn(lab.robot.start.position());
+    at.start = Pose2{s.x, s.y, lab.robot.start.heading_rad + yaw};
+    at.goal = turn(lab.robot.goal);
+    const Scenario turned = imported(scratch("turned.yaml").string(), at);
+    // Each side rounded to the millimetre: within sqrt(2) mm of each other.
+    const auto same_turned = [&](const Ring& got, const Ring& want) {
+      ASSERT_EQ(got.size(), want.size()) << yaw;
+      for (std::size_t i = 0; i < want.size(); ++i)
+        EXPECT_LE(norm(got[i] - turn(want[i])), 1.5e-3) << yaw << " vertex " << i;
+    };
+    same_turned(turned.map.boundary(), sc.map.boundary());
+    ASSERT_EQ(turned.map.obstacle_count(), sc.map.obstacle_count()) << yaw;
+    for (std::size_t k = 0; k < sc.map.obstacle_count(); ++k)
+      same_turned(turned.map.obstacle(k), sc.map.obstacle(k));
+    EXPECT_EQ(walls_and_corners(turned.map), walls_and_corners(lab.map)) << yaw;
+    EXPECT_NEAR(turned.robot.start.heading_rad, lab.robot.start.heading_rad + yaw, 1e-3);
+    EXPECT_LE(norm(turned.robot.goal - at.goal.value()), 1e-3);
+  }
 }
 
 // A ROS map whose free space runs to its image's edge (a map cropped close,
@@ -286,6 +316,54 @@ TEST(ExportImport, RoundTripGivesTheSameWallsWithinTheResolution) {
     EXPECT_EQ(walls_and_corners(back.map), walls_and_corners(sc.map)) << name;
     EXPECT_LE(hausdorff(back.map, sc.map), 0.025 + 0.01) << name;  // the default resolution
     EXPECT_NEAR(back.robot.goal.x, sc.robot.goal.x, 0.001) << name;
+  }
+}
+
+// A round pillar (a 16-gon of 0.3 m radius) and a square box, exported and
+// imported: the pillar comes back round, every vertex within 2.5 cm of its
+// circle and its outline within --simplify (5 cm) of it — the fitted walls'
+// corners made a square of it that stood 12 cm off the circle at its
+// corners — and the box with its four corners within the resolution.
+TEST(ExportImport, ARoundPillarComesBackRoundAndABoxSquare) {
+  const Vec2 centre{3.0, 2.0};
+  const double radius = 0.3;
+  std::ostringstream pillar;
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 16.0;
+    pillar << (k ? ", " : "") << "[" << centre.x + radius * std::cos(a) << ", "
+           << centre.y + radius * std::sin(a) << "]";
+  }
+  const Ring box{{4.5, 0.8}, {5.0, 0.8}, {5.0, 1.3}, {4.5, 1.3}};
+  const Scenario sc = parse_scenario(
+      "name: pillar\nunits: m\nmap:\n  boundary: [[0,0],[6,0],[6,4],[0,4]]\n  obstacles:\n"
+      "    - [" +
+          pillar.str() +
+          "]\n    - [[4.5,0.8],[5.0,0.8],[5.0,1.3],[4.5,1.3]]\n"
+          "robot:\n  model: amigobot\n  start: [1.0, 1.0, 0]\n  goal: [5.0, 3.0]\n"
+          "sonar:\n  min_range: 0.15\n  max_range: 2.5\n  max_incidence: 15\n",
+      "pillar.yaml");
+  const fs::path file = scratch("pillar.map");
+  write(file, armap_text(sc, false));
+  const Scenario back = imported(file.string());
+  ASSERT_EQ(back.map.obstacle_count(), 2u);
+  const Ring* round = nullptr;
+  const Ring* square = nullptr;
+  for (std::size_t k = 0; k < 2; ++k)
+    (inside_ring(back.map.obstacle(k), centre) ? round : square) = &back.map.obstacle(k);
+  ASSERT_TRUE(round && square);
+  EXPECT_GE(round->size(), 6u);
+  for (const Vec2 v : *round) EXPECT_NEAR(norm(v - centre), radius, 0.025);
+  for (int k = 0; k < 360; ++k) {  // the circle within --simplify of the outline
+    const double a = k * std::numbers::pi / 180.0;
+    EXPECT_LE(distance_to_ring(*round, centre + Vec2{radius * std::cos(a), radius * std::sin(a)}),
+              0.05)
+        << k;
+  }
+  ASSERT_EQ(square->size(), 4u);
+  for (const Vec2 corner : box) {
+    double nearest = 1e9;
+    for (const Vec2 v : *square) nearest = std::min(nearest, norm(v - corner));
+    EXPECT_LE(nearest, 0.025) << corner.x << ", " << corner.y;
   }
 }
 

@@ -243,9 +243,7 @@ MapSource read_ros(const std::string& path, const std::string& text) {
   if (!origin.IsSequence() || origin.size() != 3)
     fail(origin, "origin must be [x, y, yaw] (metres, radians)");
   m.origin = {num(origin[0], "origin x"), num(origin[1], "origin y")};
-  const double yaw = num(origin[2], "origin yaw");
-  if (std::abs(yaw) > 1e-9)
-    fail(origin[2], "origin yaw must be 0 (a rotated map_server map is not supported)");
+  m.yaw_rad = num(origin[2], "origin yaw");
   const double occ_t =
       root["occupied_thresh"] ? num(root["occupied_thresh"], "occupied_thresh") : 0.65;
   const double free_t = root["free_thresh"] ? num(root["free_thresh"], "free_thresh") : 0.196;
@@ -318,15 +316,27 @@ MapSource read_ros(const std::string& path, const std::string& text) {
 }
 
 // A raster over the map: cell (row, col) covers [x0 + col r, x0 + (col+1) r)
-// x [top - (row+1) r, top - row r).
+// x [top - (row+1) r, top - row r) of the image's frame, which is the map's
+// turned by `yaw` about `about` (a ROS map's origin; else not turned).
 struct Grid {
   double x0 = 0, top = 0, res = 0.05;
   int rows = 0, cols = 0;
+  Vec2 about;
+  double yaw = 0.0;
+  // A point of the map in the image's frame, and back.
+  Vec2 to_image(Vec2 p) const { return yaw == 0.0 ? p : about + rotated(p - about, -yaw); }
+  Vec2 to_map(Vec2 q) const { return yaw == 0.0 ? q : about + rotated(q - about, yaw); }
+  // The cell that holds a point of the map.
   cv::Point cell(Vec2 p) const {
-    return {static_cast<int>(std::floor((p.x - x0) / res)),
-            static_cast<int>(std::floor((top - p.y) / res))};
+    const Vec2 q = to_image(p);
+    return {static_cast<int>(std::floor((q.x - x0) / res)),
+            static_cast<int>(std::floor((top - q.y) / res))};
   }
-  Vec2 centre(int col, int row) const { return {x0 + (col + 0.5) * res, top - (row + 0.5) * res}; }
+  // A cell's centre in the image's frame, and in the map's.
+  Vec2 image_centre(int col, int row) const {
+    return {x0 + (col + 0.5) * res, top - (row + 0.5) * res};
+  }
+  Vec2 centre(int col, int row) const { return to_map(image_centre(col, row)); }
   bool inside(cv::Point c) const { return c.x >= 0 && c.y >= 0 && c.x < cols && c.y < rows; }
 };
 
@@ -368,17 +378,56 @@ void break_diagonal_pinches(cv::Mat& m, cv::Point keep) {
   }
 }
 
+// The area of a ring's convex hull (Andrew's monotone chain).
+double hull_area(Ring pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (pts.size() < 3) return 0.0;
+  Ring hull(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {  // lower hull
+    while (k >= 2 && cross(hull[k - 1] - hull[k - 2], pts[i] - hull[k - 2]) <= 0.0) --k;
+    hull[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {  // upper hull
+    while (k >= lower && cross(hull[k - 1] - hull[k - 2], pts[i] - hull[k - 2]) <= 0.0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k - 1);
+  return std::abs(signed_area(hull));
+}
+
+// The farthest of `ring`'s vertices from the outline `traced`.
+double farthest_off(const Ring& ring, const Ring& traced) {
+  double worst = 0.0;
+  for (const Vec2 v : ring) worst = std::max(worst, distance_to_ring(traced, v));
+  return worst;
+}
+
+// A hole whose traced outline fills this share of its convex hull is convex
+// (a pillar, a box): the gap closing rounds none of its corners, so a fitted
+// wall's corner that stands more than kInventedCorner --simplify off its
+// outline was made up (a round pillar fitted as a square, docs/maps.md).
+constexpr double kConvexShare = 0.9;
+constexpr double kInventedCorner = 1.5;
+
 // A traced ring as walls at `tol` (its room corners restored), valid on its
 // own; plain Douglas–Peucker at smaller tolerances, then the plain contour,
-// where it is not.
+// where it is not. A convex `hole` whose fitted walls make up a corner is
+// Douglas–Peucker's at `tol` (its facets merged as a wall's).
 // Each is moved by `offset` from the traced cell centres onto the walls; a
 // ring that does not stay simple so is taken without the offset.
-Ring simplified(const Ring& raw, double tol, double close_m, double res, double offset, int level) {
+Ring simplified(const Ring& raw, double tol, double close_m, double res, double offset, int level,
+                bool hole) {
   const auto valid = [](const Ring& r) { return r.size() >= 3 && !check_ring(r, 1e-6); };
   if (level == 0) {
     // The facets of a jagged scanned wall, one wall (docs/maps.md).
-    const Ring walls = merge_shallow_turns(vectorize_ring(raw, tol, close_m, 0.5 * close_m),
-                                           kShallowTurn_rad, kShallowTolerance * tol, tol);
+    Ring walls = merge_shallow_turns(vectorize_ring(raw, tol, close_m, 0.5 * close_m),
+                                     kShallowTurn_rad, kShallowTolerance * tol, tol);
+    if (hole && farthest_off(walls, raw) > kInventedCorner * tol &&
+        std::abs(signed_area(raw)) >= kConvexShare * hull_area(raw))
+      walls = merge_shallow_turns(simplify_ring(raw, tol), kShallowTurn_rad,
+                                  kShallowTolerance * tol, tol);
     if (Ring s = untangle_ring(offset_ring(walls, offset)); valid(s)) return s;
     if (valid(walls)) return walls;
   }
@@ -427,6 +476,8 @@ cv::Mat occupancy(const MapSource& src, const ImportDef& def, const Pose2& start
     g.rows = src.rows;
     g.cols = src.cols;
     g.top = src.origin.y + src.rows * g.res;
+    g.about = src.origin;
+    g.yaw = src.yaw_rad;
     // Unknown cells are no free space: the region ends where the mapping did,
     // and so at the image's edge, beyond which the map knows nothing (a map
     // cropped close, a simulator's world drawn to its frame): the image's
@@ -604,7 +655,7 @@ void trace_rings(const MapSource& src, const ImportDef& def, const Grid& g, cons
   const auto ring_of = [&](const std::vector<cv::Point>& c) {
     Ring r;
     r.reserve(c.size());
-    for (const cv::Point p : c) r.push_back(g.centre(p.x, p.y));
+    for (const cv::Point p : c) r.push_back(g.image_centre(p.x, p.y));
     return r;
   };
   std::vector<Ring> raw{ring_of(contours[static_cast<std::size_t>(outer)])};
@@ -618,19 +669,26 @@ void trace_rings(const MapSource& src, const ImportDef& def, const Grid& g, cons
   const double offset = src.format == "ros" ? 0.5 * g.res : g.res;
   std::vector<int> level(raw.size(), 0);
   std::vector<Ring> rings;
-  for (const Ring& r : raw)
-    rings.push_back(simplified(r, def.simplify_m, def.close_m, g.res, offset, 0));
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    rings.push_back(simplified(raw[i], def.simplify_m, def.close_m, g.res, offset, 0, i > 0));
   std::vector<std::size_t> kept;  // indices of raw obstacles kept
   for (std::size_t i = 1; i < rings.size(); ++i)
     if (std::abs(signed_area(rings[i])) >= def.min_area_m2 && rings[i].size() >= 3)
       kept.push_back(i);
     else
       ++out.dropped_obstacles;
+  // Traced and simplified in the image's frame (its cells' staircases
+  // along the axes), the rings are turned into the map's as written.
+  const auto written = [&](const Ring& r) {
+    Ring m(r.size());
+    std::transform(r.begin(), r.end(), m.begin(), [&](Vec2 q) { return g.to_map(q); });
+    return as_written(m, def.units);
+  };
   // Rings that cross or touch another are simplified less until none does.
   for (int round = 0;; ++round) {
     std::vector<Ring> obstacles;
-    for (const std::size_t i : kept) obstacles.push_back(as_written(rings[i], def.units));
-    const Ring boundary = as_written(rings[0], def.units);
+    for (const std::size_t i : kept) obstacles.push_back(written(rings[i]));
+    const Ring boundary = written(rings[0]);
     const std::optional<MapProblem> p = check_map(boundary, obstacles);
     if (!p) {
       out.boundary = boundary;
@@ -643,9 +701,9 @@ void trace_rings(const MapSource& src, const ImportDef& def, const Grid& g, cons
                           "the traced map is not valid (" + p->message +
                               "); try a finer --resolution or a smaller --simplify");
     ++level[i];
-    rings[i] = level[i] > 5
-                   ? simplify_ring(raw[i], 0.0)
-                   : simplified(raw[i], def.simplify_m, def.close_m, g.res, offset, level[i]);
+    rings[i] = level[i] > 5 ? simplify_ring(raw[i], 0.0)
+                            : simplified(raw[i], def.simplify_m, def.close_m, g.res, offset,
+                                         level[i], i > 0);
   }
 }
 

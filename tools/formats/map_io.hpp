@@ -30,11 +30,14 @@ struct MapSource {
   std::vector<MapGoal> goals;                ///< Goal and GoalWithHeading cairns, in file order.
   // A ROS map: the occupancy image (row 0 at the top), 255 where occupied,
   // 128 unknown, 0 free; `origin` is the lower-left corner of pixel
-  // (rows - 1, 0), `resolution_m` its side.
+  // (rows - 1, 0), `resolution_m` its side; the image lies turned
+  // counter-clockwise by `yaw_rad` about `origin` (map_server's origin yaw:
+  // its rows run along the map's x axis turned so).
   std::vector<unsigned char> cells;
   int rows = 0, cols = 0;
   double resolution_m = 0.0;
   Vec2 origin;
+  double yaw_rad = 0.0;
 };
 
 /// Reads an ArMap (first line 2D-Map...) or a ROS map_server YAML, chosen by
