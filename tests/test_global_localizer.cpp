@@ -98,7 +98,7 @@ TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTell
 // A robot lost on the way: of look-alike hypotheses of equal cost the one
 // nearest the old belief; one farther away only when it explains the scans
 // better by more than its distance costs, (d / sigma)^2.
-TEST(GlobalLocalizer, SettleTurnsADecidedPoseToItsScanAndLeavesOthersAsTheyAre) {
+TEST(GlobalLocalizer, SettleTurnsTheBestPoseToItsScanAndLeavesOthersAsTheyAre) {
   Site lab;
   const Pose2 truth{60 * kIn, 40 * kIn, 20 * kDeg};
   lab.robot.place(truth);
@@ -117,12 +117,17 @@ TEST(GlobalLocalizer, SettleTurnsADecidedPoseToItsScanAndLeavesOthersAsTheyAre) 
   lab.g.settle(one, scan);
   EXPECT_LT(std::abs(wrap_angle(one.front().belief.mean.z() - truth.heading_rad)), 1.5 * kDeg);
   EXPECT_LE(norm(one.front().belief.pose().position() - truth.position()), 0.04);
-  // Not decided (two alike, one scan each): as they were.
-  std::vector<PoseHypothesis> two{hypothesis(off), hypothesis({2.0, 1.0, 0.0})};
+  // Not decided (two alike, one scan each): the best turned as well, the
+  // other as it was.
+  const Pose2 elsewhere{2.0, 1.0, 0.0};
+  std::vector<PoseHypothesis> two{hypothesis(off), hypothesis(elsewhere)};
   two[0].scans = two[1].scans = 1;
   ASSERT_FALSE(GlobalLocalizer::decided(two));
   lab.g.settle(two, scan);
-  EXPECT_EQ(two[0].belief.mean, hypothesis(off).belief.mean);
+  EXPECT_LT(std::abs(wrap_angle(two[0].belief.mean.z() - truth.heading_rad)), 1.5 * kDeg);
+  EXPECT_LE(norm(two[0].belief.pose().position() - truth.position()), 0.04);
+  EXPECT_EQ(two[1].belief.mean, hypothesis(elsewhere).belief.mean);
+  ASSERT_FALSE(GlobalLocalizer::decided(two));
   // A fix that moves a decided pose farther than settle_m is not taken:
   // 0.15 m off, the scan would take it back.
   const Pose2 far{truth.x_m + 0.15, truth.y_m, truth.heading_rad};

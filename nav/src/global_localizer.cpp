@@ -480,7 +480,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
 
 void GlobalLocalizer::settle(std::vector<PoseHypothesis>& hypotheses,
                              const robot::Scan& scan) const {
-  if (hypotheses.empty() || !decided(hypotheses)) return;
+  if (hypotheses.empty()) return;
   PoseHypothesis& best = hypotheses.front();
   const std::vector<MeasuredFeature> measured = extract_features(scan, settle_.def().rcd);
   const Localization l = settle_.localize(best.belief, measured, scan.start.heading_rad, &scan);

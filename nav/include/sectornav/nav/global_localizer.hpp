@@ -91,7 +91,7 @@ struct GlobalLocalizerDef {
   double score_cap_m = 0.15;  ///< Proposals: a region no wall explains costs this much.
   double merge_m = 0.15;      ///< Hypotheses closer than this (and merge_rad) are one.
   double merge_rad = 0.1;
-  /// settle() moves a decided pose by at most these. Measured trial by
+  /// settle() moves the best pose by at most these. Measured trial by
   /// trial (docs/localization.md): with 0.15 m, two of AMROffice's 600
   /// trials were taken beyond 3 in; with 0.04 m, none.
   double settle_m = 0.04;
@@ -229,13 +229,15 @@ class GlobalLocalizer {
   /// (0: not even the first).
   ProbeMove clear_part(const Pose2& pose, const ProbeMove& move) const;
 
-  /// A decided best hypothesis (decided()) fixed once more from `scan`, the
+  /// The best hypothesis, decided or not, fixed once more from `scan`, the
   /// scan it was last fixed by, with the expected regions' edges taken by
   /// the turn most of them agree on (LocalizerDef::expected_edge_consensus):
   /// its heading, where the cut and run-together regions of a scanned
-  /// building's short walls had taken it several degrees off. The decision
-  /// and the ranking stay; a fix that is not precise, or that moves the pose
-  /// more than settle_m or settle_rad, is not taken.
+  /// building's short walls had taken it several degrees off. The decision,
+  /// the ranking and the other hypotheses stay; a fix that is not precise,
+  /// or that moves the pose more than settle_m or settle_rad, is not taken.
+  /// (An undecided best is what a trial of three scans reports; measured
+  /// trial by trial, docs/localization.md.)
   void settle(std::vector<PoseHypothesis>& hypotheses, const robot::Scan& scan) const;
 
   /// Nothing to confirm: no hypothesis, or none precise (one wall heard
