@@ -91,13 +91,10 @@ TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTell
   EXPECT_TRUE(near(*best, at)) << best->belief.mean.transpose() / kIn;
 }
 
-// A probe move's path keeps clearance growing with the distance driven (a
-// scan's turn slips by degrees the odometry does not see): beside a wall,
-// the first move is one whose every point keeps 0.2 m + 0.12 m per metre
-// from the walls, checked here at 1 cm steps against the map.
-// A robot lost on the way: of look-alike hypotheses of equal cost the one
-// nearest the old belief; one farther away only when it explains the scans
-// better by more than its distance costs, (d / sigma)^2.
+// The best hypothesis, decided or not, is fixed once more from its last
+// scan (GlobalLocalizer::settle): a heading a few degrees off turns to the
+// scan; the other hypotheses, and a fix that would move the pose farther
+// than settle_m, are left as they were.
 TEST(GlobalLocalizer, SettleTurnsTheBestPoseToItsScanAndLeavesOthersAsTheyAre) {
   Site lab;
   const Pose2 truth{60 * kIn, 40 * kIn, 20 * kDeg};
@@ -136,6 +133,9 @@ TEST(GlobalLocalizer, SettleTurnsTheBestPoseToItsScanAndLeavesOthersAsTheyAre) {
   EXPECT_EQ(moved.front().belief.mean, hypothesis(far).belief.mean);
 }
 
+// A robot lost on the way: of look-alike hypotheses of equal cost the one
+// nearest the old belief; one farther away only when it explains the scans
+// better by more than its distance costs, (d / sigma)^2.
 TEST(GlobalLocalizer, TheMostLikelyNearTheOldBeliefWeighsCostAgainstDistance) {
   const auto at = [](double x, double cost) {
     PoseHypothesis h;
@@ -266,6 +266,10 @@ TEST(GlobalLocalizer, AnUnlikelyLookAlikeDoesNotHoldBackTheMoveThatTellsTheLikel
   EXPECT_LT(pairs_told(0.01), 6);
 }
 
+// A probe move's path keeps clearance growing with the distance driven (a
+// scan's turn slips by degrees the odometry does not see): beside a wall,
+// the first move is one whose every point keeps 0.2 m + 0.12 m per metre
+// from the walls, checked here at 1 cm steps against the map.
 TEST(GlobalLocalizer, ProbeMovesKeepClearanceGrowingAlongThePath) {
   Site lab;
   const Box2 b = lab.sc.map.bounds();

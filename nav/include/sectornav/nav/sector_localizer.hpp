@@ -80,8 +80,8 @@ struct LocalizerDef {
   /// is off, every uncut edge is off its twin's by that error and the cut
   /// ones by more. The shift that most edges lie within expected_edge_rad
   /// of (0 unless another gathers more) says which edges to take. Mends a
-  /// heading several degrees off; used for a decided pose only
-  /// (GlobalLocalizer::settle, docs/localization.md).
+  /// heading several degrees off; used only to settle global localization's
+  /// best pose (GlobalLocalizer::settle, docs/localization.md).
   bool expected_edge_consensus = false;
   RcdDef rcd;  ///< How regions of constant depth are grouped.
 };
