@@ -797,6 +797,47 @@ TEST(Scenarios, ALaneIsCrossedRightAfterSomeoneLeftIt) {
   EXPECT_LT(contacts_hold, contacts_at_once);
 }
 
+// navigator.max_time holds within a drive: a limit that falls while the
+// robot drives to its first subgoal ends the run there, the robot stopped,
+// instead of at the end of the cycle (before, runs of the office with people
+// ran to 1 321 s for a 1 200 s limit: a drive, a lane hold and a scan).
+// The drive's window comes from a run without the limit; the run with it is
+// the same run, bit for bit, up to the limit.
+TEST(Scenarios, TheTimeLimitStopsARunInTheMiddleOfADrive) {
+  Scenario sc = scenario("office_floor.yaml");
+  const SimRun free_run = run_seed(sc, 1);
+  ASSERT_GE(free_run.rec.iterations.size(), 2u);
+  const nav::IterationRecord& first = free_run.rec.iterations.front();
+  ASSERT_TRUE(first.scanned);
+  ASSERT_FALSE(first.scan.readings.empty());
+  const double drive_end = first.scan.readings.front().reading.t_s;
+  ASSERT_GT(drive_end - first.t_start_s, 4.0);
+  const double limit = std::round(5.0 * (first.t_start_s + drive_end)) / 10.0;  // mid-drive, 0.1 s
+  sc.navigator.max_time_s = limit;
+  const SimRun r = run_seed(sc, 1);
+  char want[64];
+  std::snprintf(want, sizeof want, "time limit of %g s reached", limit);
+  EXPECT_EQ(r.rec.reason, want);
+  ASSERT_EQ(r.rec.iterations.size(), 1u);
+  EXPECT_EQ(r.rec.iterations.front().drive, "interrupted");
+  EXPECT_FALSE(r.rec.iterations.front().scanned);
+  // Stopped within a control step and the stop's ramp down (0.3 m/s at the
+  // AmigoBot's deceleration), long before the scan the free run made.
+  EXPECT_GE(r.rec.robot_time_s, limit);
+  EXPECT_LT(r.rec.robot_time_s, limit + 1.5);
+  EXPECT_LT(r.rec.robot_time_s, drive_end);
+  // The same run up to the limit.
+  ASSERT_FALSE(r.rec.trail.empty());
+  for (const nav::TrailPoint& p : r.rec.trail) {
+    if (p.t_s > limit) break;
+    const auto same = std::find_if(free_run.rec.trail.begin(), free_run.rec.trail.end(),
+                                   [&](const nav::TrailPoint& q) { return q.t_s == p.t_s; });
+    ASSERT_NE(same, free_run.rec.trail.end()) << p.t_s;
+    EXPECT_EQ(same->odometry.x_m, p.odometry.x_m) << p.t_s;
+    EXPECT_EQ(same->odometry.y_m, p.odometry.y_m) << p.t_s;
+  }
+}
+
 // "No path" only when there is none: every run of these seeds that ends so
 // is checked against the flooded geometry of the map and the world's
 // obstacles (a proof that no way exists, see free_space_connectivity.hpp).

@@ -409,7 +409,7 @@ Navigator::DriveOutcome Navigator::follow(const std::vector<Vec2>& planned, RunR
   };
   double best_s = 0.0, progress_t = robot_.now();
   while (true) {
-    if (hooks_.interrupted && hooks_.interrupted()) {
+    if (must_stop()) {
       out.status = DriveOutcome::Status::Interrupted;
       break;
     }
@@ -697,7 +697,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   hypotheses = h.size();
   scans = 1;
   while (scans < max_scans && (h.empty() || !GlobalLocalizer::decided(h))) {
-    if (hooks_.interrupted && hooks_.interrupted()) return false;
+    if (must_stop()) return false;
     // On the way the hypotheses near the old belief are worth confirming,
     // however loose (a corridor's, along it): only none is nothing to
     // confirm there, and the exploring drives along a wall are left to a
@@ -1000,14 +1000,19 @@ bool Navigator::begin(RunRecord& rec, const robot::Odometry& o0, double start_si
     rec.reason = std::string("robot link lost: ") + e.what();
     lost = true;
   }
+  if (lost && rec.reason.empty()) rec.reason = stop_reason();
   if (lost && rec.reason.empty())
     rec.reason = "global localization: no pose of the map explains the scans";
   return !lost;
 }
 
-std::string Navigator::stop_reason(double t0) const {
+bool Navigator::must_stop() const {
+  return (hooks_.interrupted && hooks_.interrupted()) || robot_.now() - t0_ > def_.max_time_s;
+}
+
+std::string Navigator::stop_reason() const {
   if (hooks_.interrupted && hooks_.interrupted()) return "interrupted";
-  if (robot_.now() - t0 > def_.max_time_s) {
+  if (robot_.now() - t0_ > def_.max_time_s) {
     char limit[48];
     std::snprintf(limit, sizeof limit, "%g", def_.max_time_s);
     return std::string("time limit of ") + limit + " s reached";
@@ -1029,7 +1034,7 @@ std::optional<Path> Navigator::wait_for_way(IterationRecord& it, RunRecord& rec,
   bool widened = false;
   leave_traffic(it, rec);
   for (int w = 0; !path && w < wait_limit; ++w) {
-    if (hooks_.interrupted && hooks_.interrupted()) break;
+    if (must_stop()) break;
     const std::vector<Vec2> before = it.obstacles;
     // In steps counted, not until a time: a backend whose clock stands a
     // hair short of the end must not hold the loop.
@@ -1264,12 +1269,12 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunRecord rec;
   const robot::Odometry o0 = robot_.odometry();
-  const double t0 = o0.t_s;
+  t0_ = o0.t_s;
   bool done = !begin(rec, o0, start_sigma_m, start_sigma_rad);
   Progress progress;
   try {
     for (int i = 0; i < def_.max_iterations && !done; ++i) {
-      if (std::string stop = stop_reason(t0); !stop.empty()) {
+      if (std::string stop = stop_reason(); !stop.empty()) {
         rec.reason = std::move(stop);
         break;
       }
@@ -1287,8 +1292,11 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
       Vec2 from{belief_.mean.x(), belief_.mean.y()};
       const std::optional<Path> path = plan_cycle(it, rec, progress, from);
       if (!path) {
-        rec.reason = "no path from " + point_text(from, setup_.task.units) + " to the goal " +
-                     point_text(setup_.task.goal, setup_.task.units);
+        // A wait for a way cut short by the time limit (or Ctrl-C) says so.
+        rec.reason = stop_reason();
+        if (rec.reason.empty())
+          rec.reason = "no path from " + point_text(from, setup_.task.units) + " to the goal " +
+                       point_text(setup_.task.goal, setup_.task.units);
         it.t_end_s = robot_.now();
         it.belief_after = belief_;
         rec.iterations.push_back(std::move(it));
@@ -1306,7 +1314,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
         it.note += "local controller steered around obstacles for " +
                    std::to_string(drive.steered) + " control cycle(s); ";
       if (drive.status == DriveOutcome::Status::Interrupted) {
-        rec.reason = "interrupted";
+        rec.reason = stop_reason();
         rec.iterations.push_back(std::move(it));
         break;
       }
@@ -1330,7 +1338,7 @@ RunRecord Navigator::run(double start_sigma_m, double start_sigma_rad) {
   rec.blocked = blocked_history_;
   rec.readings_unexplained = layer_.unexplained();
   try {
-    rec.robot_time_s = robot_.now() - t0;
+    rec.robot_time_s = robot_.now() - t0_;
   } catch (const robot::RobotError&) {
   }
   rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -104,7 +104,9 @@ struct IterationRecord {
   Belief belief_before;  ///< At the start of the cycle.
   Path path;             ///< Planned from the belief to the goal.
   Subgoal subgoal;
-  std::string drive;  ///< How the drive ended: done, stalled, blocked, timed-out.
+  /// How the drive ended: done, stalled, blocked, timed-out (its own time
+  /// allowance), interrupted (Ctrl-C, or the run's time limit reached).
+  std::string drive;
   /// The obstacle layer's confirmed cells when the cycle planned (belief
   /// frame), each a disc of `obstacle_radius_m`.
   std::vector<Vec2> obstacles;
@@ -224,8 +226,13 @@ class Navigator {
   /// localization (start_anywhere()); false when the run cannot go on.
   bool begin(RunRecord& rec, const robot::Odometry& o0, double start_sigma_m,
              double start_sigma_rad);
+  /// The run must stop now: interrupted, or past `navigator.max_time` of
+  /// the robot's clock since it began. Checked at every control step of a
+  /// drive and a lane hold, before each wait for a way and each
+  /// confirming scan of a global localization; a scan under way is finished.
+  bool must_stop() const;
   /// Why the run must stop now (interrupted, out of time), or empty.
-  std::string stop_reason(double t0) const;
+  std::string stop_reason() const;
   /// A path from `from` (updated when the robot waits or relocalizes) to the
   /// goal, or to the recovery point; none when the way stays closed.
   std::optional<Path> plan_cycle(IterationRecord& it, RunRecord& rec, Progress& progress,
@@ -358,6 +365,7 @@ class Navigator {
   /// within the goal's tolerance (a goal nearer a wall than the robot's
   /// radius and the roadmap's margin).
   Vec2 plan_goal_;
+  double t0_ = 0.0;     ///< The robot's clock when the run began.
   double doubt_ = 0.0;  ///< Leaky count of readings that heard past a wall facing them squarely.
   /// Built at the first global localization (its tables and distance field
   /// cost milliseconds on a large map), then kept for every relocalization.
