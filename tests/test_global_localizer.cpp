@@ -91,6 +91,52 @@ TEST(GlobalLocalizer, OneScanInARoomCornerLeavesTheLookAlikeCornersThenMovesTell
   EXPECT_TRUE(near(*best, at)) << best->belief.mean.transpose() / kIn;
 }
 
+// A second scan proposes afresh where its survivors are undecided
+// (GlobalLocalizerDef::propose_again): when the first scan's proposals
+// missed the truth (here: taken out of them by hand), confirming the rest
+// cannot bring it back; the second scan's own proposals, weighed by the
+// first carried back by the move, do, and it ranks first. Checked against
+// the true pose after the move.
+TEST(GlobalLocalizer, ASecondScanFindsTheTruthTheFirstScansProposalsMissed) {
+  Site lab;
+  const Pose2 truth{30 * kIn, 30 * kIn, 0.0};
+  lab.robot.place(truth);
+  const robot::Scan first = robot::scan(lab.robot);
+  std::vector<PoseHypothesis> missed = lab.g.propose(first);
+  const auto far_from = [](const Pose2& p) {
+    return [p](const PoseHypothesis& h) {
+      return norm(h.belief.pose().position() - p.position()) > 0.3;
+    };
+  };
+  const std::size_t all = missed.size();
+  missed.erase(std::remove_if(missed.begin(), missed.end(),
+                              [&](const PoseHypothesis& h) { return !far_from(truth)(h); }),
+               missed.end());
+  ASSERT_EQ(missed.size() + 1, all) << "the truth was proposed once, and look-alikes beside it";
+  ASSERT_FALSE(missed.empty());
+  // 0.6 m straight on, free for the robot.
+  const OdometryStep step{0.0, 0.6, 0.0};
+  const Pose2 after{truth.x_m + 0.6, truth.y_m, truth.heading_rad};
+  for (double s = 0.0; s <= 0.6; s += 0.05)
+    ASSERT_FALSE(lab.robot.world().collides({truth.x_m + s, truth.y_m, 0.0}));
+  lab.robot.place(after);
+  const robot::Scan second = robot::scan(lab.robot);
+  const std::vector<PoseHypothesis> confirmed = lab.g.confirm(missed, step, lab.sc.motion, second);
+  EXPECT_TRUE(std::all_of(confirmed.begin(), confirmed.end(), far_from(after)));
+  const std::vector<PoseHypothesis> again =
+      lab.g.confirm(missed, step, lab.sc.motion, second, &first);
+  ASSERT_FALSE(again.empty());
+  EXPECT_TRUE(near(again.front(), after)) << again.front().belief.mean.transpose() / kIn;
+  EXPECT_EQ(again.front().scans, 2);
+  // Switched off, the second scan only confirms.
+  GlobalLocalizerDef off;
+  off.propose_again = false;
+  const GlobalLocalizer g_off(lab.sm, lab.sc.map, lab.sc.localizer, off);
+  const std::vector<PoseHypothesis> only =
+      g_off.confirm(missed, step, lab.sc.motion, second, &first);
+  EXPECT_TRUE(std::all_of(only.begin(), only.end(), far_from(after)));
+}
+
 // The best hypothesis, decided or not, is fixed once more from its last
 // scan (GlobalLocalizer::settle): a heading a few degrees off turns to the
 // scan; the other hypotheses, and a fix that would move the pose farther

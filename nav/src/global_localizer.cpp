@@ -412,16 +412,17 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
   // one wall heard proposes poses along every wall, which the pre-score
   // cannot tell apart, and the earlier scan can (a pose it contradicts is
   // left out; one it cannot be from goes).
-  std::vector<double> before(earlier ? poses.size() : 0);
+  const bool weigh_all = earlier && earlier->weigh_all;
+  std::vector<double> before(weigh_all ? poses.size() : 0);
   for (std::size_t i = 0; i < before.size(); ++i)
     before[i] = earlier_cost(poses[i]).value_or(kBlocked);
   std::vector<std::pair<double, std::size_t>> scored;
   scored.reserve(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (earlier && before[i] >= kBlocked) continue;
+    if (weigh_all && before[i] >= kBlocked) continue;
     const double c = cos_sin[i].x, s = cos_sin[i].y;
     const Vec2 p = poses[i].position();
-    double cost = earlier ? before[i] : 0.0;
+    double cost = weigh_all ? before[i] : 0.0;
     for (const Vec2 o : offsets)
       cost += walls_.distance({p.x + c * o.x - s * o.y, p.y + s * o.x + c * o.y});
     scored.push_back({cost, i});
@@ -442,7 +443,10 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(screened), scored.end());
   scored.resize(screened);
   for (auto& [cost, i] : scored)
-    cost = mismatch(sectors_, poses[i], measured, odo, views_.get()) + (earlier ? before[i] : 0.0);
+    cost = mismatch(sectors_, poses[i], measured, odo, views_.get()) +
+           (weigh_all ? before[i]
+            : earlier ? earlier_cost(poses[i]).value_or(kBlocked)
+                      : 0.0);
   const std::size_t n = share(def_.refine, def_.refine_share, def_.refine_max);
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(n), scored.end());
   // Refined: the best proposals but those within merge_m and merge_rad of
@@ -450,7 +454,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
   // often one pose, which refines to one hypothesis).
   std::vector<PoseHypothesis> out;
   std::vector<Pose2> refined;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n && scored[i].first < kBlocked; ++i) {
     const Pose2& start = poses[scored[i].second];
     if (std::any_of(refined.begin(), refined.end(),
                     [&](const Pose2& r) { return same_place(start, r); }))
@@ -535,7 +539,8 @@ std::vector<PoseHypothesis> GlobalLocalizer::refine_and_merge(std::vector<PoseHy
 std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypothesis>& hypotheses,
                                                      const OdometryStep& step,
                                                      const MotionModelDef& motion,
-                                                     const robot::Scan& scan) const {
+                                                     const robot::Scan& scan,
+                                                     const robot::Scan* before) const {
   const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
   // Each hypothesis moved by the step, before this scan's fix.
   std::vector<PoseHypothesis> moved;
@@ -582,7 +587,19 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
       }
     out.push_back(fixed[k].first);
   }
-  return refine_and_merge(std::move(out));
+  // The second scan's own proposals, weighed by the first: the truth that
+  // the first one's proposals missed (its comparison with the survivors is
+  // fair: both count the same two scans).
+  const bool from_one_scan = std::all_of(hypotheses.begin(), hypotheses.end(),
+                                         [](const PoseHypothesis& h) { return h.scans == 1; });
+  std::vector<PoseHypothesis> kept = refine_and_merge(std::move(out));
+  if (before && def_.propose_again && from_one_scan && !decided(kept)) {
+    const EarlierScan earlier{*before, step, false};
+    const std::vector<PoseHypothesis> fresh = propose(scan, &earlier);
+    kept.insert(kept.end(), fresh.begin(), fresh.end());
+    kept = refine_and_merge(std::move(kept));
+  }
+  return kept;
 }
 
 namespace {

@@ -727,7 +727,8 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     if (taken) taken->push_back(scan);
     ++scans;
     earlier.step = odometry_step(earlier.scan.start, scan.start);
-    h = lost ? g.propose(scan, &earlier) : g.confirm(h, earlier.step, setup_.motion, scan);
+    h = lost ? g.propose(scan, &earlier)
+             : g.confirm(h, earlier.step, setup_.motion, scan, &earlier.scan);
   }
   if (h.empty()) return false;
   g.settle(h, scan);

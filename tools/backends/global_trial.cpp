@@ -115,7 +115,7 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
       const nav::EarlierScan earlier{t.scans[t.scans.size() - 2], t.steps.back()};
       h = g.propose(scan, &earlier);
     } else {
-      h = g.confirm(h, t.steps.back(), motion, scan);
+      h = g.confirm(h, t.steps.back(), motion, scan, &t.scans[t.scans.size() - 2]);
     }
   }
   g.settle(h, scan);

@@ -128,6 +128,13 @@ struct GlobalLocalizerDef {
   /// office floor (docs/localization.md): 6, 12 and 20 alike within the
   /// scatter of 1 500 trials.
   double telling_cost = 12.0;
+  /// A second scan that leaves the survivors undecided also proposes
+  /// afresh (confirm() with `before`): the first scan's proposals may all
+  /// have missed the truth (a short wall's region cut, a feature masked),
+  /// and the second scan, weighed by the first carried back by the move,
+  /// can still find it (docs/localization.md, "A second scan proposes
+  /// afresh").
+  bool propose_again = true;
   /// A scan that heard nothing at all (no echo within the sonar's range in
   /// a whole turn) is followed by a move this much shorter than the range:
   /// every wall whose normal from the robot meets it within the range would
@@ -155,6 +162,12 @@ struct PoseHypothesis {
 struct EarlierScan {
   robot::Scan scan;
   OdometryStep step;
+  /// True: it weighs every proposal, before the screening (after a scan that
+  /// proposed nothing, where one wall heard proposes poses along every
+  /// wall, alike by the pre-score). False: only the screened ones (a second
+  /// scan's own proposals beside the survivors, where weighing all of
+  /// columbia's proposals took the mean time per scan to 155 ms).
+  bool weigh_all = true;
 };
 
 /// A short move of a confirmation: turn, then drive straight.
@@ -191,10 +204,17 @@ class GlobalLocalizer {
                                       const EarlierScan* earlier = nullptr) const;
 
   /// The survivors after the odometry moved by `step` since the previous
-  /// scan and a new scan was taken, best first.
+  /// scan and a new scan was taken, best first. With `before` (that
+  /// previous scan) where the hypotheses come from it alone (one scan
+  /// each), GlobalLocalizerDef::propose_again and no survivor decided, the
+  /// new scan also proposes afresh, weighed by `before` carried back by the
+  /// step (as propose() with an earlier scan that weighs only the screened
+  /// proposals), and its poses join the survivors: each counts the same two
+  /// scans.
   std::vector<PoseHypothesis> confirm(const std::vector<PoseHypothesis>& hypotheses,
                                       const OdometryStep& step, const MotionModelDef& motion,
-                                      const robot::Scan& scan) const;
+                                      const robot::Scan& scan,
+                                      const robot::Scan* before = nullptr) const;
 
   /// Moves that tell `hypotheses` (best first) apart, best first: among
   /// turns by multiples of 22.5 degrees followed by 0.6, 1 or 1.5 m straight,
