@@ -593,7 +593,13 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
   const bool from_one_scan = std::all_of(hypotheses.begin(), hypotheses.end(),
                                          [](const PoseHypothesis& h) { return h.scans == 1; });
   std::vector<PoseHypothesis> kept = refine_and_merge(std::move(out));
-  if (before && def_.propose_again && from_one_scan && !decided(kept)) {
+  // Only where the best survivor explains the second scan no better than
+  // with one region left unexplained: the truth may be missing.
+  const auto weak = [&] {
+    return kept.empty() || mismatch(sectors_, kept.front().belief.pose(), measured,
+                                    scan.start.heading_rad, views_.get()) > def_.weak_fit;
+  };
+  if (before && def_.propose_again && from_one_scan && !decided(kept) && weak()) {
     const EarlierScan earlier{*before, step, false};
     const std::vector<PoseHypothesis> fresh = propose(scan, &earlier);
     kept.insert(kept.end(), fresh.begin(), fresh.end());

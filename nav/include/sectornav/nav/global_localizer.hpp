@@ -128,13 +128,18 @@ struct GlobalLocalizerDef {
   /// office floor (docs/localization.md): 6, 12 and 20 alike within the
   /// scatter of 1 500 trials.
   double telling_cost = 12.0;
-  /// A second scan that leaves the survivors undecided also proposes
-  /// afresh (confirm() with `before`): the first scan's proposals may all
-  /// have missed the truth (a short wall's region cut, a feature masked),
-  /// and the second scan, weighed by the first carried back by the move,
-  /// can still find it (docs/localization.md, "A second scan proposes
-  /// afresh").
+  /// A second scan that leaves the survivors undecided, the best of them
+  /// explaining it worse than `weak_fit` (the mismatch of one region that
+  /// no feature explains), also proposes afresh (confirm() with `before`):
+  /// the first scan's proposals may all have missed the truth (a short
+  /// wall's region cut, a feature masked), and the second scan, weighed by
+  /// the first carried back by the move, can still find it. Measured
+  /// (docs/localization.md, "A second scan proposes afresh"): with every
+  /// undecided second scan proposing, AMROffice gained 0.2 points more but
+  /// the office floor's computation was only 8.3 times less than
+  /// likelihood-field MCL's; with 15, 1.5 points less.
   bool propose_again = true;
+  double weak_fit = 9.0;
   /// A scan that heard nothing at all (no echo within the sonar's range in
   /// a whole turn) is followed by a move this much shorter than the range:
   /// every wall whose normal from the robot meets it within the range would
@@ -206,8 +211,9 @@ class GlobalLocalizer {
   /// The survivors after the odometry moved by `step` since the previous
   /// scan and a new scan was taken, best first. With `before` (that
   /// previous scan) where the hypotheses come from it alone (one scan
-  /// each), GlobalLocalizerDef::propose_again and no survivor decided, the
-  /// new scan also proposes afresh, weighed by `before` carried back by the
+  /// each), GlobalLocalizerDef::propose_again, no survivor decided and the
+  /// best explaining the new scan worse than `weak_fit`, it also proposes
+  /// afresh, weighed by `before` carried back by the
   /// step (as propose() with an earlier scan that weighs only the screened
   /// proposals), and its poses join the survivors: each counts the same two
   /// scans.
