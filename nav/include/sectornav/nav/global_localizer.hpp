@@ -137,9 +137,9 @@ struct GlobalLocalizerDef {
   /// (docs/localization.md, "A second scan proposes afresh"): with every
   /// undecided second scan proposing, AMROffice gained 0.2 points more but
   /// the office floor's computation was only 8.3 times less than
-  /// likelihood-field MCL's; with 15, 1.5 points less.
+  /// likelihood-field MCL's; with 15, 0.5-1.5 points less (seeds 1, 2).
   bool propose_again = true;
-  double weak_fit = 9.0;
+  double weak_fit = 9.0;  ///< See propose_again.
   /// A scan that heard nothing at all (no echo within the sonar's range in
   /// a whole turn) is followed by a move this much shorter than the range:
   /// every wall whose normal from the robot meets it within the range would
