@@ -444,9 +444,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
   scored.resize(screened);
   for (auto& [cost, i] : scored)
     cost = mismatch(sectors_, poses[i], measured, odo, views_.get()) +
-           (weigh_all ? before[i]
-            : earlier ? earlier_cost(poses[i]).value_or(kBlocked)
-                      : 0.0);
+           (weigh_all ? before[i] : earlier_cost(poses[i]).value_or(kBlocked));
   const std::size_t n = share(def_.refine, def_.refine_share, def_.refine_max);
   std::partial_sort(scored.begin(), scored.begin() + static_cast<long>(n), scored.end());
   // Refined: the best proposals but those within merge_m and merge_rad of
