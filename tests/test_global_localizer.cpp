@@ -41,17 +41,16 @@ struct Site {
   GlobalLocalizer g;
   sim::SimRobot robot;
 
-  // Scans at `truth`, then probe moves (placing the robot) and scans until
-  // decided or `scans` are taken; returns the best hypothesis and where the
-  // robot ended.
+  // Scans at `truth`, then probe moves (placing the robot; the first the
+  // robot can make) and scans until decided or `scans` are taken, by the
+  // product's GlobalSearch; returns the best hypothesis and where the robot
+  // ended.
   std::pair<std::optional<PoseHypothesis>, Pose2> localize(Pose2 truth, int scans) {
     robot.place(truth);
-    robot::Scan scan = robot::scan(robot);
-    std::vector<PoseHypothesis> h = g.propose(scan);
-    for (int k = 1; k < scans && (h.empty() || !GlobalLocalizer::decided(h)); ++k) {
-      const bool lost = GlobalLocalizer::lost(h);
+    GlobalSearch search(g, sc.motion, robot::scan(robot));
+    while (static_cast<int>(search.scans().size()) < scans && !search.decided()) {
       bool moved = false;
-      for (const ProbeMove& m : lost ? g.explore(scan) : g.probes(h, &scan)) {
+      for (const ProbeMove& m : search.moves()) {
         const double heading = wrap_angle(truth.heading_rad + m.turn_rad);
         bool blocked = false;
         for (double s = 0.0; s <= m.forward_m && !blocked; s += 0.05)
@@ -61,15 +60,14 @@ struct Site {
         truth = {truth.x_m + m.forward_m * std::cos(heading),
                  truth.y_m + m.forward_m * std::sin(heading), heading};
         robot.place(truth);
-        scan = robot::scan(robot);
-        h = lost ? g.propose(scan) : g.confirm(h, {m.turn_rad, m.forward_m, 0.0}, sc.motion, scan);
+        search.moved({m.turn_rad, m.forward_m, 0.0}, robot::scan(robot));
         moved = true;
         break;
       }
       if (!moved) break;
     }
-    if (h.empty()) return {std::nullopt, truth};
-    return {h.front(), truth};
+    if (search.hypotheses().empty()) return {std::nullopt, truth};
+    return {search.hypotheses().front(), truth};
   }
 };
 

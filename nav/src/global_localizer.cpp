@@ -792,6 +792,44 @@ std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan, bool al
   return out;
 }
 
+GlobalSearch::GlobalSearch(const GlobalLocalizer& global, const MotionModelDef& motion,
+                           robot::Scan first, bool on_the_way)
+    : global_(global), motion_(motion), on_the_way_(on_the_way) {
+  hypotheses_ = global_.propose(first);
+  first_proposals_ = hypotheses_.size();
+  scans_.push_back(std::move(first));
+}
+
+bool GlobalSearch::decided() const {
+  return !hypotheses_.empty() && GlobalLocalizer::decided(hypotheses_);
+}
+
+bool GlobalSearch::lost() const {
+  return on_the_way_ ? hypotheses_.empty() : GlobalLocalizer::lost(hypotheses_);
+}
+
+std::vector<ProbeMove> GlobalSearch::moves() const {
+  return lost() ? global_.explore(scans_.back(), !on_the_way_)
+                : global_.probes(hypotheses_, &scans_.back());
+}
+
+void GlobalSearch::moved(const OdometryStep& step, robot::Scan scan) {
+  const bool was_lost = lost();
+  scans_.push_back(std::move(scan));
+  steps_.push_back(step);
+  const robot::Scan& before = scans_[scans_.size() - 2];
+  if (was_lost) {
+    const EarlierScan earlier{before, step};
+    hypotheses_ = global_.propose(scans_.back(), &earlier);
+  } else {
+    hypotheses_ = global_.confirm(hypotheses_, step, motion_, scans_.back(), &before);
+  }
+}
+
+void GlobalSearch::settle() {
+  global_.settle(hypotheses_, scans_.back());
+}
+
 std::size_t most_likely_near(const std::vector<PoseHypothesis>& hypotheses, Vec2 prior,
                              double sigma_m) {
   std::size_t pick = 0;

@@ -691,26 +691,21 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   robot::ScanDef sd;
   sd.steps = def_.scan_steps;
   sd.progress = hooks_.scan_progress;
-  robot::Scan scan = robot::scan(robot_, sd);
-  if (taken) taken->push_back(scan);
-  std::vector<PoseHypothesis> h = g.propose(scan);
-  hypotheses = h.size();
+  GlobalSearch search(g, setup_.motion, robot::scan(robot_, sd), on_the_way);
+  hypotheses = search.first_proposals();
   scans = 1;
-  while (scans < max_scans && (h.empty() || !GlobalLocalizer::decided(h))) {
-    if (must_stop()) return false;
-    // On the way the hypotheses near the old belief are worth confirming,
-    // however loose (a corridor's, along it): only none is nothing to
-    // confirm there, and the exploring drives along a wall are left to a
-    // start anywhere (on the corridor with boxes and the kidnapped lab they
-    // took relocalizations to look-alikes metres off).
-    const bool lost = on_the_way ? h.empty() : GlobalLocalizer::lost(h);
-    std::vector<ProbeMove> moves = lost ? g.explore(scan, !on_the_way) : g.probes(h, &scan);
+  while (scans < max_scans && !search.decided()) {
+    if (must_stop()) {
+      if (taken) *taken = search.scans();
+      return false;
+    }
+    std::vector<ProbeMove> moves = search.moves();
     if (moves.empty()) break;
     // An exploring move is chosen blind (no hypothesis to keep it clear of
     // the walls): on the way, the old belief does — the first move whose
     // clear part there is long enough, that part (measured on an imported
     // office: a 2 m move after a silent scan ran into a room's corner).
-    if (lost && on_the_way) {
+    if (search.lost() && on_the_way) {
       const Pose2 here = estimate(robot_.odometry().pose);
       for (const ProbeMove& m : moves) {
         const ProbeMove clear = g.clear_part(here, m);
@@ -722,16 +717,16 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     }
     // The best move; a bump ends it early, and the odometry says how far it went.
     probe_move(rec, moves.front());
-    EarlierScan earlier{std::move(scan), {}};
-    scan = robot::scan(robot_, sd);
-    if (taken) taken->push_back(scan);
+    robot::Scan scan = robot::scan(robot_, sd);
+    const OdometryStep step = odometry_step(search.scans().back().start, scan.start);
+    search.moved(step, std::move(scan));
     ++scans;
-    earlier.step = odometry_step(earlier.scan.start, scan.start);
-    h = lost ? g.propose(scan, &earlier)
-             : g.confirm(h, earlier.step, setup_.motion, scan, &earlier.scan);
   }
-  if (h.empty()) return false;
-  g.settle(h, scan);
+  if (taken) *taken = search.scans();
+  if (search.hypotheses().empty()) return false;
+  search.settle();
+  const std::vector<PoseHypothesis>& h = search.hypotheses();
+  const robot::Scan& scan = search.scans().back();
   // At a start anywhere, scans that only ever fixed the robot along a wall
   // (poses along every wall of a hall that no second wall's echo tells
   // apart) found no pose: the next round goes on from there.

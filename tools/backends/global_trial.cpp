@@ -47,15 +47,11 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
   GlobalTrial t;
   robot.place(truth);
   robot::Scan scan = robot::scan(robot);
-  t.scans.push_back(scan);
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<nav::PoseHypothesis> h = g.propose(scan);
-  t.hypotheses = h.size();
-  while (static_cast<int>(t.scans.size()) < max_scans &&
-         (h.empty() || !nav::GlobalLocalizer::decided(h))) {
-    // Nothing proposed: go where more can be heard and start again.
-    const bool lost = nav::GlobalLocalizer::lost(h);
-    const std::vector<nav::ProbeMove> moves = lost ? g.explore(scan) : g.probes(h, &scan);
+  nav::GlobalSearch search(g, motion, std::move(scan));
+  t.hypotheses = search.first_proposals();
+  while (static_cast<int>(search.scans().size()) < max_scans && !search.decided()) {
+    const std::vector<nav::ProbeMove> moves = search.moves();
     t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // The first move the robot can make (where the best hypothesis is wrong,
     // its move may lead into a wall: the robot's bumper or sonar would stop
@@ -104,28 +100,23 @@ GlobalTrial localize_globally(sim::SimRobot& robot, const nav::GlobalLocalizer& 
       break;
     }
     if (!made) break;
-    const nav::ProbeMove move = *made;
     truth = next;
     robot.place(truth);
     scan = robot::scan(robot);
-    t.scans.push_back(scan);
-    t.steps.push_back(nav::OdometryStep{move.turn_rad, move.forward_m, 0.0});
     t0 = std::chrono::steady_clock::now();
-    if (lost) {
-      const nav::EarlierScan earlier{t.scans[t.scans.size() - 2], t.steps.back()};
-      h = g.propose(scan, &earlier);
-    } else {
-      h = g.confirm(h, t.steps.back(), motion, scan, &t.scans[t.scans.size() - 2]);
-    }
+    search.moved(nav::OdometryStep{made->turn_rad, made->forward_m, 0.0}, std::move(scan));
   }
-  g.settle(h, scan);
+  search.settle();
   t.compute_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.truth = truth;
-  t.decided = !h.empty() && nav::GlobalLocalizer::decided(h);
+  t.decided = search.decided();
+  const std::vector<nav::PoseHypothesis>& h = search.hypotheses();
   if (!h.empty()) {
     t.kind = h.front().kind;
     t.belief = h.front().belief;
   }
+  t.scans = search.scans();
+  t.steps = search.steps();
   return t;
 }
 

@@ -299,6 +299,60 @@ class GlobalLocalizer {
   GlobalLocalizerDef def_;
 };
 
+/// One global localization under way: the scans taken, the odometry's
+/// moves between them, and the hypotheses they leave. The caller moves the
+/// robot and scans (the navigator on the robot, `eval-localize` by placing
+/// the simulated one); the search proposes, confirms and chooses the moves,
+/// the same for both:
+///
+///     GlobalSearch s(global, motion, scan_here());
+///     while (s.scans().size() < max_scans && !s.decided()) {
+///       const ProbeMove m = s.moves().front();  // or the first the robot can make
+///       s.moved(odometry_step_of(m), scan_here());
+///     }
+///     s.settle();
+class GlobalSearch {
+ public:
+  /// `on_the_way`: a robot lost on its way, near its old belief: hypotheses
+  /// however loose are worth confirming (only none is lost), and the
+  /// exploring drives along a wall are left out (on the corridor with boxes
+  /// and the kidnapped lab they took relocalizations to look-alikes metres
+  /// off). `global` must outlive the search.
+  GlobalSearch(const GlobalLocalizer& global, const MotionModelDef& motion, robot::Scan first,
+               bool on_the_way = false);
+
+  /// One hypothesis is decided (GlobalLocalizer::decided).
+  bool decided() const;
+  /// Nothing to confirm: the next move explores and the next scan proposes
+  /// afresh (GlobalLocalizer::lost; on the way, no hypothesis at all).
+  bool lost() const;
+  /// The moves to make next, best first: GlobalLocalizer::explore where
+  /// lost, else GlobalLocalizer::probes of the hypotheses and the last scan.
+  std::vector<ProbeMove> moves() const;
+  /// After a move the odometry measured as `step` (from the last scan's
+  /// start to `scan`'s), and the scan taken there: lost, the scan proposes,
+  /// weighed by the last; else the hypotheses are confirmed by it.
+  void moved(const OdometryStep& step, robot::Scan scan);
+  /// GlobalLocalizer::settle of the best hypothesis by the last scan.
+  void settle();
+
+  const std::vector<PoseHypothesis>& hypotheses() const { return hypotheses_; }
+  const std::vector<robot::Scan>& scans() const { return scans_; }
+  /// The odometry's steps between the scans (one fewer than the scans).
+  const std::vector<OdometryStep>& steps() const { return steps_; }
+  /// How many hypotheses the first scan proposed.
+  std::size_t first_proposals() const { return first_proposals_; }
+
+ private:
+  const GlobalLocalizer& global_;
+  MotionModelDef motion_;
+  bool on_the_way_;
+  std::vector<robot::Scan> scans_;
+  std::vector<OdometryStep> steps_;
+  std::vector<PoseHypothesis> hypotheses_;
+  std::size_t first_proposals_ = 0;
+};
+
 /// The index of the most likely of `hypotheses` (not empty) for a robot
 /// that was near `prior` — lost on the way rather than carried off: the
 /// least cost plus (d / sigma_m)^2, d the distance from `prior` (the cost is
