@@ -135,6 +135,59 @@ TEST(GlobalLocalizer, ASecondScanFindsTheTruthTheFirstScansProposalsMissed) {
   EXPECT_TRUE(std::all_of(only.begin(), only.end(), far_from(after)));
 }
 
+// The same at a third scan (GlobalLocalizerDef::propose_again_until 3):
+// where neither earlier scan's hypotheses hold the truth, the third scan's
+// own proposals, weighed by both scans carried back move by move (the
+// EarlierScan chain), bring it back with all three scans counted, and it
+// ranks first. Without the older scan in the chain the survivors have
+// counted more scans than the proposals would: none is made. Checked
+// against the true pose after the second move.
+TEST(GlobalLocalizer, AThirdScanFindsTheTruthNeitherEarlierScanHeld) {
+  Site lab;
+  const Pose2 truth{30 * kIn, 30 * kIn, 0.0};
+  const auto far_from = [](const Pose2& p) {
+    return [p](const PoseHypothesis& h) {
+      return norm(h.belief.pose().position() - p.position()) > 0.3;
+    };
+  };
+  // Straight on, free for the robot.
+  const auto move = [&](const Pose2& from, double turn, double forward) {
+    const double heading = wrap_angle(from.heading_rad + turn);
+    for (double s = 0.0; s <= forward; s += 0.05)
+      EXPECT_FALSE(lab.robot.world().collides(
+          {from.x_m + s * std::cos(heading), from.y_m + s * std::sin(heading), heading}));
+    return Pose2{from.x_m + forward * std::cos(heading), from.y_m + forward * std::sin(heading),
+                 heading};
+  };
+  lab.robot.place(truth);
+  const robot::Scan first = robot::scan(lab.robot);
+  std::vector<PoseHypothesis> missed = lab.g.propose(first);
+  missed.erase(std::remove_if(missed.begin(), missed.end(),
+                              [&](const PoseHypothesis& h) { return !far_from(truth)(h); }),
+               missed.end());
+  ASSERT_FALSE(missed.empty());
+  const OdometryStep step1{0.0, 0.6, 0.0}, step2{std::numbers::pi / 2, 0.4, 0.0};
+  const Pose2 second_at = move(truth, step1.rot1_rad, step1.trans_m);
+  lab.robot.place(second_at);
+  const robot::Scan second = robot::scan(lab.robot);
+  // Confirmed without proposing: the truth is still missing.
+  const std::vector<PoseHypothesis> survivors = lab.g.confirm(missed, step1, lab.sc.motion, second);
+  ASSERT_TRUE(std::all_of(survivors.begin(), survivors.end(), far_from(second_at)));
+  for (const PoseHypothesis& h : survivors) ASSERT_EQ(h.scans, 2);
+  const Pose2 third_at = move(second_at, step2.rot1_rad, step2.trans_m);
+  lab.robot.place(third_at);
+  const robot::Scan third = robot::scan(lab.robot);
+  const EarlierScan older{first, step1, false};
+  const std::vector<PoseHypothesis> again =
+      lab.g.confirm(survivors, step2, lab.sc.motion, third, &second, &older);
+  ASSERT_FALSE(again.empty());
+  EXPECT_TRUE(near(again.front(), third_at)) << again.front().belief.mean.transpose() / kIn;
+  EXPECT_EQ(again.front().scans, 3);
+  const std::vector<PoseHypothesis> unfair =
+      lab.g.confirm(survivors, step2, lab.sc.motion, third, &second);
+  EXPECT_TRUE(std::all_of(unfair.begin(), unfair.end(), far_from(third_at)));
+}
+
 // The best hypothesis, decided or not, is fixed once more from its last
 // scan (GlobalLocalizer::settle): a heading a few degrees off turns to the
 // scan; the other hypotheses, and a fix that would move the pose farther

@@ -245,22 +245,30 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
                                                      const EarlierScan* earlier) const {
   const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
   const double odo = scan.start.heading_rad;
-  // The earlier scan's mismatch at a pose carried back by its move; none
+  // The earlier scans' mismatch at a pose carried back move by move; none
   // where the way back meets a wall (the robot moved freely).
-  std::vector<MeasuredFeature> measured_earlier;
-  if (earlier) measured_earlier = extract_features(earlier->scan, local_.def().rcd);
+  std::vector<std::vector<MeasuredFeature>> measured_earlier;
+  int earlier_scans = 0;
+  for (const EarlierScan* e = earlier; e; e = e->before, ++earlier_scans)
+    measured_earlier.push_back(extract_features(e->scan, local_.def().rcd));
   const auto earlier_cost = [&](const Pose2& now) -> std::optional<double> {
-    if (!earlier) return 0.0;
-    const OdometryStep& step = earlier->step;
-    // Back along the step: undo the last turn, drive back, undo the first.
-    const double along = now.heading_rad - step.rot2_rad;
-    const Vec2 d = dir(along);
-    if (!free_way(map_, now.position(), -d, step.trans_m)) return std::nullopt;
-    const Pose2 then{now.x_m - d.x * step.trans_m, now.y_m - d.y * step.trans_m,
-                     wrap_angle(along - step.rot1_rad)};
-    if (!map_.in_free_space(then.position())) return std::nullopt;
-    return mismatch(sectors_, then, measured_earlier, earlier->scan.start.heading_rad,
-                    views_.get());
+    double cost = 0.0;
+    Pose2 at = now;
+    std::size_t k = 0;
+    for (const EarlierScan* e = earlier; e; e = e->before, ++k) {
+      const OdometryStep& step = e->step;
+      // Back along the step: undo the last turn, drive back, undo the first.
+      const double along = at.heading_rad - step.rot2_rad;
+      const Vec2 d = dir(along);
+      if (!free_way(map_, at.position(), -d, step.trans_m)) return std::nullopt;
+      const Pose2 then{at.x_m - d.x * step.trans_m, at.y_m - d.y * step.trans_m,
+                       wrap_angle(along - step.rot1_rad)};
+      if (!map_.in_free_space(then.position())) return std::nullopt;
+      cost +=
+          mismatch(sectors_, then, measured_earlier[k], e->scan.start.heading_rad, views_.get());
+      at = then;
+    }
+    return cost;
   };
   std::vector<std::size_t> order(measured.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -467,7 +475,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     const std::optional<double> before = earlier_cost(h.belief.pose());
     if (!before) continue;
     h.cost = mismatch(sectors_, h.belief.pose(), measured, odo, views_.get()) + *before;
-    h.scans = earlier ? 2 : 1;
+    h.scans = 1 + earlier_scans;
     out.push_back(h);
   }
   out = refine_and_merge(std::move(out));
@@ -538,7 +546,8 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
                                                      const OdometryStep& step,
                                                      const MotionModelDef& motion,
                                                      const robot::Scan& scan,
-                                                     const robot::Scan* before) const {
+                                                     const robot::Scan* before,
+                                                     const EarlierScan* older) const {
   const std::vector<MeasuredFeature> measured = extract_features(scan, local_.def().rcd);
   // Each hypothesis moved by the step, before this scan's fix.
   std::vector<PoseHypothesis> moved;
@@ -585,20 +594,23 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
       }
     out.push_back(fixed[k].first);
   }
-  // The second scan's own proposals, weighed by the first: the truth that
-  // the first one's proposals missed (its comparison with the survivors is
-  // fair: both count the same two scans).
-  const bool from_one_scan = std::all_of(hypotheses.begin(), hypotheses.end(),
-                                         [](const PoseHypothesis& h) { return h.scans == 1; });
+  // This scan's own proposals, weighed by the earlier ones: the truth that
+  // the first one's proposals missed (their comparison with the survivors
+  // is fair where each survivor has counted every earlier scan too).
+  int earlier_scans = before ? 1 : 0;
+  for (const EarlierScan* e = older; e; e = e->before) ++earlier_scans;
+  const bool counted_all =
+      std::all_of(hypotheses.begin(), hypotheses.end(),
+                  [&](const PoseHypothesis& h) { return h.scans == earlier_scans; });
   std::vector<PoseHypothesis> kept = refine_and_merge(std::move(out));
-  // Only where the best survivor explains the second scan no better than
+  // Only where the best survivor explains this scan no better than
   // with one region left unexplained: the truth may be missing.
   const auto weak = [&] {
     return kept.empty() || mismatch(sectors_, kept.front().belief.pose(), measured,
                                     scan.start.heading_rad, views_.get()) > def_.weak_fit;
   };
-  if (before && def_.propose_again && from_one_scan && !decided(kept) && weak()) {
-    const EarlierScan earlier{*before, step, false};
+  if (before && def_.propose_again && counted_all && !decided(kept) && weak()) {
+    const EarlierScan earlier{*before, step, false, older};
     const std::vector<PoseHypothesis> fresh = propose(scan, &earlier);
     kept.insert(kept.end(), fresh.begin(), fresh.end());
     kept = refine_and_merge(std::move(kept));
@@ -821,9 +833,22 @@ void GlobalSearch::moved(const OdometryStep& step, robot::Scan scan) {
   if (was_lost) {
     const EarlierScan earlier{before, step};
     hypotheses_ = global_.propose(scans_.back(), &earlier);
-  } else {
-    hypotheses_ = global_.confirm(hypotheses_, step, motion_, scans_.back(), &before);
+    return;
   }
+  // Up to the scan GlobalLocalizerDef::propose_again_until, the scans
+  // before `before` as well, the latest first, each with its step to the
+  // next: this scan's own proposals are weighed by all of them.
+  const std::size_t n = scans_.size();
+  if (static_cast<int>(n) > global_.def().propose_again_until) {
+    hypotheses_ = global_.confirm(hypotheses_, step, motion_, scans_.back());
+    return;
+  }
+  std::vector<EarlierScan> older;
+  older.reserve(n - 2);
+  for (std::size_t i = n - 2; i-- > 0;) older.push_back({scans_[i], steps_[i], false});
+  for (std::size_t k = 1; k < older.size(); ++k) older[k - 1].before = &older[k];
+  hypotheses_ = global_.confirm(hypotheses_, step, motion_, scans_.back(), &before,
+                                older.empty() ? nullptr : &older.front());
 }
 
 void GlobalSearch::settle() {

@@ -29,7 +29,9 @@
 /// 4. Confirmation. After a short move, every hypothesis is moved by the
 ///    odometry and localized again from the new scan; those whose path meets
 ///    a wall (the robot moved freely) or whose localization fails go, and
-///    each keeps the sum of its scans' costs. The move is chosen among a few
+///    each keeps the sum of its scans' costs; a second or third scan that
+///    they leave undecided and explain poorly proposes afresh as well,
+///    weighed by the scans before it. The move is chosen among a few
 ///    turns and short drives, free of walls (with a clearance growing along
 ///    the path) for all but the unlikely hypotheses, else for the best, so that
 ///    the likely survivors would hear the next scan as differently as
@@ -140,6 +142,10 @@ struct GlobalLocalizerDef {
   /// likelihood-field MCL's; with 15, 0.5-1.5 points less (seeds 1, 2).
   bool propose_again = true;
   double weak_fit = 9.0;  ///< See propose_again.
+  /// GlobalSearch: the scans up to this one (the first is 1) propose
+  /// afresh where propose_again says so, each weighed by all the scans
+  /// before it carried back move by move (2: the second scan only).
+  int propose_again_until = 3;
   /// A scan that heard nothing at all (no echo within the sonar's range in
   /// a whole turn) is followed by a move this much shorter than the range:
   /// every wall whose normal from the robot meets it within the range would
@@ -173,6 +179,11 @@ struct EarlierScan {
   /// scan's own proposals beside the survivors, where weighing all of
   /// columbia's proposals took the mean time per scan to 155 ms).
   bool weigh_all = true;
+  /// The scan before `scan`, with the odometry's step from it to `scan`,
+  /// and so on (the latest first): a pose carried back past `scan` pays
+  /// each earlier scan's mismatch as well (the first's weigh_all says which
+  /// poses are weighed). Each must outlive this one.
+  const EarlierScan* before = nullptr;
 };
 
 /// A short move of a confirmation: turn, then drive straight.
@@ -210,17 +221,17 @@ class GlobalLocalizer {
 
   /// The survivors after the odometry moved by `step` since the previous
   /// scan and a new scan was taken, best first. With `before` (that
-  /// previous scan) where the hypotheses come from it alone (one scan
-  /// each), GlobalLocalizerDef::propose_again, no survivor decided and the
+  /// previous scan) and `older` (the scans before it, EarlierScan's chain,
+  /// the latest first) where every hypothesis has counted each of those
+  /// scans, GlobalLocalizerDef::propose_again, no survivor decided and the
   /// best explaining the new scan worse than `weak_fit`, it also proposes
-  /// afresh, weighed by `before` carried back by the
-  /// step (as propose() with an earlier scan that weighs only the screened
-  /// proposals), and its poses join the survivors: each counts the same two
-  /// scans.
+  /// afresh, weighed by `before` and `older` carried back move by move (as
+  /// propose() with earlier scans that weigh only the screened proposals),
+  /// and its poses join the survivors: each counts the same scans.
   std::vector<PoseHypothesis> confirm(const std::vector<PoseHypothesis>& hypotheses,
                                       const OdometryStep& step, const MotionModelDef& motion,
-                                      const robot::Scan& scan,
-                                      const robot::Scan* before = nullptr) const;
+                                      const robot::Scan& scan, const robot::Scan* before = nullptr,
+                                      const EarlierScan* older = nullptr) const;
 
   /// Moves that tell `hypotheses` (best first) apart, best first: among
   /// turns by multiples of 22.5 degrees followed by 0.6, 1 or 1.5 m straight,
@@ -270,6 +281,7 @@ class GlobalLocalizer {
   /// proposes poses along every wall of the map, too many to keep them
   /// all; the next scan proposes afresh, weighed by this one).
   static bool lost(const std::vector<PoseHypothesis>& hypotheses);
+  const GlobalLocalizerDef& def() const { return def_; }
   /// Whether the best hypothesis is decided: the only one, or far better
   /// than the next (by `margin` in cost) after at least two scans.
   static bool decided(const std::vector<PoseHypothesis>& hypotheses, double margin = 20.0);
