@@ -838,6 +838,27 @@ TEST(Scenarios, TheTimeLimitStopsARunInTheMiddleOfADrive) {
   }
 }
 
+// The time limit also holds in a start anywhere: a limit that falls during
+// the first scan of the global localization ends the run when that scan
+// is done, not after further rounds of an exploring move and a scan each
+// (about 30 s apiece at the AmigoBot's 60 stops).
+TEST(Scenarios, TheTimeLimitStopsAStartAnywhereAfterItsScan) {
+  Scenario sc = scenario("paper_lab.yaml");
+  const SimRun free_run = run_seed(sc, 1, 6);
+  ASSERT_FALSE(free_run.rec.iterations.empty());
+  ASSERT_GE(free_run.rec.global_scans, 2) << "the first scan alone decides nothing";
+  const double limit = 5.0;
+  sc.navigator.max_time_s = limit;
+  const SimRun r = run_seed(sc, 1, 6);
+  char want[64];
+  std::snprintf(want, sizeof want, "time limit of %g s reached", limit);
+  EXPECT_EQ(r.rec.reason, want);
+  EXPECT_TRUE(r.rec.iterations.empty());
+  EXPECT_EQ(r.rec.global_scans, 1);
+  // One scan's turn (about 30 s), not two or three with the moves between.
+  EXPECT_LT(r.rec.robot_time_s, 45.0);
+}
+
 // "No path" only when there is none: every run of these seeds that ends so
 // is checked against the flooded geometry of the map and the world's
 // obstacles (a proof that no way exists, see free_space_connectivity.hpp).

@@ -981,8 +981,9 @@ bool Navigator::begin(RunRecord& rec, const robot::Odometry& o0, double start_si
     lost = !localize_anywhere(rec, global_scans_, rec.global_scans, rec.global_hypotheses, &taken);
     // Nothing found (a hall wider than twice the sonar's range, a ghost's
     // hypotheses that probe moves only kept telling apart): go where the last
-    // scan lets it, and start again, twice at most.
-    for (int round = 1; lost && round < kStartAnywhereRounds && !taken.empty(); ++round) {
+    // scan lets it, and start again, twice at most — within the time limit.
+    for (int round = 1; lost && round < kStartAnywhereRounds && !taken.empty() && !must_stop();
+         ++round) {
       const std::vector<ProbeMove> moves = global_->explore(taken.back());
       if (moves.empty()) break;
       probe_move(rec, moves.front());
