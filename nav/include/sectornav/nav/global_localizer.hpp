@@ -319,8 +319,9 @@ class GlobalLocalizer {
 ///
 ///     GlobalSearch s(global, motion, scan_here());
 ///     while (s.scans().size() < max_scans && !s.decided()) {
-///       const ProbeMove m = s.moves().front();  // or the first the robot can make
-///       s.moved(odometry_step_of(m), scan_here());
+///       make(s.moves().front());  // or the first move the robot can make
+///       robot::Scan scan = scan_here();
+///       s.moved(odometry_step(s.scans().back().start, scan.start), std::move(scan));
 ///     }
 ///     s.settle();
 class GlobalSearch {
@@ -343,7 +344,10 @@ class GlobalSearch {
   std::vector<ProbeMove> moves() const;
   /// After a move the odometry measured as `step` (from the last scan's
   /// start to `scan`'s), and the scan taken there: lost, the scan proposes,
-  /// weighed by the last; else the hypotheses are confirmed by it.
+  /// weighed by the last; else the hypotheses are confirmed by it, and up
+  /// to the scan GlobalLocalizerDef::propose_again_until it may propose
+  /// afresh as well, weighed by every scan before it (GlobalLocalizer::confirm
+  /// with the chain of earlier scans).
   void moved(const OdometryStep& step, robot::Scan scan);
   /// GlobalLocalizer::settle of the best hypothesis by the last scan.
   void settle();
