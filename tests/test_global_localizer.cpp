@@ -578,6 +578,25 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   precise.kind = LocalizationKind::Precise;
   EXPECT_FALSE(GlobalLocalizer::lost({h.empty() ? precise : h.front(), precise}));
   EXPECT_TRUE(GlobalLocalizer::lost({}));
+  // The same through GlobalSearch: at a start anywhere it is lost and its
+  // moves are the exploring ones; on the way (a relocalization), loose
+  // hypotheses are worth confirming: it is not lost, and its moves are the
+  // probe moves that tell them apart (no drive on until an echo).
+  ASSERT_FALSE(h.empty());
+  const GlobalSearch anywhere(g, room.sc.motion, scan);
+  EXPECT_TRUE(anywhere.lost());
+  EXPECT_EQ(anywhere.first_proposals(), h.size());
+  const std::vector<ProbeMove> explore = anywhere.moves();
+  ASSERT_EQ(explore.size(), moves.size());
+  for (std::size_t i = 0; i < moves.size(); ++i) {
+    EXPECT_EQ(explore[i].turn_rad, moves[i].turn_rad);
+    EXPECT_EQ(explore[i].until_ahead, moves[i].until_ahead);
+  }
+  const GlobalSearch on_the_way(g, room.sc.motion, scan, true);
+  EXPECT_FALSE(on_the_way.lost());
+  const std::vector<ProbeMove> probes = on_the_way.moves();
+  ASSERT_FALSE(probes.empty());
+  for (const ProbeMove& m : probes) EXPECT_EQ(m.until_echo_m, 0.0);
 }
 
 // A robot 0.3 m from a room's wall, near its end: the room's corners at
