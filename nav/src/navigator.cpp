@@ -694,10 +694,11 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
   GlobalSearch search(g, setup_.motion, robot::scan(robot_, sd), on_the_way);
   hypotheses = search.first_proposals();
   scans = 1;
+  bool stopped = false;
   while (scans < max_scans && !search.decided()) {
     if (must_stop()) {
-      if (taken) *taken = search.scans();
-      return false;
+      stopped = true;
+      break;
     }
     std::vector<ProbeMove> moves = search.moves();
     if (moves.empty()) break;
@@ -723,7 +724,7 @@ bool Navigator::localize_anywhere(RunRecord& rec, int max_scans, int& scans,
     ++scans;
   }
   if (taken) *taken = search.scans();
-  if (search.hypotheses().empty()) return false;
+  if (stopped || search.hypotheses().empty()) return false;
   search.settle();
   const std::vector<PoseHypothesis>& h = search.hypotheses();
   const robot::Scan& scan = search.scans().back();
