@@ -575,6 +575,51 @@ TEST(Scenarios, AGoalWhoseFixesAreLooserThanItsEllipseIsReachedByFusingThem) {
   }
 }
 
+// A goal by a long wall with nothing else in range (a dock in a hall): its
+// scans hear that wall alone, a relaxed fix that leaves the position along
+// the wall as loose as the drive there made it, and a rescan there does not
+// tighten it. A box stands 1 m away, beside the wall: at the goal's first
+// loose fix the robot steps to where the box's face and the wall give a
+// precise fix, and comes back. Before, every run of seeds 1-6 ended "at the
+// goal, but the belief did not meet the goal tolerance and ellipse in 5
+// attempts" (as two of AMRISim's AMROffice's 60 runs from an unknown start
+// did, docs/navigation.md).
+TEST(Scenarios, AGoalWhoseFixesAreLooseIsReachedByAStepToAPreciseSpot) {
+  const Scenario sc = parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[10,0],[10,6],[0,6]]
+  obstacles: [[[8.0,1.2],[8.4,1.2],[8.4,1.6],[8.0,1.6]]]
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+robot: {start: [0.6, 0.6, 0], goal: [7.0, 0.6]}
+)",
+                                     "dock_hall.yaml");
+  const auto sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  // The goal's sector hears the long wall alone.
+  const auto at_goal = sm.locate(sc.robot.goal);
+  ASSERT_TRUE(at_goal);
+  ASSERT_EQ(nav::localizability(sm, *at_goal), nav::Localizability::Relaxed);
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const SimRun r = run_seed(sc, seed);
+    ASSERT_TRUE(r.rec.reached) << "seed " << seed << ": " << r.rec.reason;
+    EXPECT_LT(norm(r.truth.position() - sc.robot.goal), 3 * kInch) << "seed " << seed;
+    EXPECT_EQ(r.contacts.known.count, 0) << "seed " << seed;
+    // The step: after a loose fix at the goal, a cycle whose drive ends off
+    // it, within 1.5 m, with a precise fix there; then the goal again.
+    std::size_t stepped = r.rec.iterations.size();
+    for (std::size_t i = 0; i + 1 < r.rec.iterations.size() && stepped == r.rec.iterations.size();
+         ++i)
+      if (r.rec.iterations[i].note.find("the goal's fix is too loose") != std::string::npos)
+        stepped = i + 1;
+    ASSERT_LT(stepped, r.rec.iterations.size()) << "seed " << seed;
+    const nav::IterationRecord& step = r.rec.iterations[stepped];
+    const double off = norm(step.subgoal.point - sc.robot.goal);
+    EXPECT_GE(off, 0.3) << "seed " << seed;
+    EXPECT_LE(off, 1.5) << "seed " << seed;
+    EXPECT_EQ(step.localization.kind, nav::LocalizationKind::Precise) << "seed " << seed;
+    EXPECT_LT(norm(r.rec.iterations.back().subgoal.point - sc.robot.goal), 0.05) << "seed " << seed;
+  }
+}
+
 // A goal in a room's corner, 0.25 m from both walls (import-map's default
 // goal, the reachable point farthest from the start, lies so): the belief
 // the subgoal chooser predicts there does not keep its ellipse clear of the

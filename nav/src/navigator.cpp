@@ -28,6 +28,13 @@ std::string point_text(Vec2 p, LengthUnit unit) {
 constexpr double kMinProgress_m = 0.25;
 // Drive-scan-localize cycles at the goal before a run gives up on the goal criteria.
 constexpr int kGoalAttempts = 5;
+// Where the goal's own scans fix it too loosely, the robot steps to a spot
+// at most this far from the goal where precise localization is expected,
+// straight back from it, and returns.
+constexpr double kGoalStepMin_m = 0.3;
+constexpr double kGoalStepMax_m = 1.5;
+// ...where two independent features lie within this share of the sonar's range.
+constexpr double kGoalStepReach = 0.7;
 // The path follower stops when a confirmed obstacle lies on the path this far
 // ahead, and slows down within this distance of one, to a crawl.
 constexpr double kStopAhead_m = 0.45;
@@ -1243,6 +1250,34 @@ void Navigator::scan_cycle(IterationRecord& it, RunRecord& rec, const DriveOutco
   }
 }
 
+std::optional<Vec2> Navigator::precise_spot_near(Vec2 goal) const {
+  // Rings 0.1 m apart, every 15 degrees: the nearest spot the robot fits at
+  // (with the planner's margin) where two independent features are well
+  // within the sonar's range — a sector's features at the edge of the range
+  // are what made the goal's fixes loose — with the straight way back to the
+  // goal free.
+  const FreeSpace& space = roadmap_.free_space();
+  const double near_m = kGoalStepReach * sectors_.sonar().max_range_m;
+  constexpr int kDirections = 24;
+  std::vector<std::uint32_t> near;
+  for (double r = kGoalStepMin_m; r <= kGoalStepMax_m + 1e-9; r += 0.1)
+    for (int k = 0; k < kDirections; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / kDirections;
+      const Vec2 p = goal + Vec2{std::cos(a), std::sin(a)} * r;
+      if (!space.map().in_free_space(p) || !space.valid(p)) continue;
+      const auto sector = sectors_.locate(p);
+      if (!sector) continue;
+      near.clear();
+      for (const std::uint32_t f : sectors_.features_of(*sector))
+        if (norm(echo_point(sectors_.features()[f], p) - p) <= near_m) near.push_back(f);
+      if (localizability(sectors_, near, setup_.localizer.min_independence) ==
+              Localizability::Precise &&
+          space.segment_valid(goal, p))
+        return p;
+    }
+  return std::nullopt;
+}
+
 bool Navigator::finish_at_goal(RunRecord& rec, Progress& progress) {
   if (goal_reached()) {
     if (setup_.task.goal_heading_rad) {
@@ -1260,6 +1295,17 @@ bool Navigator::finish_at_goal(RunRecord& rec, Progress& progress) {
                  std::to_string(kGoalAttempts) + " attempts";
     return true;
   }
+  // At the goal, and the scan there fixed it too loosely (a dock at the
+  // edge of the sonar's range hears one or two features: a relaxed fix,
+  // which a rescan there does not tighten): a precise fix a short, straight
+  // way off, and back.
+  if (belief_.ellipse(setup_.localizer.k).semi_major_m > def_.goal_ellipse_m &&
+      rec.iterations.back().localization.kind != LocalizationKind::Precise)
+    if (const std::optional<Vec2> spot = precise_spot_near(plan_goal_)) {
+      progress.recovery = spot;
+      rec.iterations.back().note += "the goal's fix is too loose: localizing at " +
+                                    point_text(*spot, setup_.task.units) + " and back; ";
+    }
   return false;
 }
 

@@ -151,7 +151,11 @@ std::optional<Vec2> retract_to_medial_axis(const FreeSpace& space, Vec2 p, doubl
 
 Localizability localizability(const sectors::SectorMap& map, std::uint32_t sector,
                               double min_independence) {
-  const auto& ids = map.features_of(sector);
+  return localizability(map, map.features_of(sector), min_independence);
+}
+
+Localizability localizability(const sectors::SectorMap& map, const std::vector<std::uint32_t>& ids,
+                              double min_independence) {
   if (ids.empty()) return Localizability::None;
   const auto& features = map.features();
   for (std::size_t i = 0; i < ids.size(); ++i)

@@ -127,6 +127,9 @@ enum class Localizability { None, Relaxed, Precise };
 /// one feature, none without.
 Localizability localizability(const sectors::SectorMap& map, std::uint32_t sector,
                               double min_independence = 0.35);
+/// The same for the features `ids` of `map` (a part of a sector's).
+Localizability localizability(const sectors::SectorMap& map, const std::vector<std::uint32_t>& ids,
+                              double min_independence = 0.35);
 
 /// One roadmap node.
 struct RoadmapNode {
