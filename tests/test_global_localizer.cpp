@@ -230,6 +230,52 @@ TEST(GlobalLocalizer, SettleTurnsTheBestPoseToItsScanAndLeavesOthersAsTheyAre) {
   EXPECT_EQ(moved.front().belief.mean, hypothesis(far).belief.mean);
 }
 
+// A best hypothesis proposed by its last scan has that scan alone for its
+// pose. Where that scan hears one wall (a relaxed fix: nothing along the
+// wall, the heading from one bearing), the scan before it, taken in a
+// corner 2 m back, knows where the robot stood: the best filtered again
+// along its track (refilter) comes out where the robot is, along the wall
+// too, and its heading with it. A precise best with a tight belief is left
+// as it is.
+TEST(GlobalLocalizer, RefilteringTheBestAlongItsTrackTightensWhatItsLastScanLeftLoose) {
+  Site hall(parse_scenario(R"(units: m
+map:
+  boundary: [[0,0],[8,0],[8,6],[0,6]]
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+robot: {start: [0.9, 0.9, 0], goal: [4, 3]}
+)",
+                           "hall.yaml"));
+  const Pose2 first{0.9, 0.9, 0.0}, last{2.9, 0.9, 0.0};
+  hall.robot.place(first);
+  const robot::Scan s1 = robot::scan(hall.robot);
+  hall.robot.place(last);
+  const robot::Scan s2 = robot::scan(hall.robot);
+  const std::vector<OdometryStep> steps{{0.0, 2.0, 0.0}};
+  // The last scan hears the south wall alone: a relaxed fix.
+  const Localization alone =
+      SectorLocalizer(hall.sm, hall.sc.localizer)
+          .localize(Belief::at({2.9, 0.9, 0.0}, 0.1, 5 * kDeg),
+                    extract_features(s2, hall.sc.localizer.rcd), s2.start.heading_rad);
+  ASSERT_EQ(alone.kind, LocalizationKind::Relaxed);
+  // The best as that scan left it: 8 cm off along the wall, 4 degrees off.
+  PoseHypothesis best;
+  best.belief = Belief::at({2.98, 0.9, 4 * kDeg}, 0.1, 5 * kDeg);
+  best.kind = LocalizationKind::Relaxed;
+  best.scans = 2;
+  const std::vector<robot::Scan> scans{s1, s2};
+  hall.g.refilter(best, scans, steps, hall.sc.motion);
+  EXPECT_LE(norm(best.belief.pose().position() - last.position()), 0.03)
+      << best.belief.mean.transpose();
+  EXPECT_LT(std::abs(wrap_angle(best.belief.mean.z() - last.heading_rad)), 1.5 * kDeg);
+  // Precise and tight already: unchanged.
+  PoseHypothesis tight;
+  tight.belief = Belief::at({2.92, 0.9, 1 * kDeg}, 0.005, 0.5 * kDeg);
+  tight.kind = LocalizationKind::Precise;
+  const Eigen::Vector3d before = tight.belief.mean;
+  hall.g.refilter(tight, scans, steps, hall.sc.motion);
+  EXPECT_EQ(tight.belief.mean, before);
+}
+
 // A robot lost on the way: of look-alike hypotheses of equal cost the one
 // nearest the old belief; one farther away only when it explains the scans
 // better by more than its distance costs, (d / sigma)^2.

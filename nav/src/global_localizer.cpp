@@ -34,6 +34,17 @@ bool free_way(const Map& map, Vec2 from, Vec2 d, double length_m) {
   return true;
 }
 
+// The pose before `step` from the pose after it: the last turn undone,
+// driven back, the first turn undone; none where the way back meets a wall
+// (the robot moved freely).
+std::optional<Pose2> before_step(const Map& map, const Pose2& at, const OdometryStep& step) {
+  const double along = at.heading_rad - step.rot2_rad;
+  const Vec2 d = dir(along);
+  if (!free_way(map, at.position(), -d, step.trans_m)) return std::nullopt;
+  return Pose2{at.x_m - d.x * step.trans_m, at.y_m - d.y * step.trans_m,
+               wrap_angle(along - step.rot1_rad)};
+}
+
 // The cells that hold a proposal already: open addressing with linear
 // probing in one array. A scan proposes 10^4 to 10^6 poses, many in one
 // cell; a node per cell (std::unordered_set) cost more to free than the
@@ -256,17 +267,11 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
     Pose2 at = now;
     std::size_t k = 0;
     for (const EarlierScan* e = earlier; e; e = e->before, ++k) {
-      const OdometryStep& step = e->step;
-      // Back along the step: undo the last turn, drive back, undo the first.
-      const double along = at.heading_rad - step.rot2_rad;
-      const Vec2 d = dir(along);
-      if (!free_way(map_, at.position(), -d, step.trans_m)) return std::nullopt;
-      const Pose2 then{at.x_m - d.x * step.trans_m, at.y_m - d.y * step.trans_m,
-                       wrap_angle(along - step.rot1_rad)};
-      if (!map_.in_free_space(then.position())) return std::nullopt;
+      const std::optional<Pose2> then = before_step(map_, at, e->step);
+      if (!then || !map_.in_free_space(then->position())) return std::nullopt;
       cost +=
-          mismatch(sectors_, then, measured_earlier[k], e->scan.start.heading_rad, views_.get());
-      at = then;
+          mismatch(sectors_, *then, measured_earlier[k], e->scan.start.heading_rad, views_.get());
+      at = *then;
     }
     return cost;
   };
@@ -500,6 +505,48 @@ void GlobalLocalizer::settle(std::vector<PoseHypothesis>& hypotheses,
       std::abs(wrap_angle(a.heading_rad - b.heading_rad)) > def_.settle_rad)
     return;
   best.belief = l.belief;
+}
+
+namespace {
+// refilter() leaves a precise best whose heading's sigma is within this.
+constexpr double kRefilterHeadingVar_rad2 = (3.0 * kDeg) * (3.0 * kDeg);
+constexpr double kRefilterPositionVar_m2 = 0.04 * 0.04;
+}  // namespace
+
+void GlobalLocalizer::refilter(PoseHypothesis& best, const std::vector<robot::Scan>& scans,
+                               const std::vector<OdometryStep>& steps,
+                               const MotionModelDef& motion) const {
+  if (scans.size() < 2 || steps.size() + 1 != scans.size()) return;
+  // A precise best whose heading is tight already has what the track adds.
+  if (best.kind == LocalizationKind::Precise && best.belief.cov(2, 2) <= kRefilterHeadingVar_rad2 &&
+      best.belief.cov(0, 0) + best.belief.cov(1, 1) <= kRefilterPositionVar_m2)
+    return;
+  // Where each scan was taken, carried back move by move.
+  std::vector<Pose2> at(scans.size());
+  at.back() = best.belief.pose();
+  for (std::size_t k = scans.size() - 1; k-- > 0;) {
+    const std::optional<Pose2> then = before_step(map_, at[k + 1], steps[k]);
+    if (!then) return;
+    at[k] = *then;
+  }
+  Belief b = Belief::at(at.front(), 0.1, 5 * std::numbers::pi / 180);
+  LocalizationKind last = LocalizationKind::Failed;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    if (k > 0) {
+      propagate(b, steps[k - 1], motion);
+      b.cov += Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.03 * 0.03).asDiagonal();
+    }
+    const std::vector<MeasuredFeature> measured = extract_features(scans[k], local_.def().rcd);
+    const Localization l = local_.localize(b, measured, scans[k].start.heading_rad, &scans[k]);
+    last = l.kind;
+    if (l.kind == LocalizationKind::Failed) continue;
+    Belief fixed = l.belief;
+    if (l.kind == LocalizationKind::Precise && k > 0) fuse_agreeing(b, fixed);
+    b = fixed;
+  }
+  if (last == LocalizationKind::Failed || !same_place(b.pose(), best.belief.pose())) return;
+  best.belief = b;
+  if (last == LocalizationKind::Precise) best.kind = last;
 }
 
 bool GlobalLocalizer::same_place(const Pose2& a, const Pose2& b) const {
@@ -852,6 +899,7 @@ void GlobalSearch::moved(const OdometryStep& step, robot::Scan scan) {
 }
 
 void GlobalSearch::settle() {
+  if (!hypotheses_.empty()) global_.refilter(hypotheses_.front(), scans_, steps_, motion_);
   global_.settle(hypotheses_, scans_.back());
 }
 

@@ -277,6 +277,18 @@ class GlobalLocalizer {
   /// trial by trial, docs/localization.md.)
   void settle(std::vector<PoseHypothesis>& hypotheses, const robot::Scan& scan) const;
 
+  /// The best hypothesis filtered again along its own track: its pose
+  /// carried back by the odometry's `steps` to where each of `scans` was
+  /// taken, each scan's fix there (with the expected regions) fused with
+  /// the one before it moved by the motion model, as the confirmations do.
+  /// A hypothesis proposed by a later scan was fixed by that scan alone,
+  /// and its heading by that scan's bearings; the fixes of two places a
+  /// move apart also give the heading by where they lie. Not taken unless
+  /// the last fix is precise and stays within merge_m and merge_rad of the
+  /// pose.
+  void refilter(PoseHypothesis& best, const std::vector<robot::Scan>& scans,
+                const std::vector<OdometryStep>& steps, const MotionModelDef& motion) const;
+
   /// Nothing to confirm: no hypothesis, or none precise (one wall heard
   /// proposes poses along every wall of the map, too many to keep them
   /// all; the next scan proposes afresh, weighed by this one).
