@@ -45,6 +45,12 @@ std::optional<Pose2> before_step(const Map& map, const Pose2& at, const Odometry
                wrap_angle(along - step.rot1_rad)};
 }
 
+// A moved hypothesis gets a little room for the slip the motion model may
+// not cover, before the next scan's fix.
+void add_slip_room(Belief& b) {
+  b.cov += Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.03 * 0.03).asDiagonal();
+}
+
 // The cells that hold a proposal already: open addressing with linear
 // probing in one array. A scan proposes 10^4 to 10^6 poses, many in one
 // cell; a node per cell (std::unordered_set) cost more to free than the
@@ -508,7 +514,8 @@ void GlobalLocalizer::settle(std::vector<PoseHypothesis>& hypotheses,
 }
 
 namespace {
-// refilter() leaves a precise best whose heading's sigma is within this.
+// refilter() leaves a precise best whose heading's and position's variances
+// are within these.
 constexpr double kRefilterHeadingVar_rad2 = (3.0 * kDeg) * (3.0 * kDeg);
 constexpr double kRefilterPositionVar_m2 = 0.04 * 0.04;
 }  // namespace
@@ -534,7 +541,7 @@ void GlobalLocalizer::refilter(PoseHypothesis& best, const std::vector<robot::Sc
   for (std::size_t k = 0; k < scans.size(); ++k) {
     if (k > 0) {
       propagate(b, steps[k - 1], motion);
-      b.cov += Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.03 * 0.03).asDiagonal();
+      add_slip_room(b);
     }
     const std::vector<MeasuredFeature> measured = extract_features(scans[k], local_.def().rcd);
     const Localization l = local_.localize(b, measured, scans[k].start.heading_rad, &scans[k]);
@@ -604,8 +611,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
     if (!free_way(map_, from.position(), dir(from.heading_rad + step.rot1_rad), step.trans_m))
       continue;
     propagate(h.belief, step, motion);
-    // A little room for the slip the motion model may not cover.
-    h.belief.cov += Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.03 * 0.03).asDiagonal();
+    add_slip_room(h.belief);
     if (!map_.in_free_space(h.belief.pose().position())) continue;
     moved.push_back(h);
   }

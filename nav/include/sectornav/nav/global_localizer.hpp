@@ -283,9 +283,10 @@ class GlobalLocalizer {
   /// the one before it moved by the motion model, as the confirmations do.
   /// A hypothesis proposed by a later scan was fixed by that scan alone,
   /// and its heading by that scan's bearings; the fixes of two places a
-  /// move apart also give the heading by where they lie. Not taken unless
-  /// the last fix is precise and stays within merge_m and merge_rad of the
-  /// pose.
+  /// move apart also give the heading by where they lie. Only a best that
+  /// is relaxed, or wider than 3 degrees in heading or 4 cm in position (one
+  /// sigma), is filtered again; the result is not taken where the last
+  /// scan's fix fails or moves the pose farther than merge_m or merge_rad.
   void refilter(PoseHypothesis& best, const std::vector<robot::Scan>& scans,
                 const std::vector<OdometryStep>& steps, const MotionModelDef& motion) const;
 
