@@ -158,6 +158,8 @@ sectornav_test(test_scan_features test_scan_features.cpp)
 sectornav_test(test_sector_localizer test_sector_localizer.cpp)
 sectornav_test(test_expected_regions test_expected_regions.cpp)
 sectornav_test(test_global_localizer test_global_localizer.cpp)
+# The exploring drive as eval-localize makes it (tools/backends/global_trial).
+target_link_libraries(test_global_localizer PRIVATE sectornav_tools_lib)
 sectornav_cli_test(localize_global_lab 0 "localize --global in paper-lab .*within 3 in and 3 deg"
   "localize;scenarios/paper_lab.yaml;--global;--true;30,30,0")
 sectornav_cli_test(localize_global_with_belief 2 "--global takes no --believed and no --sigma"

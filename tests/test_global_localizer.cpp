@@ -11,6 +11,7 @@
 #include <numbers>
 #include <utility>
 
+#include "backends/global_trial.hpp"
 #include "scenario/scenario.hpp"
 #include "sectornav/core/rng.hpp"
 #include "sectornav/nav/global_localizer.hpp"
@@ -532,6 +533,7 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   for (std::size_t i = 0; i < 3; ++i) {
     ASSERT_LT(i, explore.size());
     EXPECT_EQ(explore[i].until_echo_m, def.explore_stop_m);
+    EXPECT_TRUE(explore[i].until_ahead);  // what it passes beside it does not end it
     EXPECT_GE(explore[i].forward_m, def.explore_reach_m);
     EXPECT_NEAR(std::abs(wrap_angle(explore[i].turn_rad)), i == 0 ? 0.0 : std::numbers::pi / 2,
                 1e-12);
@@ -586,6 +588,53 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
                                 std::abs(wrap_angle(best.heading_rad + after.heading_rad)) < 0.1;
   EXPECT_TRUE(facing_this_end || facing_the_other)
       << "best (" << best.x_m << ", " << best.y_m << ")";
+}
+
+// A silent scan in the middle of a 30 m x 26 m hall, 10 m from its east
+// wall, and a box the map lacks 4 m ahead, 0.55 m beside the way (0.37 m
+// from the robot's side): the exploring drive passes it and goes on until
+// an echo ahead, to the east wall, where the next scan hears a wall of the
+// map. (When any transducer's echo ended the drive, it stopped beside the
+// box, 4 m on, and the next scan heard the box alone: on AMRISim's
+// AMROffice, whose hall holds five such boxes, that was where most wrong
+// places came from; docs/localization.md.) The drive as eval-localize
+// makes it (tools::localize_globally), checked against the hall's
+// geometry: where the robot stopped, and what was in range there.
+TEST(GlobalLocalizer, ASilentScansExploringDrivePassesWhatIsBesideItsWay) {
+  Site hall(parse_scenario(R"(units: m
+map: {boundary: [[0,0],[30,0],[30,26],[0,26]]}
+world:
+  unknown_obstacles:
+    - polygon: [[23.8,13.55],[24.2,13.55],[24.2,13.95],[23.8,13.95]]
+robot: {start: [20, 13, 0], goal: [1, 1]}
+sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
+)",
+                           "hall.yaml"));
+  const Pose2 start{20.0, 13.0, 0.0};
+  hall.robot.place(start);
+  for (const robot::ScanReading& r : robot::scan(hall.robot).readings)
+    ASSERT_FALSE(r.reading.range_m) << "the first scan is silent";
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    Rng rng(seed);
+    const tools::GlobalTrial t =
+        tools::localize_globally(hall.robot, hall.g, start, 2, rng, hall.sc.motion);
+    ASSERT_EQ(t.steps.size(), 1u);
+    // Past the box (its far side at x = 24.2 m) to within the stop's 0.8 m
+    // (and a step of 6 cm) of the east wall, the robot's 0.18 m radius
+    // beyond its sonars: 8.8-9 m of odometry, the heading's slip aside.
+    EXPECT_GT(t.truth.x_m, 24.2 + 2.0) << "seed " << seed;
+    EXPECT_GT(t.steps.front().trans_m, 8.5) << "seed " << seed;
+    const double to_east = 30.0 - t.truth.x_m;
+    EXPECT_LT(to_east, 0.8 + 0.18 + 0.2) << "seed " << seed;
+    EXPECT_GT(to_east, 0.18) << "seed " << seed;
+    // The scan there heard the east wall along its normal, near.
+    bool east = false;
+    for (const robot::ScanReading& r : t.scans.back().readings)
+      east = east || (r.reading.range_m && *r.reading.range_m < 1.0 &&
+                      std::abs(wrap_angle(t.truth.heading_rad + r.bearing_rad -
+                                          t.scans.back().start.heading_rad)) < 0.3);
+    EXPECT_TRUE(east) << "seed " << seed;
+  }
 }
 
 // One wall heard, in a 10 m x 8 m room, 1.2 m from its south wall and

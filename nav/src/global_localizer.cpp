@@ -843,10 +843,13 @@ std::vector<ProbeMove> GlobalLocalizer::explore(const robot::Scan& scan, bool al
   const std::vector<double> lengths =
       silent ? std::vector<double>{far, 1.0} : std::vector<double>{1.0, 0.6};
   const std::array<double, 3> turns{0.0, 0.5 * std::numbers::pi, -0.5 * std::numbers::pi};
+  // Only an echo ahead ends it: a box the map lacks beside the way, heard
+  // from the middle of a hall, is passed (on AMROffice a scan beside such a
+  // box heard it alone, and its faces fit a look-alike of the map).
   if (silent && def_.explore_stop_m > 0.0)
     for (const double turn : turns)
-      out.push_back(
-          {wrap_angle(away + turn), std::max(far, def_.explore_reach_m), def_.explore_stop_m});
+      out.push_back({wrap_angle(away + turn), std::max(far, def_.explore_reach_m),
+                     def_.explore_stop_m, true});
   // Something heard: along it (a wall's corners are at its ends), on until
   // an echo ahead.
   if (along_wall && !silent && !measured.empty() && def_.explore_stop_m > 0.0)

@@ -38,7 +38,7 @@
 ///    possible (each pair weighed by the product of their likelihoods).
 /// 5. A scan that proposes nothing (a single wall or corner in range, or
 ///    none): explore() moves away from the nearest echo — a scan that heard
-///    nothing at all, on until the sonar hears something near — and the
+///    nothing at all, on until the sonar hears something near ahead — and the
 ///    next scan proposes afresh; the scan that proposed nothing still
 ///    weighs its poses (EarlierScan): a pose whose way back leads where that
 ///    scan would have heard walls is unlikely.
@@ -153,9 +153,13 @@ struct GlobalLocalizerDef {
   /// the robot's stopping distance.
   double explore_margin_m = 0.5;
   /// After a silent scan the exploring drive goes on, its sonar firing,
-  /// until an echo this near is heard (up to `explore_reach_m`): a hall
-  /// wider than twice the range is crossed to where its walls are heard,
-  /// instead of spending scans in its silent middle.
+  /// until an echo this near is heard ahead (ProbeMove::until_ahead; up to
+  /// `explore_reach_m`): a hall wider than twice the range is crossed to
+  /// where its walls are heard, instead of spending scans in its silent
+  /// middle, and what stands beside the way (a box the map lacks) does not
+  /// end it there. Measured on AMROffice, whose hall holds five such boxes
+  /// (docs/localization.md): 90.0 % with any transducer's echo ending it,
+  /// 91.1 % ahead only.
   double explore_stop_m = 0.8;
   double explore_reach_m = 10.0;
 };
@@ -251,7 +255,7 @@ class GlobalLocalizer {
   /// Where to go when a scan proposes nothing (a single wall or corner in
   /// range, or none): moves away from the nearest echo, then across it,
   /// best first. After a scan that heard nothing at all they are exploring
-  /// drives (`until_echo_m` = `explore_stop_m`, up to `explore_reach_m`),
+  /// drives (`until_echo_m` = `explore_stop_m` ahead, up to `explore_reach_m`),
   /// then moves as long as the sonar's range less `explore_margin_m` (at
   /// least 1 m): in a hall wider than twice the range, short moves stay
   /// where nothing is heard.
