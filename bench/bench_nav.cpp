@@ -155,6 +155,41 @@ void BM_GlobalLab(benchmark::State& state) {
 }
 BENCHMARK(BM_GlobalLab)->Arg(0)->Arg(1)->ArgName("mcl")->Unit(benchmark::kMillisecond);
 
+// The probe moves after a first scan on the office floor: for each of the
+// scan's hypotheses every turn and length, the part clear of the walls
+// (clearance sampled every 0.1 m), and how surely each tells them apart.
+// Its doorways, desks and narrow corridor put many samples near a wall.
+void BM_ProbeMovesOffice(benchmark::State& state) {
+  const Scenario sc =
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/office_floor.yaml");
+  const sectors::SectorMap sm = sectors::SectorMap::build(sc.map, sc.sonar);
+  const nav::GlobalLocalizer global(sm, sc.map, sc.localizer);
+  sim::SimRobot robot(sim_robot_def(sc));
+  Rng rng(11);
+  const Box2 b = sc.map.bounds();
+  struct Case {
+    robot::Scan scan;
+    std::vector<nav::PoseHypothesis> hypotheses;
+  };
+  std::vector<Case> cases;
+  while (cases.size() < 10) {
+    const Pose2 t{b.min.x + rng.uniform() * (b.max.x - b.min.x),
+                  b.min.y + rng.uniform() * (b.max.y - b.min.y), 6.283 * rng.uniform()};
+    if (!sc.map.in_free_space(t.position()) || robot.world().collides(t)) continue;
+    robot.place(t);
+    Case c{robot::scan(robot), {}};
+    c.hypotheses = global.propose(c.scan);
+    if (c.hypotheses.size() < 2) continue;
+    cases.push_back(std::move(c));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Case& c = cases[k++ % cases.size()];
+    benchmark::DoNotOptimize(global.probes(c.hypotheses, &c.scan).size());
+  }
+}
+BENCHMARK(BM_ProbeMovesOffice)->Unit(benchmark::kMillisecond);
+
 void BM_ExtractFeaturesLab(benchmark::State& state) {
   const Scenario sc =
       load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/paper_lab.yaml");

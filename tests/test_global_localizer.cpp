@@ -740,6 +740,62 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
   }
 }
 
+// The probe moves' clearance is looked up in a coarse field where the
+// field is sure and computed where it is not: the clear part of every move
+// is the one the exact clearance (Map::clearance, every wall) gives. A
+// brute-force reference of the rule (GlobalLocalizer::clear_part's
+// documented clearance, sampled every 0.1 m) on the office floor — its
+// doorways, desks and the 0.9 m corridor put many samples within a cell of
+// the limit — from 400 random free poses, every probe turn and length, and
+// from poses beside a wall (the rule's second clearance).
+TEST(GlobalLocalizer, TheProbeMovesClearPartIsTheExactClearancesOne) {
+  const Site office(
+      load_scenario(std::string(SECTORNAV_SOURCE_DIR) + "/scenarios/office_floor.yaml"));
+  const Map& map = office.sc.map;
+  const GlobalLocalizerDef def;
+  const auto reference = [&](const Pose2& at, const ProbeMove& move) {
+    const Vec2 d{std::cos(at.heading_rad + move.turn_rad),
+                 std::sin(at.heading_rad + move.turn_rad)};
+    const double here = map.clearance(at.position());
+    double s = 0.0;
+    for (; s <= move.forward_m + 1e-9; s += 0.1) {
+      const Vec2 q = at.position() + d * s;
+      if (!map.in_free_space(q) ||
+          map.clearance(q) <
+              std::min(def.clearance_m + def.clearance_per_m * s, here + def.leave_per_m * s))
+        break;
+    }
+    return s <= move.forward_m + 1e-9 ? std::max(0.0, s - 0.1) : move.forward_m;
+  };
+  Rng rng(7);
+  const auto between = [&](double a, double b) { return a + (b - a) * rng.uniform(); };
+  const Box2 box = map.bounds();
+  int poses = 0, cut = 0, whole = 0;
+  while (poses < 400) {
+    const Vec2 p{between(box.min.x, box.max.x), between(box.min.y, box.max.y)};
+    if (!map.in_free_space(p)) continue;
+    // Every fourth pose beside a wall: moved toward the nearest one until
+    // within 0.25 m of it.
+    Vec2 q = p;
+    if (poses % 4 == 3)
+      for (double step = 0.0; step < 3.0 && map.clearance(q) > 0.25; step += 0.02)
+        q = q + Vec2{0.02, 0.0};
+    if (!map.in_free_space(q)) continue;
+    ++poses;
+    const Pose2 at{q.x, q.y, between(-std::numbers::pi, std::numbers::pi)};
+    for (int k = 0; k < 16; ++k)
+      for (const double forward : {0.6, 1.0, 1.5}) {
+        const ProbeMove move{wrap_angle(k * std::numbers::pi / 8), forward};
+        const double got = office.g.clear_part(at, move).forward_m;
+        ASSERT_EQ(got, reference(at, move)) << "(" << at.x_m << ", " << at.y_m << ", " << k << ")";
+        (got < forward ? cut : whole) += 1;
+      }
+  }
+  // Both answers were exercised, many times.
+  EXPECT_GT(cut, 1000);
+  EXPECT_GT(whole, 1000);
+}
+
 TEST(GlobalLocalizer, ACornerHeardInsideAWallsRegionIsNoDropout) {
   const Scenario sc = parse_scenario(R"(units: m
 map: {boundary: [[0,0],[4,0],[4,3],[0,3]]}

@@ -187,6 +187,12 @@ double mismatch(const sectors::SectorMap& sm, const Pose2& p,
   return cost;
 }
 
+// The probe moves' clearance field: cells of 5 cm, distances up to 1 m (a
+// probe move's clearance, clearance_m + clearance_per_m * s, is 0.38 m at
+// its longest; where the robot stands nearer a wall, less).
+constexpr double kClearanceCell_m = 0.05;
+constexpr double kClearanceCap_m = 1.0;
+
 }  // namespace
 
 GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& map,
@@ -194,6 +200,7 @@ GlobalLocalizer::GlobalLocalizer(const sectors::SectorMap& sectors, const Map& m
     : sectors_(sectors),
       map_(map),
       walls_(map, 0.02, def.score_cap_m, 0.5),
+      clearance_(map, kClearanceCell_m, kClearanceCap_m, 0.5),
       local_(sectors,
              [&] {
                local.cut_region_share = def.cut_region_share;
@@ -561,6 +568,19 @@ bool GlobalLocalizer::same_place(const Pose2& a, const Pose2& b) const {
          std::abs(wrap_angle(a.heading_rad - b.heading_rad)) < def_.merge_rad;
 }
 
+bool GlobalLocalizer::short_of_clearance(Vec2 p, double need) const {
+  // The distance to the walls moves by at most as much as the point does:
+  // p's differs from its cell centre's, which the field holds (below the
+  // cap exactly, to a float's rounding), by at most half a cell's diagonal.
+  if (clearance_.covers(p)) {
+    const double slack = 0.5 * std::numbers::sqrt2 * clearance_.resolution_m() + 1e-6;
+    const double g = clearance_.distance(p);
+    if (g - slack >= need) return false;
+    if (g < clearance_.max_distance_m() && g + slack < need) return true;
+  }
+  return map_.clearance(p) < need;
+}
+
 double GlobalLocalizer::free_to_sample(Vec2 from, Vec2 d, double max_m) const {
   // Where the robot stands nearer a wall than the clearance, a move that
   // leaves the wall steeply enough is clear up to where the clearance is met.
@@ -568,8 +588,8 @@ double GlobalLocalizer::free_to_sample(Vec2 from, Vec2 d, double max_m) const {
   double s = 0.0;
   for (; s <= max_m + 1e-9; s += 0.1)
     if (!map_.in_free_space(from + d * s) ||
-        map_.clearance(from + d * s) <
-            std::min(def_.clearance_m + def_.clearance_per_m * s, here + def_.leave_per_m * s))
+        short_of_clearance(from + d * s, std::min(def_.clearance_m + def_.clearance_per_m * s,
+                                                  here + def_.leave_per_m * s)))
       break;
   return s;
 }

@@ -309,6 +309,10 @@ class GlobalLocalizer {
   /// beyond `max_m`) that is not in free space with the probe moves'
   /// clearance there (see clear_part).
   double free_to_sample(Vec2 from, Vec2 d, double max_m) const;
+  /// Whether the clearance at `p` (in free space) is below `need`: the
+  /// coarse clearance field answers where it is sure, Map::clearance where
+  /// it is not — always Map::clearance(p) < need.
+  bool short_of_clearance(Vec2 p, double need) const;
   /// Two poses within merge_m and merge_rad of each other: one hypothesis.
   bool same_place(const Pose2& a, const Pose2& b) const;
   const sectors::SectorMap& sectors_;
@@ -322,6 +326,7 @@ class GlobalLocalizer {
   std::vector<double> length_;        // feature -> a wall's length
   std::vector<Vec2> along_;           // feature -> a wall's unit direction from a to b
   LikelihoodField walls_;             // the distance to the nearest wall, for the pre-score
+  LikelihoodField clearance_;         // the same, coarser and farther, for the probe moves
   std::shared_ptr<const detail::WallViews> views_;  // feature -> a wall's view, for its echo
   SectorLocalizer local_;
   SectorLocalizer settle_;  // local_ with the edges' consensus

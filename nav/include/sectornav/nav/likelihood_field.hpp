@@ -35,6 +35,12 @@ class LikelihoodField {
     if (!(fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)) return max_distance_;
     return cells_[static_cast<std::size_t>(fy) * width_ + static_cast<std::size_t>(fx)];
   }
+  /// Whether `p` lies on the field's grid (elsewhere distance() answers
+  /// the cap).
+  bool covers(Vec2 p) const {
+    const double fx = (p.x - origin_.x) / resolution_, fy = (p.y - origin_.y) / resolution_;
+    return fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_;
+  }
   double max_distance_m() const { return max_distance_; }
   double resolution_m() const { return resolution_; }
   int width() const { return width_; }
