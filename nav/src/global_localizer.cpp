@@ -45,6 +45,12 @@ std::optional<Pose2> before_step(const Map& map, const Pose2& at, const Odometry
                wrap_angle(along - step.rot1_rad)};
 }
 
+// The prior a pose is fixed from where no belief came before it (a
+// proposal, the first scan of a track): 0.1 m and 5 degrees.
+Belief loose_prior(const Pose2& pose) {
+  return Belief::at(pose, 0.1, 5 * std::numbers::pi / 180);
+}
+
 // A moved hypothesis gets a little room for the slip the motion model may
 // not cover, before the next scan's fix.
 void add_slip_room(Belief& b) {
@@ -485,7 +491,7 @@ std::vector<PoseHypothesis> GlobalLocalizer::propose(const robot::Scan& scan,
       continue;
     refined.push_back(start);
     PoseHypothesis h;
-    h.belief = Belief::at(start, 0.1, 5 * std::numbers::pi / 180);
+    h.belief = loose_prior(start);
     const Localization l = local_.localize(h.belief, measured, odo);
     if (l.kind == LocalizationKind::Failed) continue;
     h.belief = l.belief;
@@ -535,15 +541,14 @@ void GlobalLocalizer::refilter(PoseHypothesis& best, const std::vector<robot::Sc
   if (best.kind == LocalizationKind::Precise && best.belief.cov(2, 2) <= kRefilterHeadingVar_rad2 &&
       best.belief.cov(0, 0) + best.belief.cov(1, 1) <= kRefilterPositionVar_m2)
     return;
-  // Where each scan was taken, carried back move by move.
-  std::vector<Pose2> at(scans.size());
-  at.back() = best.belief.pose();
-  for (std::size_t k = scans.size() - 1; k-- > 0;) {
-    const std::optional<Pose2> then = before_step(map_, at[k + 1], steps[k]);
+  // Where the first scan was taken, carried back move by move.
+  Pose2 first = best.belief.pose();
+  for (std::size_t k = steps.size(); k-- > 0;) {
+    const std::optional<Pose2> then = before_step(map_, first, steps[k]);
     if (!then) return;
-    at[k] = *then;
+    first = *then;
   }
-  Belief b = Belief::at(at.front(), 0.1, 5 * std::numbers::pi / 180);
+  Belief b = loose_prior(first);
   LocalizationKind last = LocalizationKind::Failed;
   for (std::size_t k = 0; k < scans.size(); ++k) {
     if (k > 0) {

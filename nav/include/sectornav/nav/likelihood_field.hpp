@@ -7,6 +7,7 @@
 /// anywhere). A reading's end point is then scored by one look-up instead of
 /// a ray cast.
 
+#include <cstddef>
 #include <vector>
 
 #include "sectornav/core/features.hpp"
@@ -31,22 +32,25 @@ class LikelihoodField {
   /// of the centre of the cell holding p (at most resolution/sqrt(2) off),
   /// capped at max_distance_m.
   double distance(Vec2 p) const {
-    const double fx = (p.x - origin_.x) / resolution_, fy = (p.y - origin_.y) / resolution_;
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)) return max_distance_;
-    return cells_[static_cast<std::size_t>(fy) * width_ + static_cast<std::size_t>(fx)];
+    const std::ptrdiff_t i = cell_of(p);
+    return i < 0 ? max_distance_ : cells_[static_cast<std::size_t>(i)];
   }
   /// Whether `p` lies on the field's grid (elsewhere distance() answers
   /// the cap).
-  bool covers(Vec2 p) const {
-    const double fx = (p.x - origin_.x) / resolution_, fy = (p.y - origin_.y) / resolution_;
-    return fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_;
-  }
+  bool covers(Vec2 p) const { return cell_of(p) >= 0; }
   double max_distance_m() const { return max_distance_; }
   double resolution_m() const { return resolution_; }
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
+  /// The index of the cell holding `p`; -1 off the grid.
+  std::ptrdiff_t cell_of(Vec2 p) const {
+    const double fx = (p.x - origin_.x) / resolution_, fy = (p.y - origin_.y) / resolution_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)) return -1;
+    return static_cast<std::ptrdiff_t>(static_cast<std::size_t>(fy) * width_ +
+                                       static_cast<std::size_t>(fx));
+  }
   Vec2 origin_;
   double resolution_, max_distance_;
   int width_ = 0, height_ = 0;

@@ -252,8 +252,8 @@ class Navigator {
   /// precise sector, 0.3 to 3 m away.
   std::optional<Vec2> recovery_point() const;
   /// Where to step off a goal whose own fixes are too loose: the nearest
-  /// valid spot of a precise sector 0.3 to 1.5 m from it, in a straight
-  /// free line.
+  /// valid spot 0.3 to 1.5 m from it where two independent features of its
+  /// sector lie within 0.7 of the sonar's range, in a straight free line.
   std::optional<Vec2> precise_spot_near(Vec2 goal) const;
   /// At the goal after a drive: true when the run ends there.
   bool finish_at_goal(RunRecord& rec, Progress& progress);
