@@ -28,6 +28,17 @@ bool near(const PoseHypothesis& h, const Pose2& truth) {
          std::abs(wrap_angle(h.belief.mean.z() - truth.heading_rad)) <= 3 * kDeg;
 }
 
+// An empty rectangular room of w x h metres (its corner at the origin), the
+// robot's start `start` ("x, y, heading in degrees"), the AmigoBot's sonar.
+Scenario empty_room(double w, double h, const std::string& start, const std::string& name) {
+  const std::string W = std::to_string(w), H = std::to_string(h);
+  return parse_scenario("units: m\nmap: {boundary: [[0,0],[" + W + ",0],[" + W + "," + H + "],[0," +
+                            H + "]]}\nrobot: {start: [" + start +
+                            "], goal: [1, 1]}\nsonar: {min_range: 0.127, max_range: 2.54, "
+                            "max_incidence: 15}\n",
+                        name);
+}
+
 // A map with its sectors, global localizer and simulated robot (by
 // default the paper's lab).
 struct Site {
@@ -410,6 +421,41 @@ TEST(GlobalLocalizer, AnUnlikelyLookAlikeDoesNotHoldBackTheMoveThatTellsTheLikel
   EXPECT_LT(pairs_told(0.01), 6);
 }
 
+// A probe move ends, where telling apart does not choose, where the best
+// hypothesis's next scan can fix the pose precisely. In an empty 10 m x 8 m
+// room, one hypothesis 1 m from the south wall and 3 m from the east one,
+// facing west: there the sonar (2.54 m) hears only the south wall, and no
+// move has pairs to tell apart. The first move ends within range of the
+// east wall too (two walls at right angles, checked against the room's
+// geometry), not the first in the moves' order, 0.6 m on to the west, where
+// still only the south wall is in range (GlobalLocalizerDef::
+// precise_end_value 0).
+TEST(GlobalLocalizer, AProbeMoveEndsWhereTheNextScanFixesThePose) {
+  Site room(empty_room(10, 8, "7, 1, 180", "room.yaml"));
+  PoseHypothesis h;
+  h.belief = Belief::at({7.0, 1.0, std::numbers::pi}, 0.02, 1.0 * kDeg);
+  h.kind = LocalizationKind::Precise;
+  h.scans = 1;
+  const auto first_end = [&](const GlobalLocalizer& g) {
+    const std::vector<ProbeMove> moves = g.probes({h});
+    EXPECT_FALSE(moves.empty());
+    if (moves.empty()) return Vec2{7.0, 1.0};
+    const double heading = std::numbers::pi + moves.front().turn_rad;
+    return Vec2{7.0 + moves.front().forward_m * std::cos(heading),
+                1.0 + moves.front().forward_m * std::sin(heading)};
+  };
+  const double range = room.sc.sonar.max_range_m;
+  const Vec2 end = first_end(room.g);
+  EXPECT_LT(10.0 - end.x, range) << "(" << end.x << ", " << end.y << ")";
+  EXPECT_LT(end.y, range);
+  GlobalLocalizerDef off;
+  off.precise_end_value = 0.0;
+  const Vec2 west = first_end(GlobalLocalizer(room.sm, room.sc.map, room.sc.localizer, off));
+  EXPECT_NEAR(west.x, 6.4, 1e-9);
+  EXPECT_NEAR(west.y, 1.0, 1e-9);
+  EXPECT_GT(10.0 - west.x, range + 1.0);
+}
+
 // A probe move's path keeps clearance growing with the distance driven (a
 // scan's turn slips by degrees the odometry does not see): beside a wall,
 // the first move is one whose every point keeps 0.2 m + 0.12 m per metre
@@ -511,12 +557,7 @@ TEST(GlobalLocalizer, RandomFreePosesOfTheLab) {
 // each wall's normal lies on it).
 TEST(GlobalLocalizer, ASilentScanInAHallMovesAsFarAsTheRangeAllowsAndStillWeighs) {
   constexpr double kW = 5.8, kH = 12.0;
-  Site hall(parse_scenario(R"(units: m
-map: {boundary: [[0,0],[5.8,0],[5.8,12],[0,12]]}
-robot: {start: [2.9, 4, -90], goal: [1, 1]}
-sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
-)",
-                           "hall.yaml"));
+  Site hall(empty_room(5.8, 12, "2.9, 4, -90", "hall.yaml"));
   const Scenario& sc = hall.sc;
   const GlobalLocalizer& g = hall.g;
   sim::SimRobot& robot = hall.robot;
@@ -590,6 +631,58 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
       << "best (" << best.x_m << ", " << best.y_m << ")";
 }
 
+// A confirming scan that hears nothing (the middle of a hall, farther than
+// the range from every wall) fixes no hypothesis, but contradicts none that
+// moved into open space: each survives with its moved belief, kind and one
+// more scan counted, and pays the mismatch's dropout (6) for every echo its
+// pose predicts. Two hypotheses 1 m from the south wall of a 5.8 m x 12 m
+// hall, both facing north, move 3 m on: the truth, in the hall's middle, to
+// where the scan is silent, so it pays nothing; the look-alike, 1.9 m
+// farther west, to 1 m from the west wall, whose echo it predicts. (The
+// hypotheses once all went: on AMROffice a trial whose third scan was taken
+// in the middle of its hall ended with none.)
+TEST(GlobalLocalizer, ASilentConfirmingScanKeepsWhatOpenSpaceExplains) {
+  Site hall(empty_room(5.8, 12, "2.9, 1, 90", "hall.yaml"));
+  const Pose2 truth{2.9, 1.0, 90 * kDeg}, look_alike{1.0, 1.0, 90 * kDeg};
+  const OdometryStep step{0.0, 3.0, 0.0};
+  const Pose2 after{2.9, 4.0, 90 * kDeg};
+  hall.robot.place(after);
+  const robot::Scan silent = robot::scan(hall.robot);
+  ASSERT_FALSE(silent.readings.empty());
+  for (const robot::ScanReading& r : silent.readings) ASSERT_FALSE(r.reading.range_m);
+  std::vector<PoseHypothesis> before;
+  for (const Pose2& p : {truth, look_alike}) {
+    PoseHypothesis h;
+    h.belief = Belief::at(p, 0.02, 1.0 * kDeg);
+    h.kind = LocalizationKind::Precise;
+    h.cost = 1.5;
+    h.scans = 1;
+    before.push_back(h);
+  }
+  const std::vector<PoseHypothesis> kept = hall.g.confirm(before, step, hall.sc.motion, silent);
+  ASSERT_EQ(kept.size(), 2u);
+  const auto at = [&](const Pose2& p) {
+    const auto it = std::find_if(kept.begin(), kept.end(), [&](const PoseHypothesis& h) {
+      return norm(h.belief.pose().position() - p.position()) < 0.1;
+    });
+    EXPECT_NE(it, kept.end()) << "(" << p.x_m << ", " << p.y_m << ")";
+    return it;
+  };
+  const auto t = at(after), l = at({1.0, 4.0, 90 * kDeg});
+  ASSERT_NE(t, kept.end());
+  ASSERT_NE(l, kept.end());
+  EXPECT_EQ(t, kept.begin()) << "the pose in open space first";
+  for (const auto& h : {t, l}) {
+    EXPECT_EQ(h->scans, 2);
+    EXPECT_EQ(h->kind, LocalizationKind::Precise);
+    EXPECT_NEAR(wrap_angle(h->belief.mean.z() - 90 * kDeg), 0.0, 1e-9);
+    // The moved belief, widened by the motion model: looser than before.
+    EXPECT_GT(h->belief.cov(0, 0) + h->belief.cov(1, 1), 2 * 0.02 * 0.02);
+  }
+  EXPECT_DOUBLE_EQ(t->cost, 1.5);
+  EXPECT_GE(l->cost, 1.5 + 6.0) << "the west wall's echo, 1 m away, unheard";
+}
+
 // A silent scan in the middle of a 30 m x 26 m hall, 10 m from its east
 // wall, and a box the map lacks 4 m ahead, 0.55 m beside the way (0.37 m
 // from the robot's side): the exploring drive passes it and goes on until
@@ -645,12 +738,7 @@ sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
 // ends. Checked against the room's geometry: the drive's direction is the
 // wall's.
 TEST(GlobalLocalizer, OneWallHeardIsNothingToConfirmAndTheDriveGoesAlongIt) {
-  Site room(parse_scenario(R"(units: m
-map: {boundary: [[0,0],[10,0],[10,8],[0,8]]}
-robot: {start: [5, 1.2, 30], goal: [1, 1]}
-sonar: {min_range: 0.127, max_range: 2.54, max_incidence: 15}
-)",
-                           "room.yaml"));
+  Site room(empty_room(10, 8, "5, 1.2, 30", "room.yaml"));
   const GlobalLocalizer& g = room.g;
   sim::SimRobot& robot = room.robot;
   const Pose2 truth{5.0, 1.2, 30 * kDeg};

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include "sector_residuals.hpp"
+#include "sectornav/nav/roadmap.hpp"
 
 namespace sectornav::nav {
 
@@ -645,7 +646,17 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
   const auto fix = [&](PoseHypothesis h,
                        const robot::Scan* whole) -> std::optional<PoseHypothesis> {
     const Localization l = local_.localize(h.belief, measured, scan.start.heading_rad, whole);
-    if (l.kind == LocalizationKind::Failed) return std::nullopt;
+    if (l.kind == LocalizationKind::Failed) {
+      if (!measured.empty()) return std::nullopt;
+      // A scan that heard nothing fixes nothing, but contradicts no pose in
+      // open space (the middle of a hall): each keeps its moved belief and
+      // kind, and pays for the echoes it predicts (mismatch's dropouts).
+      // On AMROffice the truth had gone with the rest after a silent third
+      // scan, and the trial ended with no hypothesis.
+      h.cost += mismatch(sectors_, h.belief.pose(), measured, scan.start.heading_rad, views_.get());
+      ++h.scans;
+      return h;
+    }
     // A precise fix and the moved estimate of the scans before are two
     // independent measurements of the pose: their product, where they agree.
     Belief fused = l.belief;
@@ -830,11 +841,20 @@ std::vector<ProbeMove> GlobalLocalizer::probes(const std::vector<PoseHypothesis>
       // blocked_share of the likelihood (whichever of the others is true, the
       // robot touches nothing; a look-alike that unlikely must not hold back
       // the move that tells the likely ones apart); then free for the most
-      // likely, then telling apart, then free for the others; the shorter
-      // where equal.
+      // likely, then telling apart and ending where the best localizes
+      // precisely, then free for the others; the shorter where equal.
       const bool safe = blocked_weight <= def_.blocked_share * all_weight;
+      // Where the best would scan next: a sector that localizes precisely
+      // lets the search decide there.
+      double precise_end = 0.0;
+      if (best_free && def_.precise_end_value != 0.0) {
+        const auto sector =
+            sectors_.locate(hypotheses.front().belief.pose().position() + heading_to[0] * forward);
+        if (sector && localizability(sectors_, *sector) == Localizability::Precise)
+          precise_end = def_.precise_end_value;
+      }
       c.push_back({{turn, forward},
-                   10000.0 * safe + 1000.0 * best_free + 100.0 * told_apart +
+                   10000.0 * safe + 1000.0 * best_free + 100.0 * told_apart + precise_end +
                        static_cast<double>(free_count) - (forward > 0.7 ? 0.5 : 0.0)});
     }
   }

@@ -130,6 +130,16 @@ struct GlobalLocalizerDef {
   /// office floor (docs/localization.md): 6, 12 and 20 alike within the
   /// scatter of 1 500 trials.
   double telling_cost = 12.0;
+  /// Probe moves: a move that ends the best hypothesis in a sector where a
+  /// scan is expected to localize precisely (localizability(), two
+  /// independent constraints) gains this much of the moves' value, against
+  /// 100 for telling every pair apart: the search decides only on a precise
+  /// best, and a move that tells the hypotheses apart but ends where one
+  /// wall is heard leaves them undecided, or ends the search on a relaxed
+  /// fix a few degrees off. Measured (docs/localization.md, "The probe
+  /// moves end where a scan fixes the pose"): 20, 50 and 200 alike on
+  /// AMROffice within a trial of 600; 0 turns it off.
+  double precise_end_value = 50.0;
   /// A second scan that leaves the survivors undecided, the best of them
   /// explaining it worse than `weak_fit` (the mismatch of one region that
   /// no feature explains), also proposes afresh (confirm() with `before`):
@@ -231,7 +241,9 @@ class GlobalLocalizer {
   /// best explaining the new scan worse than `weak_fit`, it also proposes
   /// afresh, weighed by `before` and `older` carried back move by move (as
   /// propose() with earlier scans that weigh only the screened proposals),
-  /// and its poses join the survivors: each counts the same scans.
+  /// and its poses join the survivors: each counts the same scans. A scan
+  /// that heard nothing keeps every moved hypothesis, costing the echoes it
+  /// predicts there.
   std::vector<PoseHypothesis> confirm(const std::vector<PoseHypothesis>& hypotheses,
                                       const OdometryStep& step, const MotionModelDef& motion,
                                       const robot::Scan& scan, const robot::Scan* before = nullptr,
@@ -245,7 +257,9 @@ class GlobalLocalizer {
   /// apart — over the pairs, 1 - exp(-D / telling_cost), D the cost by which
   /// what the two would hear after the move differs (1 where the move takes
   /// one of them into a wall), weighed by exp(-(cost_i + cost_j - 2 best) / 2)
-  /// — then by for how many the move is free; the shorter where equal.
+  /// — plus `precise_end_value` where the best hypothesis ends in a sector
+  /// that localizes precisely — then by for how many the move is free; the
+  /// shorter where equal.
   /// With `scan` (the last one), a move toward an echo nearer than the move
   /// and the robot's reach is left out: whichever hypothesis is true, a wall
   /// heard there is there.
