@@ -427,9 +427,9 @@ TEST(GlobalLocalizer, AnUnlikelyLookAlikeDoesNotHoldBackTheMoveThatTellsTheLikel
 // facing west: there the sonar (2.54 m) hears only the south wall, and no
 // move has pairs to tell apart. The first move ends within range of the
 // east wall too (two walls at right angles, checked against the room's
-// geometry), not the first in the moves' order, 0.6 m on to the west, where
-// still only the south wall is in range (GlobalLocalizerDef::
-// precise_end_value 0).
+// geometry). With GlobalLocalizerDef::precise_end_value 0 the first move
+// is the first in the moves' order, 0.6 m on to the west, where still only
+// the south wall is in range.
 TEST(GlobalLocalizer, AProbeMoveEndsWhereTheNextScanFixesThePose) {
   Site room(empty_room(10, 8, "7, 1, 180", "room.yaml"));
   PoseHypothesis h;
