@@ -645,18 +645,18 @@ std::vector<PoseHypothesis> GlobalLocalizer::confirm(const std::vector<PoseHypot
   // localizer's model of the whole scan (its expected regions).
   const auto fix = [&](PoseHypothesis h,
                        const robot::Scan* whole) -> std::optional<PoseHypothesis> {
-    const Localization l = local_.localize(h.belief, measured, scan.start.heading_rad, whole);
-    if (l.kind == LocalizationKind::Failed) {
-      if (!measured.empty()) return std::nullopt;
-      // A scan that heard nothing fixes nothing, but contradicts no pose in
-      // open space (the middle of a hall): each keeps its moved belief and
-      // kind, and pays for the echoes it predicts (mismatch's dropouts).
-      // On AMROffice the truth had gone with the rest after a silent third
-      // scan, and the trial ended with no hypothesis.
+    if (measured.empty()) {
+      // A scan that heard nothing fixes nothing (its localization fails),
+      // but contradicts no pose in open space (the middle of a hall): each
+      // keeps its moved belief and kind, and pays for the echoes it predicts
+      // (mismatch's dropouts). On AMROffice the truth had gone with the rest
+      // after a silent third scan, and the trial ended with no hypothesis.
       h.cost += mismatch(sectors_, h.belief.pose(), measured, scan.start.heading_rad, views_.get());
       ++h.scans;
       return h;
     }
+    const Localization l = local_.localize(h.belief, measured, scan.start.heading_rad, whole);
+    if (l.kind == LocalizationKind::Failed) return std::nullopt;
     // A precise fix and the moved estimate of the scans before are two
     // independent measurements of the pose: their product, where they agree.
     Belief fused = l.belief;
